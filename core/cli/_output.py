@@ -1,0 +1,53 @@
+"""Printing a command's result: exactly one JSON document, or a readable table."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Callable
+from typing import Any
+
+
+def json_ready(value: Any) -> Any:
+    """``value`` with numpy scalars and arrays made plain, and non-finite floats made ``None``.
+
+    JSON has no Infinity or NaN; an unbounded peak is reported by its own flag, its value as null.
+    """
+    if isinstance(value, dict):
+        return {str(k): json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_ready(v) for v in value]
+    if hasattr(value, "tolist"):
+        return json_ready(value.tolist())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def dumps(payload: dict) -> str:
+    """The JSON text of a payload (strict: no NaN or Infinity tokens)."""
+    return json.dumps(json_ready(payload), allow_nan=False)
+
+
+def _format_value(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, (list, tuple)) and len(value) > 8:
+        head = ", ".join(_format_value(v) for v in value[:3])
+        return f"[{head}, ... {len(value)} values]"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_format_value(v) for v in value) + "]"
+    return str(value)
+
+
+def default_render(payload: dict) -> str:
+    """A two-column ``key  value`` table of a flat payload."""
+    width = max((len(k) for k in payload), default=0)
+    return "\n".join(f"{k:<{width}}  {_format_value(v)}" for k, v in payload.items())
+
+
+def emit(payload: dict, as_json: bool, render: Callable[[dict], str] | None = None) -> None:
+    """Print ``payload`` to stdout as JSON or through ``render`` (default: a key/value table)."""
+    text = dumps(payload) if as_json else (render or default_render)(json_ready(payload))
+    sys.stdout.write(text + "\n")
