@@ -16,7 +16,9 @@ DEFAULTS = MappingProxyType(
         "vehicle.k1": 230e3,  # tyre stiffness [N/m]
         "vehicle.k2": 50e3,  # suspension stiffness [N/m], Tab. 2 row 1
         "vehicle.c": 7967.0,  # suspension damping [N*s/m], Tab. 2 row 1 (S1)
-        "vehicle.b": 0.0,  # inertance of the two-terminal mass [kg]
+        "vehicle.b": 0.0,  # inertance of the two-terminal mass [kg]; S1 has none
+        "s2.c": 9019.0,  # S2 damping [N*s/m], Tab. 2 row 1
+        "s2.b": 214.2,  # S2 inertance m_i [kg], Tab. 2 row 1
         "band.fmin": 0.0,  # [Hz]
         "band.fmax": 50.0,  # [Hz]
         "response.n": 2000,  # points of a frequency response
@@ -24,6 +26,7 @@ DEFAULTS = MappingProxyType(
         "device.prototype_core_mass": 0.219,  # [kg]
         "device.prototype_inertance": 28.5,  # [kg]
         "device.rig_velocity": 0.123,  # [m/s]
+        "device.rig_angular_velocity": 6.283185307179586,  # [rad/s] 1 rev/s; not from the paper
         # Tolerances.
         "peak.rel_tol": 1e-9,
         "optimize.rel_tol": 1e-9,
@@ -76,3 +79,59 @@ def vehicle() -> dict[str, float]:
 def band() -> tuple[float, float]:
     """The paper's frequency band ``(fmin, fmax)`` [Hz]."""
     return DEFAULTS["band.fmin"], DEFAULTS["band.fmax"]
+
+
+#: Device designer (Tab. 1): default and slider range (default, min, max, step) of every geometry
+#: parameter, SI units. Flywheel keys are shared by the four flywheel devices; the ball screw default
+#: (ring, 0.219 kg, r = 29 mm, p = 16 mm) gives 28.4 kg, near the prototype's 28.5 kg (Fig. 5b).
+DEVICE_PARAMS = MappingProxyType(
+    {
+        "flywheel.mass": (0.219, 0.01, 5.0, 0.001),  # [kg]
+        "flywheel.radius": (0.029, 0.005, 0.3, 0.001),  # [m]
+        "flywheel.inner_radius": (0.02, 0.001, 0.3, 0.001),  # [m]
+        "flywheel.thickness": (0.01, 0.001, 0.1, 0.001),  # [m]
+        "flywheel.material_density": (7850.0, 500.0, 20000.0, 10.0),  # [kg/m3] steel
+        "flywheel.extra_inertia": (0.0, 0.0, 1e-3, 1e-6),  # [kg*m2] nut, bearing, screw
+        "flywheel.extra_mass": (0.0, 0.0, 2.0, 0.001),  # [kg]
+        "lever.mass": (1.0, 0.1, 50.0, 0.1),  # [kg]
+        "lever.arm_a": (0.1, 0.01, 1.0, 0.005),  # [m]
+        "lever.arm_b": (0.5, 0.01, 2.0, 0.005),  # [m]
+        "lever.extra_inertia": (0.0, 0.0, 0.5, 0.001),  # [kg*m2] the bar about its pivot
+        "lever.extra_mass": (0.0, 0.0, 10.0, 0.01),  # [kg]
+        "hydraulic.density": (870.0, 500.0, 1500.0, 1.0),  # [kg/m3] mineral oil
+        "hydraulic.length": (2.0, 0.05, 20.0, 0.05),  # [m]
+        "hydraulic.piston_area": (2e-3, 1e-4, 1e-2, 1e-5),  # [m2]
+        "hydraulic.channel_area": (5e-5, 1e-6, 1e-3, 1e-6),  # [m2]
+        "ballscrew.pitch": (0.016, 0.001, 0.05, 0.0005),  # [m]
+        "rackpinion.pinion_radius": (0.02, 0.005, 0.1, 0.001),  # [m]
+        "rackpinion.gear_ratio": (4.0, 1.0, 20.0, 0.1),  # [-]
+        "rackpinion.pinion_inertia": (0.0, 0.0, 1e-3, 1e-6),  # [kg*m2]
+        "rotary_screw.mass": (1.0, 0.1, 50.0, 0.1),  # [kg]
+        "rotary_screw.pitch": (0.016, 0.001, 0.05, 0.0005),  # [m]
+        "rotary_screw.extra_inertia": (0.0, 0.0, 1e-3, 1e-6),  # [kg*m2]
+        "rotary_gearrack.mass": (1.0, 0.1, 50.0, 0.1),  # [kg]
+        "rotary_gearrack.gear_radius": (0.03, 0.005, 0.2, 0.001),  # [m]
+        "rotary_gearrack.extra_inertia": (0.0, 0.0, 1e-3, 1e-6),  # [kg*m2]
+        "rotary_gear.gear_ratio": (5.0, 1.0, 50.0, 0.1),  # [-]
+        "rotary_hydraulic.density": (870.0, 500.0, 1500.0, 1.0),  # [kg/m3]
+        "rotary_hydraulic.channel_length": (2.0, 0.05, 20.0, 0.05),  # [m]
+        "rotary_hydraulic.channel_area": (5e-5, 1e-6, 1e-3, 1e-6),  # [m2]
+        "rotary_hydraulic.displacement": (1e-5, 1e-7, 1e-4, 1e-7),  # [m3/rev]
+        "rotary_hydraulic.extra_inertia": (0.0, 0.0, 1e-3, 1e-6),  # [kg*m2] pump gears
+    }
+)
+
+
+def layout_defaults(layout: str) -> dict[str, float]:
+    """The paper's parameters of S1 or S2 at Tab. 2 row 1, as ``m1, m2, k1, k2, c, b``.
+
+    Parameters
+    ----------
+    layout : {"S1", "S2"}
+    """
+    out = vehicle()
+    if layout.upper() == "S2":
+        out.update(c=DEFAULTS["s2.c"], b=DEFAULTS["s2.b"])
+    else:
+        out.update(c=DEFAULTS["vehicle.c"], b=0.0)
+    return out

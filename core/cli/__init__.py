@@ -25,7 +25,8 @@ class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose usage errors are one line and exit 2, like every other error."""
 
     def error(self, message: str) -> None:  # noqa: D102 - argparse's hook
-        raise InerterLabError(f"{message} (see 'python -m core {self.prog.split()[-1]} --help')")
+        command = " ".join(self.prog.split()[3:])  # "python -m core dmf" -> "dmf"
+        raise InerterLabError(f"{message} (see 'python -m core {command} --help')".replace("  ", " "))
 
 
 def build_parser() -> argparse.ArgumentParser:

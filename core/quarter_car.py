@@ -1,0 +1,179 @@
+"""The paper's quarter-car suspensions S1 (Fig. 2) and S2 (Fig. 8) as networks, and their closed forms.
+
+Nodes: 0 ground of the inertial space, 1 road (displacement x0, the source F), 2 the wheel m1,
+3 the body m2. Branches, with the paper's letters: A spring k2 (2-3), B damper c (2-3), C mass m2
+(0-3), D mass m1 (0-2), E tyre spring k1 (1-2), F the source (0-1) and, in S2 only, G the inerter
+b = m_i (2-3).
+
+The tyre is a spring: Eq. (15) prints k1 (x1' - x0'), a velocity, but Eq. (17) follows only from
+k1 (x1 - x0). Everything here uses the spring; :func:`paper_eq15_tyre_force` keeps the printed
+version for display beside it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from core import defaults
+from core.errors import InerterLabError
+from core.network import Branch, Network
+
+LAYOUTS = ("S1", "S2")
+
+
+@dataclass(frozen=True)
+class QuarterCar:
+    """Parameters of S1/S2.
+
+    Parameters
+    ----------
+    m1 : float
+        Unsprung (wheel) mass [kg].
+    m2 : float
+        Sprung (body) mass [kg].
+    k1 : float
+        Tyre stiffness [N/m].
+    k2 : float
+        Suspension stiffness [N/m].
+    c : float
+        Suspension damping [N*s/m].
+    b : float
+        Inertance of the two-terminal mass m_i [kg]; 0 is S1.
+    """
+
+    m1: float = defaults.DEFAULTS["vehicle.m1"]
+    m2: float = defaults.DEFAULTS["vehicle.m2"]
+    k1: float = defaults.DEFAULTS["vehicle.k1"]
+    k2: float = defaults.DEFAULTS["vehicle.k2"]
+    c: float = defaults.DEFAULTS["vehicle.c"]
+    b: float = 0.0
+
+    def __post_init__(self) -> None:
+        validate(self.m1, self.m2, self.k1, self.k2, self.c, self.b)
+
+    def to_dict(self) -> dict[str, float]:
+        """``{"m1", "m2", "k1", "k2", "c", "b"}`` in SI units."""
+        return {k: float(getattr(self, k)) for k in ("m1", "m2", "k1", "k2", "c", "b")}
+
+
+_RULES = {
+    "m1": ("> 0", "kg", "the wheel mass"),
+    "m2": ("> 0", "kg", "the body mass"),
+    "k1": ("> 0", "N/m", "the tyre stiffness"),
+    "k2": ("> 0", "N/m", "the suspension stiffness"),
+    "c": (">= 0", "N*s/m", "the damping"),
+    "b": (">= 0", "kg", "the inertance m_i"),
+}
+
+
+def validate(m1: float, m2: float, k1: float, k2: float, c: float, b: float = 0.0) -> None:
+    """Raise InerterLabError unless masses and stiffnesses are > 0, c and b >= 0, all finite.
+
+    Parameters
+    ----------
+    m1, m2 : float
+        Masses [kg].
+    k1, k2 : float
+        Stiffnesses [N/m].
+    c : float
+        Damping [N*s/m].
+    b : float
+        Inertance [kg].
+    """
+    for name, value in zip(_RULES, (m1, m2, k1, k2, c, b)):
+        rule, unit, what = _RULES[name]
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+            raise InerterLabError(f"{name} ({what}) must be a number [{unit}], got {value!r}")
+        if not math.isfinite(value):
+            raise InerterLabError(f"{name} ({what}) must be finite [{unit}], got {value}")
+        if (value <= 0) if rule == "> 0" else (value < 0):
+            raise InerterLabError(f"{name} ({what}) must be {rule} [{unit}], got {value:g}")
+
+
+def network(layout: str, car: QuarterCar) -> Network:
+    """S1 (Fig. 2b) or S2 (Fig. 8b) as a network, branches in the paper's order A-F (G).
+
+    Parameters
+    ----------
+    layout : {"S1", "S2"}
+    car : QuarterCar
+        For S1 ``car.b`` must be 0 (S1 has no inerter).
+    """
+    layout = check_layout(layout)
+    branches = [
+        Branch("A", "spring", (2, 3), car.k2, "k2"),
+        Branch("B", "damper", (2, 3), car.c, "c"),
+        Branch("C", "mass", (0, 3), car.m2, "m2"),
+        Branch("D", "mass", (0, 2), car.m1, "m1"),
+        Branch("E", "spring", (1, 2), car.k1, "k1"),
+        Branch("F", "source", (0, 1), 0.0, "x0"),
+    ]
+    if layout == "S2":
+        branches.append(Branch("G", "inerter", (2, 3), car.b, "m_i"))
+    elif car.b:
+        raise InerterLabError("S1 has no inerter: b applies to S2 only (use --layout S2)")
+    return Network(tuple(branches), output=3, name=layout)
+
+
+def check_layout(layout: str) -> str:
+    """The layout name, upper-cased, or InerterLabError."""
+    name = str(layout).upper()
+    if name not in LAYOUTS:
+        raise InerterLabError(f"unknown layout {layout!r}; use S1 (Fig. 2) or S2 (Fig. 8)")
+    return name
+
+
+def s2_coefficients(m1: float, m2: float, k1: float, k2: float, c: float, b: float) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator of x2/x0 of S2 (S1 when b = 0), descending powers of s.
+
+    Expanding Eq. (20): with P = b s^2 + c s + k2, D = m1 m2 s^4 + k1 m2 s^2 + P ((m1 + m2) s^2 + k1)
+    and N = k1 P. This is the optimiser's inner loop; tests check it equals the network's polynomials.
+
+    Parameters
+    ----------
+    m1, m2 : float
+        Masses [kg].
+    k1, k2 : float
+        Stiffnesses [N/m].
+    c : float
+        Damping [N*s/m].
+    b : float
+        Inertance [kg].
+    """
+    mm = m1 + m2
+    num = np.array([k1 * b, k1 * c, k1 * k2])
+    den = np.array([m1 * m2 + b * mm, c * mm, k1 * m2 + k2 * mm + b * k1, c * k1, k1 * k2])
+    return num, den
+
+
+def dmf_closed_form(layout: str, car: QuarterCar, f_hz: np.ndarray) -> np.ndarray:
+    """DMF by the paper's printed closed forms, Eq. (17) for S1 and Eq. (20) for S2 [-].
+
+    Kept literally as printed (a product minus a square), independent of the network assembly, so
+    that tests can compare the two.
+    """
+    s = 2j * np.pi * np.asarray(f_hz, dtype=float)
+    m1, m2, k1, k2, c = car.m1, car.m2, car.k1, car.k2, car.c
+    if check_layout(layout) == "S1":
+        h = k1 * (k2 + c * s) / (
+            (m1 * s**2 + k1 + k2 + c * s) * (m2 * s**2 + k2 + c * s) - (k2 + c * s) ** 2
+        )
+    else:
+        mi = car.b
+        h = k1 * (k2 + c * s + mi * s**2) / (
+            (m1 * s**2 + mi * s**2 + k1 + k2 + c * s) * (m2 * s**2 + mi * s**2 + k2 + c * s)
+            - (k2 + c * s + mi * s**2) ** 2
+        )
+    return np.abs(h)
+
+
+def paper_eq15_tyre_force(k1: float, x1_dot: float, x0_dot: float) -> float:
+    """The tyre force as Eq. (15) prints it, k1 (x1' - x0') [N] -- dimensionally a slip.
+
+    k1 [N/m] times a velocity [m/s] is not a force. Eq. (17) follows from the spring force
+    k1 (x1 - x0); the project uses that. This function exists only to show the printed term.
+    """
+    return k1 * (x1_dot - x0_dot)

@@ -1,0 +1,306 @@
+"""Frequency response and the exact band peak of a rational transfer function H(s) = N(s)/D(s).
+
+Compute first, into a result object (``Response``, ``Peak``); figures are drawn elsewhere from those.
+
+The exact peak: with s = j*omega and w = omega^2, |H(j omega)|^2 = P(w)/Q(w) where P = |N|^2 and
+Q = |D|^2 are real polynomials in w. Its stationary points are the real roots of the single polynomial
+R = P'Q - PQ'. The band maximum is attained at a band edge or at one of them; evaluating |H| at the
+real parts of all roots of R inside the band and at the edges, and taking the largest, is exact: extra
+candidates cannot raise the maximum above the true one, and the true maximiser is among them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.polynomial import polynomial as P
+
+from core.errors import InerterLabError
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class Response:
+    """A frequency response on a grid.
+
+    Attributes
+    ----------
+    f_hz : ndarray
+        Frequencies [Hz].
+    dmf : ndarray
+        Displacement magnification factor |x_out / x_in| [-] (Eq. 16).
+    phase_deg : ndarray
+        Phase of x_out / x_in [deg], unwrapped.
+    """
+
+    f_hz: np.ndarray
+    dmf: np.ndarray
+    phase_deg: np.ndarray
+
+    def to_dict(self) -> dict:
+        """The CLI's ``dmf`` document: ``{"f_hz": [...], "dmf": [...]}``."""
+        return {"f_hz": self.f_hz.tolist(), "dmf": self.dmf.tolist()}
+
+
+@dataclass(frozen=True)
+class Peak:
+    """The maximum of the DMF over a band.
+
+    Attributes
+    ----------
+    J : float
+        max DMF over [fmin, fmax] [-]; ``inf`` when an undamped resonance lies in the band.
+    f_peak_hz : float
+        Frequency of that maximum [Hz].
+    unbounded : bool
+        True when the network has an undamped resonance inside the band (J is infinite).
+    """
+
+    J: float
+    f_peak_hz: float
+    unbounded: bool = False
+
+    def to_dict(self) -> dict:
+        """The CLI's ``peak`` document: ``{"J": ..., "f_peak_hz": ...}`` (J null when unbounded)."""
+        out = {"J": self.J if not self.unbounded else None, "f_peak_hz": self.f_peak_hz}
+        if self.unbounded:
+            out["unbounded"] = True
+        return out
+
+
+def check_band(fmin: float, fmax: float) -> None:
+    """Raise InerterLabError unless 0 <= fmin < fmax are finite [Hz]."""
+    for name, value in (("fmin", fmin), ("fmax", fmax)):
+        if not isinstance(value, (int, float, np.floating, np.integer)) or not math.isfinite(value):
+            raise InerterLabError(f"{name} must be a finite number of Hz, got {value!r}")
+    if fmin < 0:
+        raise InerterLabError(f"fmin must be >= 0 Hz, got {fmin}")
+    if not fmin < fmax:
+        raise InerterLabError(f"fmin must be below fmax, got fmin={fmin} Hz, fmax={fmax} Hz")
+
+
+def frequency_grid(fmin: float, fmax: float, n: int) -> np.ndarray:
+    """``n`` evenly spaced frequencies from ``fmin`` to ``fmax`` inclusive [Hz]."""
+    check_band(fmin, fmax)
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+        raise InerterLabError(f"n must be an integer >= 2 (points of the grid), got {n!r}")
+    return np.linspace(fmin, fmax, int(n))
+
+
+def evaluate(num: np.ndarray, den: np.ndarray, f_hz: np.ndarray) -> np.ndarray:
+    """H(j 2 pi f) for ``num``/``den`` in descending powers of s, vectorised over ``f_hz`` [Hz]."""
+    s = 1j * TWO_PI * np.asarray(f_hz, dtype=float)
+    return np.polyval(num, s) / np.polyval(den, s)
+
+
+def frequency_response(num: np.ndarray, den: np.ndarray, f_hz: np.ndarray) -> Response:
+    """DMF and phase of H(s) = num/den on a frequency grid.
+
+    Parameters
+    ----------
+    num, den : array_like
+        Polynomial coefficients in descending powers of s.
+    f_hz : array_like
+        Frequencies [Hz].
+
+    Returns
+    -------
+    Response
+    """
+    f_hz = np.asarray(f_hz, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = evaluate(num, den, f_hz)
+    return Response(f_hz=f_hz, dmf=np.abs(h), phase_deg=np.degrees(np.unwrap(np.angle(h))))
+
+
+def _split_even_odd(coef_asc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """p(j omega) = E(w) + j omega O(w) with w = omega^2; ascending coefficients of E and O."""
+    even = coef_asc[0::2].copy()
+    odd = coef_asc[1::2].copy()
+    even[1::2] *= -1.0  # j^2 = -1, j^4 = 1, ...
+    odd[1::2] *= -1.0
+    return even, odd
+
+
+def _padd(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Sum of two ascending-coefficient polynomials of any lengths."""
+    if len(p) < len(q):
+        p, q = q, p
+    out = p.copy()
+    out[: len(q)] += q
+    return out
+
+
+def _magnitude_squared(coef_asc: np.ndarray) -> np.ndarray:
+    """Ascending coefficients of |p(j omega)|^2 as a polynomial in w = omega^2."""
+    even, odd = _split_even_odd(coef_asc)
+    sq = np.convolve(even, even)
+    if odd.size:
+        sq = _padd(sq, np.concatenate(([0.0], np.convolve(odd, odd))))
+    return sq
+
+
+def _derivative(p: np.ndarray) -> np.ndarray:
+    return p[1:] * np.arange(1, len(p)) if len(p) > 1 else np.zeros(1)
+
+
+def _stationary_polynomial(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """R = P'Q - PQ' (ascending), whose real roots are the stationary points of P/Q."""
+    r = _padd(np.convolve(_derivative(p), q), -np.convolve(p, _derivative(q)))
+    nz = np.flatnonzero(r)
+    return r[: nz[-1] + 1] if nz.size else np.zeros(1)
+
+
+def _roots(coef_asc: np.ndarray) -> np.ndarray:
+    """Complex roots of an ascending-coefficient polynomial (companion-matrix eigenvalues)."""
+    n = len(coef_asc) - 1
+    if n < 1:
+        return np.zeros(0, dtype=complex)
+    companion = np.zeros((n, n))
+    companion[1:, :-1] = np.eye(n - 1)
+    companion[:, -1] = -coef_asc[:-1] / coef_asc[-1]
+    return np.linalg.eigvals(companion)
+
+
+def _horner(coef_asc: np.ndarray, x: np.ndarray) -> np.ndarray:
+    out = np.zeros_like(x) + coef_asc[-1]
+    for c in coef_asc[-2::-1]:
+        out = out * x + c
+    return out
+
+
+def _scale(num: np.ndarray, den: np.ndarray, fmax: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """Ascending coefficients in sigma = s / omega_ref, each normalised; and omega_ref [rad/s].
+
+    omega_ref is the geometric mean of the denominator's roots, so that the coefficients of the
+    scaled polynomials are of comparable size and the root finding well conditioned.
+    """
+    num_asc = np.asarray(num, dtype=float)[::-1]
+    den_asc = np.asarray(den, dtype=float)[::-1]
+    nz = np.flatnonzero(den_asc)
+    if nz.size == 0:
+        raise InerterLabError("the transfer function's denominator is zero: the network is singular")
+    lo, hi = nz[0], nz[-1]
+    if hi > lo:
+        omega_ref = (abs(den_asc[lo]) / abs(den_asc[hi])) ** (1.0 / (hi - lo))
+    else:
+        omega_ref = TWO_PI * max(fmax, 1.0)
+    powers = omega_ref ** np.arange(max(len(num_asc), len(den_asc)))
+    num_s = num_asc * powers[: len(num_asc)]
+    den_s = den_asc * powers[: len(den_asc)]
+    return num_s / np.abs(num_s).max(), den_s / np.abs(den_s).max(), omega_ref
+
+
+def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Peak:
+    """The exact maximum of |H(j 2 pi f)| over f in [fmin, fmax].
+
+    Parameters
+    ----------
+    num, den : array_like
+        Polynomial coefficients of H(s) in descending powers of s.
+    fmin, fmax : float
+        The band [Hz] (the paper's is 0-50 Hz, Eq. 21).
+
+    Returns
+    -------
+    Peak
+        ``J = inf`` and ``unbounded = True`` when an undamped resonance lies in the band.
+    """
+    check_band(fmin, fmax)
+    if not np.any(num):
+        return Peak(J=0.0, f_peak_hz=float(fmin))
+    num_s, den_s, omega_ref = _scale(num, den, fmax)
+    w_lo = (TWO_PI * fmin / omega_ref) ** 2
+    w_hi = (TWO_PI * fmax / omega_ref) ** 2
+
+    # A lossless denominator (no odd powers of s) has its poles on the j omega axis.
+    pole = _undamped_pole(num_s, den_s, w_lo, w_hi) if not np.any(den_s[1::2]) else None
+    if pole is not None:
+        return Peak(J=math.inf, f_peak_hz=float(math.sqrt(pole) * omega_ref / TWO_PI), unbounded=True)
+
+    p = _magnitude_squared(num_s)
+    q = _magnitude_squared(den_s)
+    re = _roots(_stationary_polynomial(p, q)).real
+    w = np.concatenate(([w_lo, w_hi], re[(re > w_lo) & (re < w_hi)]))
+    q_w = _horner(q, w)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # Q = |D|^2 >= 0; a rounding-negative or zero Q is a pole at that point.
+        gain = np.where(q_w > 0, _horner(p, w) / q_w, np.inf)
+    best = int(np.argmax(gain))
+    f_peak = math.sqrt(w[best]) * omega_ref / TWO_PI
+    # Report the value from the unscaled transfer function at the maximiser.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = float(np.abs(evaluate(num, den, np.array([f_peak]))[0]))
+    omega = math.sqrt(w[best])
+    if abs(_horner(den_s, np.array([1j * omega]))[0]) <= 1e-11 * (np.abs(den_s) @ omega ** np.arange(den_s.size)):
+        # A mode the dampers do not reach: a pole on the axis although D has odd terms.
+        return Peak(J=math.inf, f_peak_hz=float(f_peak), unbounded=True)
+    return Peak(J=value, f_peak_hz=float(f_peak))
+
+
+def _undamped_pole(num_s: np.ndarray, den_s: np.ndarray, w_lo: float, w_hi: float) -> float | None:
+    """w (scaled) of a root of D(j omega) on the band's real axis, or None.
+
+    D(j omega) = E(w) + j omega O(w) vanishes where E and omega*O both do: check the real roots of E.
+    """
+    even, odd = _split_even_odd(den_s)
+    even = np.trim_zeros(even, "b")
+    if even.size < 2:
+        return None
+    for root in P.polyroots(even):
+        w = root.real
+        if abs(root.imag) > 1e-9 * max(1.0, abs(w)) or not (w_lo * (1 - 1e-12) <= w <= w_hi * (1 + 1e-12)):
+            continue
+        omega = math.sqrt(w)
+        size = np.abs(den_s) @ (omega ** np.arange(den_s.size))
+        d = abs(P.polyval(w, even) + 1j * omega * P.polyval(w, odd)) if odd.size else abs(P.polyval(w, even))
+        if d <= 1e-11 * size:
+            n_size = np.abs(num_s) @ (omega ** np.arange(num_s.size))
+            n = abs(P.polyval(1j * omega, num_s))
+            if n > 1e-9 * n_size:  # not cancelled by a zero of N
+                return w
+    return None
+
+
+def local_maxima(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> list[tuple[float, float]]:
+    """All local maxima (f [Hz], DMF [-]) of |H| in the band, edges included, descending by DMF.
+
+    Used to report the peaks of an optimum (typically two of equal height).
+    """
+    check_band(fmin, fmax)
+    num_s, den_s, omega_ref = _scale(num, den, fmax)
+    w_lo = (TWO_PI * fmin / omega_ref) ** 2
+    w_hi = (TWO_PI * fmax / omega_ref) ** 2
+    r = _stationary_polynomial(_magnitude_squared(num_s), _magnitude_squared(den_s))
+    dr = _derivative(r)
+    found = [
+        root.real
+        for root in _roots(r)
+        if abs(root.imag) <= 1e-6 * max(1.0, abs(root.real))
+        and w_lo < root.real < w_hi
+        and P.polyval(root.real, dr) < 0
+    ]
+    # An edge is a maximum where the gain falls into the band.
+    if P.polyval(w_lo, r) < 0:
+        found.append(w_lo)
+    if P.polyval(w_hi, r) > 0:
+        found.append(w_hi)
+    f_hz = np.sqrt(np.maximum(found, 0.0)) * omega_ref / TWO_PI
+    dmf = np.abs(evaluate(num, den, f_hz))
+    return sorted(((float(f), float(g)) for f, g in zip(f_hz, dmf)), key=lambda item: -item[1])
+
+
+def transfer_function(num: np.ndarray, den: np.ndarray):
+    """The ``control.TransferFunction`` num/den, for users of python-control.
+
+    Parameters
+    ----------
+    num, den : array_like
+        Coefficients in descending powers of s.
+    """
+    import control  # imported here: python-control is slow to import and only this needs it
+
+    return control.TransferFunction(np.asarray(num, float), np.asarray(den, float))
