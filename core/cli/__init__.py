@@ -19,6 +19,7 @@ from core.errors import InerterLabError
 COMMAND_MODULES = (
     "core.cli.response",
     "core.cli.device",
+    "core.cli.fit",
 )
 
 
