@@ -21,10 +21,13 @@ function x_out / x_in as a ratio of polynomials in s (Cramer's rule).
 
 from __future__ import annotations
 
+import json
 import math
+import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from pathlib import Path
 
 import numpy as np
 
@@ -68,9 +71,10 @@ class Branch:
 
     def to_dict(self) -> dict:
         """The branch as in the network JSON description."""
-        out = {"name": self.name, "element": self.element, "nodes": list(self.nodes)}
+        out: dict = {"name": self.name, "element": self.element}
         if self.element != "source":
-            out["value"] = self.value
+            out["value"] = float(self.value)
+        out["nodes"] = [int(n) for n in self.nodes]
         if self.symbol:
             out["symbol"] = self.symbol
         return out
@@ -187,15 +191,26 @@ class Network:
             )
 
     def _check_nonsingular(self) -> None:
-        # K_ff(s) must be invertible for generic s; test at a point off every axis.
+        # K_ff(s) must be invertible for generic s; test at a point off every axis. With every node
+        # joined to the input this fails only where the joining branches have zero values.
         s = 0.731 + 1.173j
         k_ff = self.stiffness_matrix(np.array([s]))[0][np.ix_(self._free_idx, self._free_idx)]
-        scale = np.abs(k_ff).max() if k_ff.size else 1.0
-        if k_ff.size and abs(np.linalg.det(k_ff / scale)) < 1e-12:
+        if not k_ff.size:
+            return
+        scale = np.abs(k_ff).max()
+        if scale == 0 or abs(np.linalg.det(k_ff / scale)) < 1e-12:
+            floating = self._floating_nodes(k_ff / (scale or 1.0))
             raise InerterLabError(
-                "the network is singular: an internal node floats with no mass, spring, damper or "
-                "inerter holding it; connect it or remove it"
+                f"the network is singular: node(s) {floating} float -- no branch with a non-zero "
+                "value holds them to the input or to ground (node 0), so their motion is undetermined; "
+                "give a spring, damper, inerter or mass there a value > 0, or remove the node(s)"
             )
+
+    def _floating_nodes(self, k_ff: np.ndarray) -> list[int]:
+        """The free nodes that move in the null space of K_ff (what is left undetermined)."""
+        _, sv, vh = np.linalg.svd(k_ff)
+        null = np.abs(vh[-1])
+        return [n for n, weight in zip(self.free_nodes, null) if weight > 1e-6 * null.max()]
 
     @cached_property
     def _index(self) -> dict[int, int]:
@@ -204,6 +219,66 @@ class Network:
     @cached_property
     def _free_idx(self) -> list[int]:
         return [self._index[n] for n in self.free_nodes]
+
+    @classmethod
+    def from_dict(cls, data: Mapping, name: str = "") -> Network:
+        """A network from its JSON description (the contract other tools read and write).
+
+        ``{"input": 1, "output": 3, "branches": [{"name": "A", "element": "spring", "value": 50000,
+        "nodes": [2, 3]}, {"name": "F", "element": "source", "nodes": [0, 1]}, ...]}``; values in
+        [N/m] (spring), [N*s/m] (damper), [kg] (inerter, mass). Keys other than these (a preset's
+        ``title``, ``free`` ...) are ignored.
+
+        Parameters
+        ----------
+        data : mapping
+            The decoded JSON document.
+        name : str
+            A name for messages and legends; defaults to ``data["name"]`` when present.
+
+        Returns
+        -------
+        Network
+
+        Raises
+        ------
+        InerterLabError
+            For anything the description gets wrong, naming the branch or key and the fix.
+        """
+        if not isinstance(data, Mapping):
+            raise InerterLabError(
+                f"a network description must be a JSON object with 'input', 'output' and 'branches', "
+                f"got {type(data).__name__}"
+            )
+        missing = [key for key in ("input", "output", "branches") if key not in data]
+        if missing:
+            raise InerterLabError(
+                f"the network description lacks {missing}; it needs 'input' (the source's node), "
+                "'output' (the response node) and 'branches'"
+            )
+        for key in ("input", "output"):
+            value = data[key]
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise InerterLabError(f"'{key}' must be a node number (an integer), got {value!r}")
+        branches = data["branches"]
+        if not isinstance(branches, list) or not branches:
+            raise InerterLabError("'branches' must be a non-empty list of branch objects")
+        label = name or str(data.get("name", ""))
+        network = network_from_branches(branches, data["output"], label)
+        if data["input"] != network.input:
+            source = next(b for b in network.branches if b.element == "source")
+            raise InerterLabError(
+                f"'input' is node {data['input']} but the source {source.name!r} drives node "
+                f"{network.input} (nodes {list(source.nodes)}); make them agree"
+            )
+        return network
+
+    def to_dict(self) -> dict:
+        """The network's JSON description, branches in order (see :meth:`from_dict`)."""
+        out = {"input": self.input, "output": self.output, "branches": [b.to_dict() for b in self.branches]}
+        if self.name:
+            out["name"] = self.name
+        return out
 
     def branch(self, name: str) -> Branch:
         """The branch called ``name``."""
@@ -278,7 +353,8 @@ class Network:
 
         Cramer's rule on K_ff X_f = -K_fi x_in: the denominator is det K_ff(s), the numerator the
         determinant with the output's column replaced by -K_fi(s). Entries are polynomials of degree
-        at most 2, so the determinants are exact polynomial arithmetic, not a fit.
+        at most 2, so the determinants are exact polynomial arithmetic, not a fit. Powers of s common
+        to both (from massless joints held only by dampers and inerters) are cancelled.
 
         Returns
         -------
@@ -308,6 +384,11 @@ class Network:
         out = pos[self.output]
         k_num = [row[:out] + [rhs[i]] + row[out + 1 :] for i, row in enumerate(k_ff)]
         num = _poly_det(k_num)
+        # A massless joint held only by dampers and inerters puts a factor s in both determinants;
+        # left in, it reads as a pole at f = 0. Cancel the common powers of s (exact).
+        common = min(_lowest_power(num), _lowest_power(den))
+        if np.any(num) and common:
+            num, den = num[common:], den[common:]
         return _trim(num[::-1]), _trim(den[::-1])
 
 
@@ -347,6 +428,12 @@ def _poly_det(matrix: Sequence[Sequence[np.ndarray]]) -> np.ndarray:
     return minor(0, (1 << n) - 1)
 
 
+def _lowest_power(p: np.ndarray) -> int:
+    """Index of the first non-zero ascending coefficient (the power of s that divides p)."""
+    nz = np.flatnonzero(p)
+    return int(nz[0]) if nz.size else len(p)
+
+
 def _trim(p: np.ndarray) -> np.ndarray:
     """Drop exactly-zero leading coefficients (highest powers first)."""
     nz = np.flatnonzero(p)
@@ -354,7 +441,17 @@ def _trim(p: np.ndarray) -> np.ndarray:
 
 
 def network_from_branches(branches: Iterable[Mapping], output: int, name: str = "") -> Network:
-    """A network from JSON-like branch dicts (``name``, ``element``, ``nodes``, ``value``)."""
+    """A network from JSON-like branch dicts (``name``, ``element``, ``nodes``, ``value``).
+
+    Parameters
+    ----------
+    branches : iterable of mapping
+        One dict a branch; ``value`` in [N/m], [N*s/m] or [kg], omitted for the source.
+    output : int
+        The response node.
+    name : str
+        A name for messages and legends.
+    """
     built = []
     for i, item in enumerate(branches):
         if not isinstance(item, Mapping):
@@ -362,18 +459,77 @@ def network_from_branches(branches: Iterable[Mapping], output: int, name: str = 
         missing = [key for key in ("name", "element", "nodes") if key not in item]
         if missing:
             raise InerterLabError(f"branch #{i + 1} lacks {missing}")
+        label = item["name"]
+        if not isinstance(label, str) or not label.strip():
+            raise InerterLabError(f"branch #{i + 1}: 'name' must be a non-empty string, got {label!r}")
+        if item["element"] not in ELEMENTS:
+            raise InerterLabError(
+                f"branch {label!r}: unknown element {item['element']!r}; use one of {', '.join(ELEMENTS)}"
+            )
         if item["element"] != "source" and "value" not in item:
-            raise InerterLabError(f"branch {item['name']!r} lacks a 'value'")
+            unit = ELEMENT_UNITS[item["element"]]
+            raise InerterLabError(f"branch {label!r} lacks a 'value' [{unit}]")
         nodes = item["nodes"]
         if not isinstance(nodes, (list, tuple)) or len(nodes) != 2:
-            raise InerterLabError(f"branch {item['name']!r}: 'nodes' must be a list of two integers")
+            raise InerterLabError(f"branch {label!r}: 'nodes' must be a list of two integers, got {nodes!r}")
         built.append(
             Branch(
-                name=str(item["name"]),
-                element=str(item["element"]),
+                name=label,
+                element=item["element"],
                 nodes=(nodes[0], nodes[1]),
                 value=item.get("value", 0.0) if item["element"] != "source" else 0.0,
                 symbol=str(item.get("symbol", "")),
             )
         )
     return Network(tuple(built), output, name)
+
+
+def network_from_json(text: str | bytes, source: str = "the network JSON") -> Network:
+    """A network from JSON text (see :meth:`Network.from_dict`).
+
+    Parameters
+    ----------
+    text : str or bytes
+        The JSON document.
+    source : str
+        What the text is (a file name), for messages.
+
+    Raises
+    ------
+    InerterLabError
+        When the text is not JSON (with line and column) or not a valid network.
+    """
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise InerterLabError(f"{source} is not UTF-8 text ({exc.reason}); save it as UTF-8 JSON") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InerterLabError(
+            f"{source} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}; "
+            "fix the syntax (a network is an object with 'input', 'output' and 'branches')"
+        ) from None
+    try:
+        return Network.from_dict(data)
+    except InerterLabError as exc:
+        raise InerterLabError(f"{source}: {exc}") from None
+
+
+def load_network(path: str | os.PathLike) -> Network:
+    """A network from a JSON file (see :meth:`Network.from_dict`).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    """
+    path = Path(path)
+    try:
+        text = path.read_bytes()
+    except FileNotFoundError:
+        raise InerterLabError(f"network file {str(path)!r} does not exist; check the path") from None
+    except OSError as exc:
+        raise InerterLabError(f"cannot read network file {str(path)!r}: {exc.strerror}") from None
+    return network_from_json(text, source=str(path))

@@ -1,4 +1,4 @@
-"""``dmf``, ``peak`` and ``topology``: the quarter-car layouts S1/S2 (and, later, any network)."""
+"""``dmf``, ``peak`` and ``topology``: the quarter-car layouts S1/S2, or any network from a JSON file."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import argparse
 
 from core import defaults
 from core.errors import InerterLabError
-from core.network import Network
+from core.network import Network, load_network
 from core.quarter_car import QuarterCar, check_layout, network
 from core.response import band_peak, frequency_grid, frequency_response
 from core.topology import incidence
@@ -21,9 +21,19 @@ _VEHICLE = (
 )
 
 
+def add_source_args(parser: argparse.ArgumentParser) -> None:
+    """--layout or --network FILE (mutually exclusive): what the command works on."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--layout", default="S2", help="S1 (Fig. 2) or S2 (Fig. 8); default S2")
+    group.add_argument(
+        "--network", metavar="FILE", default=None,
+        help="a network JSON file (see docs/networks.md; presets in core/presets/)",
+    )
+
+
 def add_layout_args(parser: argparse.ArgumentParser, band: bool = True, points: bool = False) -> None:
-    """--layout and the vehicle parameters; omitted ones take the paper's values (Tab. 2 row 1)."""
-    parser.add_argument("--layout", default="S2", help="S1 (Fig. 2) or S2 (Fig. 8); default S2")
+    """--layout/--network and the vehicle parameters; omitted ones take the paper's values (Tab. 2 row 1)."""
+    add_source_args(parser)
     for name, text in _VEHICLE:
         parser.add_argument(f"--{name}", type=float, default=None, help=text)
     if band:
@@ -48,9 +58,17 @@ def car_from_args(args: argparse.Namespace) -> tuple[str, QuarterCar]:
 
 
 def network_from_args(args: argparse.Namespace) -> Network:
-    """The network a command works on (the layout S1 or S2)."""
-    layout, car = car_from_args(args)
-    return network(layout, car)
+    """The network a command works on: the layout S1 or S2, or the file given by --network."""
+    if getattr(args, "network", None) is None:
+        layout, car = car_from_args(args)
+        return network(layout, car)
+    given = [f"--{name}" for name, _ in _VEHICLE if getattr(args, name, None) is not None]
+    if given:
+        raise InerterLabError(
+            f"{', '.join(given)} {'applies' if len(given) == 1 else 'apply'} to --layout only; with "
+            "--network edit the values in the file"
+        )
+    return load_network(args.network)
 
 
 def _dmf(args: argparse.Namespace) -> dict:
@@ -104,6 +122,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_peak)
 
     p = subparsers.add_parser("topology", help="node-branch matrix (Eq. 1, 13)")
-    p.add_argument("--layout", default="S2", help="S1 (Fig. 2) or S2 (Fig. 8); default S2")
+    add_source_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.set_defaults(func=_topology, render=_render_topology)
