@@ -177,3 +177,81 @@ def paper_eq15_tyre_force(k1: float, x1_dot: float, x0_dot: float) -> float:
     k1 (x1 - x0); the project uses that. This function exists only to show the printed term.
     """
     return k1 * (x1_dot - x0_dot)
+
+
+def s2_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
+                 fmin: float, fmax: float) -> tuple[float, float]:
+    """Exact band peak of S2 (S1 when b = 0) in scalar arithmetic: the optimiser's inner loop.
+
+    The method of :func:`core.response.band_peak` written out for Eq. (20): with w = omega^2 scaled
+    by W = sqrt(d0/d4), |N|^2 and |D|^2 become p(u) = 1 + (g - 2 beta) u + beta^2 u^2 and
+    q(u) = (1 + e1 u + u^2)^2 + u (o0 + o1 u)^2, and DMF^2 = p/q exactly. Tests check it against the
+    general method; an undamped network (c = 0) goes through the general one.
+
+    Parameters
+    ----------
+    m1, m2 : float
+        Masses [kg].
+    k1, k2 : float
+        Stiffnesses [N/m].
+    c : float
+        Damping [N*s/m].
+    b : float
+        Inertance [kg].
+    fmin, fmax : float
+        Band [Hz].
+
+    Returns
+    -------
+    J : float
+        max DMF over the band [-].
+    f_peak_hz : float
+        Where it is [Hz].
+    """
+    if c == 0:
+        from core.response import band_peak
+
+        num, den = s2_coefficients(m1, m2, k1, k2, c, b)
+        peak = band_peak(num, den, fmin, fmax)
+        return peak.J, peak.f_peak_hz
+    mm = m1 + m2
+    d4 = m1 * m2 + b * mm
+    d3 = c * mm
+    d2 = k1 * m2 + k2 * mm + b * k1
+    d1 = c * k1
+    d0 = k1 * k2
+    big_w = math.sqrt(d0 / d4)  # omega_ref^2 [rad^2/s^2]
+    root_w = math.sqrt(big_w)
+    e1 = -d2 * big_w / d0
+    o0 = d1 * root_w / d0
+    o1 = -d3 * big_w * root_w / d0
+    beta = b * big_w / k2
+    gamma = c * c * big_w / (k2 * k2)
+    p = (1.0, gamma - 2.0 * beta, beta * beta)
+    q = (1.0, 2.0 * e1 + o0 * o0, e1 * e1 + 2.0 + 2.0 * o0 * o1, 2.0 * e1 + o1 * o1, 1.0)
+    dp = (p[1], 2.0 * p[2])
+    dq = (q[1], 2.0 * q[2], 3.0 * q[3], 4.0)
+    r = [0.0] * 6
+    for i, a in enumerate(dp):
+        for j, v in enumerate(q):
+            r[i + j] += a * v
+    for i, a in enumerate(p):
+        for j, v in enumerate(dq):
+            r[i + j] -= a * v
+    while len(r) > 1 and r[-1] == 0.0:
+        r.pop()
+    two_pi = 2.0 * math.pi
+    u_lo = (two_pi * fmin) ** 2 / big_w
+    u_hi = (two_pi * fmax) ** 2 / big_w
+    candidates = [u_lo, u_hi]
+    if len(r) > 1:
+        candidates += [z.real for z in np.roots(r[::-1]) if u_lo < z.real < u_hi]
+    best_u, best_g = u_lo, -1.0
+    for u in candidates:
+        # |D|^2 as E^2 + u O^2 unexpanded: exact to rounding even at a sharp resonance where E ~ 0.
+        e = 1.0 + u * (e1 + u)
+        o = o0 + o1 * u
+        g = (p[0] + u * (p[1] + u * p[2])) / (e * e + u * o * o)
+        if g > best_g:
+            best_u, best_g = u, g
+    return math.sqrt(best_g), math.sqrt(best_u * big_w) / two_pi

@@ -225,10 +225,12 @@ def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Pea
     q = _magnitude_squared(den_s)
     re = _roots(_stationary_polynomial(p, q)).real
     w = np.concatenate(([w_lo, w_hi], re[(re > w_lo) & (re < w_hi)]))
-    q_w = _horner(q, w)
+    # Choose among the candidates by D(j omega) itself, not by the expanded |D|^2: near a sharp
+    # resonance |D|^2 is a cancellation of terms of size 1 and its relative error grows as 1/|D|^2.
+    sigma = 1j * np.sqrt(w)
+    d_w = np.abs(_horner(den_s, sigma))
     with np.errstate(divide="ignore", invalid="ignore"):
-        # Q = |D|^2 >= 0; a rounding-negative or zero Q is a pole at that point.
-        gain = np.where(q_w > 0, _horner(p, w) / q_w, np.inf)
+        gain = np.where(d_w > 0, np.abs(_horner(num_s, sigma)) / d_w, np.inf)
     best = int(np.argmax(gain))
     f_peak = math.sqrt(w[best]) * omega_ref / TWO_PI
     # Report the value from the unscaled transfer function at the maximiser.
@@ -304,3 +306,111 @@ def transfer_function(num: np.ndarray, den: np.ndarray):
     import control  # imported here: python-control is slow to import and only this needs it
 
     return control.TransferFunction(np.asarray(num, float), np.asarray(den, float))
+
+
+def band_peak_batch(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact band peaks of many transfer functions at once (the optimiser's grid stage).
+
+    The method of :func:`band_peak`, vectorised over rows: the stationary polynomial of every row,
+    the eigenvalues of a stack of companion matrices, the gain at each candidate.
+
+    Parameters
+    ----------
+    num : ndarray, shape (N, a)
+        Numerators, descending powers of s, one row each.
+    den : ndarray, shape (N, d)
+        Denominators, descending powers of s; every leading coefficient non-zero.
+    fmin, fmax : float
+        The band [Hz].
+
+    Returns
+    -------
+    J : ndarray, shape (N,)
+        Peak DMF of each row [-]; ``inf`` where an undamped resonance lies in the band.
+    f_peak_hz : ndarray, shape (N,)
+        Where each peak is [Hz].
+    """
+    check_band(fmin, fmax)
+    num = np.atleast_2d(np.asarray(num, dtype=float))
+    den = np.atleast_2d(np.asarray(den, dtype=float))
+    if np.any(den[:, 0] == 0):
+        raise InerterLabError("band_peak_batch needs every denominator's leading coefficient non-zero")
+    deg = den.shape[1] - 1
+    num_asc, den_asc = num[:, ::-1], den[:, ::-1]
+    omega_ref = (np.abs(den_asc[:, 0]) / np.abs(den_asc[:, -1])) ** (1.0 / deg)
+    powers = omega_ref[:, None] ** np.arange(max(num.shape[1], den.shape[1]))
+    num_s = num_asc * powers[:, : num.shape[1]]
+    den_s = den_asc * powers[:, : den.shape[1]]
+    num_s /= np.abs(num_s).max(axis=1, keepdims=True)
+    den_s /= np.abs(den_s).max(axis=1, keepdims=True)
+
+    p = _magnitude_squared_rows(num_s)
+    q = _magnitude_squared_rows(den_s)
+    dp = p[:, 1:] * np.arange(1, p.shape[1])
+    dq = q[:, 1:] * np.arange(1, q.shape[1])
+    r = _conv_rows(dp, q)
+    pdq = _conv_rows(p, dq)
+    width = max(r.shape[1], pdq.shape[1])
+    r = np.pad(r, ((0, 0), (0, width - r.shape[1]))) - np.pad(pdq, ((0, 0), (0, width - pdq.shape[1])))
+    # Trailing (highest-power) coefficients that vanish in every row are dropped; rows whose leading
+    # coefficient still vanishes go through the scalar path.
+    scale = np.abs(r).max(axis=1, keepdims=True)
+    while r.shape[1] > 1 and np.all(np.abs(r[:, -1]) <= 1e-13 * scale[:, 0]):
+        r = r[:, :-1]
+    n = r.shape[1] - 1
+    w_lo = (TWO_PI * fmin / omega_ref) ** 2
+    w_hi = (TWO_PI * fmax / omega_ref) ** 2
+    cand = [w_lo[:, None], w_hi[:, None]]
+    regular = np.abs(r[:, -1]) > 1e-13 * scale[:, 0]
+    if n >= 1:
+        companion = np.zeros((len(r), n, n))
+        companion[:, 1:, :-1] = np.eye(n - 1)
+        lead = np.where(regular, r[:, -1], 1.0)
+        companion[:, :, -1] = -r[:, :-1] / lead[:, None]
+        re = np.linalg.eigvals(companion).real
+        inside = (re > w_lo[:, None]) & (re < w_hi[:, None])
+        cand.append(np.where(inside, re, w_lo[:, None]))
+    w = np.concatenate(cand, axis=1)
+    q_w = _horner_rows(q, w)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gain = np.where(q_w > 0, _horner_rows(p, w) / q_w, np.inf)
+    best = np.argmax(gain, axis=1)
+    w_best = w[np.arange(len(w)), best]
+    f_peak = np.sqrt(w_best) * omega_ref / TWO_PI
+    s = 1j * TWO_PI * f_peak
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = np.abs(_horner_rows(num_asc, s[:, None])[:, 0] / _horner_rows(den_asc, s[:, None])[:, 0])
+    lossless = ~np.any(den_s[:, 1::2], axis=1)
+    for i in np.flatnonzero(~regular | lossless):
+        peak = band_peak(num[i], den[i], fmin, fmax)
+        value[i], f_peak[i] = peak.J, peak.f_peak_hz
+    return value, f_peak
+
+
+def _conv_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise polynomial product of two coefficient stacks."""
+    out = np.zeros((a.shape[0], a.shape[1] + b.shape[1] - 1))
+    for i in range(a.shape[1]):
+        out[:, i : i + b.shape[1]] += a[:, i : i + 1] * b
+    return out
+
+
+def _magnitude_squared_rows(coef_asc: np.ndarray) -> np.ndarray:
+    even = coef_asc[:, 0::2].copy()
+    odd = coef_asc[:, 1::2].copy()
+    even[:, 1::2] *= -1.0
+    odd[:, 1::2] *= -1.0
+    sq = _conv_rows(even, even)
+    if odd.shape[1]:
+        oo = _conv_rows(odd, odd)
+        width = max(sq.shape[1], oo.shape[1] + 1)
+        sq = np.pad(sq, ((0, 0), (0, width - sq.shape[1])))
+        sq[:, 1 : 1 + oo.shape[1]] += oo
+    return sq
+
+
+def _horner_rows(coef_asc: np.ndarray, x: np.ndarray) -> np.ndarray:
+    out = np.zeros_like(x) + coef_asc[:, -1:]
+    for k in range(coef_asc.shape[1] - 2, -1, -1):
+        out = out * x + coef_asc[:, k : k + 1]
+    return out

@@ -18,6 +18,7 @@ from core.errors import InerterLabError
 #: Modules of ``core.cli`` that register commands, in the order ``--help`` lists them.
 COMMAND_MODULES = (
     "core.cli.response",
+    "core.cli.optimize",
     "core.cli.device",
     "core.cli.fit",
 )
