@@ -38,6 +38,16 @@ DEFAULTS = MappingProxyType(
         # Tolerances.
         "peak.rel_tol": 1e-9,
         "optimize.rel_tol": 1e-9,
+        # Network optimiser (core/network_optimize.py): bounds of a free branch the user gives none
+        # for, by element [N/m], [N*s/m], [kg], [kg]; and the search's settings.
+        "network_optimize.bounds.spring": (1e3, 1e6),
+        "network_optimize.bounds.damper": (0.0, 1e5),
+        "network_optimize.bounds.inerter": (0.0, 5e3),
+        "network_optimize.bounds.mass": (1.0, 1e3),
+        "network_optimize.popsize": 15,  # differential evolution: members per free parameter
+        "network_optimize.maxiter": 200,  # differential evolution generations
+        "network_optimize.seed": 0,
+        "network_optimize.penalty": 1e12,  # J of an unbounded or singular candidate [-]
     }
 )
 

@@ -484,6 +484,48 @@ def network_from_branches(branches: Iterable[Mapping], output: int, name: str = 
     return Network(tuple(built), output, name)
 
 
+def parse_json(text: str | bytes, source: str = "the network JSON") -> object:
+    """Decode JSON text, or raise InerterLabError naming ``source``, the line and the column.
+
+    Parameters
+    ----------
+    text : str or bytes
+        The document (bytes must be UTF-8).
+    source : str
+        What the text is (a file name), for messages.
+    """
+    if isinstance(text, bytes):
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise InerterLabError(f"{source} is not UTF-8 text ({exc.reason}); save it as UTF-8 JSON") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InerterLabError(
+            f"{source} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}; "
+            "fix the syntax (a network is an object with 'input', 'output' and 'branches')"
+        ) from None
+
+
+def read_json(path: str | os.PathLike) -> object:
+    """The decoded JSON document in the file ``path`` (messages name the file).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    """
+    path = Path(path)
+    try:
+        text = path.read_bytes()
+    except FileNotFoundError:
+        raise InerterLabError(f"network file {str(path)!r} does not exist; check the path") from None
+    except OSError as exc:
+        raise InerterLabError(f"cannot read network file {str(path)!r}: {exc.strerror}") from None
+    return parse_json(text, source=str(path))
+
+
 def network_from_json(text: str | bytes, source: str = "the network JSON") -> Network:
     """A network from JSON text (see :meth:`Network.from_dict`).
 
@@ -499,18 +541,7 @@ def network_from_json(text: str | bytes, source: str = "the network JSON") -> Ne
     InerterLabError
         When the text is not JSON (with line and column) or not a valid network.
     """
-    if isinstance(text, bytes):
-        try:
-            text = text.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            raise InerterLabError(f"{source} is not UTF-8 text ({exc.reason}); save it as UTF-8 JSON") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InerterLabError(
-            f"{source} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}; "
-            "fix the syntax (a network is an object with 'input', 'output' and 'branches')"
-        ) from None
+    data = parse_json(text, source)
     try:
         return Network.from_dict(data)
     except InerterLabError as exc:
@@ -525,11 +556,8 @@ def load_network(path: str | os.PathLike) -> Network:
     path : str or path-like
         The file.
     """
-    path = Path(path)
+    data = read_json(path)
     try:
-        text = path.read_bytes()
-    except FileNotFoundError:
-        raise InerterLabError(f"network file {str(path)!r} does not exist; check the path") from None
-    except OSError as exc:
-        raise InerterLabError(f"cannot read network file {str(path)!r}: {exc.strerror}") from None
-    return network_from_json(text, source=str(path))
+        return Network.from_dict(data)
+    except InerterLabError as exc:
+        raise InerterLabError(f"{path}: {exc}") from None

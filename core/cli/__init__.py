@@ -21,6 +21,7 @@ COMMAND_MODULES = (
     "core.cli.optimize",
     "core.cli.device",
     "core.cli.fit",
+    "core.cli.network",
 )
 
 

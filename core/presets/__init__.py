@@ -13,12 +13,13 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from core.errors import InerterLabError
-from core.network import Network
+from core.network import Network, read_json
 
 PRESET_DIR = Path(__file__).resolve().parent
 
@@ -145,3 +146,20 @@ def load_preset(preset_id: str) -> Preset:
 def presets() -> tuple[Preset, ...]:
     """All stored presets in :func:`preset_ids` order."""
     return tuple(load_preset(i) for i in preset_ids())
+
+
+def load_preset_file(path: str | os.PathLike) -> Preset:
+    """A preset (a network with its ``free`` bounds) from any network JSON file.
+
+    A plain network file without ``free`` gives a preset with none.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    """
+    data = read_json(path)
+    try:
+        return Preset.from_dict(data, id=Path(path).stem)
+    except InerterLabError as exc:
+        raise InerterLabError(f"{path}: {exc}") from None
