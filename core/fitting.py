@@ -36,7 +36,8 @@ DELTA_NOTE = (
     "delta1 and delta2 are mean absolute errors (Eq. 8 and 11 sum |x0 - x| and |F0 - F|); "
     "the paper calls them mean square errors"
 )
-_GRID_POINTS = 50_000  # samples enough to place the frequency before refining on all of them
+_GRID_POINTS = 5_000  # samples enough to place the frequency on a grid
+_REFINE_POINTS = 100_000  # samples enough to refine it
 
 
 # --------------------------------------------------------------------------------------------------
@@ -417,12 +418,33 @@ def _wrap(angle: float, low: float = -math.pi) -> float:
     return float(low + 2 * math.pi - ((low + 2 * math.pi - angle) % (2 * math.pi)))
 
 
+def _solve_normal(columns: Sequence[np.ndarray], y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Least squares ``y ~ sum coef_i columns_i`` by column-scaled normal equations.
+
+    Returns the coefficients, the residual and the inverse Gram matrix (for standard errors). The
+    normal equations need only dot products: a million rows cost milliseconds, not a QR of the stack.
+    """
+    p = len(columns)
+    gram = np.empty((p, p))
+    for i in range(p):
+        for j in range(i, p):
+            gram[i, j] = gram[j, i] = float(columns[i] @ columns[j])
+    rhs = np.array([float(col @ y) for col in columns])
+    scale = np.sqrt(np.diag(gram))
+    scale[scale == 0] = 1.0
+    scaled = gram / np.outer(scale, scale)
+    inv_scaled = np.linalg.pinv(scaled, rcond=1e-13, hermitian=True)
+    coef = inv_scaled @ (rhs / scale) / scale
+    resid = y.copy()
+    for c, col in zip(coef, columns):
+        resid -= c * col
+    return coef, resid, inv_scaled / np.outer(scale, scale)
+
+
 def _linear_sine(t: np.ndarray, y: np.ndarray, omega: float) -> tuple[np.ndarray, float]:
     """Coefficients ``(s, c, off)`` of ``s sin(w t) + c cos(w t) + off`` and the residual sum."""
     arg = omega * t
-    basis = np.column_stack((np.sin(arg), np.cos(arg), np.ones_like(t)))
-    coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
-    resid = y - basis @ coef
+    coef, resid, _ = _solve_normal((np.sin(arg), np.cos(arg), np.ones_like(t)), y)
     return coef, float(resid @ resid)
 
 
@@ -444,8 +466,9 @@ def _initial_omega(t: np.ndarray, y: np.ndarray) -> float:
 def fit_sine(t: np.ndarray, y: np.ndarray, omega: float | None = None) -> SineFit:
     """Least-squares sinusoid ``y = A sin(omega t + phase) + offset`` (the form of Eq. 7).
 
-    The frequency starts at the spectral peak, is placed on a grid (on at most 50 000 samples) and
-    refined by Gauss-Newton on all samples.
+    The frequency starts at the spectral peak, is placed on a grid (at most 5 000 samples) and
+    refined by Gauss-Newton (at most 100 000 evenly spread samples: the frequency is then known far
+    better than anything downstream needs); amplitude, phase and offset are fitted on all samples.
 
     Parameters
     ----------
@@ -460,24 +483,56 @@ def fit_sine(t: np.ndarray, y: np.ndarray, omega: float | None = None) -> SineFi
     -------
     SineFit
     """
-    t = np.asarray(t, dtype=float)
-    y = np.asarray(y, dtype=float)
+    return _fit_sine(np.asarray(t, dtype=float), np.asarray(y, dtype=float), omega)[0]
+
+
+def _sine_basis(t: np.ndarray, omega: float) -> _Basis:
     t_mid = 0.5 * (t[0] + t[-1])
-    tc = t - t_mid  # centred time keeps the phase-frequency coupling small
-    if omega is None:
-        omega = _refine_omega(tc, y, _initial_omega(t, y))
-    coef, rss = _linear_sine(tc, y, omega)
+    arg = omega * (t - t_mid)  # centred time keeps the phase-frequency coupling small
+    sin, cos = np.sin(arg), np.cos(arg)
+    ones = np.ones_like(arg)
+    gram = np.array([[sin @ sin, sin @ cos, sin.sum()],
+                     [sin @ cos, cos @ cos, cos.sum()],
+                     [sin.sum(), cos.sum(), float(arg.size)]])
+    return _Basis(sin, cos, ones, np.linalg.pinv(gram, hermitian=True), float(t_mid), float(omega))
+
+
+def _fit_sine(t: np.ndarray, y: np.ndarray, omega: float | None = None,
+              basis: _Basis | None = None) -> tuple[SineFit, _Basis]:
+    if basis is None:
+        if omega is None:
+            omega = _refine_omega(t - 0.5 * (t[0] + t[-1]), y, _initial_omega(t, y))
+        basis = _sine_basis(t, omega)
+    # The basis and its Gram matrix are shared: fitting x and then F costs three dot products each.
+    coef = basis.gram_inv @ np.array([basis.sin @ y, basis.cos @ y, y.sum()])
     s, c, off = (float(v) for v in coef)
-    tss = float(np.sum((y - y.mean()) ** 2))
-    fitted = s * np.sin(omega * tc) + c * np.cos(omega * tc) + off
-    return SineFit(
+    resid = y - off
+    resid -= s * basis.sin
+    resid -= c * basis.cos
+    rss = float(resid @ resid)
+    centred = y - y.mean()
+    tss = float(centred @ centred)
+    sine = SineFit(
         amplitude=math.hypot(s, c),
-        omega=float(omega),
-        phase=_wrap(math.atan2(c, s) - omega * t_mid),
+        omega=basis.omega,
+        phase=_wrap(math.atan2(c, s) - basis.omega * basis.t_mid),
         offset=off,
         r2=1.0 - rss / tss if tss > 0 else 0.0,
-        mae=float(np.mean(np.abs(y - fitted))),
+        mae=float(np.mean(np.abs(resid))),
     )
+    return sine, basis
+
+
+@dataclass(frozen=True)
+class _Basis:
+    """``sin(w (t - t_mid))``, ``cos(w (t - t_mid))``: computed once, shared by x, F and derivatives."""
+
+    sin: np.ndarray
+    cos: np.ndarray
+    ones: np.ndarray
+    gram_inv: np.ndarray
+    t_mid: float
+    omega: float
 
 
 def _refine_omega(tc: np.ndarray, y: np.ndarray, omega0: float) -> float:
@@ -485,25 +540,27 @@ def _refine_omega(tc: np.ndarray, y: np.ndarray, omega0: float) -> float:
     stride = max(1, tc.size // _GRID_POINTS)
     ts, ys = tc[::stride], y[::stride]
     bin_width = 2 * math.pi / span
-    grid = omega0 + bin_width * np.linspace(-1.0, 1.0, 41)
+    grid = omega0 + bin_width * np.linspace(-1.0, 1.0, 11)
     grid = grid[grid > 0]
     omega = float(grid[int(np.argmin([_linear_sine(ts, ys, w)[1] for w in grid]))])
-    for _ in range(20):  # Gauss-Newton on (s, c, off, omega), normal equations: 4x4
-        coef, _ = _linear_sine(tc, y, omega)
-        s, c, off = coef
-        arg = omega * tc
+    stride = max(1, tc.size // _REFINE_POINTS)
+    tr, yr = tc[::stride], y[::stride]
+    coef, _ = _linear_sine(tr, yr, omega)
+    s, c, off = (float(v) for v in coef)
+    ones = np.ones_like(tr)
+    for _ in range(20):  # Gauss-Newton on (s, c, off, omega)
+        arg = omega * tr
         sin, cos = np.sin(arg), np.cos(arg)
-        resid = y - (s * sin + c * cos + off)
-        jac = np.column_stack((sin, cos, np.ones_like(tc), tc * (s * cos - c * sin)))
-        step = np.linalg.lstsq(jac.T @ jac, jac.T @ resid, rcond=None)[0]
-        omega += float(step[3])
+        step, _, _ = _solve_normal((sin, cos, ones, tr * (s * cos - c * sin)),
+                                   yr - (s * sin + c * cos + off))
+        s, c, off, omega = s + step[0], c + step[1], off + step[2], omega + float(step[3])
         if abs(step[3]) < 1e-12 * omega:
             break
     return omega
 
 
-def _paper_from_sines(t: np.ndarray, x: np.ndarray, force: np.ndarray, sine: SineFit) -> PaperFit:
-    fs = fit_sine(t, force, omega=sine.omega)
+def _paper_from_sines(force: np.ndarray, sine: SineFit, basis: _Basis) -> PaperFit:
+    fs, _ = _fit_sine(basis.sin, force, basis=basis)
     n3 = _wrap(sine.phase, low=-2 * math.pi)
     # Eq. (12) writes F0 with a negative amplitude, as m_i xdd0 = -m_i n1 n2^2 sin(n2 t + n3) is.
     force_phase = _wrap(fs.phase - math.pi)
@@ -540,8 +597,8 @@ def fit_paper(recording: Recording) -> PaperFit:
     PaperFit
         n1 [m], n2 [rad/s], n3 [rad], n4 [m], Δ1 [m], Δ2 [N], m_i [kg].
     """
-    sine = fit_sine(recording.t, recording.x)
-    return _paper_from_sines(recording.t, recording.x, recording.force, sine)
+    sine, basis = _fit_sine(recording.t, recording.x)
+    return _paper_from_sines(recording.force, sine, basis)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -557,14 +614,15 @@ class _Kinematics:
     used: np.ndarray
     method: str
     window: int
-    segments: tuple[tuple[slice, SineFit], ...]  # sinusoidal stretches
+    segments: tuple[tuple[slice, SineFit, _Basis], ...]  # sinusoidal stretches
 
 
-def _sine_kinematics(t: np.ndarray, sine: SineFit) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    arg = sine.omega * t + sine.phase
-    sin, cos = np.sin(arg), np.cos(arg)
-    amp, w = sine.amplitude, sine.omega
-    return amp * sin + sine.offset, amp * w * cos, -amp * w * w * sin
+def _sine_kinematics(sine: SineFit, basis: _Basis) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """x0, xd0, xdd0 of Eq. (7), analytic, from the shared basis (no new sin/cos)."""
+    phase_c = sine.phase + sine.omega * basis.t_mid
+    s, c, w = sine.amplitude * math.cos(phase_c), sine.amplitude * math.sin(phase_c), sine.omega
+    wave = s * basis.sin + c * basis.cos
+    return wave + sine.offset, w * (s * basis.cos - c * basis.sin), -w * w * wave
 
 
 def split_by_frequency(recording: Recording) -> list[tuple[slice, SineFit]]:
@@ -586,26 +644,23 @@ def split_by_frequency(recording: Recording) -> list[tuple[slice, SineFit]]:
     list of (slice, SineFit)
         Sample range of each step and its displacement sinusoid; empty if none is found.
     """
+    return [(sl, sine) for sl, sine, _ in _steps(recording)]
+
+
+def _steps(recording: Recording) -> list[tuple[slice, SineFit, _Basis]]:
     t, x = recording.t, recording.x
     n = x.size
     window = max(5, (n // 2000) | 1)
     smooth = signal.savgol_filter(x, min(window, n - (1 - n % 2)), 2) if n > window else x
     centred = smooth - np.median(smooth)
     level = 0.1 * 0.5 * (np.percentile(centred, 99) - np.percentile(centred, 1))
-    ups: list[int] = []
-    armed = False
     below = centred < -level
-    above = centred > 0
-    # Schmitt trigger: an upward crossing counts only after the signal was clearly below.
-    for i in np.flatnonzero(below | above):
-        if below[i]:
-            armed = True
-        elif armed:
-            ups.append(int(i))
-            armed = False
-    if len(ups) < 3:
+    events = np.flatnonzero(below | (centred > 0))
+    kind = below[events]
+    # Schmitt trigger: an upward crossing counts only right after the signal was clearly below.
+    ups_arr = events[1:][kind[:-1] & ~kind[1:]]
+    if ups_arr.size < 3:
         return []
-    ups_arr = np.asarray(ups)
     freq = 1.0 / np.diff(t[ups_arr])  # one frequency per cycle
     tol = DEFAULTS["fitting.step_rel_tol"]
     groups: list[list[int]] = [[0]]
@@ -616,15 +671,15 @@ def split_by_frequency(recording: Recording) -> list[tuple[slice, SineFit]]:
         else:
             groups.append([i])
     min_cycles = DEFAULTS["fitting.min_cycles"]
-    out: list[tuple[slice, SineFit]] = []
+    out: list[tuple[slice, SineFit, _Basis]] = []
     for cycles in groups:
         inner = cycles[1:-1] if len(cycles) >= min_cycles + 2 else cycles
         if len(inner) < min_cycles:
             continue
         sl = slice(int(ups_arr[inner[0]]), int(ups_arr[inner[-1] + 1]))
-        sine = fit_sine(t[sl], x[sl])
+        sine, basis = _fit_sine(t[sl], x[sl])
         if sine.r2 >= DEFAULTS["fitting.sine_r2_min"]:
-            out.append((sl, sine))
+            out.append((sl, sine, basis))
     return out
 
 
@@ -645,18 +700,19 @@ def _savgol_kinematics(recording: Recording, omega: float) -> _Kinematics:
 
 def _kinematics(recording: Recording) -> _Kinematics:
     t = recording.t
-    sine = fit_sine(t, recording.x)
+    sine, basis = _fit_sine(t, recording.x)
     if sine.r2 >= DEFAULTS["fitting.sine_r2_min"]:
-        x, v, a = _sine_kinematics(t, sine)
-        return _Kinematics(x, v, a, np.ones(t.size, dtype=bool), "sine", 0, ((slice(0, t.size), sine),))
-    steps = split_by_frequency(recording)
+        x, v, a = _sine_kinematics(sine, basis)
+        return _Kinematics(x, v, a, np.ones(t.size, dtype=bool), "sine", 0,
+                           ((slice(0, t.size), sine, basis),))
+    steps = _steps(recording)
     if len(steps) >= 2:
         x = np.array(recording.x, dtype=float)
         v = np.zeros_like(x)
         a = np.zeros_like(x)
         used = np.zeros(t.size, dtype=bool)
-        for sl, step in steps:
-            x[sl], v[sl], a[sl] = _sine_kinematics(t[sl], step)
+        for sl, step, step_basis in steps:
+            x[sl], v[sl], a[sl] = _sine_kinematics(step, step_basis)
             used[sl] = True
         return _Kinematics(x, v, a, used, "stepped-sine", 0, tuple(steps))
     return _savgol_kinematics(recording, sine.omega)
@@ -669,25 +725,23 @@ def _kinematics(recording: Recording) -> _Kinematics:
 
 def _lstsq(columns: list[np.ndarray], force: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, float]:
     """Coefficients, their standard errors, R2 and residual RMS of ``force ~ columns``."""
-    basis = np.column_stack(columns)
-    coef, *_ = np.linalg.lstsq(basis, force, rcond=None)
-    resid = force - basis @ coef
+    coef, resid, gram_inv = _solve_normal(columns, force)
     rss = float(resid @ resid)
-    dof = max(force.size - basis.shape[1], 1)
-    gram = basis.T @ basis
-    cov = rss / dof * np.linalg.pinv(gram)
-    se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-    tss = float(np.sum((force - force.mean()) ** 2))
+    dof = max(force.size - len(columns), 1)
+    se = np.sqrt(np.clip(np.diag(gram_inv) * rss / dof, 0.0, None))
+    centred = force - force.mean()
+    tss = float(centred @ centred)
     r2 = 1.0 - rss / tss if tss > 0 else 0.0
     return coef, se, r2, math.sqrt(rss / force.size)
 
 
-def _frequency_point(index: int, recording: Recording, sl: slice, sine: SineFit,
-                     kin: _Kinematics) -> FrequencyPoint:
+def _frequency_point(index: int, recording: Recording, sl: slice, sine: SineFit, basis: _Basis,
+                     kin: _Kinematics, coef: np.ndarray | None = None) -> FrequencyPoint:
     t, force = recording.t[sl], recording.force[sl]
-    v, a = kin.v[sl], kin.a[sl]
-    coef, *_ = _lstsq([a, v, np.sign(v), np.ones_like(a)], force)
-    paper = _paper_from_sines(t, recording.x[sl], force, sine)
+    if coef is None:
+        v, a = kin.v[sl], kin.a[sl]
+        coef, *_ = _lstsq([a, v, np.sign(v), basis.ones], force)
+    paper = _paper_from_sines(force, sine, basis)
     return FrequencyPoint(
         recording=index,
         t_start=float(t[0]),
@@ -738,12 +792,8 @@ def fit_recordings(recordings: Sequence[Recording]) -> FitResult:
     for i, rec in enumerate(recordings):
         warnings.extend(f"{rec.name}: {w}" if multi else w for w in rec.warnings)
     kins = [_kinematics(rec) for rec in recordings]
-    points = [
-        _frequency_point(i, rec, sl, sine, kin)
-        for i, (rec, kin) in enumerate(zip(recordings, kins))
-        for sl, sine in kin.segments
-    ]
-    freqs = _distinct([p.frequency for p in points], DEFAULTS["fitting.step_rel_tol"])
+    freqs = _distinct([sine.omega / (2 * math.pi) for kin in kins for _, sine, _ in kin.segments],
+                      DEFAULTS["fitting.step_rel_tol"])
     general = [kin for kin in kins if kin.method.startswith("savgol")]
     separable = len(freqs) >= 2
     if general:
@@ -761,16 +811,18 @@ def fit_recordings(recordings: Sequence[Recording]) -> FitResult:
         separable = separable or (rho * rho < DEFAULTS["fitting.collinear_r2"])
 
     used = [kin.used for kin in kins]
-    force = np.concatenate([rec.force[u] for rec, u in zip(recordings, used)])
-    v = np.concatenate([kin.v[u] for kin, u in zip(kins, used)])
-    columns = [
-        np.concatenate([kin.a[u] for kin, u in zip(kins, used)]),
-        v,
-        np.sign(v),
-    ]
+
+    def stack(parts: list[np.ndarray]) -> np.ndarray:
+        if len(parts) == 1 and used[0].all():
+            return parts[0]  # one whole recording: no copy of a million samples
+        return np.concatenate([part[u] for part, u in zip(parts, used)])
+
+    force = stack([rec.force for rec in recordings])
+    v = stack([kin.v for kin in kins])
+    columns = [stack([kin.a for kin in kins]), v, np.sign(v)]
     names = ["inertance", "damping", "friction"]
     if separable:
-        columns.append(np.concatenate([kin.x[u] for kin, u in zip(kins, used)]))
+        columns.append(stack([kin.x for kin in kins]))
         names.append("stiffness")
     else:
         f_txt = f"{freqs[0]:.4g} Hz" if freqs else "one frequency"
@@ -785,6 +837,13 @@ def fit_recordings(recordings: Sequence[Recording]) -> FitResult:
         col[offsets[i]:offsets[i + 1]] = 1.0
         columns.append(col)
     coef, se, r2, rms = _lstsq(columns, force)
+    single = len(recordings) == 1 and kins[0].method == "sine"
+    points = [
+        # One sinusoid in one recording: the per-frequency regression is the joint one, not redone.
+        _frequency_point(i, rec, sl, sine, basis, kin, coef[:3] if single else None)
+        for i, (rec, kin) in enumerate(zip(recordings, kins))
+        for sl, sine, basis in kin.segments
+    ]
     dof = max(force.size - len(columns), 1)
     tq = float(stats.t.ppf(0.975, dof))
     values = dict(zip(names, (float(c) for c in coef)))
@@ -793,7 +852,6 @@ def fit_recordings(recordings: Sequence[Recording]) -> FitResult:
     ci95 = {name: (values[name] - tq * stderr[name], values[name] + tq * stderr[name]) for name in names}
     ci95.setdefault("stiffness", None)
 
-    single = len(recordings) == 1 and kins[0].method == "sine"
     paper: PaperFit | None = None
     phase: float | None = None
     if single:

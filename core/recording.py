@@ -327,7 +327,8 @@ def _looks_numeric(cell: str) -> bool:
 
 def _layout(raw: bytes) -> _Layout:
     text, encoding = _decode(raw)
-    lines = text.splitlines()
+    # Only the head is needed to find the header and sniff the delimiter: not a million lines.
+    lines = text[:262144].splitlines()
     skip = 0
     while skip < len(lines) and (not lines[skip].strip() or lines[skip].lstrip().startswith("#")):
         skip += 1
