@@ -299,7 +299,7 @@ def _split_header(line: str, delimiter: str) -> tuple[str, ...]:
                 merged[-1] = f"{merged[-1]} {cell}"
             else:
                 merged.append(cell)
-        cells = merged
+        cells = [re.sub(r"\s+", " ", c) for c in merged]
     else:
         cells = next(csv.reader([line], delimiter=delimiter))
     return tuple(c.strip().strip('"').strip("'").strip() for c in cells)

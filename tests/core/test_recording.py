@@ -1,0 +1,259 @@
+"""Reading rig recordings: delimiters, units, column names, overrides, bad files (issue 5)."""
+
+from __future__ import annotations
+
+import base64
+import math
+
+import numpy as np
+import pytest
+
+from core.errors import InerterLabError
+from core.recording import bytes_from_data_url, preview_table, read_recording, split_unit
+
+N = 50
+T = np.arange(N) * 1e-3  # [s]
+X = 2e-3 * np.sin(2 * math.pi * 5 * T) + 1e-3  # [m]
+F = 100.0 * np.cos(2 * math.pi * 5 * T) + 3.0  # [N]
+
+
+def table(header: list[str], columns: list[np.ndarray], sep: str = ",", decimal: str = ".") -> str:
+    rows = [sep.join(header)]
+    for row in zip(*columns):
+        rows.append(sep.join(f"{v:.9g}".replace(".", decimal) for v in row))
+    return "\n".join(rows) + "\n"
+
+
+def assert_si(rec) -> None:
+    np.testing.assert_allclose(rec.t, T, rtol=1e-8, atol=1e-15)
+    np.testing.assert_allclose(rec.x, X, rtol=1e-8, atol=1e-15)
+    np.testing.assert_allclose(rec.force, F, rtol=1e-8, atol=1e-12)
+
+
+@pytest.mark.parametrize("sep", [",", ";", "\t", " ", "   "])
+def test_delimiters_are_sniffed(sep):
+    rec = read_recording(table(["t [s]", "x [m]", "F [N]"], [T, X, F], sep=sep))
+    assert_si(rec)
+    assert rec.delimiter == {",": ",", ";": ";", "\t": "\t"}.get(sep, "whitespace")
+
+
+def test_whitespace_header_with_spaced_units():
+    text = table(["t  [ms]", "x (mm)", "Force (kN)"], [T * 1e3, X * 1e3, F * 1e-3], sep="  ")
+    rec = read_recording(text)
+    assert rec.columns == {"time": "t [ms]", "displacement": "x (mm)", "force": "Force (kN)"}
+    assert_si(rec)
+
+
+def test_semicolon_with_decimal_comma():
+    rec = read_recording(table(["t [ms]", "x (mm)", "Force (kN)"], [T * 1e3, X * 1e3, F * 1e-3],
+                               sep=";", decimal=","))
+    assert_si(rec)
+
+
+@pytest.mark.parametrize(
+    ("unit", "factor"),
+    [("s", 1.0), ("ms", 1e3), ("us", 1e6), ("µs", 1e6), ("μs", 1e6), ("MS", 1e3)],
+)
+def test_time_units(unit, factor):
+    rec = read_recording(table([f"time ({unit})", "x [m]", "F [N]"], [T * factor, X, F]))
+    assert_si(rec)
+
+
+@pytest.mark.parametrize(("unit", "factor"), [("m", 1.0), ("mm", 1e3), ("um", 1e6), ("µm", 1e6)])
+def test_displacement_units(unit, factor):
+    rec = read_recording(table(["t [s]", f"disp [{unit}]", "F [N]"], [T, X * factor, F]))
+    assert_si(rec)
+
+
+@pytest.mark.parametrize(("unit", "factor"), [("N", 1.0), ("kN", 1e-3), ("kn", 1e-3)])
+def test_force_units(unit, factor):
+    rec = read_recording(table(["t [s]", "x [m]", f"load ({unit})"], [T, X, F * factor]))
+    assert_si(rec)
+
+
+def test_missing_units_default_to_si_with_warnings():
+    rec = read_recording(table(["time", "displacement", "force"], [T, X, F]))
+    assert_si(rec)
+    assert rec.units == {"time": "s", "displacement": "m", "force": "N"}
+    assert sum("no unit" in w for w in rec.warnings) == 3
+
+
+def test_unit_overrides_win_over_the_header():
+    text = table(["t [s]", "x [m]", "F [N]"], [T * 1e3, X * 1e3, F * 1e-3])
+    rec = read_recording(text, time_unit="ms", disp_unit="mm", force_unit="kN")
+    assert_si(rec)
+    assert rec.units == {"time": "ms", "displacement": "mm", "force": "kN"}
+    assert sum("header says" in w for w in rec.warnings) == 3
+
+
+@pytest.mark.parametrize(
+    "names",
+    [
+        ["T", "X", "F"],
+        ["Time", "Position", "Load"],
+        ["TIME [s]", "DISP [m]", "FORCE [N]"],
+        ["t", "displacement", "f"],
+        ["Time stamp [s]", "Displacement LVDT [m]", "Load cell [N]"],
+    ],
+)
+def test_column_names_case_insensitive(names):
+    assert_si(read_recording(table(names, [T, X, F])))
+
+
+def test_any_order_and_other_columns():
+    other = np.arange(N, dtype=float)
+    text = table(["Sample", "F [N]", "Temp [degC]", "x [m]", "t [s]"], [other, F, other * 2, X, T])
+    rec = read_recording(text)
+    assert_si(rec)
+    assert rec.columns == {"time": "t [s]", "displacement": "x [m]", "force": "F [N]"}
+
+
+def test_column_overrides_by_name_and_index():
+    text = table(["a", "b [mm]", "c (kN)", "d"], [T, X * 1e3, F * 1e-3, F])
+    rec = read_recording(text, time_col="a", disp_col="b", force_col="c (kN)")
+    assert_si(rec)
+    rec = read_recording(text, time_col=0, disp_col="1", force_col=3)
+    assert_si(rec)
+
+
+def test_override_naming_an_absent_column():
+    with pytest.raises(InerterLabError, match="no column 'zz' for force"):
+        read_recording(table(["t", "x", "F"], [T, X, F]), force_col="zz")
+
+
+def test_two_force_columns_warn_and_take_the_first():
+    rec = read_recording(table(["t", "x", "F [N]", "load [kN]"], [T, X, F, F]))
+    assert rec.columns["force"] == "F [N]"
+    assert any("several columns look like force" in w for w in rec.warnings)
+
+
+def test_nan_and_inf_rows_are_dropped_and_counted():
+    text = table(["t", "x", "F"], [T, X, F]).splitlines()
+    text[5] = "0.004,nan,3"
+    text[9] = "0.008,0.001,inf"
+    text[12] = "0.011,,3"
+    text[20] = "0.019,-inf,1"
+    text[30] = "0.029,0.001,oops"
+    rec = read_recording("\n".join(text) + "\n")
+    assert rec.n_dropped == 5
+    assert rec.n_samples == N - 5
+    assert any("dropped 5 of 50 rows" in w for w in rec.warnings)
+
+
+def test_path_bytes_and_text_give_the_same_recording(tmp_path):
+    text = table(["t [ms]", "x (mm)", "Force (kN)"], [T * 1e3, X * 1e3, F * 1e-3], sep=";")
+    path = tmp_path / "rig.csv"
+    path.write_text(text)
+    for source in (path, str(path), text.encode(), text):
+        assert_si(read_recording(source))
+    assert read_recording(path).name == "rig.csv"
+    assert read_recording(text.encode()).name == "upload"
+
+
+def test_utf8_bom_and_comment_lines():
+    text = "# PLD-20 rig, run 3\n# operator: x\n\n" + table(["t [s]", "x [m]", "F [N]"], [T, X, F])
+    assert_si(read_recording(b"\xef\xbb\xbf" + text.encode()))
+
+
+def test_trailing_delimiter():
+    text = table(["t [s]", "x [m]", "F [N]"], [T, X, F], sep=";").replace("\n", ";\n")
+    assert_si(read_recording(text))
+
+
+# ------------------------------------------------------------------------------------------ bad files
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"", "empty"),
+        (b"   \n\n  \n", "empty"),
+        (b"t [s],x [m],F [N]\n", "header but no data"),
+        (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00", "not text"),
+        (bytes(range(256)) * 10, "not text"),
+        (table(["a", "b", "c"], [T, X, F]).encode(), "no time column"),
+        (table(["t", "x", "velocity"], [T, X, F]).encode(), "no force column"),
+        (table(["t", "height", "F"], [T, X, F]).encode(), "no displacement column"),
+        (table(["t", "x", "F"], [T[:19], X[:19], F[:19]]).encode(), "only 19 usable samples"),
+        (table(["t", "x", "F"], [T, np.full(N, 0.3), F]).encode(), "displacement is constant"),
+        (table(["t", "x", "F"], [T[::-1], X, F]).encode(), "time is not increasing"),
+        (table(["t", "x", "F"], [np.r_[T[:10], T[9:-1]], X, F]).encode(), "time is not increasing"),
+        (table(["t", "x", "F"], [T, X, F]).split("\n", 1)[1].encode(), "no header row"),
+        (table(["t [h]", "x", "F"], [T, X, F]).encode(), "unknown time unit 'h'"),
+        (table(["t", "x [inch]", "F"], [T, X, F]).encode(), "unknown displacement unit 'inch'"),
+    ],
+)
+def test_bad_files_raise_one_clear_error(content, message):
+    with pytest.raises(InerterLabError, match=message):
+        read_recording(content)
+
+
+def test_nan_rows_leaving_too_few_samples():
+    lines = table(["t", "x", "F"], [T[:25], X[:25], F[:25]]).splitlines()
+    for i in range(1, 8):
+        lines[i] = lines[i].split(",")[0] + ",nan,1"
+    with pytest.raises(InerterLabError, match="only 18 usable samples"):
+        read_recording("\n".join(lines) + "\n")
+
+
+def test_size_limit_for_bytes_and_paths(tmp_path):
+    text = table(["t", "x", "F"], [T, X, F])
+    with pytest.raises(InerterLabError, match="above the limit"):
+        read_recording(text.encode(), max_bytes=100)
+    path = tmp_path / "big.csv"
+    path.write_text(text)
+    with pytest.raises(InerterLabError, match="above the limit"):
+        read_recording(path, max_bytes=100)
+    with pytest.raises(InerterLabError, match="no such file"):
+        read_recording(tmp_path / "absent.csv")
+
+
+def test_same_column_for_two_roles():
+    with pytest.raises(InerterLabError, match="same column"):
+        read_recording(table(["t", "x", "F"], [T, X, F]), force_col="x")
+
+
+# ------------------------------------------------------------------------------------------ helpers
+
+
+def test_split_unit():
+    assert split_unit("t [ms]") == ("t", "ms")
+    assert split_unit(" Force (kN) ") == ("Force", "kN")
+    assert split_unit("x") == ("x", None)
+    assert split_unit("x []") == ("x", None)
+
+
+def test_preview_table():
+    text = table(["Sample", "t [ms]", "x (mm)", "Force (kN)"], [T, T * 1e3, X * 1e3, F * 1e-3], sep=";",
+                 decimal=",")
+    preview = preview_table(text.encode(), n_rows=3)
+    assert preview.columns == ("Sample", "t [ms]", "x (mm)", "Force (kN)")
+    assert preview.roles == {"time": "t [ms]", "displacement": "x (mm)", "force": "Force (kN)"}
+    assert preview.units == {"time": "ms", "displacement": "mm", "force": "kN"}
+    assert (preview.delimiter, preview.decimal, preview.n_rows) == (";", ",", N)
+    assert len(preview.rows) == 3 and preview.rows[1][1] == "1"
+    assert preview.to_dict()["columns"][0] == "Sample"
+
+
+def test_preview_without_recognisable_columns_still_shows_the_table():
+    preview = preview_table(table(["a", "b", "c"], [T, X, F]))
+    assert preview.roles == {"time": None, "displacement": None, "force": None}
+    assert len(preview.rows) == 20
+
+
+def test_bytes_from_data_url():
+    raw = b"t,x,F\n1,2,3\n"
+    url = "data:text/csv;base64," + base64.b64encode(raw).decode()
+    assert bytes_from_data_url(url) == raw
+    assert bytes_from_data_url(base64.b64encode(raw).decode()) == raw
+
+
+def test_recording_summary_is_json_ready():
+    import json
+
+    rec = read_recording(table(["t [ms]", "x (mm)", "F"], [T * 1e3, X * 1e3, F]))
+    summary = rec.to_dict()
+    json.dumps(summary, allow_nan=False)
+    assert summary["n_samples"] == N
+    assert summary["sample_rate_hz"] == pytest.approx(1000.0)
+    assert summary["units"] == {"time": "ms", "displacement": "mm", "force": "N"}
