@@ -27,8 +27,8 @@ from core.response import band_peak, band_peak_batch, check_band, local_maxima
 
 #: Relative height within which another local maximum counts as one of the optimum's equal peaks.
 EQUAL_PEAK_RTOL = 1e-4
-_GRID_C = 48
-_GRID_B = 40
+_GRID_C = 32
+_GRID_B = 24
 _SEEDS = 3
 
 Progress = Callable[[int, int], None]
@@ -224,7 +224,7 @@ def _refine_cb(objective: _Objective, log_c: np.ndarray, b_grid: np.ndarray, i: 
         simplex = np.array([x, x + [step[0], 0.0], x + [0.0, step[1]]])
         simplex[:, 1] = np.clip(simplex[:, 1], 0.0, 1.0)
         res = minimize(f, x, method="Nelder-Mead", bounds=bounds,
-                       options={"initial_simplex": simplex, "xatol": 1e-10, "fatol": 1e-14, "maxiter": 4000})
+                       options={"initial_simplex": simplex, "xatol": 1e-8, "fatol": 1e-13, "maxiter": 4000})
         improved = value - res.fun
         if res.fun < value:
             x, value = res.x, float(res.fun)

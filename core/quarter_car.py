@@ -254,4 +254,4 @@ def s2_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
         g = (p[0] + u * (p[1] + u * p[2])) / (e * e + u * o * o)
         if g > best_g:
             best_u, best_g = u, g
-    return math.sqrt(best_g), math.sqrt(best_u * big_w) / two_pi
+    return math.sqrt(best_g), min(max(math.sqrt(best_u * big_w) / two_pi, fmin), fmax)

@@ -232,7 +232,7 @@ def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Pea
     with np.errstate(divide="ignore", invalid="ignore"):
         gain = np.where(d_w > 0, np.abs(_horner(num_s, sigma)) / d_w, np.inf)
     best = int(np.argmax(gain))
-    f_peak = math.sqrt(w[best]) * omega_ref / TWO_PI
+    f_peak = min(max(math.sqrt(w[best]) * omega_ref / TWO_PI, fmin), fmax)  # rounding stays in band
     # Report the value from the unscaled transfer function at the maximiser.
     with np.errstate(divide="ignore", invalid="ignore"):
         value = float(np.abs(evaluate(num, den, np.array([f_peak]))[0]))
@@ -376,7 +376,7 @@ def band_peak_batch(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) 
         gain = np.where(q_w > 0, _horner_rows(p, w) / q_w, np.inf)
     best = np.argmax(gain, axis=1)
     w_best = w[np.arange(len(w)), best]
-    f_peak = np.sqrt(w_best) * omega_ref / TWO_PI
+    f_peak = np.clip(np.sqrt(w_best) * omega_ref / TWO_PI, fmin, fmax)
     s = 1j * TWO_PI * f_peak
     with np.errstate(divide="ignore", invalid="ignore"):
         value = np.abs(_horner_rows(num_asc, s[:, None])[:, 0] / _horner_rows(den_asc, s[:, None])[:, 0])
