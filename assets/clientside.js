@@ -1,0 +1,49 @@
+// Callbacks that run in the browser: no server round trip for slider/text sync or the URL.
+window.dash_clientside = Object.assign({}, window.dash_clientside, {
+    inerterlab: {
+        // One parameter's slider and text box follow each other. A text that does not parse
+        // leaves the slider where it is; the server names the problem.
+        syncSliderText: function (sliderValue, textValue) {
+            const noUpdate = window.dash_clientside.no_update;
+            const ctx = window.dash_clientside.callback_context;
+            const trigger = ctx.triggered_id;
+            if (trigger && trigger.type === "explorer-slider") {
+                if (sliderValue === null || sliderValue === undefined) {
+                    return [noUpdate, noUpdate];
+                }
+                return [noUpdate, String(Number(sliderValue.toPrecision(6)))];
+            }
+            if (textValue === null || textValue === undefined) {
+                return [noUpdate, noUpdate];
+            }
+            const number = Number(String(textValue).trim().replace(",", "."));
+            if (String(textValue).trim() === "" || !Number.isFinite(number)) {
+                return [noUpdate, noUpdate];
+            }
+            return [number, noUpdate];
+        },
+        // The address bar carries the last good parameters without a page reload: replaceState
+        // does not notify Dash's router, so the page is not rebuilt on every slider move.
+        writeQuery: function (query) {
+            if (!query) {
+                return window.dash_clientside.no_update;
+            }
+            if (window.location.search !== query) {
+                window.history.replaceState(window.history.state, "", window.location.pathname + query);
+            }
+            return window.location.origin + window.location.pathname + query;
+        },
+        // The SVG download beside a figure (the toolbar's camera saves PNG).
+        downloadSvg: function (nClicks, graphId, filename) {
+            if (!nClicks) {
+                return window.dash_clientside.no_update;
+            }
+            const graph = document.getElementById(graphId);
+            const plot = graph && graph.querySelector(".js-plotly-plot");
+            if (plot && window.Plotly) {
+                window.Plotly.downloadImage(plot, {format: "svg", filename: filename});
+            }
+            return window.dash_clientside.no_update;
+        }
+    }
+});

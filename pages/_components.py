@@ -1,0 +1,104 @@
+"""Small layout pieces shared by the pages (no callbacks that read data)."""
+
+from __future__ import annotations
+
+import json
+
+import dash_bootstrap_components as dbc
+from dash import Input, Output, clientside_callback, dcc, html
+
+from pages._explorer_model import ParamSpec, format_value
+from pages._figures import graph_config
+from pages._ids import ExplorerIds
+
+
+def dom_id(component_id: dict) -> str:
+    """The DOM id Dash gives a pattern-matching id (sorted keys, compact JSON)."""
+    return json.dumps(component_id, sort_keys=True, separators=(",", ":"))
+
+
+def _mark(value: float, unit: str) -> str:
+    if unit == "N/m" or unit == "N·s/m":
+        return f"{value / 1e3:g}k"
+    return f"{value:g}"
+
+
+def param_row(spec: ParamSpec, value: float, disabled: bool = False) -> html.Div:
+    """A parameter's label with unit, its live slider and a text box that takes any typed value."""
+    slider_id = {"type": ExplorerIds.SLIDER, "param": spec.name}
+    text_id = {"type": ExplorerIds.TEXT, "param": spec.name}
+    clamped = min(max(value, spec.minimum), spec.maximum)
+    return html.Div(
+        [
+            dbc.Label(f"{spec.label} [{spec.unit}]", html_for=dom_id(text_id),
+                      class_name="small mb-0 fw-semibold"),
+            dbc.Row(
+                [
+                    dbc.Col(
+                        dcc.Slider(
+                            id=slider_id, min=spec.minimum, max=spec.maximum, step=spec.step, value=clamped,
+                            updatemode="drag", allow_direct_input=False, disabled=disabled,
+                            marks={spec.minimum: _mark(spec.minimum, spec.unit),
+                                   spec.maximum: _mark(spec.maximum, spec.unit)},
+                        ),
+                        xs=7, class_name="pt-2",
+                    ),
+                    dbc.Col(
+                        dbc.InputGroup(
+                            [
+                                dbc.Input(id=text_id, value=format_value(value), type="text", inputmode="decimal",
+                                          disabled=disabled, debounce=False, size="sm",
+                                          name=f"explorer-text-{spec.name}", autocomplete="off"),
+                                dbc.InputGroupText(spec.unit, class_name="small"),
+                            ],
+                            size="sm",
+                        ),
+                        xs=5,
+                    ),
+                ],
+                class_name="g-2 align-items-center",
+            ),
+        ],
+        className="mb-2 param-row",
+        **{"data-param": spec.name},
+    )
+
+
+def svg_button(graph_id: str, filename: str) -> dbc.Button:
+    """A button that saves the figure in ``graph_id`` as ``<filename>.svg`` (in the browser)."""
+    button_id = f"{graph_id}-svg"
+    clientside_callback(
+        f"function(n) {{ return window.dash_clientside.inerterlab.downloadSvg(n, '{graph_id}', '{filename}'); }}",
+        Output(button_id, "title"),
+        Input(button_id, "n_clicks"),
+        prevent_initial_call=True,
+    )
+    return dbc.Button("SVG", id=button_id, size="sm", color="link", class_name="p-0 ms-2",
+                      title="download this figure as SVG (the camera in the toolbar saves PNG)")
+
+
+def graph(graph_id: str, filename: str, figure=None, height: str = "460px") -> html.Div:
+    """A dcc.Graph with the PNG toolbar button and an SVG button under it."""
+    return html.Div(
+        [
+            dcc.Graph(id=graph_id, figure=figure or {"data": [], "layout": {}}, config=graph_config(filename),
+                      style={"height": height}),
+            html.Div([html.Small("Save: camera icon = PNG,", className="text-muted"), svg_button(graph_id, filename)],
+                     className="text-end"),
+        ]
+    )
+
+
+def number_card(title: str, value_id: str, value: str, hint: str) -> dbc.Card:
+    """One headline number with its meaning under it."""
+    return dbc.Card(
+        dbc.CardBody(
+            [
+                html.Div(title, className="small text-muted"),
+                html.Div(value, id=value_id, className="fs-4 fw-bold number"),
+                html.Div(hint, className="small text-muted"),
+            ],
+            class_name="py-2",
+        ),
+        class_name="h-100",
+    )

@@ -1,0 +1,270 @@
+"""What the explorer shows, computed from its parameters: the typed helper its callbacks hand work to.
+
+Pure Python over ``core``: no dash, no plotly, so tests and the benchmark call it directly. The
+explorer compares S1 (damping ``c1``) with S2 (damping ``c2`` and inertance ``b``) on one vehicle, as
+Tab. 2 does: each layout has its own damping.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from urllib.parse import urlencode
+
+import numpy as np
+
+from core import defaults
+from core.defaults import DEFAULTS, PAPER_TABLE2, RANGES
+from core.errors import InerterLabError
+from core.quarter_car import s2_coefficients
+from core.response import Peak, band_peak, check_band, frequency_response
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One explorer parameter: its slider, its unit and the rule a typed value must satisfy."""
+
+    name: str
+    label: str
+    unit: str
+    what: str
+    default: float
+    minimum: float
+    maximum: float
+    step: float
+    positive: bool  # True: > 0; False: >= 0
+
+
+def _spec(name: str, label: str, unit: str, what: str, default: float, range_key: str, positive: bool) -> ParamSpec:
+    lo, hi, step = RANGES[range_key]
+    return ParamSpec(name, label, unit, what, float(default), lo, hi, step, positive)
+
+
+#: The explorer's parameters in display order; the query string uses the same names, SI units.
+PARAMS: tuple[ParamSpec, ...] = (
+    _spec("k2", "k₂ suspension stiffness", "N/m", "the suspension stiffness", DEFAULTS["vehicle.k2"], "k2", True),
+    _spec("c1", "c of S1 (damper only)", "N·s/m", "the damping of S1", DEFAULTS["vehicle.c"], "c", False),
+    _spec("c2", "c of S2 (with m_i)", "N·s/m", "the damping of S2", DEFAULTS["s2.c"], "c", False),
+    _spec("b", "m_i inertial mass of S2", "kg", "the inertance m_i of S2", DEFAULTS["s2.b"], "b", False),
+    _spec("m1", "m₁ wheel mass", "kg", "the wheel mass", DEFAULTS["vehicle.m1"], "m1", True),
+    _spec("m2", "m₂ body mass", "kg", "the body mass", DEFAULTS["vehicle.m2"], "m2", True),
+    _spec("k1", "k₁ tyre stiffness", "N/m", "the tyre stiffness", DEFAULTS["vehicle.k1"], "k1", True),
+    _spec("fmin", "band from", "Hz", "the lower band edge", DEFAULTS["band.fmin"], "fmin", False),
+    _spec("fmax", "band to", "Hz", "the upper band edge", DEFAULTS["band.fmax"], "fmax", True),
+)
+SPECS: Mapping[str, ParamSpec] = {p.name: p for p in PARAMS}
+NAMES: tuple[str, ...] = tuple(SPECS)
+
+#: Points of each curve (the issue's 2 x 2,000).
+N_POINTS: int = int(DEFAULTS["response.n"])
+
+
+def default_values() -> dict[str, float]:
+    """Every explorer parameter at the paper's Tab. 2 row 1 values."""
+    return {p.name: p.default for p in PARAMS}
+
+
+def preset(row: int) -> dict[str, float]:
+    """Explorer parameters of Tab. 2 row ``row`` (1-6) on the paper's vehicle and band.
+
+    Parameters
+    ----------
+    row : int
+        Row number as printed, 1 to 6.
+    """
+    if not 1 <= row <= len(PAPER_TABLE2):
+        raise InerterLabError(f"Tab. 2 has rows 1-{len(PAPER_TABLE2)}, got {row}")
+    printed = PAPER_TABLE2[row - 1]
+    fmin, fmax = defaults.band()
+    return {**default_values(), **defaults.vehicle(), "k2": printed["k2"], "c1": printed["c1"],
+            "c2": printed["c2"], "b": printed["b2"], "fmin": fmin, "fmax": fmax}
+
+
+def format_value(value: float) -> str:
+    """A parameter as the text box shows it: short, exact for the paper's numbers."""
+    return f"{value:.6g}"
+
+
+def parse_value(name: str, text: object) -> float:
+    """A typed value of parameter ``name`` as a float, or InerterLabError naming the problem.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name (``"k2"``, ``"c1"``, ...).
+    text : str or float or None
+        What the user typed (or a slider's number).
+    """
+    spec = SPECS[name]
+    label = f"{name} ({spec.what}, {spec.unit})"
+    if text is None or (isinstance(text, str) and not text.strip()):
+        raise InerterLabError(f"{label} is empty: type a number")
+    try:
+        value = float(str(text).strip().replace(",", "."))  # a decimal comma is a common slip
+    except ValueError:
+        raise InerterLabError(f"{label} must be a number, got {str(text)!r}") from None
+    if not math.isfinite(value):
+        raise InerterLabError(f"{label} must be a finite number, got {str(text)!r}")
+    if spec.positive and value <= 0:
+        raise InerterLabError(f"{label} must be greater than 0, got {value:g}")
+    if value < 0:
+        raise InerterLabError(f"{label} must not be negative, got {value:g}")
+    return value
+
+
+def parse_values(texts: Mapping[str, object]) -> tuple[dict[str, float], list[str]]:
+    """Parse every parameter; returns the good values and one message per bad one.
+
+    A missing name takes its default. The band is checked as a pair (fmin < fmax).
+    """
+    values: dict[str, float] = {}
+    errors: list[str] = []
+    for spec in PARAMS:
+        try:
+            values[spec.name] = parse_value(spec.name, texts.get(spec.name, spec.default))
+        except InerterLabError as exc:
+            errors.append(str(exc))
+    if "fmin" in values and "fmax" in values:
+        try:
+            check_band(values["fmin"], values["fmax"])
+        except InerterLabError as exc:
+            errors.append(str(exc))
+    return values, errors
+
+
+def from_query(query: Mapping[str, object]) -> tuple[dict[str, float], list[str]]:
+    """Explorer parameters from a URL query (``layout(**query)``): defaults, then ``preset``, then names.
+
+    Bad values fall back to the default and are reported, so a mistyped link still opens.
+    """
+    base = default_values()
+    errors: list[str] = []
+    if "preset" in query:
+        try:
+            base = preset(int(str(query["preset"])))
+        except (ValueError, InerterLabError):
+            errors.append(f"preset must be a Tab. 2 row 1-{len(PAPER_TABLE2)}, got {query['preset']!r}")
+    texts = {name: query.get(name, base[name]) for name in NAMES}
+    values, problems = parse_values(texts)
+    values = {name: values.get(name, base[name]) for name in NAMES}
+    if problems:
+        errors.extend(f"link: {p}; the default is used" for p in problems)
+        if not values["fmin"] < values["fmax"]:
+            values["fmin"], values["fmax"] = base["fmin"], base["fmax"]
+    return values, errors
+
+
+def to_query(values: Mapping[str, float]) -> str:
+    """The query string (with ``?``) that reproduces ``values``."""
+    return "?" + urlencode({name: format_value(values[name]) for name in NAMES})
+
+
+@dataclass(frozen=True)
+class ExplorerView:
+    """Both suspensions' DMF on one grid and their band peaks.
+
+    Attributes
+    ----------
+    f_hz : ndarray
+        Frequencies [Hz].
+    dmf1, dmf2 : ndarray
+        DMF of S1 and S2 [-] (Eq. 17, Eq. 20).
+    peak1, peak2 : Peak
+        Band maxima of S1 and S2 (Eq. 21 before the minimisation over c, m_i).
+    fmin, fmax : float
+        The band [Hz].
+    """
+
+    f_hz: np.ndarray
+    dmf1: np.ndarray
+    dmf2: np.ndarray
+    peak1: Peak
+    peak2: Peak
+    fmin: float
+    fmax: float
+
+    @property
+    def improvement_pct(self) -> float | None:
+        """(J1 - J2) / J1 [%]: how much of S1's peak S2 removes; None when either is unbounded."""
+        return improvement(self.peak1.J, self.peak2.J, self.peak1.J)
+
+    @property
+    def improvement_vs_j2_pct(self) -> float | None:
+        """(J1 - J2) / J2 [%]: how much higher S1's peak is than S2's."""
+        return improvement(self.peak1.J, self.peak2.J, self.peak2.J)
+
+
+def improvement(j1: float, j2: float, reference: float) -> float | None:
+    """``100 (j1 - j2) / reference`` [%], or None when a value is infinite or the reference is 0."""
+    if not all(math.isfinite(v) for v in (j1, j2, reference)) or reference == 0:
+        return None
+    return 100.0 * (j1 - j2) / reference
+
+
+def frequency_axis(fmin: float, fmax: float, log_x: bool, n: int = N_POINTS) -> np.ndarray:
+    """The plotting grid [Hz]: even in f, or even in log f (from fmax/1000 when fmin = 0)."""
+    if log_x:
+        return np.geomspace(max(fmin, fmax * 1e-3), fmax, n)
+    return np.linspace(fmin, fmax, n)
+
+
+def explore(values: Mapping[str, float], log_x: bool = False, n: int = N_POINTS) -> ExplorerView:
+    """DMF curves and band peaks of S1 and S2 for explorer parameters ``values``.
+
+    Parameters
+    ----------
+    values : mapping
+        ``k2`` [N/m], ``c1``, ``c2`` [N*s/m], ``b`` [kg], ``m1``, ``m2`` [kg], ``k1`` [N/m],
+        ``fmin``, ``fmax`` [Hz], already parsed (:func:`parse_values`).
+    log_x : bool
+        Space the grid evenly in log f.
+    n : int
+        Points of each curve.
+    """
+    v = values
+    num1, den1 = s2_coefficients(v["m1"], v["m2"], v["k1"], v["k2"], v["c1"], 0.0)
+    num2, den2 = s2_coefficients(v["m1"], v["m2"], v["k1"], v["k2"], v["c2"], v["b"])
+    f_hz = frequency_axis(v["fmin"], v["fmax"], log_x, n)
+    return ExplorerView(
+        f_hz=f_hz,
+        dmf1=frequency_response(num1, den1, f_hz).dmf,
+        dmf2=frequency_response(num2, den2, f_hz).dmf,
+        peak1=band_peak(num1, den1, v["fmin"], v["fmax"]),
+        peak2=band_peak(num2, den2, v["fmin"], v["fmax"]),
+        fmin=v["fmin"],
+        fmax=v["fmax"],
+    )
+
+
+#: The explorer's device panel: a ball screw turning a flywheel (Tab. 1 row 3, Fig. 5).
+DEVICE = "ballscrew"
+DEVICE_FIELDS = ("mass", "radius", "pitch")
+DEVICE_SHAPES = ("ring", "disc")
+
+
+def device_inertance(shape: str, mass: object, radius: object, pitch: object):
+    """The ball-screw flywheel device of the panel, designed by ``core.devices`` (Eq. 5-6).
+
+    Parameters
+    ----------
+    shape : {"ring", "disc"}
+        Flywheel shape.
+    mass : float
+        Flywheel mass m [kg].
+    radius : float
+        Flywheel radius r [m].
+    pitch : float
+        Screw pitch (lead) p [m].
+
+    Returns
+    -------
+    core.devices.DeviceDesign
+        ``inertance`` is m_i [kg].
+    """
+    from core.devices import design  # the device engine owns the physics
+
+    for what, value in (("flywheel mass [kg]", mass), ("flywheel radius [m]", radius), ("screw pitch [m]", pitch)):
+        if value is None or (isinstance(value, str) and not value.strip()):
+            raise InerterLabError(f"{what} is empty: type a number")
+    return design(DEVICE, {"shape": shape, "mass_from": "mass", "mass": mass, "radius": radius, "pitch": pitch})

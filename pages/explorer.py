@@ -1,0 +1,332 @@
+"""/explorer: live S1 and S2 DMF curves from sliders, presets of Tab. 2, the optimiser, a device panel.
+
+Callbacks only read inputs, call ``pages._explorer_model`` (which calls ``core``) and
+``pages._figures``, and return. The URL query string carries the parameters (SI units).
+"""
+
+from dataclasses import dataclass
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback, clientside_callback, ctx, dcc, html
+
+from core.defaults import DEVICE_PARAMS, PAPER_TABLE2
+from core.errors import InerterLabError
+from core.optimize import optimize
+from pages import _explorer_model as model
+from pages._components import graph, number_card, param_row
+from pages._figures import explorer_figure
+from pages._ids import AppIds, ExplorerIds as Ids
+
+dash.register_page(__name__, path="/explorer", name="Explorer", order=1,
+                   title="InerterLab · Explorer", description="S1 and S2 DMF curves, live")
+
+GROUPS = (
+    ("Suspension", ("k2", "c1", "c2", "b")),
+    ("Vehicle", ("m1", "m2", "k1")),
+    ("Frequency band of J", ("fmin", "fmax")),
+)
+
+
+@dataclass(frozen=True)
+class Readout:
+    """Everything the figure callback shows for one good set of parameters."""
+
+    figure: dict
+    j1: str
+    j2: str
+    improvement: str
+    improvement_j2: str
+    query: str
+
+
+def _fmt_j(peak) -> str:
+    return "∞ (undamped mode in band)" if peak.unbounded else f"{peak.J:.4f}"
+
+
+def _fmt_pct(value: float | None) -> str:
+    return "–" if value is None else f"{value:.2f} %"
+
+
+def readout(values: dict, xscale: str, yscale: str) -> Readout:
+    """The figure, the numbers and the query string for parsed ``values``."""
+    log_x, log_y = xscale == "log", yscale == "log"
+    view = model.explore(values, log_x=log_x)
+    return Readout(
+        figure=explorer_figure(view, log_x, log_y),
+        j1=_fmt_j(view.peak1),
+        j2=_fmt_j(view.peak2),
+        improvement=_fmt_pct(view.improvement_pct),
+        improvement_j2=_fmt_pct(view.improvement_vs_j2_pct),
+        query=model.to_query(values),
+    )
+
+
+_DEVICE_KEYS = ("flywheel.mass", "flywheel.radius", "ballscrew.pitch")  # in model.DEVICE_FIELDS order
+
+
+def _device_panel(on: bool) -> dbc.Card:
+    fields = {
+        "mass": ("Flywheel mass m", "kg", "flywheel.mass"),
+        "radius": ("Flywheel radius r", "m", "flywheel.radius"),
+        "pitch": ("Screw pitch p", "m", "ballscrew.pitch"),
+    }
+    inputs = []
+    for name, (label, unit, key) in fields.items():
+        default, lo, hi, step = DEVICE_PARAMS[key]
+        inputs.append(dbc.InputGroup(
+            [dbc.InputGroupText(label, class_name="small w-50"),
+             dbc.Input(id={"type": Ids.DEVICE_VALUE, "param": name}, value=default, type="number",
+                       step="any", min=0, size="sm"),
+             dbc.InputGroupText(unit, class_name="small")],
+            size="sm", class_name="mb-1",
+        ))
+    return dbc.Card(
+        [
+            dbc.CardHeader("Device: ball screw + flywheel (Tab. 1 No. 3, Fig. 5)", class_name="small fw-semibold"),
+            dbc.CardBody(
+                [
+                    dbc.Switch(id=Ids.DEVICE_ON, label="m_i from device", value=on, class_name="small"),
+                    dbc.RadioItems(id=Ids.DEVICE_SHAPE, value="ring", inline=True, class_name="small mb-1",
+                                   options=[{"label": "thin ring (I = m r²)", "value": "ring"},
+                                            {"label": "disc (I = ½ m r²)", "value": "disc"}]),
+                    *inputs,
+                    html.Div(_device_readout("ring", [DEVICE_PARAMS[k][0] for k in _DEVICE_KEYS])[0],
+                             id=Ids.DEVICE_READOUT, className="small mt-1"),
+                ]
+            ),
+        ],
+        class_name="mb-3",
+    )
+
+
+def _controls(values: dict) -> list:
+    cards = [
+        dbc.Card(
+            dbc.CardBody(
+                [
+                    dbc.Label("Preset", class_name="small fw-semibold mb-0"),
+                    dcc.Dropdown(
+                        id=Ids.PRESET, placeholder="Tab. 2 row n (the paper's optima)…", clearable=True,
+                        options=[{"label": f"Tab. 2 row {n}: k₂ = {row['k2'] / 1e3:.0f} kN/m", "value": n}
+                                 for n, row in enumerate(PAPER_TABLE2, start=1)],
+                    ),
+                    dbc.Button("Optimise c and m_i for this vehicle", id=Ids.OPTIMISE, color="primary",
+                               size="sm", class_name="mt-2 w-100"),
+                    html.Div(id=Ids.OPTIMISE_STATUS, className="small text-muted mt-1"),
+                ]
+            ),
+            class_name="mb-3",
+        )
+    ]
+    for title, names in GROUPS:
+        cards.append(dbc.Card(
+            [dbc.CardHeader(title, class_name="small fw-semibold"),
+             dbc.CardBody([param_row(model.SPECS[n], values[n]) for n in names])],
+            class_name="mb-3",
+        ))
+    cards.append(_device_panel(on=False))
+    return cards
+
+
+def layout(**query) -> html.Div:
+    """The explorer; ``query`` is the URL's query string (``?k2=60000&c1=...`` or ``?preset=2``)."""
+    values, problems = model.from_query(query)
+    return html.Div(
+        [
+            # The figure and numbers arrive with the first callback: Dash inlines every page's layout
+            # into each page load for validation, and a figure here would weigh it down.
+            dcc.Store(id=Ids.QUERY),
+            html.H2("Explorer", className="h3"),
+            html.P(
+                "Move a slider or type a value: the body's displacement magnification factor "
+                "DMF = |x₂/x₀| of S1 (spring and damper, Eq. 17) and S2 (with a two-terminal mass m_i "
+                "in parallel, Eq. 20) follows at once. J is the largest DMF in the band (Eq. 21).",
+                className="text-muted",
+            ),
+            dbc.Row(
+                [
+                    dbc.Col(_controls(values), lg=4),
+                    dbc.Col(
+                        [
+                            dbc.Alert([html.Div(p) for p in problems], id=f"{Ids.ALERT}-link", color="warning",
+                                      is_open=bool(problems), class_name="py-2 small", dismissable=True),
+                            dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small"),
+                            dbc.Row(
+                                [
+                                    dbc.Col(number_card("J1: band peak of S1", Ids.J1, "",
+                                                        "max DMF of S1 in the band"), md=3),
+                                    dbc.Col(number_card("J2: band peak of S2", Ids.J2, "",
+                                                        "max DMF of S2 in the band"), md=3),
+                                    dbc.Col(number_card("S2 lowers the peak by", Ids.IMPROVEMENT, "",
+                                                        "(J1 − J2) / J1"), md=3),
+                                    dbc.Col(number_card("S1's peak is higher by", Ids.IMPROVEMENT_J2,
+                                                        "", "(J1 − J2) / J2"), md=3),
+                                ],
+                                class_name="g-2 mb-2",
+                            ),
+                            graph(Ids.GRAPH, "inerterlab-dmf"),
+                            dbc.Row(
+                                [
+                                    dbc.Col([html.Small("frequency axis ", className="text-muted"),
+                                             dbc.RadioItems(id=Ids.XSCALE, value="linear", inline=True,
+                                                            options=["linear", "log"], class_name="d-inline small")],
+                                            md="auto"),
+                                    dbc.Col([html.Small("DMF axis ", className="text-muted"),
+                                             dbc.RadioItems(id=Ids.YSCALE, value="linear", inline=True,
+                                                            options=["linear", "log"], class_name="d-inline small")],
+                                            md="auto"),
+                                ],
+                                class_name="g-3 mb-2",
+                            ),
+                            dbc.InputGroup(
+                                [
+                                    dbc.InputGroupText("Link to this view", class_name="small"),
+                                    dbc.Input(id=Ids.URL_SINK, readonly=True, size="sm"),
+                                    dbc.InputGroupText(dcc.Clipboard(id=Ids.COPY, target_id=Ids.URL_SINK,
+                                                                     title="copy the link")),
+                                ],
+                                size="sm", class_name="mb-3",
+                            ),
+                            dbc.Alert(
+                                [
+                                    html.Strong("A note on the paper. "),
+                                    "Eq. (15) prints the tyre force as k₁(ẋ₁ − ẋ₀), a stiffness times a "
+                                    "velocity, which is not a force. Eq. (17) and Eq. (20) follow only from the "
+                                    "spring force k₁(x₁ − x₀), and that is what InerterLab computes. The peaks "
+                                    "here are exact (roots of the stationary polynomial), not read off the grid.",
+                                ],
+                                color="light", class_name="small", id="explorer-paper-note",
+                            ),
+                        ],
+                        lg=8,
+                    ),
+                ]
+            ),
+        ]
+    )
+
+
+# Slider and text box of one parameter follow each other, in the browser.
+clientside_callback(
+    ClientsideFunction(namespace="inerterlab", function_name="syncSliderText"),
+    Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
+    Output({"type": Ids.TEXT, "param": MATCH}, "value"),
+    Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
+    Input({"type": Ids.TEXT, "param": MATCH}, "value"),
+    prevent_initial_call=True,
+)
+
+clientside_callback(
+    ClientsideFunction(namespace="inerterlab", function_name="writeQuery"),
+    Output(Ids.URL_SINK, "value"),
+    Input(Ids.QUERY, "data"),
+)
+
+
+def texts_by_name(texts: list) -> dict:
+    """The text boxes' values keyed by parameter (the layout builds them in ``model.NAMES`` order)."""
+    return dict(zip(model.NAMES, texts))
+
+
+@callback(
+    Output(Ids.GRAPH, "figure"),
+    Output(Ids.J1, "children"),
+    Output(Ids.J2, "children"),
+    Output(Ids.IMPROVEMENT, "children"),
+    Output(Ids.IMPROVEMENT_J2, "children"),
+    Output(Ids.QUERY, "data"),
+    Output(Ids.ALERT, "children"),
+    Output(Ids.ALERT, "is_open"),
+    Output({"type": Ids.TEXT, "param": ALL}, "invalid"),
+    Output(AppIds.STORE, "data"),
+    Input({"type": Ids.TEXT, "param": ALL}, "value"),
+    Input(Ids.XSCALE, "value"),
+    Input(Ids.YSCALE, "value"),
+    State(AppIds.STORE, "data"),
+)
+def update_figure(texts, xscale, yscale, store):
+    """Slider or text to figure: the hot path (benchmarks/bench_explorer.py times it)."""
+    by_name = texts_by_name(texts)
+    values, problems = model.parse_values(by_name)
+    invalid = [name not in values for name in model.NAMES]
+    if problems:
+        # The last good figure and numbers stay; the message names what to fix.
+        nothing = dash.no_update
+        return (nothing,) * 6 + ([html.Div(p) for p in problems], True, invalid, nothing)
+    out = readout(values, xscale, yscale)
+    store = {**(store or {}), "explorer": values}
+    return (out.figure, out.j1, out.j2, out.improvement, out.improvement_j2, out.query,
+            None, False, invalid, store)
+
+
+def optimised_values(values: dict) -> dict:
+    """``values`` with c1 from optimising S1, and c2, b from optimising S2, on the same vehicle and band."""
+    car = {k: values[k] for k in ("m1", "m2", "k1", "k2")}
+    band = {"fmin": values["fmin"], "fmax": values["fmax"]}
+    s1 = optimize("S1", **car, **band)
+    s2 = optimize("S2", **car, **band)
+    return {**values, "c1": s1.c, "c2": s2.c, "b": s2.b}
+
+
+@callback(
+    # The sliders' sync callback writes the same boxes, so this output is a declared duplicate.
+    Output({"type": Ids.TEXT, "param": ALL}, "value", allow_duplicate=True),
+    Output(Ids.OPTIMISE_STATUS, "children"),
+    Output(Ids.DEVICE_READOUT, "children"),
+    Output(Ids.DEVICE_ON, "value"),
+    Output(Ids.PRESET, "value"),
+    Input(Ids.PRESET, "value"),
+    Input(Ids.OPTIMISE, "n_clicks"),
+    Input(Ids.DEVICE_ON, "value"),
+    Input(Ids.DEVICE_SHAPE, "value"),
+    Input({"type": Ids.DEVICE_VALUE, "param": ALL}, "value"),
+    State({"type": Ids.TEXT, "param": ALL}, "value"),
+    prevent_initial_call=True,
+)
+def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts):
+    """Presets, the optimise button and the device panel move the parameters."""
+    nothing = dash.no_update
+    trigger = ctx.triggered_id
+    device_text, device_b = _device_readout(shape, device_values)
+    if trigger == Ids.PRESET:
+        if preset_row is None:
+            return nothing, nothing, nothing, nothing, nothing
+        values = model.preset(int(preset_row))
+        status = f"Tab. 2 row {preset_row} as printed."
+        return [model.format_value(values[n]) for n in model.NAMES], status, device_text, False, None
+    if trigger == Ids.OPTIMISE:
+        values, problems = model.parse_values(texts_by_name(texts))
+        if problems:
+            return nothing, "Fix the values marked red first.", device_text, nothing, nothing
+        try:
+            best = optimised_values(values)
+        except InerterLabError as exc:
+            return nothing, f"Cannot optimise: {exc}", device_text, nothing, nothing
+        status = (f"Optimised (Eq. 21): S1 c = {best['c1']:.0f} N·s/m; "
+                  f"S2 c = {best['c2']:.0f} N·s/m, m_i = {best['b']:.1f} kg.")
+        if device_on:
+            status += " m_i is now the optimiser's, so 'm_i from device' is off."
+        return [model.format_value(best[n]) for n in model.NAMES], status, device_text, False, nothing
+    if device_on and device_b is not None:
+        new = list(texts)
+        new[model.NAMES.index("b")] = model.format_value(round(device_b, 3))
+        return new, nothing, device_text, nothing, nothing
+    return nothing, nothing, device_text, nothing, nothing
+
+
+def _device_readout(shape: str, device_values: list) -> tuple[object, float | None]:
+    """The device panel's text and its m_i [kg] (None when a value is bad)."""
+    fields = dict(zip(model.DEVICE_FIELDS, device_values))
+    try:
+        design = model.device_inertance(shape, fields["mass"], fields["radius"], fields["pitch"])
+    except InerterLabError as exc:
+        return html.Span(str(exc), className="text-danger"), None
+    return (
+        html.Span([
+            "m_i = ", html.Strong(f"{design.inertance:.2f} kg"),
+            f" from {design.gravitational_mass:.3g} kg of moving mass: {design.amplification:.0f}× "
+            "(Eq. 6: m_i = I (2π/p)²).",
+        ]),
+        design.inertance,
+    )

@@ -1,0 +1,283 @@
+"""/optimizer: Tab. 2, Fig. 9 and Fig. 10 reproduced on demand, and custom sweeps (background callbacks)."""
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import Input, Output, State, callback, dcc, html
+
+from core import defaults
+from core.defaults import PAPER_IMPROVEMENT_PCT
+from core.errors import InerterLabError
+from core.optimize import SWEEP_PARAMS, sweep, table2
+from pages import _optimizer_model as model
+from pages._components import graph
+from pages._figures import SWEEP_AXES, fig9_figure, fig10_figure, sweep_figure
+from pages._ids import AppIds, OptimizerIds as Ids
+
+dash.register_page(__name__, path="/optimizer", name="Optimiser", order=2,
+                   title="InerterLab · Optimiser", description="Tab. 2, Fig. 9, Fig. 10 reproduced")
+
+#: Default custom sweep per parameter: (start, stop) [SI units].
+SWEEP_DEFAULTS = {"k2": (20e3, 150e3), "k1": (100e3, 400e3), "m1": (15.0, 80.0), "m2": (200.0, 600.0)}
+
+
+def _fmt(value: float, digits: int = 0) -> str:
+    return f"{value:,.{digits}f}".replace(",", " ")
+
+
+def table2_table(table: dict | None) -> dbc.Table:
+    """Tab. 2: our optimum above the paper's printed value in every cell; paper only before a run."""
+    header = html.Thead(html.Tr([
+        html.Th("No."), html.Th("k₂ [N/m]"), html.Th("S1 c [N·s/m]"), html.Th("J1 [-]"),
+        html.Th("S2 c [N·s/m]"), html.Th("S2 mᵢ [kg]"), html.Th("J2 [-]"), html.Th("(J1−J2)/J2"),
+    ]))
+    body = []
+    if table is None:
+        for n, printed in enumerate(defaults.PAPER_TABLE2, start=1):
+            body.append(html.Tr([
+                html.Td(n), html.Td(_fmt(printed["k2"])), html.Td(_cell(None, printed["c1"])), html.Td("–"),
+                html.Td(_cell(None, printed["c2"])), html.Td(_cell(None, printed["b2"], 1)), html.Td("–"),
+                html.Td("–"),
+            ]))
+    else:
+        frame = model.table2_frame(table)
+        for r in frame.itertuples(index=False):
+            body.append(html.Tr([
+                html.Td(r.row), html.Td(_fmt(r.k2)), html.Td(_cell(r.c1, r.paper_c1)),
+                html.Td(_cell(r.J1, r.paper_J1, 4)), html.Td(_cell(r.c2, r.paper_c2)),
+                html.Td(_cell(r.b2, r.paper_b2, 1)), html.Td(_cell(r.J2, r.paper_J2, 4)),
+                html.Td(f"{r.improvement_vs_J2:.2f} %"),
+            ]))
+    return dbc.Table([header, html.Tbody(body)], id=Ids.TABLE, bordered=False, hover=True, size="sm",
+                     responsive=True, class_name="table-compare mb-1")
+
+
+def _cell(ours: float | None, paper: float, digits: int = 0) -> html.Div:
+    top = html.Div("–" if ours is None else _fmt(ours, digits), className="fw-semibold")
+    return html.Div([top, html.Div(f"paper {_fmt(paper, digits)}", className="text-muted small")])
+
+
+def summary(table: dict | None) -> list:
+    """Both definitions of the average improvement, ours and at the paper's printed values."""
+    if table is None:
+        return [html.P(f"The paper reports an average improvement of {PAPER_IMPROVEMENT_PCT} % "
+                       "without saying which average. Run the optimiser to see both readings.")]
+    ours = table["improvement_pct"]
+    printed = model.paper_improvement(table)
+    return [
+        html.P(["The paper reports that S2 improves on S1 'averagely ", html.Strong(f"{PAPER_IMPROVEMENT_PCT} %"),
+                "' but does not define the average. Two readings:"]),
+        html.Ul([
+            html.Li([html.Strong("mean of (J1 − J2) / J2"), f": {ours['relative_to_J2']:.2f} % with our optima, "
+                     f"{printed['relative_to_J2']:.2f} % at Tab. 2's printed c and mᵢ. How much higher "
+                     "S1's worst case is than S2's."]),
+            html.Li([html.Strong("mean of (J1 − J2) / J1"), f": {ours['relative_to_J1']:.2f} % with our optima, "
+                     f"{printed['relative_to_J1']:.2f} % at Tab. 2's printed values. The share of S1's "
+                     "worst case that the two-terminal mass removes."]),
+        ]),
+        html.P(f"Computed in {table['elapsed_s']:.1f} s; J is the exact band maximum of the DMF over "
+               "0-50 Hz (Eq. 21), minimised over c (and mᵢ).", className="small text-muted mb-0"),
+    ]
+
+
+def _run_controls(run_id: str, cancel_id: str, progress_id: str, status_id: str, label: str) -> dbc.Row:
+    return dbc.Row(
+        [
+            dbc.Col(dbc.Button(label, id=run_id, color="primary"), width="auto"),
+            dbc.Col(dbc.Button("Cancel", id=cancel_id, color="secondary", outline=True, disabled=True), width="auto"),
+            dbc.Col(dbc.Progress(id=progress_id, value=0, label="", striped=True, animated=True,
+                                 style={"height": "1.25rem"}), class_name="align-self-center"),
+            dbc.Col(html.Span(id=status_id, className="small text-muted"), width=12, class_name="mt-1"),
+        ],
+        class_name="g-2 align-items-center mb-3",
+    )
+
+
+def _sweep_card() -> dbc.Card:
+    param = "k2"
+    start, stop = SWEEP_DEFAULTS[param]
+    return dbc.Card(
+        [
+            dbc.CardHeader("Custom sweep: optimise S1 and S2 at each value of one vehicle parameter",
+                           class_name="fw-semibold"),
+            dbc.CardBody(
+                [
+                    html.P("The other vehicle parameters and the band are the explorer's current ones "
+                           "(the paper's when you have not been there).", className="small text-muted"),
+                    dbc.Row(
+                        [
+                            dbc.Col([dbc.Label("parameter", class_name="small mb-0"),
+                                     dbc.Select(id=Ids.SWEEP_PARAM, value=param, size="sm",
+                                                options=[{"label": SWEEP_AXES[p][0], "value": p}
+                                                         for p in SWEEP_PARAMS])], md=4),
+                            dbc.Col([dbc.Label("from [SI: N/m or kg]", class_name="small mb-0"),
+                                     dbc.Input(id=Ids.SWEEP_START, type="number", value=start, size="sm")], md=3),
+                            dbc.Col([dbc.Label("to [SI]", class_name="small mb-0"),
+                                     dbc.Input(id=Ids.SWEEP_STOP, type="number", value=stop, size="sm")], md=3),
+                            dbc.Col([dbc.Label("points", class_name="small mb-0"),
+                                     dbc.Input(id=Ids.SWEEP_N, type="number", value=12, min=2,
+                                               max=model.SWEEP_MAX_POINTS, step=1, size="sm")], md=2),
+                        ],
+                        class_name="g-2 mb-2",
+                    ),
+                    _run_controls(Ids.SWEEP_RUN, Ids.SWEEP_CANCEL, Ids.SWEEP_PROGRESS, Ids.SWEEP_STATUS, "Run sweep"),
+                    dcc.Store(id=Ids.SWEEP_RESULT),
+                    graph(Ids.SWEEP_GRAPH, "inerterlab-sweep", height="380px"),
+                    html.Div(id=Ids.SWEEP_TABLE, className="small"),
+                    dbc.Button("Download sweep CSV", id=Ids.SWEEP_CSV, size="sm", color="secondary",
+                               outline=True, disabled=True),
+                    dcc.Download(id=Ids.SWEEP_DOWNLOAD),
+                ]
+            ),
+        ],
+        class_name="mb-4",
+    )
+
+
+def layout(**_query) -> html.Div:
+    """The optimiser page."""
+    return html.Div(
+        [
+            html.H2("Optimiser", className="h3"),
+            html.P(
+                "For each suspension stiffness k₂ of Tab. 2, find the damping c of S1, and the damping c and "
+                "inertial mass mᵢ of S2, that make the worst DMF over 0-50 Hz as small as possible "
+                "(J, Eq. 21). The paper's printed values are shown under ours.",
+                className="text-muted",
+            ),
+            dcc.Store(id=Ids.RESULT),
+            dbc.Card(
+                [
+                    dbc.CardHeader("Tab. 2: optimised parameters of S1 and S2", class_name="fw-semibold"),
+                    dbc.CardBody(
+                        [
+                            _run_controls(Ids.RUN, Ids.CANCEL, Ids.PROGRESS, Ids.STATUS, "Run Tab. 2"),
+                            html.Div(table2_table(None), id=f"{Ids.TABLE}-wrap"),
+                            dbc.Button("Download Tab. 2 CSV", id=Ids.CSV, size="sm", color="secondary",
+                                       outline=True, disabled=True, class_name="mb-3"),
+                            dcc.Download(id=Ids.DOWNLOAD),
+                            html.Div(summary(None), id=Ids.SUMMARY, className="small"),
+                        ]
+                    ),
+                ],
+                class_name="mb-4",
+            ),
+            dbc.Row(
+                [
+                    dbc.Col(dbc.Card([dbc.CardHeader("Fig. 9: J1 and J2 against k₂", class_name="fw-semibold"),
+                                      dbc.CardBody(graph(Ids.FIG9, "inerterlab-fig9", height="400px"))]),
+                            lg=6, class_name="mb-4"),
+                    dbc.Col(dbc.Card([dbc.CardHeader("Fig. 10: DMF of S1 (dashed) and S2 at each k₂",
+                                                     class_name="fw-semibold"),
+                                      dbc.CardBody(graph(Ids.FIG10, "inerterlab-fig10", height="400px"))]),
+                            lg=6, class_name="mb-4"),
+                ]
+            ),
+            _sweep_card(),
+        ]
+    )
+
+
+@callback(
+    Output(Ids.RESULT, "data"),
+    Output(Ids.STATUS, "children"),
+    Input(Ids.RUN, "n_clicks"),
+    background=True,
+    running=[(Output(Ids.RUN, "disabled"), True, False), (Output(Ids.CANCEL, "disabled"), False, True)],
+    cancel=[Input(Ids.CANCEL, "n_clicks")],
+    progress=[Output(Ids.PROGRESS, "value"), Output(Ids.PROGRESS, "label")],
+    prevent_initial_call=True,
+)
+def run_table2(set_progress, _clicks):
+    """Tab. 2 in the background; the bar moves after each row."""
+    set_progress((2, "starting"))
+    result = table2(progress=lambda done, total: set_progress((100 * done / total, f"row {done}/{total}")))
+    return result.to_dict(), f"Done: 6 rows in {result.elapsed_s:.1f} s."
+
+
+@callback(
+    Output(f"{Ids.TABLE}-wrap", "children"),
+    Output(Ids.SUMMARY, "children"),
+    Output(Ids.FIG9, "figure"),
+    Output(Ids.FIG10, "figure"),
+    Output(Ids.CSV, "disabled"),
+    Input(Ids.RESULT, "data"),
+    prevent_initial_call=True,
+)
+def show_table2(table):
+    """Table, both improvements, Fig. 9 and Fig. 10 from a finished run."""
+    return (table2_table(table), summary(table), fig9_figure(table),
+            fig10_figure(model.fig10_curves(table)), False)
+
+
+@callback(Output(Ids.DOWNLOAD, "data"), Input(Ids.CSV, "n_clicks"), State(Ids.RESULT, "data"),
+          prevent_initial_call=True)
+def download_table2(_clicks, table):
+    """Tab. 2 as CSV, with units in the headers."""
+    frame = model.table2_frame(table).rename(columns=model.TABLE2_COLUMNS)
+    return dcc.send_data_frame(frame.to_csv, "inerterlab-table2.csv", index=False)
+
+
+@callback(Output(Ids.SWEEP_START, "value"), Output(Ids.SWEEP_STOP, "value"), Input(Ids.SWEEP_PARAM, "value"),
+          prevent_initial_call=True)
+def sweep_range(param):
+    """A sensible range when the swept parameter changes."""
+    return SWEEP_DEFAULTS.get(param, (None, None))
+
+
+def sweep_base(store: dict | None) -> tuple[dict, float, float]:
+    """The vehicle and band a sweep starts from: the explorer's last good values, else the paper's."""
+    explorer = (store or {}).get("explorer") or {}
+    base = {k: float(explorer.get(k, v)) for k, v in defaults.vehicle().items()}
+    fmin, fmax = defaults.band()
+    return base, float(explorer.get("fmin", fmin)), float(explorer.get("fmax", fmax))
+
+
+@callback(
+    Output(Ids.SWEEP_RESULT, "data"),
+    Output(Ids.SWEEP_STATUS, "children"),
+    Input(Ids.SWEEP_RUN, "n_clicks"),
+    State(Ids.SWEEP_PARAM, "value"),
+    State(Ids.SWEEP_START, "value"),
+    State(Ids.SWEEP_STOP, "value"),
+    State(Ids.SWEEP_N, "value"),
+    State(AppIds.STORE, "data"),
+    background=True,
+    running=[(Output(Ids.SWEEP_RUN, "disabled"), True, False), (Output(Ids.SWEEP_CANCEL, "disabled"), False, True)],
+    cancel=[Input(Ids.SWEEP_CANCEL, "n_clicks")],
+    progress=[Output(Ids.SWEEP_PROGRESS, "value"), Output(Ids.SWEEP_PROGRESS, "label")],
+    prevent_initial_call=True,
+)
+def run_sweep(set_progress, _clicks, param, start, stop, n, store):
+    """A custom sweep in the background."""
+    try:
+        values = model.sweep_values(param, start, stop, n)
+        base, fmin, fmax = sweep_base(store)
+        set_progress((1, "starting"))
+        result = sweep(param, values, base, fmin, fmax,
+                       progress=lambda done, total: set_progress((100 * done / total, f"{done}/{total}")))
+    except InerterLabError as exc:
+        set_progress((0, ""))
+        return dash.no_update, html.Span(str(exc), className="text-danger")
+    return result.to_dict(), f"Done: {len(result.values)} points."
+
+
+@callback(
+    Output(Ids.SWEEP_GRAPH, "figure"),
+    Output(Ids.SWEEP_TABLE, "children"),
+    Output(Ids.SWEEP_CSV, "disabled"),
+    Input(Ids.SWEEP_RESULT, "data"),
+    prevent_initial_call=True,
+)
+def show_sweep(result):
+    """The sweep's figure and table."""
+    frame = model.sweep_frame(result).round(4)
+    return sweep_figure(result), dbc.Table.from_dataframe(frame, size="sm", striped=True, responsive=True), False
+
+
+@callback(Output(Ids.SWEEP_DOWNLOAD, "data"), Input(Ids.SWEEP_CSV, "n_clicks"), State(Ids.SWEEP_RESULT, "data"),
+          prevent_initial_call=True)
+def download_sweep(_clicks, result):
+    """The sweep as CSV."""
+    frame = model.sweep_frame(result)
+    return dcc.send_data_frame(frame.to_csv, f"inerterlab-sweep-{result['param']}.csv", index=False)
+

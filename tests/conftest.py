@@ -1,0 +1,82 @@
+"""Browser fixtures: dash.testing's ``dash_duo`` driving Debian's headless Chromium.
+
+Browser tests live in tests/browser and carry the ``browser`` mark. Without Chromium they are
+skipped on a developer machine but fail under CI (``CI=true``): a browser test never silently
+passes by not running.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+
+import pytest
+
+CHROMIUM = os.environ.get("DASH_TEST_CHROMEPATH", "/usr/bin/chromium")
+CHROMEDRIVER = shutil.which("chromedriver")
+
+# Selenium must not look for drivers online; dash.testing reads the browser binary from here.
+os.environ.setdefault("SE_OFFLINE", "true")
+if os.path.exists(CHROMIUM):
+    os.environ.setdefault("DASH_TEST_CHROMEPATH", CHROMIUM)
+
+
+def browser_available() -> bool:
+    """Whether Chromium and chromedriver are installed."""
+    return os.path.exists(CHROMIUM) and CHROMEDRIVER is not None
+
+
+def pytest_setup_options():
+    """Chromium options of dash.testing (its own defaults add --no-sandbox, --disable-gpu, ...)."""
+    from selenium.webdriver.chrome.options import Options
+
+    options = Options()
+    for flag in ("--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--disable-background-networking",
+                 "--window-size=1400,1000"):
+        options.add_argument(flag)
+    return options
+
+
+def pytest_collection_modifyitems(config, items):
+    """Skip browser tests without Chromium, except under CI where that is an error."""
+    browser_items = [item for item in items if "browser" in item.keywords]
+    if not browser_items or browser_available():
+        return
+    if os.environ.get("CI", "").lower() == "true":
+        raise pytest.UsageError(
+            f"CI=true but Chromium ({CHROMIUM}) or chromedriver is missing: install chromium and "
+            "chromium-driver (.ci/run does) -- browser tests must not be skipped in CI"
+        )
+    skip = pytest.mark.skip(reason="Chromium or chromedriver not installed (apt-get install chromium chromium-driver)")
+    for item in browser_items:
+        item.add_marker(skip)
+
+
+def free_port() -> int:
+    """A TCP port nobody listens on (never 8050: the developer's app may be there)."""
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+@pytest.fixture(scope="session")
+def inerterlab_app():
+    """The app object of app.py (pages registered once per session)."""
+    from app import app
+
+    return app
+
+
+@pytest.fixture
+def duo(dash_duo, inerterlab_app):
+    """``dash_duo`` with the app started on a free port; the test opens pages with ``duo.open(path)``."""
+    port = free_port()
+    dash_duo.start_server(inerterlab_app, port=port)
+
+    def open_path(path: str) -> None:
+        dash_duo.driver.get(f"{dash_duo.server_url}{path}")
+        dash_duo.wait_for_element("#react-entry-point ._dash-undo-redo, #app-navbar", timeout=10)
+
+    dash_duo.open = open_path
+    return dash_duo
