@@ -687,8 +687,12 @@ def _savgol_kinematics(recording: Recording, omega: float) -> _Kinematics:
     t, x = recording.t, recording.x
     dt = float(np.median(np.diff(t)))
     warnings_uniform = np.ptp(np.diff(t)) > 0.01 * dt
-    # About a tenth of the dominant period: smooth enough to differentiate twice, short enough to follow.
-    window = int(round(0.1 * 2 * math.pi / omega / dt)) | 1
+    # A tenth of the period of the fastest tone that matters (99.5 % of the displacement power):
+    # smooth enough to differentiate twice, short enough to follow that tone within about 1 %.
+    power = np.abs(sfft.rfft(x - x.mean())) ** 2
+    cumulative = np.cumsum(power) / max(float(power.sum()), 1e-300)
+    f_high = max(float(np.searchsorted(cumulative, 0.995)) / (x.size * dt), omega / (2 * math.pi))
+    window = int(round(0.1 / f_high / dt)) | 1
     window = max(7, min(window, (x.size // 4) | 1))
     xs = signal.savgol_filter(x, window, 3)
     v = signal.savgol_filter(x, window, 3, deriv=1, delta=dt)
