@@ -20,6 +20,7 @@ import numpy as np
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Branch, Network
+from core.response import LEADING_RTOL, band_peak
 
 LAYOUTS = ("S1", "S2")
 
@@ -209,8 +210,6 @@ def s2_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
         Where it is [Hz].
     """
     if c == 0:
-        from core.response import band_peak
-
         num, den = s2_coefficients(m1, m2, k1, k2, c, b)
         peak = band_peak(num, den, fmin, fmax)
         return peak.J, peak.f_peak_hz
@@ -238,7 +237,8 @@ def s2_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
     for i, a in enumerate(p):
         for j, v in enumerate(dq):
             r[i + j] -= a * v
-    while len(r) > 1 and r[-1] == 0.0:
+    size = max(abs(v) for v in r)
+    while len(r) > 1 and abs(r[-1]) <= LEADING_RTOL * size:  # see core.response: rounding-level b
         r.pop()
     two_pi = 2.0 * math.pi
     u_lo = (two_pi * fmin) ** 2 / big_w

@@ -20,6 +20,8 @@ from numpy.polynomial import polynomial as P
 from core.errors import InerterLabError
 
 TWO_PI = 2.0 * math.pi
+#: Relative size below which a leading coefficient of the stationary polynomial is rounding noise.
+LEADING_RTOL = 1e-14
 
 
 @dataclass(frozen=True)
@@ -150,7 +152,9 @@ def _derivative(p: np.ndarray) -> np.ndarray:
 def _stationary_polynomial(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """R = P'Q - PQ' (ascending), whose real roots are the stationary points of P/Q."""
     r = _padd(np.convolve(_derivative(p), q), -np.convolve(p, _derivative(q)))
-    nz = np.flatnonzero(r)
+    # Leading terms at rounding level (a b of 1e-60 kg, say) would put their root at ~1/eps, far out
+    # of any band, and wreck the companion matrix: drop them.
+    nz = np.flatnonzero(np.abs(r) > LEADING_RTOL * np.abs(r).max()) if np.any(r) else np.zeros(0, int)
     return r[: nz[-1] + 1] if nz.size else np.zeros(1)
 
 

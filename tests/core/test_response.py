@@ -63,6 +63,16 @@ def test_undamped_resonance_in_band_is_reported_unbounded():
     assert below.J == pytest.approx(abs(evaluate(num, den, [0.9 * f_n[0]])[0]), rel=1e-12)
 
 
+@pytest.mark.parametrize("b", [1e-65, 1e-20, 1e-9])
+def test_rounding_level_inertance_is_s1(b):
+    # A leading coefficient at rounding level must not wreck the root finding (found by hypothesis).
+    s1 = band_peak(*s2_coefficients(10, 100, 5e4, 1e4, 300, 0.0), 0.0, 2.0)
+    tiny = band_peak(*s2_coefficients(10, 100, 5e4, 1e4, 300, b), 0.0, 2.0)
+    batch = band_peak_batch(*map(np.atleast_2d, s2_coefficients(10, 100, 5e4, 1e4, 300, b)), 0.0, 2.0)[0][0]
+    assert tiny.J == pytest.approx(s1.J, rel=1e-9) and batch == pytest.approx(s1.J, rel=1e-9)
+    assert s1.J == pytest.approx(brute_force_peak(*s2_coefficients(10, 100, 5e4, 1e4, 300, 0.0), 0.0, 2.0)[0], rel=1e-9)
+
+
 def test_batch_equals_scalar_peaks():
     rng = np.random.default_rng(3)
     rows = [s2_coefficients(30, 350, 230e3, 60e3, 10 ** rng.uniform(0, 5), b)
