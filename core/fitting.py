@@ -30,7 +30,7 @@ from scipy import signal, stats
 
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
-from core.recording import Recording
+from core.recording import Recording, unit_factor
 
 DELTA_NOTE = (
     "delta1 and delta2 are mean absolute errors (Eq. 8 and 11 sum |x0 - x| and |F0 - F|); "
@@ -156,8 +156,6 @@ class PaperFit:
         dict
             ``{"n1", "n2", "n3", "n4", "delta1"}`` in ``disp_unit``, rad/``time_unit``, rad.
         """
-        from core.recording import unit_factor
-
         ft, fx = unit_factor("time", time_unit), unit_factor("displacement", disp_unit)
         return {"n1": self.n1 / fx, "n2": self.n2 * ft, "n3": self.n3, "n4": self.n4 / fx,
                 "delta1": self.delta1 / fx}
@@ -686,7 +684,7 @@ def _steps(recording: Recording) -> list[tuple[slice, SineFit, _Basis]]:
 def _savgol_kinematics(recording: Recording, omega: float) -> _Kinematics:
     t, x = recording.t, recording.x
     dt = float(np.median(np.diff(t)))
-    warnings_uniform = np.ptp(np.diff(t)) > 0.01 * dt
+    uneven = np.ptp(np.diff(t)) > 0.01 * dt
     # A tenth of the period of the fastest tone that matters (99.5 % of the displacement power):
     # smooth enough to differentiate twice, short enough to follow that tone within about 1 %.
     power = np.abs(sfft.rfft(x - x.mean())) ** 2
@@ -698,8 +696,7 @@ def _savgol_kinematics(recording: Recording, omega: float) -> _Kinematics:
     v = signal.savgol_filter(x, window, 3, deriv=1, delta=dt)
     a = signal.savgol_filter(x, window, 3, deriv=2, delta=dt)
     used = np.ones(x.size, dtype=bool)
-    kin = _Kinematics(xs, v, a, used, "savgol", window, ())
-    return kin if not warnings_uniform else _Kinematics(xs, v, a, used, "savgol-nonuniform", window, ())
+    return _Kinematics(xs, v, a, used, "savgol-nonuniform" if uneven else "savgol", window, ())
 
 
 def _kinematics(recording: Recording) -> _Kinematics:
