@@ -98,11 +98,12 @@ def explorer_figure(view: ExplorerView, log_x: bool = False, log_y: bool = False
 
 
 def _layout(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
-    fig.update_layout(
-        template="plotly_white", font=FONT, margin={"l": 60, "r": 20, "t": 40, "b": 55},
-        legend={"orientation": "h", "y": 1.02, "yanchor": "bottom", "x": 0},
-        xaxis_title=x_title, yaxis_title=y_title, **extra,
-    )
+    settings = {
+        "template": "plotly_white", "font": FONT, "margin": {"l": 60, "r": 20, "t": 40, "b": 55},
+        "legend": {"orientation": "h", "y": 1.02, "yanchor": "bottom", "x": 0},
+        "xaxis_title": x_title, "yaxis_title": y_title,
+    }
+    fig.update_layout(**(settings | extra))
     return fig
 
 

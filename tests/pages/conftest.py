@@ -1,0 +1,23 @@
+"""Page callbacks are called directly: the app is imported first so that pages/ is registered."""
+
+from contextvars import copy_context
+
+import pytest
+from dash._callback_context import context_value
+from dash._utils import AttributeDict
+
+
+@pytest.fixture(scope="session", autouse=True)
+def registered_pages(inerterlab_app):
+    """Importing app.py registers every page module under its import name (pages.explorer, ...)."""
+    return inerterlab_app
+
+
+def run_with_trigger(prop_id: str, func, *args):
+    """Call a callback as if ``prop_id`` (``"<id>.<prop>"``) had triggered it, for ``ctx.triggered_id``."""
+
+    def call():
+        context_value.set(AttributeDict(triggered_inputs=[{"prop_id": prop_id, "value": None}]))
+        return func(*args)
+
+    return copy_context().run(call)

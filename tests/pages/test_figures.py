@@ -1,0 +1,110 @@
+"""Figure builders: traces, axes and the numbers they carry, checked against core."""
+
+import base64
+import json
+
+import numpy as np
+import pytest
+
+from core.quarter_car import QuarterCar, dmf_closed_form
+from pages import _explorer_model as model
+from pages._figures import explorer_figure, fig9_figure, fig10_figure, sweep_figure, typed_array
+
+
+def decode(array) -> np.ndarray:
+    """A plotly typed array (or a list) back to numbers."""
+    if isinstance(array, dict):
+        return np.frombuffer(base64.b64decode(array["bdata"]), dtype=np.dtype(array["dtype"]).newbyteorder("<"))
+    return np.asarray(array, dtype=float)
+
+
+def test_typed_array_round_trips_to_float32():
+    values = np.array([0.0, 1.5, 1e5, 3.14159265])
+    assert decode(typed_array(values)) == pytest.approx(values, rel=1e-7)
+
+
+def test_explorer_figure_carries_eq17_and_eq20_curves_and_the_exact_peaks():
+    values = model.default_values()
+    view = model.explore(values)
+    figure = explorer_figure(view)
+    lines = [t for t in figure["data"] if t["mode"] == "lines"]
+    assert [t["name"][:2] for t in lines] == ["S1", "S2"]
+    f_hz = decode(lines[0]["x"])
+    assert len(f_hz) == model.N_POINTS
+    car = dict(m1=values["m1"], m2=values["m2"], k1=values["k1"], k2=values["k2"])
+    # The paper's printed closed forms, independent of the network assembly of core.
+    expected1 = dmf_closed_form("S1", QuarterCar(**car, c=values["c1"]), f_hz)
+    expected2 = dmf_closed_form("S2", QuarterCar(**car, c=values["c2"], b=values["b"]), f_hz)
+    assert decode(lines[0]["y"]) == pytest.approx(expected1, rel=1e-6)
+    assert decode(lines[1]["y"]) == pytest.approx(expected2, rel=1e-6)
+    markers = [t for t in figure["data"] if t["mode"] == "markers"]
+    assert len(markers) == 2
+    # The marked peak is the band maximum: no grid point lies above it, and it is on the curve.
+    for marker, curve in zip(markers, (expected1, expected2)):
+        assert marker["y"][0] >= curve.max() * (1 - 1e-6)
+        assert marker["y"][0] == pytest.approx(curve.max(), rel=1e-3)
+    assert figure["layout"]["xaxis"]["type"] == "linear"
+
+
+def test_explorer_figure_is_small_json():
+    figure = explorer_figure(model.explore(model.default_values()))
+    assert len(json.dumps(figure)) < 120_000
+
+
+def test_log_axes_and_a_log_spaced_grid():
+    values = model.default_values()
+    figure = explorer_figure(model.explore(values, log_x=True), log_x=True, log_y=True)
+    assert figure["layout"]["xaxis"]["type"] == "log" and figure["layout"]["yaxis"]["type"] == "log"
+    f_hz = decode(figure["data"][0]["x"])
+    assert f_hz[0] == pytest.approx(values["fmax"] * 1e-3, rel=1e-6)
+    ratios = f_hz[1:] / f_hz[:-1]
+    assert ratios == pytest.approx(np.full(ratios.size, ratios[0]), rel=1e-4)
+
+
+def test_an_undamped_s1_has_no_peak_marker():
+    values = {**model.default_values(), "c1": 0.0}
+    view = model.explore(values)
+    assert view.peak1.unbounded
+    figure = explorer_figure(view)
+    markers = [t for t in figure["data"] if t["mode"] == "markers"]
+    assert [m["name"][:2] for m in markers] == ["J2"]
+
+
+TABLE = {
+    "rows": [
+        {"k2": 50e3, "c1": 7969.0, "J1": 1.48, "c2": 9050.0, "b2": 213.3, "J2": 1.245,
+         "paper": {"c1": 7967.0, "c2": 9019.0, "b2": 214.2, "J1": 1.481, "J2": 1.246}},
+        {"k2": 60e3, "c1": 8366.0, "J1": 1.53, "c2": 9388.0, "b2": 229.6, "J2": 1.27,
+         "paper": {"c1": 8366.0, "c2": 9388.0, "b2": 229.6, "J1": 1.531, "J2": 1.271}},
+    ],
+    "improvement_pct": {"relative_to_J2": 20.0, "relative_to_J1": 16.0},
+    "elapsed_s": 0.5,
+}
+
+
+def test_fig9_plots_j_against_k2_in_kn_per_m():
+    figure = fig9_figure(TABLE)
+    assert [t.name for t in figure.data] == ["J1, S1 optimised", "J2, S2 optimised", "J1 at Tab. 2's c",
+                                             "J2 at Tab. 2's c, m_i"]
+    assert list(figure.data[0].x) == [50, 60]
+    assert list(figure.data[1].y) == [1.245, 1.27]
+    assert list(figure.data[3].y) == [1.246, 1.271]
+
+
+def test_fig10_has_an_s1_and_an_s2_curve_per_k2():
+    f_hz = np.linspace(0, 50, 5)
+    curves = [{"k2": k2, "f_hz": f_hz, "dmf1": f_hz + i, "dmf2": f_hz - i} for i, k2 in enumerate((50e3, 60e3))]
+    figure = fig10_figure(curves)
+    assert [t.name for t in figure.data] == ["S1, k₂ = 50 kN/m", "S2, k₂ = 50 kN/m", "S1, k₂ = 60 kN/m",
+                                             "S2, k₂ = 60 kN/m"]
+    assert list(figure.data[2].y) == list(f_hz + 1)
+    assert figure.data[0].line.dash == "dash" and figure.data[1].line.dash is None
+
+
+def test_sweep_figure_scales_stiffness_to_kn_per_m():
+    result = {"param": "k1", "values": [100e3, 200e3], "S1": [{"J": 1.5}, {"J": 1.6}],
+              "S2": [{"J": 1.2}, {"J": 1.3}]}
+    figure = sweep_figure(result)
+    assert list(figure.data[0].x) == [100, 200]
+    assert list(figure.data[1].y) == [1.2, 1.3]
+    assert "k₁" in figure.layout.xaxis.title.text
