@@ -861,11 +861,12 @@ def fit_recordings(recordings: Sequence[Recording]) -> FitResult:
         frequency: float | tuple[float, ...] = points[0].frequency
         _compare_with_paper(paper, values, warnings)
     elif len(recordings) == 1 and kins[0].method.startswith("savgol"):
-        paper = fit_paper(recordings[0])
+        sine, basis = _fit_sine(recordings[0].t, recordings[0].x)
+        paper = _paper_from_sines(recordings[0].force, sine, basis)
         frequency = paper.frequency
         warnings.append(
             f"the paper's method (Eq. 7-12) assumes one sinusoid; the fit of Eq. (7) has "
-            f"R2 = {fit_sine(recordings[0].t, recordings[0].x).r2:.3f}, so its m_i is only indicative"
+            f"R2 = {sine.r2:.3f}, so its m_i is only indicative"
         )
     else:
         frequency = tuple(p.frequency for p in points)
