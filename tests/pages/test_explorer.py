@@ -1,0 +1,197 @@
+"""The explorer's model and callbacks, called directly with their inputs."""
+
+import json
+import math
+
+import dash
+import pytest
+from plotly.io.json import to_json_plotly
+
+from core.defaults import PAPER_TABLE2, RANGES
+from core.errors import InerterLabError
+from core.optimize import optimize
+from core.quarter_car import s2_coefficients
+from core.response import band_peak
+from pages import _explorer_model as model
+from tests.pages.conftest import run_with_trigger
+
+
+def texts(values):
+    return [model.format_value(values[n]) for n in model.NAMES]
+
+
+def explorer():
+    from pages import explorer as page  # registered by app.py
+
+    return page
+
+
+# --------------------------------------------------------------------------- model
+
+
+@pytest.mark.parametrize("typed, words", [
+    ("", "is empty"), ("   ", "is empty"), (None, "is empty"), ("abc", "must be a number"),
+    ("nan", "finite"), ("inf", "finite"), ("-1", "greater than 0"), ("0", "greater than 0"),
+])
+def test_parse_value_names_the_problem_for_a_stiffness(typed, words):
+    with pytest.raises(InerterLabError, match=words) as info:
+        model.parse_value("k2", typed)
+    assert "k2" in str(info.value) and "N/m" in str(info.value)
+
+
+def test_damping_may_be_zero_but_not_negative_and_a_decimal_comma_is_read():
+    assert model.parse_value("c1", "0") == 0.0
+    assert model.parse_value("b", "214,2") == 214.2
+    with pytest.raises(InerterLabError, match="must not be negative"):
+        model.parse_value("c2", "-3")
+
+
+def test_band_edges_are_checked_as_a_pair():
+    values, errors = model.parse_values({**model.default_values(), "fmin": 60.0, "fmax": 50.0})
+    assert errors == ["fmin must be below fmax, got fmin=60.0 Hz, fmax=50.0 Hz"]
+
+
+@pytest.mark.parametrize("row", range(1, len(PAPER_TABLE2) + 1))
+def test_presets_are_the_printed_rows(row):
+    printed = PAPER_TABLE2[row - 1]
+    values = model.preset(row)
+    assert (values["k2"], values["c1"], values["c2"], values["b"]) == (
+        printed["k2"], printed["c1"], printed["c2"], printed["b2"])
+    assert (values["m1"], values["m2"], values["k1"], values["fmin"], values["fmax"]) == (30, 350, 230e3, 0, 50)
+
+
+def test_query_round_trip_reproduces_every_parameter():
+    values = {**model.preset(5), "m1": 42.5, "fmax": 33.3, "b": 0.0}
+    query = model.to_query(values)
+    parsed = dict(part.split("=") for part in query.lstrip("?").split("&"))
+    again, errors = model.from_query(parsed)
+    assert errors == []
+    assert again == pytest.approx(values)
+
+
+def test_a_bad_link_opens_with_defaults_and_says_why():
+    values, errors = model.from_query({"k2": "-4", "preset": "9"})
+    assert values == model.default_values()
+    assert any("preset" in e for e in errors) and any("k2" in e for e in errors)
+
+
+def test_preset_in_a_link_is_overridden_by_named_values():
+    values, errors = model.from_query({"preset": "2", "m2": "400"})
+    assert errors == [] and values == {**model.preset(2), "m2": 400.0}
+
+
+def test_explore_peaks_equal_the_exact_band_peak_and_the_improvements():
+    values = model.preset(1)
+    view = model.explore(values)
+    num, den = s2_coefficients(30, 350, 230e3, 50e3, 9019.0, 214.2)
+    assert view.peak2.J == band_peak(num, den, 0, 50).J
+    j1, j2 = view.peak1.J, view.peak2.J
+    assert view.improvement_pct == pytest.approx(100 * (j1 - j2) / j1)
+    assert view.improvement_vs_j2_pct == pytest.approx(100 * (j1 - j2) / j2)
+    # A dense grid never rises above the exact peak.
+    assert view.dmf1.max() <= j1 * (1 + 1e-12)
+
+
+def test_improvement_is_none_when_a_peak_is_infinite():
+    assert model.improvement(math.inf, 1.2, math.inf) is None
+
+
+def test_slider_ranges_come_from_core_defaults():
+    for spec in model.PARAMS:
+        key = {"c1": "c", "c2": "c"}.get(spec.name, spec.name)
+        assert (spec.minimum, spec.maximum, spec.step) == RANGES[key]
+
+
+def test_device_panel_uses_eq6_for_a_ring():
+    design = model.device_inertance("ring", 0.219, 0.029, 0.016)
+    assert design.inertance == pytest.approx(0.219 * 0.029**2 * (2 * math.pi / 0.016) ** 2, rel=1e-9)
+    disc = model.device_inertance("disc", 0.219, 0.029, 0.016)
+    assert disc.inertance == pytest.approx(design.inertance / 2, rel=1e-9)
+    with pytest.raises(InerterLabError, match="empty"):
+        model.device_inertance("ring", "", 0.029, 0.016)
+
+
+# --------------------------------------------------------------------------- callbacks
+
+
+def test_layout_takes_the_query_string():
+    page = explorer()
+    tree = to_json_plotly(page.layout(k2="61000", preset="2"))
+    assert '"value":"61000"' in tree
+    assert '"value":"9388"' in tree  # row 2's S2 damping
+
+
+def test_update_figure_returns_figure_numbers_query_and_store():
+    page = explorer()
+    values = model.preset(3)
+    out = page.update_figure(texts(values), "linear", "linear", {"other": 1})
+    figure, j1, j2, imp, imp_j2, query, alert, alert_open, invalid, store = out
+    view = model.explore(values)
+    assert j1 == f"{view.peak1.J:.4f}" and j2 == f"{view.peak2.J:.4f}"
+    assert imp == f"{view.improvement_pct:.2f} %"
+    assert query == model.to_query(values)
+    assert alert_open is False and not any(invalid)
+    assert store == {"other": 1, "explorer": values}
+    assert figure["layout"]["xaxis"]["type"] == "linear"
+
+
+def test_update_figure_keeps_the_last_figure_on_a_bad_value():
+    page = explorer()
+    bad = texts(model.default_values())
+    bad[model.NAMES.index("m2")] = "-350"
+    bad[model.NAMES.index("k1")] = ""
+    out = page.update_figure(bad, "linear", "log", None)
+    assert all(o is dash.no_update for o in out[:6])
+    messages = [div.children for div in out[6]]
+    assert any("m2" in m and "greater than 0" in m for m in messages)
+    assert any("k1" in m and "empty" in m for m in messages)
+    assert out[7] is True
+    assert [n for n, bad_one in zip(model.NAMES, out[8]) if bad_one] == ["m2", "k1"]
+    assert out[9] is dash.no_update
+
+
+def test_preset_callback_writes_the_printed_row():
+    page = explorer()
+    out = run_with_trigger("explorer-preset.value", page.set_parameters, 4, None, False, "ring",
+                           [0.219, 0.029, 0.016], texts(model.default_values()))
+    new_texts, status = out[0], out[1]
+    assert dict(zip(model.NAMES, new_texts))["b"] == "267.5"
+    assert status == "Tab. 2 row 4 as printed."
+    assert out[4] is None  # the dropdown resets so the row can be chosen again
+
+
+def test_optimise_callback_writes_the_optimum_of_both_layouts():
+    page = explorer()
+    values = {**model.default_values(), "k2": 70e3}
+    out = run_with_trigger("explorer-optimise.n_clicks", page.set_parameters, None, 1, False, "ring",
+                           [0.219, 0.029, 0.016], texts(values))
+    written = {n: float(t) for n, t in zip(model.NAMES, out[0])}
+    s1 = optimize("S1", 30, 350, 230e3, 70e3)
+    s2 = optimize("S2", 30, 350, 230e3, 70e3)
+    assert written["c1"] == pytest.approx(s1.c, rel=1e-5)
+    assert written["c2"] == pytest.approx(s2.c, rel=1e-5)
+    assert written["b"] == pytest.approx(s2.b, rel=1e-5)
+    assert written["k2"] == 70e3
+    assert "Optimised" in out[1]
+
+
+def test_optimise_with_a_bad_value_asks_to_fix_it():
+    page = explorer()
+    bad = texts(model.default_values())
+    bad[0] = "x"
+    out = run_with_trigger("explorer-optimise.n_clicks", page.set_parameters, None, 1, False, "ring",
+                           [0.219, 0.029, 0.016], bad)
+    assert out[0] is dash.no_update and "Fix" in out[1]
+
+
+def test_device_switch_writes_m_i_and_a_bad_device_value_is_named():
+    page = explorer()
+    prop = json.dumps({"param": "pitch", "type": "explorer-device-value"}, separators=(",", ":")) + ".value"
+    out = run_with_trigger(prop, page.set_parameters, None, None, True, "ring", [0.219, 0.029, 0.008],
+                           texts(model.default_values()))
+    expected = model.device_inertance("ring", 0.219, 0.029, 0.008).inertance
+    assert float(dict(zip(model.NAMES, out[0]))["b"]) == pytest.approx(expected, abs=1e-3)
+    out = run_with_trigger(prop, page.set_parameters, None, None, True, "ring", [0.219, 0.029, None],
+                           texts(model.default_values()))
+    assert out[0] is dash.no_update
+    assert "pitch" in out[2].children and "empty" in out[2].children
