@@ -73,6 +73,8 @@ def duo(dash_duo, inerterlab_app):
     """``dash_duo`` with the app started on a free port; the test opens pages with ``duo.open(path)``."""
     port = free_port()
     dash_duo.start_server(inerterlab_app, port=port)
+    # Tall enough that every control is above the fold: a person scrolls, a click here cannot.
+    dash_duo.driver.set_window_size(1400, 2600)
 
     def open_path(path: str) -> None:
         dash_duo.driver.get(f"{dash_duo.server_url}{path}")

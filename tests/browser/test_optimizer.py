@@ -1,0 +1,56 @@
+"""The optimiser page in Chromium: run Tab. 2 in the background and see the table and figures."""
+
+import time
+
+import pytest
+
+from core.defaults import PAPER_TABLE2
+
+pytestmark = pytest.mark.browser
+
+
+def trace_count(duo, graph_id):
+    return duo.driver.execute_script(
+        f"const gd = document.querySelector('#{graph_id} .js-plotly-plot');"
+        "return gd && gd._fullData ? gd._fullData.length : 0;"
+    )
+
+
+def test_run_table2_fills_the_table_and_figures(duo):
+    duo.open("/optimizer")
+    duo.wait_for_element("#optimizer-run", timeout=10)
+    # Before a run the table shows the paper's printed values.
+    assert "paper 9 019" in duo.find_element("#optimizer-table").text
+    duo.find_element("#optimizer-run").click()
+    duo.wait_for_contains_text("#optimizer-status", "Done", timeout=60)
+    duo.wait_for_contains_text("#optimizer-table", "%", timeout=10)
+    rows = duo.find_elements("#optimizer-table tbody tr")
+    assert len(rows) == len(PAPER_TABLE2)
+    assert "%" in rows[0].text and "paper 214.2" in rows[0].text
+    assert "(J1 − J2) / J1" in duo.find_element("#optimizer-summary").text
+    end = time.time() + 10
+    while time.time() < end and (trace_count(duo, "optimizer-fig9") < 4 or trace_count(duo, "optimizer-fig10") < 12):
+        time.sleep(0.2)
+    assert trace_count(duo, "optimizer-fig9") == 4
+    assert trace_count(duo, "optimizer-fig10") == 12
+    assert duo.find_element("#optimizer-csv-button").is_enabled()
+    assert duo.get_logs() == []
+
+
+def test_a_sweep_can_be_cancelled_and_run_again(duo):
+    duo.open("/optimizer")
+    duo.wait_for_element("#optimizer-sweep-run", timeout=10)
+    n_box = duo.find_element("#optimizer-sweep-n")
+    n_box.clear()
+    n_box.send_keys("60")
+    duo.find_element("#optimizer-sweep-run").click()
+    duo.wait_for_element("#optimizer-sweep-cancel:not([disabled])", timeout=20)
+    duo.find_element("#optimizer-sweep-cancel").click()
+    duo.wait_for_element("#optimizer-sweep-run:not([disabled])", timeout=20)
+    assert trace_count(duo, "optimizer-sweep-graph") == 0
+    n_box.clear()
+    n_box.send_keys("3")
+    duo.find_element("#optimizer-sweep-run").click()
+    duo.wait_for_contains_text("#optimizer-sweep-status", "Done: 3 points", timeout=60)
+    assert len(duo.find_elements("#optimizer-sweep-table tbody tr")) == 3
+    assert duo.get_logs() == []

@@ -1,0 +1,101 @@
+"""The optimiser page's helpers and callbacks, called directly."""
+
+import io
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from core.defaults import PAPER_TABLE2
+from core.errors import InerterLabError
+from core.optimize import optimize, sweep, table2
+from core.quarter_car import QuarterCar, dmf_closed_form
+from pages import _optimizer_model as model
+
+
+@pytest.fixture(scope="module")
+def table():
+    return table2().to_dict()
+
+
+def optimizer():
+    from pages import optimizer as page  # registered by app.py
+
+    return page
+
+
+def test_table2_frame_puts_the_printed_values_beside_ours(table):
+    frame = model.table2_frame(table)
+    assert list(frame["k2"]) == [r["k2"] for r in PAPER_TABLE2]
+    assert list(frame["paper_c1"]) == [r["c1"] for r in PAPER_TABLE2]
+    assert list(frame["paper_b2"]) == [r["b2"] for r in PAPER_TABLE2]
+    row = frame.iloc[0]
+    assert row.improvement_vs_J2 == pytest.approx(100 * (row.J1 - row.J2) / row.J2)
+    assert row.improvement_vs_J1 == pytest.approx(100 * (row.J1 - row.J2) / row.J1)
+    # The mean of the per-row improvements is the optimiser's average.
+    assert frame["improvement_vs_J2"].mean() == pytest.approx(table["improvement_pct"]["relative_to_J2"])
+    assert frame["improvement_vs_J1"].mean() == pytest.approx(table["improvement_pct"]["relative_to_J1"])
+
+
+def test_fig10_curves_are_eq17_and_eq20_at_the_optima(table):
+    curves = model.fig10_curves(table, n=50)
+    assert len(curves) == 6
+    r = table["rows"][2]
+    car = dict(m1=30, m2=350, k1=230e3, k2=r["k2"])
+    expected = dmf_closed_form("S2", QuarterCar(**car, c=r["c2"], b=r["b2"]), curves[2]["f_hz"])
+    assert curves[2]["dmf2"] == pytest.approx(expected, rel=1e-9)
+    assert curves[2]["f_hz"][[0, -1]].tolist() == [0.0, 50.0]
+
+
+def test_show_table2_fills_table_summary_and_both_figures(table):
+    page = optimizer()
+    table_div, summary, fig9, fig10, csv_disabled = page.show_table2(table)
+    assert len(fig9.data) == 4 and len(fig10.data) == 12
+    assert csv_disabled is False
+    text = str(summary)
+    assert f"{table['improvement_pct']['relative_to_J2']:.2f} %" in text
+    assert f"{table['improvement_pct']['relative_to_J1']:.2f} %" in text
+    assert "28.89" in text
+
+
+def test_table2_csv_has_units_and_six_rows(table):
+    page = optimizer()
+    sent = page.download_table2(1, table)
+    frame = pd.read_csv(io.StringIO(sent["content"]))
+    assert sent["filename"] == "inerterlab-table2.csv"
+    assert len(frame) == 6
+    assert "S2 m_i optimised [kg]" in frame.columns
+    assert frame["k2 [N/m]"].tolist() == [r["k2"] for r in PAPER_TABLE2]
+
+
+@pytest.mark.parametrize("args, words", [
+    (("k2", None, 1e5, 5), "empty"), (("k2", -1, 1e5, 5), "positive"), (("k2", 1e5, 1e5, 5), "equal"),
+    (("k2", 1e4, 1e5, 1), "2 to"), (("k2", 1e4, 1e5, 2.5), "2 to"), (("c", 1e4, 1e5, 5), "cannot sweep"),
+])
+def test_sweep_values_name_the_bad_field(args, words):
+    with pytest.raises(InerterLabError, match=words):
+        model.sweep_values(*args)
+
+
+def test_sweep_values_are_evenly_spaced():
+    assert model.sweep_values("m2", 200, 600, 5) == [200.0, 300.0, 400.0, 500.0, 600.0]
+
+
+def test_sweep_base_takes_the_explorer_vehicle():
+    page = optimizer()
+    base, fmin, fmax = page.sweep_base({"explorer": {"m1": 40.0, "m2": 300.0, "k1": 2e5, "k2": 6e4,
+                                                     "fmin": 1.0, "fmax": 20.0}})
+    assert base == {"m1": 40.0, "m2": 300.0, "k1": 2e5, "k2": 6e4} and (fmin, fmax) == (1.0, 20.0)
+    assert page.sweep_base(None) == ({"m1": 30.0, "m2": 350.0, "k1": 230e3, "k2": 50e3}, 0.0, 50.0)
+
+
+def test_sweep_frame_and_figure_match_the_optimiser():
+    page = optimizer()
+    result = sweep("k1", [150e3, 300e3]).to_dict()
+    frame = model.sweep_frame(result)
+    assert frame["J1 [-]"].tolist() == pytest.approx([optimize("S1", 30, 350, k1, 50e3).J for k1 in (150e3, 300e3)])
+    figure, table_component, disabled = page.show_sweep(result)
+    assert list(figure.data[0].x) == [150, 300] and disabled is False
+    csv = page.download_sweep(1, result)
+    assert csv["filename"] == "inerterlab-sweep-k1.csv"
+    assert np.allclose(pd.read_csv(io.StringIO(csv["content"]))["S2 m_i [kg]"], frame["S2 m_i [kg]"])
