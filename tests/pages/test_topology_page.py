@@ -1,0 +1,209 @@
+"""The topology page's callbacks called directly: edits, presets, uploads, removal, save, bad input."""
+
+import base64
+import json
+from contextvars import copy_context
+
+import dash
+import numpy as np
+import pytest
+from dash._callback_context import context_value
+from dash._utils import AttributeDict
+
+from app import app  # noqa: F401  (registers the pages)
+from core.errors import InerterLabError
+from core.network import Network
+from core.presets import load_preset, preset_ids
+from core.response import band_peak, evaluate
+from pages import topology as page
+from pages._topology_figures import PAPER_EQ1, PAPER_EQ13, matrix_table, network_figure, node_positions
+from core.topology import incidence
+
+
+def triggered(func, prop_id: str, value, *args):
+    """Call a callback as Dash would after ``prop_id`` changed to ``value``."""
+    def run():
+        context_value.set(AttributeDict(triggered_inputs=[{"prop_id": prop_id, "value": value}]))
+        return func(*args)
+    return copy_context().run(run)
+
+
+def columns(rows):
+    """The callbacks' per-field lists (names, elements, values, node a, node b, symbols)."""
+    return [[row[key] for row in rows] for key in page.KEYS]
+
+
+def upload_of(text: str) -> str:
+    return "data:application/json;base64," + base64.b64encode(text.encode()).decode()
+
+
+def rows_in(children) -> list[str]:
+    """Branch names of the rendered form rows."""
+    return [div.to_plotly_json()["props"]["data-branch"] for div in children[1:]]
+
+
+S2_ROWS = page.rows_from_network(load_preset("s2").network)
+
+
+# ------------------------------------------------------------------ helpers
+
+
+@pytest.mark.parametrize("preset_id", preset_ids())
+def test_rows_round_trip_every_preset(preset_id):
+    network = load_preset(preset_id).network
+    back = page.network_from_rows(page.rows_from_network(network), network.output)
+    assert back == network
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        ({"node_a": None}, "row 2 (B): a node number is missing"),
+        ({"node_a": 2.5}, "row 2 (B): node 2.5 is not an integer"),
+        ({"value": None}, "row 2 (B): the value is missing"),
+        ({"element": "mass"}, "must be 0"),
+        ({"value": -3.0}, "must be >= 0"),
+        ({"name": "A"}, "duplicate branch names ['A']"),
+    ],
+)
+def test_bad_rows_name_the_problem(edit, message):
+    rows = [dict(r) for r in S2_ROWS]
+    rows[1].update(edit)
+    with pytest.raises(InerterLabError) as info:
+        page.network_from_rows(rows, 3)
+    assert message in str(info.value)
+
+
+def test_new_branch_takes_the_next_free_letter():
+    assert page.new_branch(S2_ROWS)["name"] == "H"
+
+
+# ------------------------------------------------------------------ the live view
+
+
+def test_rebuild_shows_the_network_and_its_dmf():
+    data, graph, matrix, dmf, readout, alert, is_open = page.rebuild(3, *columns(S2_ROWS))
+    network = Network.from_dict(data)
+    assert network == load_preset("s2").network
+    assert not is_open and alert is None
+    # The builder's curve is |x2/x0| of the network, point by point (Eq. 20 via the network).
+    curve = dmf.data[-1]
+    num, den = network.transfer_polynomials()
+    np.testing.assert_allclose(curve.y, np.abs(evaluate(num, den, np.asarray(curve.x))), rtol=1e-12)
+    assert band_peak(num, den, 0, 50).J == pytest.approx(1.2451964930564, rel=1e-9)
+
+
+def test_adding_a_branch_changes_the_dmf():
+    children, *_ = triggered(page.restructure, f"{page.Ids.ADD}.n_clicks", 1,
+                             "s2", 1, [0] * 7, None, None, 3, *columns(S2_ROWS))
+    assert rows_in(children) == list("ABCDEFGH")
+    rows = [*S2_ROWS, page.new_branch(S2_ROWS)]
+    before = page.rebuild(3, *columns(S2_ROWS))[3].data[-1].y
+    after = page.rebuild(3, *columns(rows))[3].data[-1].y
+    assert np.max(np.abs(np.asarray(after) - np.asarray(before))) > 1e-3
+
+
+def test_a_bad_edit_keeps_the_last_good_view_and_says_why():
+    rows = [dict(r) for r in S2_ROWS]
+    rows[2]["node_a"] = 2  # the mass C between 2 and 3: not a mass any more
+    out = page.rebuild(3, *columns(rows))
+    assert all(item is dash.no_update for item in out[:5])
+    assert out[6] is True and "Showing the last valid network" in out[5] and "'C'" in out[5]
+
+
+def test_preset_choice_loads_its_rows():
+    children, output, _, is_open = triggered(page.restructure, f"{page.Ids.PRESET}.value", "series_inerter_damper",
+                                             "series_inerter_damper", 0, [0] * 7, None, None, 3, *columns(S2_ROWS))
+    assert rows_in(children) == list("ABCDEFG") and output == 3 and not is_open
+
+
+def test_remove_drops_that_row_only_on_a_real_click():
+    remove_id = json.dumps({"row": 6, "type": page.Ids.REMOVE}, separators=(",", ":"))
+    args = ("s2", 0, [0] * 7, None, None, 3, *columns(S2_ROWS))
+    untouched = triggered(page.restructure, f"{remove_id}.n_clicks", 0, *args)
+    assert all(item is dash.no_update for item in untouched)
+    children, *_ = triggered(page.restructure, f"{remove_id}.n_clicks", 1, *args)
+    assert rows_in(children) == list("ABCDEF")
+
+
+def test_upload_of_a_good_file_replaces_the_rows():
+    text = json.dumps(load_preset("spring_series_inerter_damper").to_dict())
+    children, output, alert, is_open = triggered(
+        page.restructure, f"{page.Ids.UPLOAD}.contents", upload_of(text),
+        "s2", 0, [0] * 7, upload_of(text), "strut.json", 3, *columns(S2_ROWS))
+    assert rows_in(children) == list("ABCDEFGH") and output == 3 and not is_open
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ('{"input": 1, "output": 3, "branches": [', "strut.json is not valid JSON"),
+        (json.dumps({"input": 1, "output": 3, "branches": [{"name": "F", "element": "dashpot", "nodes": [0, 1]}]}),
+         "unknown element 'dashpot'"),
+    ],
+)
+def test_upload_of_a_bad_file_alerts_and_loses_nothing(text, message):
+    children, output, alert, is_open = triggered(
+        page.restructure, f"{page.Ids.UPLOAD}.contents", upload_of(text),
+        "s2", 0, [0] * 7, upload_of(text), "strut.json", 3, *columns(S2_ROWS))
+    assert children is dash.no_update and output is dash.no_update
+    assert is_open is True and "Not loaded, nothing changed" in alert and message in alert
+
+
+def test_save_downloads_the_last_good_network():
+    data = page.rebuild(3, *columns(S2_ROWS))[0]
+    sent = page.save(1, data)
+    assert sent["filename"] == "network.json"
+    assert Network.from_dict(json.loads(sent["content"])) == load_preset("s2").network
+
+
+def test_value_box_is_disabled_for_the_source_only():
+    assert page.source_has_no_value("source") is True
+    assert page.source_has_no_value("damper") is False
+
+
+def test_layout_query_chooses_the_preset_and_ignores_unknown_ones():
+    assert page.layout(preset="series_inerter_damper") is not None
+    assert page.layout(preset="nope") is not None
+
+
+# ------------------------------------------------------------------ figures and matrices
+
+
+def marks(table) -> dict:
+    """{(node, branch): data-mark} of the highlighted cells of a matrix table."""
+    head, body = table.children[-2:]
+    names = [th.children[0] for th in head.children.children[1:]]
+    out = {}
+    for tr in body.children:
+        node = int(tr.children[0].children)
+        for name, td in zip(names, tr.children[1:]):
+            props = td.to_plotly_json()["props"]
+            if "data-mark" in props:
+                out[(node, name)] = props["data-mark"]
+    return out
+
+
+def test_s2_matrix_highlights_the_masses_in_row_0_and_not_the_inerter():
+    found = marks(matrix_table(incidence(load_preset("s2").network)))
+    assert found[(0, "C")] == found[(0, "D")] == "mass-ground"
+    assert found[(0, "G")] == "inerter-ground"
+    assert {k for k, v in found.items() if v == "inerter"} == {(1, "G"), (2, "G"), (3, "G")}
+
+
+@pytest.mark.parametrize("preset_id, printed", [("s1", PAPER_EQ1), ("s2", PAPER_EQ13)])
+def test_printed_matrices_are_the_computed_ones(preset_id, printed):
+    np.testing.assert_array_equal(incidence(load_preset(preset_id).network).matrix, printed)
+
+
+def test_graph_draws_masses_to_ground_and_the_inerter_between_free_nodes():
+    network = load_preset("s2").network
+    fig = network_figure(network)
+    pos = node_positions(network)
+    traces = {t.name: t for t in fig.data if t.name}
+    mass_x = [x for x in traces["mass"].x if x is not None]
+    mass_y = [y for y in traces["mass"].y if y is not None]
+    ends = set(zip(mass_x[::41] + mass_x[40::41], mass_y[::41] + mass_y[40::41]))
+    assert pos[0] in {(round(x, 9), round(y, 9)) for x, y in ends}
+    inerter = [(x, y) for x, y in zip(traces["inerter"].x, traces["inerter"].y) if x is not None]
+    assert {inerter[0], inerter[-1]} == {pos[2], pos[3]}
