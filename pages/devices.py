@@ -1,25 +1,417 @@
-"""/devices: placeholder until the Device designer page arrives (its owner replaces this module)."""
+"""/devices: the eight two-terminal masses of Tab. 1, from geometry to inertance, live.
+
+The inputs are built from the registry's parameter records (``core.devices.DEVICES``), so the page
+knows no device. Callbacks read their inputs, call ``core.devices.design`` and the builders of
+``pages._devices_view``, and return. ``?device=lever`` opens a device.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import dcc, html
+from dash import ALL, MATCH, Input, Output, State, callback, clientside_callback, ctx, dcc, html
 
-dash.register_page(__name__, path="/devices", name="Devices", order=3, title="InerterLab · Device designer")
+from core.devices import DEVICES, DeviceType, Param, design, device_type
+from core.errors import InerterLabError
+from pages import _devices_view as view
+from pages._components import graph
+from pages._ids import AppIds
+
+dash.register_page(__name__, path="/devices", name="Devices", order=3, title="InerterLab · Device designer",
+                   description="The eight two-terminal masses of Tab. 1, from geometry to inertance")
+
+#: The paper's prototype (Fig. 5): the device the page opens with.
+DEFAULT_DEVICE = "ballscrew"
 
 
-def layout(**_query) -> html.Div:
-    """What this page will hold."""
+class Ids(StrEnum):
+    """Component ids of this page (kept here while the page is its only user)."""
+
+    DEVICE = "devices-device"
+    RESET = "devices-reset"
+    SCHEMATIC = "devices-schematic"
+    CAPTION = "devices-caption"
+    GEOMETRY = "devices-geometry"
+    # Pattern-matching types: {"type": ROW, "param": "radius"}, likewise SLIDER, TEXT, CHOICE.
+    ROW = "devices-row"
+    SLIDER = "devices-slider"
+    TEXT = "devices-text"
+    CHOICE = "devices-choice"
+    LINEAR = "devices-linear"  # the velocity box of linear devices
+    ROTARY = "devices-rotary"  # the angular speed and conversion boxes of rotary ones
+    VELOCITY = "devices-velocity"
+    ANGULAR_VELOCITY = "devices-angular-velocity"
+    CONVERSION = "devices-conversion-pitch"
+    ALERT = "devices-alert"
+    RESULTS = "devices-results"
+    INERTANCE = "devices-inertance"
+    PAPER = "devices-paper"
+    USE = "devices-use"
+    USE_REASON = "devices-use-reason"
+    PROTOTYPE = "devices-prototype"
+    TYPED = "devices-typed"  # {device: {name: text or choice}}: what was typed, per device
+
+
+SHOWN, HIDDEN = {}, {"display": "none"}
+
+
+# --- layout pieces ------------------------------------------------------------------------------
+
+def _tile(kind: DeviceType) -> html.Div:
     return html.Div(
         [
-            html.H2("Device designer", className="h3"),
-            dbc.Alert(
-                [
-                    html.Strong("Coming soon. "),
-                    "Design a two-terminal mass from its parts: the eight combinations of Tab. 1 (lever, hydraulic, ball screw, rack and gear, and their rotary forms), geometry sliders with units, the resulting inertial mass m_i and its amplification over the gravitational mass, and the paper's 28.5 kg prototype (Fig. 5). Until then: python -m core device --help.",
-                ],
-                color="info",
-            ),
-            html.P(["The engine lives in ", html.Code("core/devices/"), ". Meanwhile try the ",
-                    dcc.Link("explorer", href="/explorer"), "."]),
+            html.Img(src=dash.get_asset_url(f"devices/{kind.id}.svg"), className="device-thumb",
+                     alt=f"schematic of Tab. 1 No. {kind.number}"),
+            html.Div(f"{kind.number} · {kind.transmission}", className="fw-semibold small lh-sm mt-1"),
+            html.Div(f"{kind.mass_core}, {kind.terminal_motion}", className="device-tile-sub lh-sm"),
         ]
     )
+
+
+def picker(device: str) -> dbc.RadioItems:
+    """The eight device types of Tab. 1 as tiles with their schematics."""
+    return dbc.RadioItems(
+        id=Ids.DEVICE, value=device,
+        options=[{"label": _tile(kind), "value": kind.id} for kind in DEVICES.values()],
+        class_name="device-picker", input_class_name="btn-check",
+        label_class_name="btn btn-outline-secondary device-tile", label_checked_class_name="active",
+    )
+
+
+def _mark(value: float) -> str:
+    return f"{value:g}"
+
+
+def _number_row(p: Param, text: object, shown: bool) -> html.Div:
+    lo, hi, step = p.slider
+    try:
+        at = min(max(float(text), lo), hi)
+    except (TypeError, ValueError):
+        at = min(max(float(p.default), lo), hi)  # a bad text keeps the slider at the default
+    return html.Div(
+        [
+            html.Label(f"{p.label} [{p.unit}]", title=p.help, className="small mb-0 fw-semibold"),
+            dbc.Row(
+                [
+                    dbc.Col(dcc.Slider(id={"type": Ids.SLIDER, "param": p.name}, min=lo, max=hi, step=step,
+                                       value=at, updatemode="drag", marks={lo: _mark(lo), hi: _mark(hi)}),
+                            xs=7, class_name="pt-2"),
+                    dbc.Col(dbc.InputGroup(
+                        [dbc.Input(id={"type": Ids.TEXT, "param": p.name}, value=str(text), type="text",
+                                   inputmode="decimal", size="sm", name=f"devices-text-{p.name}",
+                                   autocomplete="off"),
+                         dbc.InputGroupText(p.unit, class_name="small")],
+                        size="sm"), xs=5),
+                ],
+                class_name="g-2 align-items-center",
+            ),
+        ],
+        id={"type": Ids.ROW, "param": p.name}, className="mb-2 param-row", style=SHOWN if shown else HIDDEN,
+        **{"data-param": p.name},
+    )
+
+
+def _choice_row(p: Param, value: object) -> html.Div:
+    return html.Div(
+        [
+            html.Label(p.label, title=p.help, className="small mb-0 fw-semibold d-block"),
+            dbc.RadioItems(id={"type": Ids.CHOICE, "param": p.name}, value=value, inline=True,
+                           options=[{"label": view.CHOICE_LABELS.get(c, c), "value": c} for c in p.choices],
+                           class_name="small"),
+        ],
+        id={"type": Ids.ROW, "param": p.name}, className="mb-2", **{"data-param": p.name},
+    )
+
+
+def geometry(kind: DeviceType, typed: dict | None = None) -> list:
+    """One row a parameter of ``kind``: sliders with text boxes, choices as radio items.
+
+    ``typed`` holds what was typed before (text or choice by name); the rest take their defaults.
+    """
+    values = {p.name: view.format_value(p.default) if not p.is_choice else p.default for p in kind.params}
+    values.update(typed or {})
+    shown = view.visible(kind, values)
+    return [_choice_row(p, values[p.name]) if p.is_choice else _number_row(p, values[p.name], shown[p.name])
+            for p in kind.params]
+
+
+def _typed_box(box_id: str, label: str, value: float, unit: str, help_text: str) -> html.Div:
+    return html.Div(dbc.InputGroup(
+        [dbc.InputGroupText(label, class_name="small"),
+         dbc.Input(id=box_id, value=view.format_value(value), type="text", inputmode="decimal", size="sm",
+                   name=box_id, autocomplete="off"),
+         dbc.InputGroupText(unit, class_name="small")],
+        size="sm", class_name="mb-1",
+    ), title=help_text)
+
+
+def operating_point(rotary: bool) -> list:
+    """The relative velocity (mm/s, or rad/s and a conversion screw for rotary terminals)."""
+    return [
+        html.Div(
+            [_typed_box(Ids.VELOCITY, "Relative velocity v", view.VELOCITY_MM_S, "mm/s",
+                        "relative terminal velocity; the paper's rig ran at 123 mm/s")],
+            id=Ids.LINEAR, style=HIDDEN if rotary else SHOWN,
+        ),
+        html.Div(
+            [_typed_box(Ids.ANGULAR_VELOCITY, "Relative angular speed ω", view.ANGULAR_VELOCITY_RAD_S, "rad/s",
+                        "relative angular speed of the terminals (2π rad/s = 1 rev/s)"),
+             _typed_box(Ids.CONVERSION, "Conversion screw lead p", view.CONVERSION_PITCH, "m",
+                        "lead of a screw that turns this rotary device into a linear inerter"),
+             html.Div("A rotary device sits between body and wheel through such a screw: m_i = b_rot (2π/p)².",
+                      className="small text-muted")],
+            id=Ids.ROTARY, style=SHOWN if rotary else HIDDEN,
+        ),
+    ]
+
+
+def _caption(kind: DeviceType) -> list:
+    return [
+        html.Div(f"Tab. 1 No. {kind.number}: {kind.name}", className="fw-semibold"),
+        html.Div(f"{kind.motion_transformation} · {kind.transmission} · {kind.mass_core}",
+                 className="text-muted"),
+        html.Div(kind.description),
+        html.Div(html.Code(view.FORMULAS[kind.id]), className="mt-1"),
+    ]
+
+
+def _result(title: str, value: str, hint: str, value_id: str | None = None) -> dbc.Col:
+    extra = {"id": value_id} if value_id else {}
+    return dbc.Col(dbc.Card(dbc.CardBody(
+        [html.Div(title, className="small text-muted"),
+         html.Div(value, className="fs-5 fw-bold number", **extra),
+         html.Div(hint, className="small text-muted")],
+        class_name="py-2 px-3"), class_name="h-100"), sm=6, xl=4, class_name="mb-2")
+
+
+def results_panel(shown: view.DesignView) -> list:
+    """The numbers of one design, its S2 verdict and note, the lever's Eq. (3), the explorer button."""
+    link = shown.explorer
+    parts = [
+        dbc.Row(
+            [
+                _result("Inertance", shown.inertance, shown.inertance_hint, Ids.INERTANCE),
+                _result("Gravitational mass", shown.gravitational_mass, "of the moving parts"),
+                _result("Amplification b/m" if shown.s2_usable else "Equivalent radius",
+                        shown.amplification, shown.amplification_hint),
+                _result("Speed", shown.speed, shown.speed_hint),
+                _result("Kinetic energy", shown.kinetic_energy, shown.kinetic_energy_hint),
+            ],
+            class_name="g-2",
+        ),
+    ]
+    if shown.paper:
+        parts.append(dbc.Alert([html.Strong("The lever of Eq. (3). "), shown.paper], id=Ids.PAPER,
+                               color="warning", class_name="small py-2 mb-2"))
+    parts += [
+        dbc.Alert([html.Strong(shown.s2_title + ". "), shown.note],
+                  color="success" if shown.s2_usable else "secondary", class_name="small py-2 mb-2"),
+        html.Div(
+            [
+                dbc.Button("Use as m_i in the explorer", id=Ids.USE, href=link.href or "/explorer",
+                           disabled=link.href is None, color="primary", size="sm", class_name="me-2"),
+                html.Span(link.reason, id=Ids.USE_REASON, className="small text-muted"),
+            ],
+            className="d-flex align-items-center flex-wrap gap-1",
+        ),
+    ]
+    return parts
+
+
+def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
+    """The device designer; ``?device=<id>`` (an id of ``core.devices.DEVICES``) opens that device."""
+    problem = None
+    if device not in DEVICES:
+        problem = f"link: unknown device {device!r}; choose one of {', '.join(DEVICES)}. Showing the ball screw."
+        device = DEFAULT_DEVICE
+    kind = DEVICES[device]
+    return html.Div(
+        [
+            dcc.Store(id=Ids.TYPED, data={}),
+            html.H2("Device designer", className="h3"),
+            html.P(
+                "Pick one of the eight two-terminal masses of Tab. 1 and set its geometry: the inertance "
+                "follows from the kinetic energy of its moving parts, b = Σ mᵢ (vᵢ/v)² + Σ Jᵢ (ωᵢ/v)², "
+                "for every device alike.",
+                className="text-muted",
+            ),
+            dbc.Alert(problem, color="warning", is_open=problem is not None, dismissable=True,
+                      class_name="py-2 small"),
+            picker(device),
+            dbc.Row(
+                [
+                    dbc.Col(
+                        [
+                            dbc.Card(
+                                [
+                                    dbc.CardHeader(
+                                        [html.Span("Geometry (SI units)", className="small fw-semibold"),
+                                         dbc.Button("defaults", id=Ids.RESET, color="link", size="sm",
+                                                    class_name="p-0 float-end small",
+                                                    title="every value of this device back to its default")]),
+                                    dbc.CardBody(geometry(kind), id=Ids.GEOMETRY),
+                                ],
+                                class_name="mb-3",
+                            ),
+                            dbc.Card(
+                                [dbc.CardHeader("Operating point", class_name="small fw-semibold"),
+                                 dbc.CardBody(operating_point(kind.rotary))],
+                                class_name="mb-3",
+                            ),
+                        ],
+                        lg=4,
+                    ),
+                    dbc.Col(
+                        [
+                            dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small"),
+                            dbc.Row(
+                                [
+                                    dbc.Col(html.Figure(
+                                        [html.Img(id=Ids.SCHEMATIC, src=dash.get_asset_url(f"devices/{kind.id}.svg"),
+                                                  className="device-schematic", alt="schematic of the device"),
+                                         html.Figcaption(_caption(kind), id=Ids.CAPTION, className="small")],
+                                        className="mb-2"), md=5),
+                                    dbc.Col(html.Div(id=Ids.RESULTS), md=7),
+                                ],
+                                class_name="g-3 mb-3",
+                            ),
+                            dbc.Card(
+                                [
+                                    dbc.CardHeader("The prototype of Fig. 5b: which r and p?",
+                                                   class_name="small fw-semibold"),
+                                    dbc.CardBody(
+                                        [
+                                            html.P(
+                                                "The paper gives m_i = 28.5 kg from a 0.219 kg flywheel but neither "
+                                                "radius nor pitch. Eq. (6) fixes only their ratio: "
+                                                f"2πr/p = {view.prototype_ratio('ring'):.2f} for a thin ring, "
+                                                f"{view.prototype_ratio('disc'):.2f} for a solid disc. Every "
+                                                "point of a curve fits the prototype; the ball screw is marked.",
+                                                className="small mb-1",
+                                            ),
+                                            graph(Ids.PROTOTYPE, "inerterlab-prototype-r-p", height="300px"),
+                                        ]
+                                    ),
+                                ]
+                            ),
+                        ],
+                        lg=8,
+                    ),
+                ],
+                class_name="mt-3",
+            ),
+        ]
+    )
+
+
+# --- callbacks ----------------------------------------------------------------------------------
+
+# A parameter's slider and text box follow each other in the browser; a text that does not parse
+# leaves the slider where it is (the server names the problem).
+clientside_callback(
+    """
+    function (sliderValue, textValue) {
+        const noUpdate = window.dash_clientside.no_update;
+        const trigger = window.dash_clientside.callback_context.triggered_id;
+        if (trigger && trigger.type === "devices-slider") {
+            if (sliderValue === null || sliderValue === undefined) { return [noUpdate, noUpdate]; }
+            return [noUpdate, String(Number(sliderValue.toPrecision(6)))];
+        }
+        const text = textValue === null || textValue === undefined ? "" : String(textValue).trim();
+        const number = Number(text.replace(",", "."));
+        if (text === "" || !Number.isFinite(number)) { return [noUpdate, noUpdate]; }
+        return [number, noUpdate];
+    }
+    """,
+    Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
+    Output({"type": Ids.TEXT, "param": MATCH}, "value"),
+    Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
+    Input({"type": Ids.TEXT, "param": MATCH}, "value"),
+    prevent_initial_call=True,
+)
+
+
+@callback(
+    Output(Ids.GEOMETRY, "children"),
+    Output(Ids.SCHEMATIC, "src"),
+    Output(Ids.CAPTION, "children"),
+    Output(Ids.LINEAR, "style"),
+    Output(Ids.ROTARY, "style"),
+    Input(Ids.DEVICE, "value"),
+    Input(Ids.RESET, "n_clicks"),
+    State(Ids.TYPED, "data"),
+    prevent_initial_call=True,
+)
+def show_device(device, _reset, typed):
+    """A new device type (or the defaults button) rebuilds the geometry; what was typed comes back."""
+    kind = device_type(device)
+    before = None if ctx.triggered_id == Ids.RESET else (typed or {}).get(device)
+    return (geometry(kind, before), dash.get_asset_url(f"devices/{kind.id}.svg"), _caption(kind),
+            HIDDEN if kind.rotary else SHOWN, SHOWN if kind.rotary else HIDDEN)
+
+
+@callback(
+    Output({"type": Ids.ROW, "param": ALL}, "style"),
+    Input({"type": Ids.CHOICE, "param": ALL}, "value"),
+    State(Ids.DEVICE, "value"),
+    prevent_initial_call=True,
+)
+def show_applying(choices, device):
+    """Rows of parameters that do not apply under the choices are hidden (their text is kept)."""
+    kind = device_type(device)
+    shown = view.visible(kind, view.choice_values(kind, choices))
+    return [SHOWN if shown[p.name] else HIDDEN for p in kind.params]
+
+
+@callback(
+    Output(Ids.RESULTS, "children"),
+    Output(Ids.PROTOTYPE, "figure"),
+    Output(Ids.ALERT, "children"),
+    Output(Ids.ALERT, "is_open"),
+    Output({"type": Ids.TEXT, "param": ALL}, "invalid"),
+    Output(Ids.VELOCITY, "invalid"),
+    Output(Ids.ANGULAR_VELOCITY, "invalid"),
+    Output(Ids.CONVERSION, "invalid"),
+    Output(Ids.TYPED, "data"),
+    Input({"type": Ids.TEXT, "param": ALL}, "value"),
+    Input({"type": Ids.CHOICE, "param": ALL}, "value"),
+    Input(Ids.VELOCITY, "value"),
+    Input(Ids.ANGULAR_VELOCITY, "value"),
+    Input(Ids.CONVERSION, "value"),
+    State(Ids.DEVICE, "value"),
+    State(Ids.TYPED, "data"),
+    State(AppIds.STORE, "data"),
+)
+def update_design(texts, choices, velocity, angular_velocity, conversion, device, typed, store):
+    """Geometry to design: the results, the prototype figure, or the problems with the last results kept."""
+    kind = device_type(device)
+    numbers = view.number_params(kind)
+    if len(texts) != len(numbers):
+        raise dash.exceptions.PreventUpdate  # the geometry of another device is still on its way
+    chosen = view.choice_values(kind, choices)
+    typed = {**(typed or {}), device: {**{p.name: t for p, t in zip(numbers, texts)}, **chosen}}
+    params, problems = view.parse_geometry(kind, texts, chosen)
+    messages = list(problems.values())
+    velocity_bad = False
+    try:
+        speed = view.parse_velocity(kind, velocity, angular_velocity)
+    except InerterLabError as exc:
+        messages.append(str(exc))
+        velocity_bad = True
+    result = None
+    if not messages:
+        try:
+            result = design(device, params, velocity=speed)
+        except InerterLabError as exc:  # a combination of values, e.g. inner radius >= radius
+            messages.append(str(exc))
+    invalid = [p.name in problems for p in numbers]
+    flags = (velocity_bad and not kind.rotary, velocity_bad and kind.rotary)
+    if result is None:
+        nothing = dash.no_update
+        return (nothing, nothing, [html.Div(m) for m in messages], True, invalid, *flags, nothing, typed)
+    shown = view.design_view(result, conversion, (store or {}).get("explorer"))
+    conversion_bad = kind.rotary and shown.explorer.href is None
+    return (results_panel(shown), view.prototype_figure(result), None, False, invalid, *flags, conversion_bad,
+            typed)

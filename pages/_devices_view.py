@@ -1,0 +1,314 @@
+"""The device designer's pure helpers: typed text to parameters, a design to what the page shows.
+
+No callbacks and no Dash state here: ``pages/devices.py`` reads its inputs, calls
+``core.devices.design`` and hands the result to :func:`design_view`; the tests call these directly.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import plotly.graph_objects as go
+
+from core.defaults import DEFAULTS, DEVICE_PARAMS
+from core.devices import DeviceDesign, DeviceType, Param, prototype_pitch, prototype_ratio, rotary_to_linear
+from core.errors import InerterLabError
+from pages import _explorer_model as explorer_model
+from pages._figures import COLOR_S1, COLOR_S2, FONT, GRID
+
+#: The inertance each device type's parts add up to (docs/devices.md), for the schematic's caption.
+FORMULAS: Mapping[str, str] = {
+    "lever": "m_i = (b/a)² m + J_bar/a²",
+    "hydraulic": "m_i = ρ l A₁²/A₂",
+    "ballscrew": "m_i = J (2π/p)², Eq. (5); ring J = m r², Eq. (6)",
+    "rackpinion": "m_i = J n²/r_p² + J_pinion/r_p²",
+    "rotary_screw": "b_rot = m (p/2π)² + J_screw",
+    "rotary_gearrack": "b_rot = m r_g² + J_gear",
+    "rotary_gear": "b_rot = J n²",
+    "rotary_hydraulic": "b_rot = ρ l (D/2π)²/A + J_gears",
+}
+
+#: How the radio buttons of a choice parameter read.
+CHOICE_LABELS: Mapping[str, str] = {
+    "ring": "thin ring",
+    "disc": "solid disc",
+    "annulus": "annulus",
+    "mass": "its mass m",
+    "density": "thickness × density",
+}
+
+#: Linear devices take the relative velocity in mm/s (the paper's rig: 123 mm/s), rotary ones in rad/s.
+VELOCITY_MM_S: float = 1e3 * DEFAULTS["device.rig_velocity"]
+ANGULAR_VELOCITY_RAD_S: float = DEFAULTS["device.rig_angular_velocity"]
+#: Lead of the screw that turns a rotary device (Tab. 1 rows 5-8) into a linear inerter [m]:
+#: the ball screw's default, so a converted device is comparable with row 3.
+CONVERSION_PITCH: float = DEVICE_PARAMS["ballscrew.pitch"][0]
+
+#: Flywheel radii of the prototype figure [m].
+PROTOTYPE_RADII = (0.005, 0.06)
+
+
+def format_value(value: float) -> str:
+    """A number as a text box shows it: short, exact for the registry's defaults."""
+    return f"{value:.6g}"
+
+
+def format_quantity(value: float, unit: str, digits: int = 4) -> str:
+    """``value`` with ``digits`` significant digits and its unit; powers of ten for tiny or huge ones."""
+    if value == 0 or 1e-3 <= abs(value) < 1e6:
+        return f"{value:.{digits}g} {unit}".rstrip()
+    mantissa, exponent = f"{value:.{digits - 1}e}".split("e")
+    return f"{mantissa} × 10{_superscript(int(exponent))} {unit}".rstrip()
+
+
+def _superscript(n: int) -> str:
+    return str(n).translate(str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"))
+
+
+def number_params(kind: DeviceType) -> tuple[Param, ...]:
+    """The numeric parameters in display order (the order of the page's text boxes)."""
+    return tuple(p for p in kind.params if not p.is_choice)
+
+
+def choice_params(kind: DeviceType) -> tuple[Param, ...]:
+    """The choice parameters in display order (the order of the page's radio items)."""
+    return tuple(p for p in kind.params if p.is_choice)
+
+
+def choice_values(kind: DeviceType, values: Sequence[object]) -> dict[str, object]:
+    """The choices keyed by name, from the radio items' values in :func:`choice_params` order."""
+    return {p.name: v for p, v in zip(choice_params(kind), values)}
+
+
+def visible(kind: DeviceType, choices: Mapping[str, object]) -> dict[str, bool]:
+    """Whether each parameter's row is shown under ``choices`` (a hidden row keeps its text)."""
+    return {p.name: p.applies(choices) for p in kind.params}
+
+
+def parse_number(text: object, label: str, unit: str, positive: bool) -> float:
+    """A typed value as a float, or InerterLabError naming the box and what to type.
+
+    Parameters
+    ----------
+    text : str or float or None
+        What the user typed (or a slider's number).
+    label, unit : str
+        The box's label and unit, for the message.
+    positive : bool
+        True: the value must be > 0 (a dimension); False: >= 0 (an optional extra).
+    """
+    named = f"{label} [{unit}]"
+    if text is None or (isinstance(text, str) and not text.strip()):
+        raise InerterLabError(f"{named} is empty: type a number")
+    try:
+        value = float(str(text).strip().replace(",", "."))  # a decimal comma is a common slip
+    except ValueError:
+        raise InerterLabError(f"{named} must be a number, got {str(text)!r}") from None
+    if not math.isfinite(value):
+        raise InerterLabError(f"{named} must be a finite number, got {str(text)!r}")
+    if positive and value <= 0:
+        raise InerterLabError(f"{named} must be greater than 0, got {value:g}")
+    if value < 0:
+        raise InerterLabError(f"{named} must not be negative, got {value:g}")
+    return value
+
+
+def parse_geometry(
+    kind: DeviceType, texts: Sequence[object], choices: Mapping[str, object]
+) -> tuple[dict[str, object], dict[str, str]]:
+    """The design parameters from the text boxes and choices; and one message per bad box.
+
+    Parameters
+    ----------
+    kind : DeviceType
+        The device type.
+    texts : sequence
+        The text boxes' values in :func:`number_params` order.
+    choices : mapping
+        The choice parameters' values by name.
+
+    Returns
+    -------
+    params : dict
+        Choices and the numbers of the parameters that apply [SI units], for ``core.devices.design``.
+    problems : dict
+        Parameter name to message, for each applying box that does not hold a valid number.
+    """
+    params: dict[str, object] = dict(choices)
+    problems: dict[str, str] = {}
+    for p, text in zip(number_params(kind), texts):
+        if not p.applies(choices):
+            continue  # hidden: its text waits for the choice that brings it back
+        try:
+            params[p.name] = parse_number(text, p.label, p.unit, p.positive)
+        except InerterLabError as exc:
+            problems[p.name] = str(exc)
+    return params, problems
+
+
+def parse_velocity(kind: DeviceType, velocity_mm_s: object, angular_velocity: object) -> float:
+    """The relative velocity for ``core.devices.design``: [m/s] from mm/s, or [rad/s] for rotary ones."""
+    if kind.rotary:
+        return parse_number(angular_velocity, "Relative angular speed ω", "rad/s", positive=False)
+    return 1e-3 * parse_number(velocity_mm_s, "Relative velocity v", "mm/s", positive=False)
+
+
+@dataclass(frozen=True)
+class Explorer:
+    """What the "Use as m_i in the explorer" button does.
+
+    Attributes
+    ----------
+    inertance : float or None
+        The m_i it carries [kg]; None when the button is disabled.
+    href : str or None
+        ``/explorer?...&b=...``: the explorer's last parameters with this m_i.
+    reason : str
+        What the button carries, or why it is disabled.
+    """
+
+    inertance: float | None
+    href: str | None
+    reason: str
+
+
+def explorer_link(result: DeviceDesign, conversion_pitch: object,
+                  explorer_values: Mapping[str, float] | None = None) -> Explorer:
+    """The explorer link for ``result``: its inertance as the S2 m_i (the explorer's query ``b``).
+
+    Parameters
+    ----------
+    result : DeviceDesign
+        The current design.
+    conversion_pitch : str or float
+        Lead of the screw a rotary device is driven through [m] (:func:`core.devices.rotary_to_linear`).
+    explorer_values : mapping, optional
+        The explorer's last good parameters (the app store's ``"explorer"``); defaults otherwise.
+    """
+    if result.rotary:
+        try:
+            lead = parse_number(conversion_pitch, "Conversion screw lead p", "m", positive=True)
+        except InerterLabError as exc:
+            return Explorer(None, None, f"Rotary terminals need a conversion screw: {exc}.")
+        b = rotary_to_linear(result.inertance, lead)
+        reason = (f"Through a screw of lead {format_quantity(1e3 * lead, 'mm')}: "
+                  f"m_i = b_rot (2π/p)² = {format_quantity(b, 'kg')}.")
+    else:
+        b = result.inertance
+        reason = f"Carries m_i = {format_quantity(b, 'kg')} to the explorer's S2."
+    values = {**explorer_model.default_values(), **(explorer_values or {}), "b": float(explorer_model.format_value(b))}
+    return Explorer(b, "/explorer" + explorer_model.to_query(values), reason)
+
+
+@dataclass(frozen=True)
+class DesignView:
+    """Everything the results panel shows for one good design (strings ready for the page)."""
+
+    inertance: str
+    inertance_hint: str
+    gravitational_mass: str
+    amplification: str
+    amplification_hint: str
+    speed: str
+    speed_hint: str
+    kinetic_energy: str
+    kinetic_energy_hint: str
+    s2_usable: bool
+    s2_title: str
+    note: str
+    paper: str | None
+    explorer: Explorer
+
+
+def _velocity_text(result: DeviceDesign) -> str:
+    if result.rotary:
+        return f"at ω = {result.velocity:.4g} rad/s"
+    return f"at v = {1e3 * result.velocity:.4g} mm/s"
+
+
+def design_view(result: DeviceDesign, conversion_pitch: object = CONVERSION_PITCH,
+                explorer_values: Mapping[str, float] | None = None) -> DesignView:
+    """The results panel for ``result``: formatted numbers, the S2 verdict, the explorer link.
+
+    Parameters
+    ----------
+    result : DeviceDesign
+        From ``core.devices.design``.
+    conversion_pitch : str or float
+        Lead of a rotary device's conversion screw [m].
+    explorer_values : mapping, optional
+        The explorer's last good parameters.
+    """
+    unit = "kg·m²" if result.rotary else "kg"
+    at = _velocity_text(result)
+    if result.rotary:
+        amplification = format_quantity(result.equivalent_radius * 1e3, "mm")
+        amplification_hint = "b/m has units here: √(b/m), the radius of a ring of equal mass"
+    else:
+        amplification = f"{result.amplification:.4g} ×"
+        amplification_hint = "inertial over gravitational mass"
+    if result.flywheel_speed_rpm is not None:
+        speed, speed_hint = f"{result.flywheel_speed_rpm:.4g} rpm", f"flywheel {at}"
+    else:
+        speed, speed_hint = format_quantity(result.core_speed, "m/s"), f"mass core (no flywheel) {at}"
+    paper = None
+    if result.paper_inertance is not None:
+        paper = (f"Eq. (3)-(4) as printed, m_i = (b/a) m = {format_quantity(result.paper_inertance, 'kg')}; "
+                 f"the energy principle gives (b/a)² m = {format_quantity(result.inertance, 'kg')}.")
+    return DesignView(
+        inertance=format_quantity(result.inertance, unit),
+        inertance_hint="rotational inertance (rotary terminals)" if result.rotary else "inertial mass m_i",
+        gravitational_mass=format_quantity(result.gravitational_mass, "kg"),
+        amplification=amplification,
+        amplification_hint=amplification_hint,
+        speed=speed,
+        speed_hint=speed_hint,
+        kinetic_energy=format_quantity(result.kinetic_energy, "J"),
+        kinetic_energy_hint=f"½ b v² {at}",
+        s2_usable=result.usable_as_s2_inerter,
+        s2_title=("Usable as the S2 inerter" if result.usable_as_s2_inerter
+                  else "Not directly usable as the S2 inerter"),
+        note=result.note,
+        paper=paper,
+        explorer=explorer_link(result, conversion_pitch, explorer_values),
+    )
+
+
+def prototype_figure(current: DeviceDesign | None = None) -> go.Figure:
+    """The (r, p) of the paper's prototype: 28.5 kg from a 0.219 kg flywheel (Fig. 5b, Eq. (5)-(6)).
+
+    Parameters
+    ----------
+    current : DeviceDesign, optional
+        A ball-screw design to mark at its (r, p) with its m_i; None marks nothing.
+    """
+    radii = np.linspace(*PROTOTYPE_RADII, 60)
+    fig = go.Figure()
+    for shape, color, dash_style in (("ring", COLOR_S2, "solid"), ("disc", COLOR_S1, "dash")):
+        curve = prototype_pitch(radii, shape=shape)
+        ratio = prototype_ratio(shape)
+        fig.add_trace(go.Scatter(
+            x=1e3 * curve.radius, y=1e3 * curve.pitch, mode="lines", name=f"{shape}: 2πr/p = {ratio:.2f}",
+            line={"color": color, "dash": dash_style, "width": 2.5},
+            hovertemplate=f"{shape}: r = %{{x:.1f}} mm, p = %{{y:.2f}} mm<extra></extra>",
+        ))
+    if current is not None and current.device == "ballscrew":
+        params = dict(current.params)
+        fig.add_trace(go.Scatter(
+            x=[1e3 * params["radius"]], y=[1e3 * params["pitch"]], mode="markers+text",
+            name="this design", text=[f"m_i = {current.inertance:.3g} kg"], textposition="top center",
+            marker={"color": "#e74c3c", "size": 11, "symbol": "x"},
+            hovertemplate="this design: r = %{x:.1f} mm, p = %{y:.2f} mm<extra></extra>",
+        ))
+    axis = {"gridcolor": GRID, "zeroline": False, "showline": True, "linecolor": "#b0b7bf", "ticks": "outside"}
+    fig.update_layout(
+        font=FONT, template="plotly_white", margin={"l": 55, "r": 10, "t": 10, "b": 45},
+        xaxis={**axis, "title": {"text": "flywheel radius r [mm]"}, "range": [0, 1e3 * PROTOTYPE_RADII[1]]},
+        yaxis={**axis, "title": {"text": "screw pitch p [mm]"}, "rangemode": "tozero"},
+        legend={"x": 0.02, "y": 0.98, "bgcolor": "rgba(255,255,255,0.8)"},
+        uirevision="prototype",
+    )
+    return fig
