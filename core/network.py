@@ -208,7 +208,7 @@ class Network:
 
     def _floating_nodes(self, k_ff: np.ndarray) -> list[int]:
         """The free nodes that move in the null space of K_ff (what is left undetermined)."""
-        _, sv, vh = np.linalg.svd(k_ff)
+        *_, vh = np.linalg.svd(k_ff)
         null = np.abs(vh[-1])
         return [n for n, weight in zip(self.free_nodes, null) if weight > 1e-6 * null.max()]
 

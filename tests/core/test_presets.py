@@ -10,16 +10,7 @@ from core.presets import PRESET_DIR, Preset, load_preset, load_preset_file, pres
 from core.quarter_car import QuarterCar, network
 from core.response import evaluate
 from core.topology import incidence
-
-# The paper's matrices as printed, Eq. (1) and Eq. (13); rows nodes 0-3, columns A-F (G).
-EQ1 = [[0, 0, 1, 1, 0, 1],
-       [0, 0, 0, 0, 1, 1],
-       [1, 1, 0, 1, 1, 0],
-       [1, 1, 1, 0, 0, 0]]
-EQ13 = [[0, 0, 1, 1, 0, 1, 0],
-        [0, 0, 0, 0, 1, 1, 0],
-        [1, 1, 0, 1, 1, 0, 1],
-        [1, 1, 1, 0, 0, 0, 1]]
+from tests.core.test_topology import EQ1, EQ13  # the paper's Eq. (1) and (13) as printed
 
 # The struts, written down from their descriptions: rows nodes 0-4, columns A B C D E F G (H).
 STRUTS = {
