@@ -127,7 +127,8 @@ def fig9_figure(table: Mapping) -> go.Figure:
     fig.add_scatter(x=k2, y=[r["paper"]["J2"] for r in rows], name="J2 at Tab. 2's c, m_i", mode="markers",
                     marker={"color": COLOR_S2, "symbol": "x-thin-open", "size": 12, "line": {"width": 2}})
     fig.update_traces(hovertemplate="k2 %{x:.0f} kN/m<br>J %{y:.4f}")
-    return _layout(fig, "suspension stiffness k₂ [kN/m]", "J = max DMF over the band [-]")
+    return _layout(fig, "suspension stiffness k₂ [kN/m]", "J = max DMF over the band [-]",
+                   legend={"x": 0.01, "y": 0.99, "yanchor": "top", "bgcolor": "rgba(255,255,255,0.85)"})
 
 
 def fig10_figure(curves: Sequence[Mapping]) -> go.Figure:
