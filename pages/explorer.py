@@ -330,3 +330,13 @@ def _device_readout(shape: str, device_values: list) -> tuple[object, float | No
         ]),
         design.inertance,
     )
+
+
+@callback(
+    Output({"type": Ids.SLIDER, "param": "b"}, "disabled"),
+    Output({"type": Ids.TEXT, "param": "b"}, "disabled"),
+    Input(Ids.DEVICE_ON, "value"),
+)
+def lock_inertance(device_on):
+    """While m_i comes from the device, its slider and box follow the device and cannot be moved."""
+    return bool(device_on), bool(device_on)

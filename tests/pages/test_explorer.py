@@ -195,3 +195,9 @@ def test_device_switch_writes_m_i_and_a_bad_device_value_is_named():
                            texts(model.default_values()))
     assert out[0] is dash.no_update
     assert "pitch" in out[2].children and "empty" in out[2].children
+
+
+def test_m_i_is_locked_while_it_comes_from_the_device():
+    page = explorer()
+    assert page.lock_inertance(True) == (True, True)
+    assert page.lock_inertance(None) == (False, False)
