@@ -76,7 +76,7 @@ def picker(device: str) -> dbc.RadioItems:
         id=Ids.DEVICE, value=device,
         options=[{"label": _tile(kind), "value": kind.id} for kind in DEVICES.values()],
         class_name="device-picker", input_class_name="btn-check",
-        label_class_name="btn btn-outline-secondary device-tile", label_checked_class_name="active",
+        label_class_name="btn btn-outline-primary device-tile", label_checked_class_name="active",
     )
 
 
