@@ -35,12 +35,18 @@ def _style(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
     fig.update_xaxes(**axis)
     fig.update_yaxes(**axis)
     settings = {
-        "template": "plotly_white", "font": FONT, "margin": {"l": 60, "r": 15, "t": 36, "b": 50},
-        "legend": {"orientation": "h", "y": 1.02, "yanchor": "bottom", "x": 0, "font": {"size": 12}},
+        # The legend goes under the x axis: the toolbar keeps the top edge.
+        "template": "plotly_white", "font": FONT, "margin": {"l": 60, "r": 15, "t": 30, "b": 40},
+        "legend": {"orientation": "h", "y": -0.2, "yanchor": "top", "x": 0, "font": {"size": 12}},
         "xaxis_title": x_title, "yaxis_title": y_title, "hovermode": "closest",
     }
     fig.update_layout(**(settings | extra))
     return fig
+
+
+def _fitted_only(curves: FitCurves, values: np.ndarray) -> np.ndarray:
+    """``values`` with gaps where the sample did not enter the fit (stepped-sine transitions)."""
+    return np.where(curves.used, values, np.nan)
 
 
 def empty_figure(message: str) -> go.Figure:
@@ -62,7 +68,7 @@ def displacement_figure(curves: FitCurves, title: str = "") -> go.Figure:
     curves : FitCurves
         From :func:`core.fitting.fitted_curves` [s, m].
     title : str
-        Shown above the plot (the file name).
+        The legend's title (the file name).
     """
     t, t_title = _time_axis(curves.t)
     fig = go.Figure()
@@ -71,8 +77,7 @@ def displacement_figure(curves: FitCurves, title: str = "") -> go.Figure:
     fig.add_scatter(x=t, y=curves.x_fit * 1e3, name="fitted x₀(t), Eq. (7)", mode="lines",
                     line={"color": LEAST_SQUARES, "width": 2})
     fig.update_traces(hovertemplate="%{fullData.name}<br>t %{x:.4g}<br>x %{y:.5g} mm<extra></extra>")
-    return _style(fig, t_title, "displacement x [mm]", title={"text": title, "font": {"size": 13}, "x": 1,
-                                                                "xanchor": "right", "y": 0.99})
+    return _style(fig, t_title, "displacement x [mm]", legend_title_text=title)
 
 
 def force_figure(curves: FitCurves, title: str = "") -> go.Figure:
@@ -83,7 +88,7 @@ def force_figure(curves: FitCurves, title: str = "") -> go.Figure:
     curves : FitCurves
         From :func:`core.fitting.fitted_curves` [s, N].
     title : str
-        Shown above the plot (the file name).
+        The legend's title (the file name).
     """
     t, t_title = _time_axis(curves.t)
     fig = go.Figure()
@@ -91,11 +96,10 @@ def force_figure(curves: FitCurves, title: str = "") -> go.Figure:
     if curves.force_paper is not None:
         fig.add_scatter(x=t, y=curves.force_paper, name="paper: F₀(t) sinusoid, Eq. (12)", mode="lines",
                         line={"color": PAPER, "width": 2, "dash": "dash"})
-    fig.add_scatter(x=t, y=curves.force_model, name="least squares: b ẍ + c ẋ + f_c sgn ẋ + F₀", mode="lines",
+    fig.add_scatter(x=t, y=_fitted_only(curves, curves.force_model), name="least squares: b ẍ + c ẋ + f_c sgn ẋ + F₀", mode="lines",
                     line={"color": LEAST_SQUARES, "width": 2})
     fig.update_traces(hovertemplate="%{fullData.name}<br>t %{x:.4g}<br>F %{y:.5g} N<extra></extra>")
-    return _style(fig, t_title, "force F [N]", title={"text": title, "font": {"size": 13}, "x": 1,
-                                                       "xanchor": "right", "y": 0.99})
+    return _style(fig, t_title, "force F [N]", legend_title_text=title)
 
 
 def residual_figure(curves: FitCurves) -> go.Figure:
@@ -111,7 +115,7 @@ def residual_figure(curves: FitCurves) -> go.Figure:
     if curves.force_paper is not None:
         fig.add_scatter(x=t, y=curves.force - curves.force_paper, name="F − F₀(t) (paper, Eq. 12)",
                         mode="lines", line={"color": PAPER, "width": 1})
-    fig.add_scatter(x=t, y=curves.residual, name="F − least-squares model", mode="lines",
+    fig.add_scatter(x=t, y=_fitted_only(curves, curves.residual), name="F − least-squares model", mode="lines",
                     line={"color": LEAST_SQUARES, "width": 1.2})
     fig.update_traces(hovertemplate="%{fullData.name}<br>t %{x:.4g}<br>%{y:.4g} N<extra></extra>")
     return _style(fig, t_title, "force residual [N]")
@@ -170,7 +174,7 @@ def frequency_figure(result: FitResult) -> go.Figure:
     fig.add_hline(y=result.damping, line={"color": INERTER, "dash": "dot"}, row=1, col=2,
                   annotation_text=f"joint fit c = {result.damping:.4g}", annotation_position="bottom right")
     fig.update_traces(hovertemplate="%{x:.4g} Hz<br>%{y:.5g}<extra></extra>")
-    fig = _style(fig, "", "", showlegend=False)
+    fig = _style(fig, "", "", showlegend=False, margin={"l": 60, "r": 15, "t": 60, "b": 40})
     fig.update_xaxes(title_text="frequency f [Hz]")
     fig.update_annotations(font_size=12)
     return fig

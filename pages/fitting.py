@@ -399,7 +399,7 @@ def empty_view() -> FitView:
 # --------------------------------------------------------------------------------------------------
 
 
-def _upload_card() -> dbc.Card:
+def _upload_card(example: str) -> dbc.Card:
     return dbc.Card(
         [
             dbc.CardHeader("Recordings", class_name="small fw-semibold"),
@@ -420,7 +420,7 @@ def _upload_card() -> dbc.Card:
                     dbc.Label("Load an example", html_for=Ids.EXAMPLE, class_name="small fw-semibold mb-0"),
                     dbc.InputGroup(
                         [
-                            dbc.Select(id=Ids.EXAMPLE, value=DEFAULT_EXAMPLE, size="sm",
+                            dbc.Select(id=Ids.EXAMPLE, value=example, size="sm",
                                        options=[{"label": title, "value": name}
                                                 for name, (title, _) in EXAMPLES.items()]),
                             dbc.Button("Load", id=Ids.LOAD_EXAMPLE, color="primary", size="sm"),
@@ -469,7 +469,7 @@ def _picker_card() -> dbc.Card:
     )
 
 
-def _figure_block(title: str, graph_id: str, filename: str, height: str = "330px") -> html.Div:
+def _figure_block(title: str, graph_id: str, filename: str, height: str = "390px") -> html.Div:
     return html.Div([html.H3(title, className="h6 mb-0 mt-2"), graph(graph_id, filename, height=height)])
 
 
@@ -509,7 +509,7 @@ def layout(example: str | None = None, **_query) -> html.Div:
             ),
             dbc.Row(
                 [
-                    dbc.Col([_upload_card(), _picker_card()], lg=4),
+                    dbc.Col([_upload_card(example if example in EXAMPLES else DEFAULT_EXAMPLE), _picker_card()], lg=4),
                     dbc.Col(
                         [
                             dbc.Alert(id=Ids.SIZE_ALERT, color="danger", is_open=False, dismissable=True,

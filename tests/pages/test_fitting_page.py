@@ -1,0 +1,409 @@
+"""The fitting page's callbacks and figure builders, called directly with the shipped example files.
+
+Numbers are checked against ``core.fitting`` run on the same file, and against the parameters that
+generated the files (scripts/make_examples.py, examples/README.md).
+"""
+
+import json
+import math
+from pathlib import Path
+
+import dash
+import numpy as np
+import pytest
+
+from core.fitting import dynamic_mass_curve, fit_recording, fit_recordings, fitted_curves, results_csv
+from core.recording import read_recording
+from pages import _fitting_figures as figures
+from tests.pages.conftest import run_with_trigger
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def page():
+    from pages import fitting  # registered by app.py
+
+    return fitting
+
+
+def text_of(component) -> str:
+    """All text inside a Dash component tree."""
+    if component is None:
+        return ""
+    if isinstance(component, (str, int, float)):
+        return str(component)
+    if isinstance(component, (list, tuple)):
+        return "".join(text_of(c) for c in component)
+    return text_of(getattr(component, "children", None))
+
+
+class Session:
+    """The page's stores, moved along by calling its callbacks as the browser would."""
+
+    def __init__(self):
+        p = page()
+        self.p = p
+        self.files, self.meta, self.settings, self.result = {}, p.empty_meta(), {}, {}
+        self.current, self.included = None, []
+        self.cols, self.units = [None] * 3, [None] * 3
+        self.alert = None
+        self.fit_out = None
+
+    def upload(self, named_contents: list[tuple[str, str]]):
+        p = self.p
+        names = [n for n, _ in named_contents]
+        out = run_with_trigger(f"{p.Ids.UPLOAD}.contents", p.load_files, [c for _, c in named_contents], None,
+                               None, names, None, self.files, self.meta)
+        return self._loaded(out)
+
+    def upload_examples(self, *names):
+        return self.upload([(n, self.p.example_data_url(n)) for n in names])
+
+    def load_example(self, name):
+        p = self.p
+        out = run_with_trigger(f"{p.Ids.LOAD_EXAMPLE}.n_clicks", p.load_files, None, 1, None, None, name,
+                               self.files, self.meta)
+        return self._loaded(out)
+
+    def _loaded(self, out):
+        files, meta, alert, is_open, color, contents = out
+        self.alert = (alert, is_open, color)
+        assert contents is None
+        if files is not dash.no_update:
+            self.files, self.meta = files, meta
+            self.sync(f"{self.p.Ids.META}.data")
+        return out
+
+    def sync(self, prop_id):
+        p = self.p
+        out = run_with_trigger(prop_id, p.sync_pickers, self.meta, self.current, self.cols, self.units,
+                               self.included, self.settings)
+        _, current, _, include_value, _, cols, units, settings, _ = out
+        self.current, self.cols, self.units, self.settings = current, cols, units, settings
+        if include_value is not dash.no_update:
+            self.included = include_value
+        self.preview = out[8]
+        return self.fit()
+
+    def pick(self, kind, role, value):
+        """The user chooses ``value`` in the column (``kind="col"``) or unit picker of ``role``."""
+        p = self.p
+        i = p.ROLES.index(role)
+        (self.cols if kind == "col" else self.units)[i] = value
+        type_id = p.Ids.COL if kind == "col" else p.Ids.UNIT
+        return self.sync(json.dumps({"role": role, "type": type_id}, separators=(",", ":")) + ".value")
+
+    def tick(self, names):
+        self.included = list(names)
+        return self.fit()
+
+    def fit(self):
+        p = self.p
+        out = run_with_trigger(f"{p.Ids.SETTINGS}.data", p.run_fit, self.settings, self.included, self.current,
+                               self.files, self.result)
+        self.fit_out = out
+        if out[12] is not dash.no_update:
+            self.result = out[12]
+        return out
+
+    @property
+    def json(self) -> dict:
+        return json.loads(self.result["json"])
+
+
+def core_fit(*names):
+    return fit_recordings([read_recording(EXAMPLES / n) for n in names])
+
+
+# --------------------------------------------------------------------------- both methods on the examples
+
+
+def test_paper_signals_give_34_12_kg_by_the_ratio_and_8_4_kg_plus_3_3_kN_s_per_m_by_least_squares():
+    s = Session()
+    s.upload_examples("paper_eq9_eq12.csv")
+    expected = core_fit("paper_eq9_eq12.csv")
+    got = s.json
+    assert got["paper_method"]["inertance_kg"] == pytest.approx(expected.paper.inertance, rel=1e-12)
+    assert got["paper_method"]["inertance_kg"] == pytest.approx(34.12, abs=0.005)  # the paper's printed m_i
+    assert got["inertance_kg"] == pytest.approx(8.357, abs=5e-4)
+    assert got["damping_Ns_per_m"] == pytest.approx(3305, abs=1)
+    assert got["stiffness_N_per_m"] is None
+    alert, is_open, finding, paper_card, lsq_card = s.fit_out[:5]
+    assert is_open is False
+    shown = text_of(finding)
+    assert "counted damping as inertance" in shown and "34.12 kg" in shown and "8.357 kg" in shown
+    assert "3.31 kN·s/m" in shown and "75.8°" in shown
+    paper_text = text_of(paper_card)
+    # n1..n4 in the paper's own units (mm, rad/ms), Δ labelled as mean absolute errors.
+    for printed in ("0.9152 mm", "0.0999 rad/ms", "-5.5103 rad", "14.3425 mm", "Δ₁ mean absolute error",
+                    "Δ₂ mean absolute error", "calls them mean square errors"):
+        assert printed in paper_text
+    assert "not identifiable at one frequency" in text_of(lsq_card)
+    assert s.result["csv"] == results_csv(expected)
+
+
+def test_realistic_rig_file_gives_back_its_generating_parameters():
+    s = Session()
+    s.load_example("rig_realistic.csv")
+    got, expected = s.json, core_fit("rig_realistic.csv")
+    assert got["inertance_kg"] == pytest.approx(expected.inertance, rel=1e-12)
+    # b = 28.5 kg, c = 1200 N*s/m, f_c = 35 N generated the file (force column in kN, semicolons).
+    assert got["inertance_kg"] == pytest.approx(28.5, rel=0.01)
+    assert got["damping_Ns_per_m"] == pytest.approx(1200, rel=0.01)
+    assert got["friction_N"] == pytest.approx(35, rel=0.02)
+    assert s.units == ["ms", "mm", "kN"]
+    assert "dropped 2 of 2000 rows" in text_of(s.fit_out[5])
+
+
+def test_stepped_sine_gives_b_of_f_c_of_f_and_the_stiffness():
+    s = Session()
+    s.upload_examples("stepped_sine.tsv")
+    got, expected = s.json, core_fit("stepped_sine.tsv")
+    assert got["stiffness_N_per_m"] == pytest.approx(expected.stiffness, rel=1e-12)
+    assert got["stiffness_N_per_m"] == pytest.approx(20e3, rel=0.01)  # k = 20 kN/m generated it
+    assert got["inertance_kg"] == pytest.approx(30, rel=0.01)
+    fig_freq, fig_dynamic = s.fit_out[10], s.fit_out[11]
+    b_trace, c_trace = fig_freq.data
+    assert np.allclose(b_trace.x, [2, 3, 5, 8, 12], rtol=0.02)
+    assert np.allclose(b_trace.y, [p.inertance for p in expected.frequencies])
+    measured = next(t for t in fig_dynamic.data if t.name.startswith("measured |F|"))
+    assert np.allclose(measured.y, [p.dynamic_mass for p in expected.frequencies])
+    assert "Several frequencies" in text_of(s.fit_out[2])
+
+
+def _recording_csv(b, c, k, freq, v_amp=0.1, fs=1000.0, cycles=6):
+    """A noiseless sinusoidal rig recording of F = b xdd + c xd + k x at ``freq`` [Hz] (t s, x mm, F N)."""
+    w = 2 * math.pi * freq
+    t = np.arange(0, cycles / freq, 1 / fs)
+    x = v_amp / w * np.sin(w * t)
+    force = b * -w**2 * x + c * v_amp * np.cos(w * t) + k * x
+    rows = "\n".join(f"{ti:.6f},{xi * 1e3:.9f},{fi:.9f}" for ti, xi, fi in zip(t, x, force))
+    return ("time [s],displacement [mm],force [N]\n" + rows + "\n").encode()
+
+
+def test_several_files_at_two_frequencies_separate_the_stiffness_from_the_inertance():
+    s = Session()
+    p = s.p
+    s.upload([("f3.csv", p.data_url(_recording_csv(20.0, 500.0, 5000.0, 3.0))),
+              ("f9.csv", p.data_url(_recording_csv(20.0, 500.0, 5000.0, 9.0)))])
+    assert s.included == ["f3.csv", "f9.csv"]
+    got = s.json
+    assert got["inertance_kg"] == pytest.approx(20.0, rel=1e-4)
+    assert got["damping_Ns_per_m"] == pytest.approx(500.0, rel=1e-4)
+    assert got["stiffness_N_per_m"] == pytest.approx(5000.0, rel=1e-4)
+    assert len(got["frequencies"]) == 2
+
+
+# --------------------------------------------------------------------------- pickers
+
+
+def test_a_unit_picked_by_hand_refits_at_once():
+    s = Session()
+    s.upload_examples("paper_eq9_eq12.csv")
+    b_newton = s.json["inertance_kg"]
+    s.pick("unit", "force", "kN")
+    assert s.settings["paper_eq9_eq12.csv"]["force"] == {"col": "F [N]", "unit": "kN"}
+    assert s.json["inertance_kg"] == pytest.approx(1e3 * b_newton, rel=1e-9)
+    assert s.json["paper_method"]["inertance_kg"] == pytest.approx(1e3 * 34.1249, rel=1e-4)
+
+
+def test_a_file_without_recognisable_names_is_loaded_and_fitted_once_its_columns_are_picked():
+    s = Session()
+    raw = (EXAMPLES / "paper_eq9_eq12.csv").read_bytes().replace(b"t [ms],x [mm],F [N]", b"ch1,ch2,ch3")
+    s.upload([("unnamed.csv", s.p.data_url(raw))])
+    alert, is_open, color = s.alert
+    assert is_open and color == "warning"
+    assert "unnamed.csv" in text_of(alert) and "no time column" in text_of(alert)
+    assert "the Time column picker" in text_of(alert)  # the page's words, not the CLI's --time-col
+    assert s.included == [] and s.current == "unnamed.csv"
+    for role, col, unit in (("time", "ch1", "ms"), ("displacement", "ch2", "mm"), ("force", "ch3", "N")):
+        s.pick("col", role, col)
+        s.pick("unit", role, unit)
+    s.tick(["unnamed.csv"])
+    assert s.fit_out[1] is False
+    assert s.json["paper_method"]["inertance_kg"] == pytest.approx(core_fit("paper_eq9_eq12.csv").paper.inertance,
+                                                                   rel=1e-12)
+
+
+def test_the_preview_marks_the_columns_in_use():
+    s = Session()
+    s.load_example("rig_realistic.csv")
+    shown = text_of(s.preview)
+    assert "Sample" in shown and "Temp [degC]" in shown and "delimiter semicolon" in shown
+    assert "Force F" in shown and "0.186268" in shown
+
+
+# --------------------------------------------------------------------------- bad files keep the page
+
+
+@pytest.mark.parametrize("raw, words", [
+    (b"", "the file is empty"),
+    (b"t [ms],x [mm],F [N]\n", "header but no data rows"),
+    (bytes(range(256)) * 8, "not text"),
+])
+def test_a_broken_file_is_named_in_an_alert_and_the_previous_files_and_results_stay(raw, words):
+    s = Session()
+    s.upload_examples("paper_eq9_eq12.csv")
+    before_files, before_meta, before_result = dict(s.files), dict(s.meta), dict(s.result)
+    out = s.upload([("broken.csv", s.p.data_url(raw))])
+    files, meta, alert, is_open, color, _ = out
+    assert is_open and color == "danger"
+    assert "broken.csv" in text_of(alert) and words in text_of(alert)
+    assert "Still loaded: paper_eq9_eq12.csv" in text_of(alert)
+    assert set(files) == set(before_files) and meta["included"] == before_meta["included"]
+    assert s.result == before_result  # the refit after the upload gives the same result
+    assert s.json["paper_method"]["inertance_kg"] == pytest.approx(34.12, abs=0.005)
+
+
+def test_an_oversized_upload_is_refused_by_name(monkeypatch):
+    p = page()
+    assert p.MAX_BYTES == 50_000_000
+    s = Session()
+    s.upload_examples("paper_eq9_eq12.csv")
+    monkeypatch.setattr(p, "MAX_BYTES", 10_000)  # the paper file is 39 kB; the check is the same
+    out = s.upload_examples("paper_eq9_eq12_noisy.csv")
+    assert out[3] is True and "above the limit" in text_of(out[2]) and "paper_eq9_eq12_noisy.csv" in text_of(out[2])
+    assert list(s.files) == ["paper_eq9_eq12.csv"]
+
+
+def test_a_file_the_browser_refused_for_size_is_named_with_its_size():
+    p = page()
+    children, is_open = p.show_rejected({"files": [{"name": "huge.csv", "size": 61_234_567}], "at": 1})
+    assert is_open is True
+    assert "huge.csv is 61.2 MB, above the limit of 50.0 MB" in text_of(children)
+    assert p.show_rejected(None) == (dash.no_update, dash.no_update)
+
+
+def test_a_column_choice_that_cannot_be_fitted_keeps_the_last_good_results():
+    s = Session()
+    s.upload_examples("paper_eq9_eq12.csv")
+    good = dict(s.result)
+    out = s.pick("col", "time", "x [mm]")
+    assert out[1] is True and "the same column was chosen for two roles" in text_of(out[0])
+    out = s.pick("col", "displacement", "t [ms]")  # time and displacement swapped
+    assert out[1] is True and "time is not increasing" in text_of(out[0])
+    assert "still those of paper_eq9_eq12.csv" in text_of(out[0])
+    assert all(o is dash.no_update for o in out[2:])
+    assert s.result == good
+
+
+def test_remove_all_files_empties_the_page():
+    s = Session()
+    s.upload_examples("paper_eq9_eq12.csv")
+    out = run_with_trigger(f"{s.p.Ids.CLEAR}.n_clicks", s.p.load_files, None, None, 1, None, None, s.files, s.meta)
+    assert out[0] == {} and out[1]["order"] == []
+
+
+# --------------------------------------------------------------------------- downloads and layout
+
+
+def test_downloads_carry_both_methods_as_csv_and_json():
+    s = Session()
+    s.upload_examples("paper_eq9_eq12.csv")
+    expected = core_fit("paper_eq9_eq12.csv")
+    csv = s.p.download_csv(1, s.result)
+    assert csv["filename"] == "inerterlab-fit-paper_eq9_eq12.csv"
+    assert csv["content"] == results_csv(expected)
+    assert "paper_eq7_12,delta1_mean_abs_error" in csv["content"]
+    doc = json.loads(s.p.download_json(1, s.result)["content"])
+    assert doc["paper_method"]["inertance_kg"] == pytest.approx(expected.paper.inertance, rel=1e-12)
+    assert doc["ci95"]["damping"][0] < doc["damping_Ns_per_m"] < doc["ci95"]["damping"][1]
+    assert s.p.download_csv(1, {}) is dash.no_update
+
+
+def _find(component, component_id):
+    if getattr(component, "id", None) == component_id:
+        return component
+    children = getattr(component, "children", None)
+    for child in children if isinstance(children, (list, tuple)) else [children]:
+        if child is not None and not isinstance(child, (str, int, float)):
+            found = _find(child, component_id)
+            if found is not None:
+                return found
+    return None
+
+
+def test_layout_has_a_multiple_upload_limited_to_50_mb_and_loads_an_example_from_the_query():
+    p = page()
+    upload = _find(p.layout(), p.Ids.UPLOAD)
+    assert upload.multiple is True and upload.max_size == 50_000_000
+    files = _find(p.layout(example="stepped_sine.tsv"), p.Ids.FILES).data
+    assert list(files) == ["stepped_sine.tsv"]
+    assert _find(p.layout(example="nonsense.csv"), p.Ids.FILES).data == {}
+
+
+def test_every_example_is_described_with_its_generating_parameters():
+    p = page()
+    assert set(p.EXAMPLES) == {f.name for f in EXAMPLES.iterdir() if f.suffix in {".csv", ".tsv"}}
+    assert "b = 28.5 kg" in p.describe_example("rig_realistic.csv")[1]
+    assert "k = 20 kN/m" in p.describe_example("stepped_sine.tsv")[1]
+
+
+# --------------------------------------------------------------------------- figure builders
+
+
+@pytest.fixture(scope="module")
+def paper_fit():
+    rec = read_recording(EXAMPLES / "paper_eq9_eq12.csv")
+    result = fit_recording(rec)
+    return rec, result, fitted_curves(rec, result)
+
+
+def test_displacement_figure_is_fig_7a_in_ms_and_mm(paper_fit):
+    rec, _, curves = paper_fit
+    fig = figures.displacement_figure(curves, "paper_eq9_eq12.csv")
+    measured, fitted = fig.data
+    assert np.allclose(measured.x, rec.t * 1e3) and np.allclose(measured.y, rec.x * 1e3)
+    # Eq. (9) in mm at t in ms, printed by the paper.
+    t_ms = np.asarray(fitted.x)
+    assert np.allclose(fitted.y, 0.9152 * np.sin(0.0999 * t_ms - 5.5103) + 14.3425, atol=1e-3)
+    assert fig.layout.xaxis.title.text == "time t [ms]" and fig.layout.legend.title.text == "paper_eq9_eq12.csv"
+
+
+def test_force_figure_is_fig_7b_with_both_models(paper_fit):
+    _, _, curves = paper_fit
+    fig = figures.force_figure(curves)
+    names = [t.name for t in fig.data]
+    assert names[0] == "measured F" and "Eq. (12)" in names[1] and names[2].startswith("least squares")
+    t_ms = np.asarray(fig.data[1].x)
+    assert np.allclose(fig.data[1].y, -311.6868 * np.sin(0.0999 * t_ms - 0.5505), atol=0.05)
+    assert np.allclose(fig.data[2].y, curves.force, atol=1e-3)  # the model is exact on Eq. (12)
+
+
+def test_loop_figure_draws_the_inerter_line_with_b_and_the_ratio_line_with_m_i(paper_fit):
+    _, result, curves = paper_fit
+    fig = figures.loop_figure(curves, result)
+    inerter = next(t for t in fig.data if t.name.startswith("ideal inerter"))
+    ratio = next(t for t in fig.data if t.name.startswith("paper's ratio"))
+    slope = lambda tr: (tr.y[1] - tr.y[0]) / (tr.x[1] - tr.x[0])  # noqa: E731
+    assert slope(inerter) == pytest.approx(result.inertance) and slope(ratio) == pytest.approx(34.1249, abs=1e-3)
+    assert max(np.abs(fig.data[0].x)) == pytest.approx(0.9152e-3 * 99.9**2, rel=1e-3)  # |xdd| = n1 n2^2
+
+
+def test_residual_figure_leaves_gaps_where_the_fit_did_not_use_the_samples():
+    rec = read_recording(EXAMPLES / "stepped_sine.tsv")
+    result = fit_recording(rec)
+    curves = fitted_curves(rec, result)
+    assert not curves.used.all()
+    fig = figures.residual_figure(curves)
+    (trace,) = fig.data  # several frequencies: no Eq. (12) sinusoid
+    y = np.asarray(trace.y, dtype=float)
+    assert np.isnan(y[~curves.used]).all() and np.allclose(y[curves.used], curves.residual[curves.used])
+
+
+def test_dynamic_mass_figure_puts_the_paper_ratio_on_the_model_curve(paper_fit):
+    _, result, _ = paper_fit
+    curve = dynamic_mass_curve(result)
+    fig = figures.dynamic_mass_figure(curve)
+    model, ideal, measured, in_phase = fig.data
+    assert measured.y[0] == pytest.approx(34.1249, abs=1e-3) and in_phase.y[0] == pytest.approx(8.357, abs=1e-3)
+    assert np.allclose(ideal.y, result.inertance)
+    # |b - j c/w| at the measured frequency is the ratio itself.
+    w = 2 * math.pi * measured.x[0]
+    assert abs(result.inertance - 1j * result.damping / w) == pytest.approx(measured.y[0], rel=1e-6)
+    assert fig.layout.xaxis.type == "log"
+
+
+def test_empty_figure_carries_its_message():
+    fig = figures.empty_figure("nothing yet")
+    assert fig.layout.annotations[0].text == "nothing yet" and len(fig.data) == 0
