@@ -254,13 +254,17 @@ def design_view(result: DeviceDesign, conversion_pitch: object = CONVERSION_PITC
         speed, speed_hint = f"{result.flywheel_speed_rpm:.4g} rpm", f"flywheel {at}"
     else:
         speed, speed_hint = format_quantity(result.core_speed, "m/s"), f"mass core (no flywheel) {at}"
-    paper = None
+    paper, note = None, result.note
     if result.paper_inertance is not None:
-        paper = (f"Eq. (3)-(4) as printed, m_i = (b/a) m = {format_quantity(result.paper_inertance, 'kg')}; "
-                 f"the energy principle gives (b/a)² m = {format_quantity(result.inertance, 'kg')}.")
+        # The core's note ends with the lever's explanation; it goes beside the two values instead.
+        note, _, why = result.note.partition(" The paper's")
+        paper = (f"Eq. (3) gives (b/a) m = {format_quantity(result.paper_inertance, 'kg')}, the energy principle "
+                 f"(b/a)² m = {format_quantity(result.inertance, 'kg')} (a, b: the lever arms). The paper's{why}")
     return DesignView(
         inertance=format_quantity(result.inertance, unit),
-        inertance_hint="rotational inertance (rotary terminals)" if result.rotary else "inertial mass m_i",
+        inertance_hint=("rotational inertance (rotary terminals)" if result.rotary
+                        else f"m_i; Eq. (3) prints {format_quantity(result.paper_inertance, 'kg')}" if paper
+                        else "inertial mass m_i"),
         gravitational_mass=format_quantity(result.gravitational_mass, "kg"),
         amplification=amplification,
         amplification_hint=amplification_hint,
@@ -271,7 +275,7 @@ def design_view(result: DeviceDesign, conversion_pitch: object = CONVERSION_PITC
         s2_usable=result.usable_as_s2_inerter,
         s2_title=("Usable as the S2 inerter" if result.usable_as_s2_inerter
                   else "Not directly usable as the S2 inerter"),
-        note=result.note,
+        note=note,
         paper=paper,
         explorer=explorer_link(result, conversion_pitch, explorer_values),
     )

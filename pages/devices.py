@@ -173,7 +173,7 @@ def _caption(kind: DeviceType) -> list:
         html.Div(f"{kind.motion_transformation} · {kind.transmission} · {kind.mass_core}",
                  className="text-muted"),
         html.Div(kind.description),
-        html.Div(html.Code(view.FORMULAS[kind.id]), className="mt-1"),
+        html.Div(html.Code(view.FORMULAS[kind.id], className="text-body"), className="mt-1"),
     ]
 
 

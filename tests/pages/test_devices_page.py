@@ -106,7 +106,11 @@ def test_lever_shows_eq_3_beside_the_energy_principle():
     assert shown_inertance(out) == "18 kg"  # (b/a)^2 m = 9 * 2
     paper = text_of(find(out["results"], Ids.PAPER))
     assert "(b/a) m = 6 kg" in paper and "(b/a)² m = 18 kg" in paper
-    assert "agree only for b = a" in text_of(out["results"])
+    assert "Eq. (3) prints 6 kg" in text_of(out["results"][0])  # beside the physical value
+    # The explanation sits beside the two values, once.
+    assert "agree only for b = a" in paper
+    assert text_of(out["results"]).count("agree only for b = a") == 1
+    assert "Usable as the S2 inerter" in text_of(out["results"])
 
 
 def test_no_lever_comparison_for_other_devices():
