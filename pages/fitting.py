@@ -224,10 +224,10 @@ def add_files(files: dict | None, meta: dict | None, uploads: list[tuple[str, st
             html.Li([html.Strong(name), f" is loaded but not fitted: {problems[name]}. Choose its columns "
                      "and units below, then tick it under 'Fit together'."]) for name in fixable
         ], className="mb-1"))
-    if (refused or fixable) and files:
-        kept = [n for n in order if n not in {u[0] for u in uploads}]
-        if kept:
-            messages.append(html.Div(f"Still loaded: {', '.join(kept)}.", className="small"))
+    if (refused or fixable) and good:
+        messages.append(html.Div(f"Loaded and fitted: {', '.join(good)}.", className="small"))
+    elif refused and order:
+        messages.append(html.Div(f"Still loaded: {', '.join(order)}.", className="small"))
     return Added(files, meta, messages, "danger" if refused else "warning")
 
 
