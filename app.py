@@ -6,7 +6,9 @@ turns on debug). WSGI servers take ``app:server``.
 
 from __future__ import annotations
 
+import importlib
 import os
+import pkgutil
 
 import dash
 import dash_bootstrap_components as dbc
@@ -40,16 +42,36 @@ def navbar() -> dbc.Navbar:
     )
 
 
+def register_pages() -> None:
+    """Import every page module of pages/ (no leading ``_``) as ``pages.<name>``.
+
+    Dash's own discovery executes page files without putting them in ``sys.modules``, which breaks
+    dataclasses under ``from __future__ import annotations`` and pickling for background callbacks;
+    a normal import does neither, and ``from pages import explorer`` then is the registered module.
+    """
+    import pages
+
+    for info in sorted(pkgutil.iter_modules(pages.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"pages.{info.name}")
+        entry = dash.page_registry.get(module.__name__)
+        if entry is not None and not entry["supplied_layout"]:
+            entry["layout"] = module.layout
+
+
 def create_app() -> Dash:
     """The app with every page of pages/ registered."""
     dash_app = Dash(
         __name__,
         use_pages=True,
+        pages_folder="",  # pages are imported by register_pages(), below
         # Bootstrap (Flatly) is served from assets/ so the app needs no CDN.
         background_callback_manager=make_background_manager(),
         title="InerterLab",
         update_title=None,
     )
+    register_pages()
     dash_app.layout = html.Div(
         [
             navbar(),
