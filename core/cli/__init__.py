@@ -15,14 +15,21 @@ from collections.abc import Sequence
 from core.cli._output import emit
 from core.errors import InerterLabError
 
-#: Modules of ``core.cli`` that register commands, in the order ``--help`` lists them.
-COMMAND_MODULES = (
-    "core.cli.response",
-    "core.cli.optimize",
-    "core.cli.device",
-    "core.cli.fit",
-    "core.cli.network",
-)
+#: Each command and the module of ``core.cli`` that registers it, in the order ``--help`` lists them.
+#: Only the module of the command asked for is imported: the fitting stack (pandas, scipy.signal)
+#: costs a second of start-up that ``dmf`` does not need.
+COMMANDS = {
+    "dmf": "core.cli.response",
+    "peak": "core.cli.response",
+    "topology": "core.cli.response",
+    "optimize": "core.cli.optimize",
+    "table2": "core.cli.optimize",
+    "device": "core.cli.device",
+    "fit": "core.cli.fit",
+    "optimize-network": "core.cli.network",
+    "presets": "core.cli.network",
+}
+COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 
 
 class _Parser(argparse.ArgumentParser):
@@ -33,11 +40,12 @@ class _Parser(argparse.ArgumentParser):
         raise InerterLabError(f"{message} (see 'python -m core {command} --help')".replace("  ", " "))
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The full argument parser of ``python -m core``."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser of ``python -m core``: every command, or only ``command``'s module."""
     parser = _Parser(prog="python -m core", description="InerterLab engine: two-terminal masses.")
     subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for name in COMMAND_MODULES:
+    modules = (COMMANDS[command],) if command in COMMANDS else COMMAND_MODULES
+    for name in modules:
         importlib.import_module(name).register(subparsers)
     return parser
 
@@ -45,7 +53,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one command; return the process exit status (0 ok, 2 bad input)."""
     try:
-        args = build_parser().parse_args(argv)
+        argv = list(sys.argv[1:] if argv is None else argv)
+        args = build_parser(argv[0] if argv else None).parse_args(argv)
         payload = args.func(args)
     except InerterLabError as exc:
         print(f"error: {exc}", file=sys.stderr)
