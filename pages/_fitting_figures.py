@@ -189,7 +189,7 @@ def dynamic_mass_figure(curve: DynamicMassCurve) -> go.Figure:
         From :func:`core.fitting.dynamic_mass_curve` [Hz, kg].
     """
     fig = go.Figure()
-    fig.add_scatter(x=curve.frequency, y=curve.dynamic_mass_model, name="model |b − k/ω² − j c/ω|",
+    fig.add_scatter(x=curve.frequency, y=curve.dynamic_mass_model, name="model |b − k/ω² − j c/ω| (friction left out)",
                     mode="lines", line={"color": LEAST_SQUARES, "width": 2})
     fig.add_scatter(x=curve.frequency, y=np.full(curve.frequency.shape, curve.ideal_inerter),
                     name=f"ideal inerter b = {curve.ideal_inerter:.4g} kg", mode="lines",
