@@ -316,8 +316,8 @@ def lsq_card(result) -> dbc.Card:
         _row("friction f_c", _num(result.friction, 3, "N"), _interval(result, "friction", 3)),
         _row("stiffness k", stiffness, k_hint),
         _row("force offset F₀", ", ".join(_num(v, 4) for v in result.force_offset) + " N", "one per file"),
-        _row("R²", _num(result.r2, 6), f"residual RMS {_num(result.residual_rms, 3, 'N')}"),
-        _row("phase of F against ẍ", "–" if phase is None else _num(math.degrees(phase), 3, "°"),
+        _row("R²", f"{result.r2:.6f}", f"residual RMS {_num(result.residual_rms, 3, 'N')}"),
+        _row("phase of F against ẍ", "–" if phase is None else f"{math.degrees(phase):.1f}°",
              "0° inerter, −90° damper"),
     ]
     note = html.P(f"{result.n_samples} samples; intervals assume white residuals (Student's t).",
