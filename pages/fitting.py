@@ -21,7 +21,7 @@ from core.cli._output import dumps
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
 from core.fitting import dynamic_mass_curve, fit_recordings, fitted_curves, results_csv
-from core.recording import ROLES, UNITS, bytes_from_data_url, preview_table, read_recording, split_unit, unit_factor
+from core.recording import ROLES, bytes_from_data_url, preview_table, read_recording, split_unit, unit_factor
 from pages import _fitting_figures as figures
 from pages._components import graph
 

@@ -138,7 +138,7 @@ def test_paper_signals_give_34_12_kg_by_the_ratio_and_8_4_kg_plus_3_3_kN_s_per_m
     for printed in ("0.9152 mm", "0.0999 rad/ms", "-5.5103 rad", "14.3425 mm", "Δ₁ mean absolute error",
                     "Δ₂ mean absolute error", "calls them mean square errors"):
         assert printed in paper_text
-    assert "not identifiable at one frequency" in text_of(lsq_card)
+    assert "not identifiable at one frequency" in text_of(lsq_card) and "-75.8°" in text_of(lsq_card)
     assert s.result["csv"] == results_csv(expected)
 
 
