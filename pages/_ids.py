@@ -41,6 +41,7 @@ class ExplorerIds(StrEnum):
     # Pattern-matching type {"type": DEVICE_VALUE, "param": "mass"}.
     DEVICE_VALUE = "explorer-device-value"
     DEVICE_READOUT = "explorer-device-readout"
+    PAPER_NOTE = "explorer-paper-note"
 
 
 class OptimizerIds(StrEnum):

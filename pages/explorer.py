@@ -196,7 +196,7 @@ def layout(**query) -> html.Div:
                                     "spring force k₁(x₁ − x₀), and that is what InerterLab computes. The peaks "
                                     "here are exact (roots of the stationary polynomial), not read off the grid.",
                                 ],
-                                color="light", class_name="small", id="explorer-paper-note",
+                                color="light", class_name="small", id=Ids.PAPER_NOTE,
                             ),
                         ],
                         lg=8,

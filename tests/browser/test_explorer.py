@@ -48,7 +48,6 @@ def test_keying_a_slider_moves_text_figure_and_numbers(duo):
     thumb.click()
     for _ in range(10):
         thumb.send_keys(Keys.ARROW_RIGHT)
-    duo.wait_for_text_to_equal("#explorer-j1", duo.find_element("#explorer-j1").text)
     wait_until(lambda: duo.find_element(TEXT.format("k2")).get_attribute("value") != "50000")
     k2 = float(duo.find_element(TEXT.format("k2")).get_attribute("value"))
     assert k2 > 50000
