@@ -25,7 +25,7 @@ def _picture(src: str, caption: str) -> html.Figure:
     return html.Figure(
         [html.Img(src=dash.get_asset_url(src), className="figure-svg", alt=caption),
          html.Figcaption(caption, className="figure-caption small")],
-        className="figure text-center mb-0",
+        className="figure d-block text-center mb-0",
     )
 
 
@@ -91,9 +91,9 @@ def layout(**_query) -> html.Div:
                         html.H3("The benefit at a glance", className="h6"),
                         dcc.Graph(id=Ids.GRAPH, config=graph_config("inerterlab-benefit"),
                                   style={"height": "300px"}),
-                        dbc.Label("Tab. 2 row (k₂)", class_name="small mb-0"),
+                        dbc.Label("k₂ of Tab. 2 [kN/m]", class_name="small mb-0"),
                         dcc.Slider(id=Ids.K2, min=1, max=len(PAPER_TABLE2), step=1, value=1,
-                                   marks={n: f"{row['k2'] / 1e3:.0f} kN/m" for n, row in enumerate(PAPER_TABLE2, 1)},
+                                   marks={n: f"{row['k2'] / 1e3:.0f}" for n, row in enumerate(PAPER_TABLE2, 1)},
                                    allow_direct_input=False),
                         html.P(id=Ids.READOUT, className="small mt-2 mb-0"),
                     ])), md=6, class_name="mb-3"),
