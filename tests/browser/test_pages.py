@@ -29,3 +29,15 @@ def test_navbar_links_every_page(duo):
     duo.find_element("#app-navbar a.nav-link[href='/optimizer']").click()
     duo.wait_for_contains_text("#_pages_content", "Tab. 2", timeout=10)
     assert duo.get_logs() == []
+
+
+def test_home_slider_walks_through_tab2(duo):
+    from selenium.webdriver.common.keys import Keys
+
+    duo.open("/")
+    duo.wait_for_contains_text("#home-readout", "k₂ = 50 kN/m", timeout=10)
+    thumb = duo.find_element("#home-k2-slider [role=slider]")
+    thumb.click()
+    thumb.send_keys(Keys.END)
+    duo.wait_for_contains_text("#home-readout", "k₂ = 100 kN/m", timeout=10)
+    assert duo.get_logs() == []
