@@ -18,7 +18,7 @@ def dom_id(component_id: dict) -> str:
 
 
 def _mark(value: float, unit: str) -> str:
-    if unit == "N/m" or unit == "N·s/m":
+    if value and unit in ("N/m", "N·s/m"):
         return f"{value / 1e3:g}k"
     return f"{value:g}"
 
