@@ -144,7 +144,8 @@ def layout(**_query) -> html.Div:
                 "(J, Eq. 21). The paper's printed values are shown under ours.",
                 className="text-muted",
             ),
-            dcc.Store(id=Ids.RESULT),
+            # Session storage: a finished run is still there after a visit to another page.
+            dcc.Store(id=Ids.RESULT, storage_type="session"),
             dbc.Card(
                 [
                     dbc.CardHeader("Tab. 2: optimised parameters of S1 and S2", class_name="fw-semibold"),
@@ -201,10 +202,11 @@ def run_table2(set_progress, _clicks):
     Output(Ids.FIG10, "figure"),
     Output(Ids.CSV, "disabled"),
     Input(Ids.RESULT, "data"),
-    prevent_initial_call=True,
 )
 def show_table2(table):
-    """Table, both improvements, Fig. 9 and Fig. 10 from a finished run."""
+    """Table, both improvements, Fig. 9 and Fig. 10 from a finished run (or the kept one)."""
+    if not table:
+        return dash.no_update, dash.no_update, dash.no_update, dash.no_update, True
     return (table2_table(table), summary(table), fig9_figure(table),
             fig10_figure(model.fig10_curves(table)), False)
 

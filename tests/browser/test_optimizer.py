@@ -34,6 +34,11 @@ def test_run_table2_fills_the_table_and_figures(duo):
     assert trace_count(duo, "optimizer-fig9") == 4
     assert trace_count(duo, "optimizer-fig10") == 12
     assert duo.find_element("#optimizer-csv-button").is_enabled()
+    # The run is kept for the session: away to the explorer and back, the table is still there.
+    duo.find_element("#app-navbar a.nav-link[href='/explorer']").click()
+    duo.wait_for_element("#explorer-graph", timeout=10)
+    duo.find_element("#app-navbar a.nav-link[href='/optimizer']").click()
+    duo.wait_for_contains_text("#optimizer-table", "%", timeout=10)
     assert duo.get_logs() == []
 
 

@@ -2,6 +2,7 @@
 
 import io
 
+import dash
 import numpy as np
 import pandas as pd
 import pytest
@@ -56,6 +57,12 @@ def test_show_table2_fills_table_summary_and_both_figures(table):
     assert f"{table['improvement_pct']['relative_to_J2']:.2f} %" in text
     assert f"{table['improvement_pct']['relative_to_J1']:.2f} %" in text
     assert "28.89" in text
+
+
+def test_show_table2_without_a_run_keeps_the_paper_table():
+    page = optimizer()
+    out = page.show_table2(None)
+    assert all(o is dash.no_update for o in out[:4]) and out[4] is True
 
 
 def test_table2_csv_has_units_and_six_rows(table):
