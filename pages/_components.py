@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 import dash_bootstrap_components as dbc
-from dash import Input, Output, clientside_callback, dcc, html
+from dash import MATCH, Input, Output, clientside_callback, dcc, html
 
 from pages._explorer_model import ParamSpec, format_value
 from pages._figures import graph_config
@@ -64,16 +64,26 @@ def param_row(spec: ParamSpec, value: float, disabled: bool = False) -> html.Div
     )
 
 
+#: Pattern-matching type of the SVG buttons: {"type": SVG_BUTTON, "graph": <graph id>, "filename": ...}.
+SVG_BUTTON = "svg-download"
+
+# One clientside callback for every SVG button, registered once at import (a callback registered
+# inside a layout function would be registered again on every page load).
+clientside_callback(
+    """function(n) {
+        const id = window.dash_clientside.callback_context.triggered_id;
+        return window.dash_clientside.inerterlab.downloadSvg(n, id.graph, id.filename);
+    }""",
+    Output({"type": SVG_BUTTON, "graph": MATCH, "filename": MATCH}, "title"),
+    Input({"type": SVG_BUTTON, "graph": MATCH, "filename": MATCH}, "n_clicks"),
+    prevent_initial_call=True,
+)
+
+
 def svg_button(graph_id: str, filename: str) -> dbc.Button:
     """A button that saves the figure in ``graph_id`` as ``<filename>.svg`` (in the browser)."""
-    button_id = f"{graph_id}-svg"
-    clientside_callback(
-        f"function(n) {{ return window.dash_clientside.inerterlab.downloadSvg(n, '{graph_id}', '{filename}'); }}",
-        Output(button_id, "title"),
-        Input(button_id, "n_clicks"),
-        prevent_initial_call=True,
-    )
-    return dbc.Button("SVG", id=button_id, size="sm", color="link", class_name="p-0 ms-2",
+    return dbc.Button("SVG", id={"type": SVG_BUTTON, "graph": graph_id, "filename": filename}, size="sm",
+                      color="link", class_name="p-0 ms-2",
                       title="download this figure as SVG (the camera in the toolbar saves PNG)")
 
 

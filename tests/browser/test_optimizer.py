@@ -1,6 +1,7 @@
 """The optimiser page in Chromium: run Tab. 2 in the background and see the table and figures."""
 
 import time
+from pathlib import Path
 
 import pytest
 
@@ -58,4 +59,29 @@ def test_a_sweep_can_be_cancelled_and_run_again(duo):
     duo.find_element("#optimizer-sweep-run").click()
     duo.wait_for_contains_text("#optimizer-sweep-status", "Done: 3 points", timeout=60)
     assert len(duo.find_elements("#optimizer-sweep-table tbody tr")) == 3
+    assert duo.get_logs() == []
+
+
+def wait_for_file(folder, name, timeout=20):
+    path = Path(folder) / name
+    end = time.time() + timeout
+    while time.time() < end:
+        if path.exists() and path.stat().st_size > 0:
+            return path
+        time.sleep(0.2)
+    raise AssertionError(f"{name} was not downloaded into {folder}: {sorted(p.name for p in Path(folder).iterdir())}")
+
+
+def test_tab2_downloads_as_csv_and_fig9_as_svg(duo):
+    duo.open("/optimizer")
+    duo.wait_for_element("#optimizer-run", timeout=10)
+    duo.find_element("#optimizer-run").click()
+    duo.wait_for_contains_text("#optimizer-table", "%", timeout=60)
+    duo.find_element("#optimizer-csv-button").click()
+    csv = wait_for_file(duo.download_path, "inerterlab-table2.csv")
+    lines = csv.read_text().splitlines()
+    assert lines[0].startswith("row,k2 [N/m],") and len(lines) == 1 + len(PAPER_TABLE2)
+    duo.find_element("""button[id*='"graph":"optimizer-fig9"']""").click()
+    svg = wait_for_file(duo.download_path, "inerterlab-fig9.svg")
+    assert svg.read_text().lstrip().startswith("<svg")
     assert duo.get_logs() == []
