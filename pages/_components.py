@@ -1,4 +1,4 @@
-"""Small layout pieces shared by the pages (no callbacks that read data)."""
+"""Small layout pieces shared by the pages, and the one clientside callback of their SVG buttons."""
 
 from __future__ import annotations
 
