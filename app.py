@@ -16,6 +16,7 @@ from dash import Dash, dcc, html
 
 from background import make_background_manager
 from pages._ids import AppIds
+from security import harden
 
 
 def navbar() -> dbc.Navbar:
@@ -84,7 +85,8 @@ def create_app() -> Dash:
 
 
 app = create_app()
-server = app.server
+# Security headers, a request-body cap, no tracebacks; server.secret_key from DASH_SECRET_KEY.
+server = harden(app.server)
 
 
 if __name__ == "__main__":

@@ -35,6 +35,8 @@ DEFAULTS = MappingProxyType(
         "fitting.step_rel_tol": 0.05,  # cycles within this relative spread of f form one step
         "fitting.min_cycles": 2,  # cycles a stepped-sine step needs to be fitted
         "fitting.plot_points": 4000,  # samples of a fitted curve handed to a plot
+        # Production serving (issue 8): a 50 MB upload is ~67 MB as base64 in a JSON callback body.
+        "server.max_request_bytes": 72_000_000,  # largest request body the server reads [bytes]
         # Tolerances.
         "peak.rel_tol": 1e-9,
         "optimize.rel_tol": 1e-9,

@@ -1,8 +1,9 @@
 """/fitting: upload rig recordings, identify inertance, damping and friction by both methods, plot them.
 
-State lives in three stores: the uploaded files (data URLs keyed by file name), what is known about
-them (previews, order, which are fitted) and the column/unit choice per file. Callbacks read those,
-hand the work to ``core.recording``/``core.fitting`` and ``pages._fitting_figures``, and return.
+State lives in three stores: the uploaded files (by file name, the key of their bytes kept on the
+server by pages/_upload_store.py), what is known about them (previews, order, which are fitted) and
+the column/unit choice per file. Callbacks read those, hand the work to ``core.recording``/
+``core.fitting`` and ``pages._fitting_figures``, and return.
 A file or a choice that cannot be read shows an alert; the last good files and results stay.
 """
 
@@ -23,6 +24,7 @@ from core.errors import InerterLabError
 from core.fitting import dynamic_mass_curve, fit_recordings, fitted_curves, results_csv
 from core.recording import ROLES, bytes_from_data_url, preview_table, read_recording, split_unit, unit_factor
 from pages import _fitting_figures as figures
+from pages import _upload_store as upload_store
 from pages._components import graph
 
 dash.register_page(__name__, path="/fitting", name="Fitting", order=5, title="InerterLab · Rig-data fitting",
@@ -38,7 +40,7 @@ class Ids(StrEnum):
     EXAMPLE = "fitting-example"
     LOAD_EXAMPLE = "fitting-load-example"
     CLEAR = "fitting-clear"
-    FILES = "fitting-files"  # {file name: data URL}
+    FILES = "fitting-files"  # {file name: key of its bytes in pages._upload_store}
     META = "fitting-meta"  # {"order", "previews", "problems", "current", "included", "fresh"}
     SETTINGS = "fitting-settings"  # {file name: {role: {"col": header, "unit": unit}}}
     RESULT = "fitting-result"  # {"names", "csv", "json"} of the last good fit
@@ -206,7 +208,8 @@ def add_files(files: dict | None, meta: dict | None, uploads: list[tuple[str, st
         except InerterLabError as exc:
             problems[name] = page_message(exc)
             fixable.append(name)
-        files[name] = contents
+        # The bytes stay on the server; the browser store gets their key, not 67 MB of base64.
+        files[name] = upload_store.put(raw)
         previews[name] = preview
         if name not in order:
             order.append(name)
@@ -362,7 +365,7 @@ def fit_view(files: dict, settings: dict, included: list[str], current: str | No
     recordings = []
     for name in included:
         try:
-            raw = bytes_from_data_url(files[name])
+            raw = upload_store.get(files[name])
             recordings.append(read_recording(raw, name=name, max_bytes=MAX_BYTES, **read_kwargs(settings.get(name, {}))))
         except InerterLabError as exc:
             raise InerterLabError(f"{name}: {page_message(exc)}") from exc

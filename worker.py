@@ -1,0 +1,22 @@
+"""The Celery app of InerterLab's background callbacks: ``celery -A worker worker``.
+
+Needs ``REDIS_URL`` (the same value the web servers have). Importing app.py registers every
+background callback of the pages as a Celery task, so the worker runs exactly the code the web
+servers hand it.
+"""
+
+from __future__ import annotations
+
+import os
+
+from dash import CeleryManager
+
+if not os.environ.get("REDIS_URL"):
+    raise SystemExit("error: set REDIS_URL (e.g. redis://127.0.0.1:6379/0) to start a Celery worker; "
+                     "without it the app runs its background callbacks itself (diskcache)")
+
+from app import app  # noqa: E402  (after the check: without REDIS_URL the app would pick diskcache)
+
+manager = app._background_manager  # Dash keeps no public handle on it
+assert isinstance(manager, CeleryManager)
+celery_app = manager.handle
