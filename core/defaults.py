@@ -37,6 +37,7 @@ DEFAULTS = MappingProxyType(
         "fitting.plot_points": 4000,  # samples of a fitted curve handed to a plot
         # Production serving (issue 8): a 50 MB upload is ~67 MB as base64 in a JSON callback body.
         "server.max_request_bytes": 72_000_000,  # largest request body the server reads [bytes]
+        "explorer.typed_range_factor": 100.0,  # a typed value may lie this far beyond its slider's range
         # Tolerances.
         "peak.rel_tol": 1e-9,
         "optimize.rel_tol": 1e-9,

@@ -59,6 +59,9 @@ NAMES: tuple[str, ...] = tuple(SPECS)
 #: Points of each curve (the issue's 2 x 2,000).
 N_POINTS: int = int(DEFAULTS["response.n"])
 
+#: A typed value may lie this factor beyond its slider's range, no further.
+TYPED_RANGE_FACTOR: float = float(DEFAULTS["explorer.typed_range_factor"])
+
 
 def default_values() -> dict[str, float]:
     """Every explorer parameter at the paper's Tab. 2 row 1 values."""
@@ -110,6 +113,12 @@ def parse_value(name: str, text: object) -> float:
         raise InerterLabError(f"{label} must be greater than 0, got {value:g}")
     if value < 0:
         raise InerterLabError(f"{label} must not be negative, got {value:g}")
+    # Far outside the slider's range the polynomials over- or underflow (J = nan): refuse it.
+    lo = spec.minimum / TYPED_RANGE_FACTOR if spec.positive else 0.0
+    hi = spec.maximum * TYPED_RANGE_FACTOR
+    if not lo <= value <= hi:
+        raise InerterLabError(f"{label} = {value:g} is outside what the explorer computes reliably: "
+                              f"type a value from {lo:g} to {hi:g}")
     return value
 
 
