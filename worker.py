@@ -15,8 +15,10 @@ if not os.environ.get("REDIS_URL"):
     raise SystemExit("error: set REDIS_URL (e.g. redis://127.0.0.1:6379/0) to start a Celery worker; "
                      "without it the app runs its background callbacks itself (diskcache)")
 
-from app import app  # noqa: E402  (after the check: without REDIS_URL the app would pick diskcache)
+# After the check: without REDIS_URL the app would pick diskcache. Not ``from app import app``:
+# ``celery -A worker`` takes a module attribute named ``app`` for the Celery app.
+import app as shell  # noqa: E402
 
-manager = app._background_manager  # Dash keeps no public handle on it
+manager = shell.app._background_manager  # Dash keeps no public handle on it
 assert isinstance(manager, CeleryManager)
 celery_app = manager.handle

@@ -1,0 +1,141 @@
+"""Real processes for the production tests: redis-server, a Celery worker, gunicorn with gunicorn.conf.py.
+
+Each listens on 127.0.0.1 on a free port and is stopped by its fixture's finalizer (terminate, then
+kill after a timeout), so a failed test leaves no process behind. Without redis-server the Redis
+tests are skipped on a developer machine and fail under CI (``CI=true``).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+import requests
+
+from tests.conftest import free_port
+
+ROOT = Path(__file__).resolve().parents[2]
+REDIS_SERVER = shutil.which("redis-server")
+
+
+@dataclass
+class Process:
+    """A started process, its log file and the address it serves (if any)."""
+
+    popen: subprocess.Popen
+    log: Path
+    url: str = ""
+
+    def log_text(self) -> str:
+        return self.log.read_text(errors="replace") if self.log.exists() else ""
+
+    def stop(self, timeout: float = 10.0) -> None:
+        """SIGTERM to the process group this fixture started, SIGKILL if it does not go in time."""
+        if self.popen.poll() is not None:
+            return
+        try:
+            os.killpg(self.popen.pid, signal.SIGTERM)
+            self.popen.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(self.popen.pid, signal.SIGKILL)
+            self.popen.wait(timeout=timeout)
+        except ProcessLookupError:
+            pass
+
+
+def start(args: list[str], log: Path, env: dict[str, str | None]) -> Process:
+    """Start ``args`` in its own process group (so stop() reaches its children), output to ``log``.
+
+    ``env`` is added to this process's environment; a value None removes the variable.
+    """
+    full = {k: v for k, v in {**os.environ, **env}.items() if v is not None}
+    with open(log, "wb") as out:
+        popen = subprocess.Popen(args, cwd=ROOT, env=full, stdout=out,
+                                 stderr=subprocess.STDOUT, start_new_session=True)
+    return Process(popen, log)
+
+
+def wait_until(ready, process: Process, what: str, timeout: float = 60.0) -> None:
+    """Poll ``ready()`` until it is true; fail with the process's log if it dies or times out."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if process.popen.poll() is not None:
+            raise AssertionError(f"{what} exited with {process.popen.returncode}:\n{process.log_text()[-3000:]}")
+        try:
+            if ready():
+                return
+        except (requests.ConnectionError, OSError):
+            pass
+        time.sleep(0.2)
+    raise AssertionError(f"{what} not ready after {timeout:g} s:\n{process.log_text()[-3000:]}")
+
+
+def require_redis_server() -> str:
+    """Path of redis-server; a skip on a developer machine, an error under CI."""
+    if REDIS_SERVER:
+        return REDIS_SERVER
+    if os.environ.get("CI", "").lower() == "true":
+        pytest.fail("CI=true but redis-server is missing: apt-get install redis-server (.ci/run does); "
+                    "the Celery test must not be skipped in CI")
+    pytest.skip("redis-server not installed (apt-get install redis-server)")
+
+
+@pytest.fixture(scope="module")
+def redis_url(tmp_path_factory):
+    """A private redis-server (no persistence) on a free port; its URL."""
+    binary = require_redis_server()
+    port = free_port()
+    folder = tmp_path_factory.mktemp("redis")
+    proc = start([binary, "--port", str(port), "--bind", "127.0.0.1", "--save", "", "--appendonly", "no",
+                  "--dir", str(folder)], folder / "redis.log", {})
+    import redis
+
+    client = redis.Redis(host="127.0.0.1", port=port, socket_timeout=2)
+    try:
+        wait_until(client.ping, proc, "redis-server", timeout=20)
+        yield f"redis://127.0.0.1:{port}/0"
+    finally:
+        client.close()
+        proc.stop()
+
+
+def app_env(tmp: Path, **extra: str) -> dict[str, str | None]:
+    """Environment of an app process: its own cache folder and HOME (gunicorn must write nothing
+    there), no debug, and no REDIS_URL unless ``extra`` gives one."""
+    home = tmp / "home"
+    home.mkdir(exist_ok=True)
+    env = {"INERTERLAB_CACHE_DIR": str(tmp / "cache"), "HOME": str(home), "DASH_DEBUG": None,
+           "REDIS_URL": None, "PYTHONUNBUFFERED": "1"}
+    return {**env, **extra}
+
+
+def start_gunicorn(tmp: Path, env: dict[str, str], name: str = "gunicorn") -> Process:
+    """gunicorn with the project's gunicorn.conf.py on a free 127.0.0.1 port, once it answers."""
+    port = free_port()
+    proc = start([sys.executable, "-m", "gunicorn", "-c", str(ROOT / "gunicorn.conf.py"), "app:server"],
+                 tmp / f"{name}.log", {**env, "GUNICORN_BIND": f"127.0.0.1:{port}"})
+    proc.url = f"http://127.0.0.1:{port}"
+    try:
+        wait_until(lambda: requests.get(proc.url + "/_dash-layout", timeout=5).status_code == 200, proc, name)
+    except BaseException:
+        proc.stop()
+        raise
+    return proc
+
+
+@pytest.fixture(scope="module")
+def gunicorn_server(tmp_path_factory):
+    """The app under gunicorn as in production (diskcache background manager, no REDIS_URL)."""
+    tmp = tmp_path_factory.mktemp("gunicorn")
+    proc = start_gunicorn(tmp, app_env(tmp))
+    try:
+        yield proc
+    finally:
+        proc.stop()

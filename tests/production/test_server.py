@@ -1,0 +1,144 @@
+"""The app under gunicorn with gunicorn.conf.py, over real HTTP: headers, limits, errors, debug off."""
+
+from __future__ import annotations
+
+import base64
+import json
+
+import pytest
+import requests
+
+from core.defaults import DEFAULTS
+from pages import _explorer_model as model
+from security import MAX_REQUEST_BYTES, SECURITY_HEADERS
+from tests.production import _dash_http as dash_http
+
+pytestmark = pytest.mark.slow
+
+TEXT_PATTERN = '{"param":["ALL"],"type":"explorer-text"}'
+TEXT_IDS = [{"type": "explorer-text", "param": name} for name in model.NAMES]
+
+
+def explorer_body(url: str, texts: dict[str, object], store: object = None) -> dict:
+    """The explorer figure callback's request, with the text boxes holding ``texts``."""
+    dep = dash_http.find(dash_http.dependencies(url), "explorer-graph.figure")
+    values = {f"{json.dumps(i, sort_keys=True, separators=(',', ':'))}.value": texts[i["param"]] for i in TEXT_IDS}
+    values.update({"explorer-xscale.value": "linear", "explorer-yscale.value": "linear", "app-store.data": store})
+    changed = f"{json.dumps(TEXT_IDS[0], sort_keys=True, separators=(',', ':'))}.value"
+    return dash_http.body(dep, values, changed, expand={TEXT_PATTERN: TEXT_IDS})
+
+
+def post(url: str, payload: dict) -> requests.Response:
+    return requests.post(f"{url}/_dash-update-component", json=payload, timeout=60)
+
+
+def default_texts() -> dict[str, str]:
+    return {name: model.format_value(value) for name, value in model.default_values().items()}
+
+
+@pytest.mark.parametrize("path", ["/", "/explorer", "/fitting", "/_dash-layout", "/_dash-dependencies",
+                                  "/assets/style.css", "/no-such-page"])
+def test_every_response_carries_the_security_headers(gunicorn_server, path):
+    response = requests.get(gunicorn_server.url + path, timeout=10)
+    assert response.status_code == 200  # unknown paths get Dash's 404 page content, status 200
+    for name, value in SECURITY_HEADERS.items():
+        assert response.headers.get(name) == value, name
+    assert response.headers["X-Frame-Options"] == "DENY"
+    assert "frame-ancestors 'none'" in response.headers["Content-Security-Policy"]
+
+
+def test_the_explorer_callback_answers_with_the_figure(gunicorn_server):
+    response = post(gunicorn_server.url, explorer_body(gunicorn_server.url, default_texts()))
+    assert response.status_code == 200
+    out = response.json()["response"]
+    assert out["explorer-j1"]["children"] == "1.4845"  # Tab. 2 row 1, S1 (the explorer tests' value)
+    for name in SECURITY_HEADERS:
+        assert name in response.headers
+
+
+def test_production_serves_without_debug_mode(gunicorn_server):
+    html = requests.get(gunicorn_server.url + "/explorer", timeout=10).text
+    config = json.loads(html.split('<script id="_dash-config" type="application/json">')[1].split("</script>")[0])
+    assert config["ui"] is False and config["props_check"] is False  # no dev tools, no debug menu
+
+
+def test_a_callback_that_raises_returns_500_without_a_traceback_and_the_server_keeps_serving(gunicorn_server):
+    # A store that is not a dict makes the explorer's callback raise TypeError inside the page code.
+    response = post(gunicorn_server.url, explorer_body(gunicorn_server.url, default_texts(), store="not a dict"))
+    assert response.status_code == 500
+    text = response.text
+    for leak in ("Traceback", 'File "', "TypeError", "explorer.py", "site-packages", "/work"):
+        assert leak not in text
+    assert "Internal server error" in text
+    assert set(SECURITY_HEADERS) <= set(response.headers)
+    assert post(gunicorn_server.url, explorer_body(gunicorn_server.url, default_texts())).status_code == 200
+    assert "TypeError" in gunicorn_server.log_text()  # the operator sees it in the log, not the user
+
+
+@pytest.mark.parametrize("texts, words", [
+    ({"k2": ""}, "k2 (the suspension stiffness, N/m) is empty"),
+    ({"m2": "-350"}, "must be greater than 0"),
+    ({"c1": "NaN"}, "must be a finite number"),
+    ({"k1": "1e308"}, "outside what the explorer computes reliably"),
+    ({"m1": "1e-300"}, "outside what the explorer computes reliably"),
+    ({"fmax": "abc"}, "must be a number"),
+])
+def test_a_bad_typed_value_shows_a_message_and_keeps_the_last_figure(gunicorn_server, texts, words):
+    response = post(gunicorn_server.url, explorer_body(gunicorn_server.url, {**default_texts(), **texts}))
+    assert response.status_code == 200
+    out = response.json()["response"]
+    assert "explorer-graph" not in out  # no_update: the last good figure stays
+    assert out["explorer-alert"]["is_open"] is True
+    assert words in json.dumps(out["explorer-alert"]["children"], ensure_ascii=False)
+
+
+def test_a_body_over_the_cap_gets_413_and_the_server_keeps_serving(gunicorn_server):
+    big = b"x" * (MAX_REQUEST_BYTES + 1)
+    response = requests.post(f"{gunicorn_server.url}/_dash-update-component", data=big,
+                             headers={"Content-Type": "application/json"}, timeout=120)
+    assert response.status_code == 413
+    assert "at most 72 MB" in response.text and "Traceback" not in response.text
+    assert requests.get(gunicorn_server.url + "/explorer", timeout=10).status_code == 200
+    assert post(gunicorn_server.url, explorer_body(gunicorn_server.url, default_texts())).status_code == 200
+
+
+def test_the_cap_admits_a_50_mb_upload_as_base64():
+    # 4/3 expansion plus the JSON around it.
+    assert MAX_REQUEST_BYTES > 4 / 3 * DEFAULTS["fitting.max_upload_bytes"] + 1_000_000
+
+
+def upload_body(url: str, name: str, raw: bytes) -> dict:
+    dep = dash_http.find(dash_http.dependencies(url), "fitting-files.data")
+    contents = "data:text/csv;base64," + base64.b64encode(raw).decode("ascii")
+    values = {"fitting-upload.contents": [contents], "fitting-upload.filename": [name],
+              "fitting-example.value": None, "fitting-files.data": {}, "fitting-meta.data": None}
+    return dash_http.body(dep, values, "fitting-upload.contents")
+
+
+def test_an_upload_over_50_mb_is_refused_with_a_message_and_the_server_stays_up(gunicorn_server):
+    # 51 MB: under the body cap (so the page, not the server, answers), over the file limit.
+    raw = b"t,x,F\n" + b"0,0,0\n" * ((DEFAULTS["fitting.max_upload_bytes"] + 1_000_000) // 6)
+    response = post(gunicorn_server.url, upload_body(gunicorn_server.url, "huge.csv", raw))
+    assert response.status_code == 200
+    out = response.json()["response"]
+    message = json.dumps(out["fitting-upload-alert"]["children"], ensure_ascii=False)
+    assert "huge.csv" in message and "50" in message and "MB" in message
+    assert out["fitting-files"]["data"] == {}  # nothing kept
+    assert requests.get(gunicorn_server.url + "/fitting", timeout=10).status_code == 200
+
+
+def test_an_upload_is_kept_under_its_digest_never_under_the_users_name(gunicorn_server, tmp_path):
+    import hashlib
+    from pathlib import Path
+
+    raw = (Path(__file__).resolve().parents[2] / "examples" / "paper_eq9_eq12.csv").read_bytes()
+    name = "../../../tmp/evil name.csv"
+    response = post(gunicorn_server.url, upload_body(gunicorn_server.url, name, raw))
+    assert response.status_code == 200
+    files = response.json()["response"]["fitting-files"]["data"]
+    digest = hashlib.sha256(raw).hexdigest()
+    assert files == {name: digest}  # the browser store holds the key, not the contents
+    cache = Path(gunicorn_server.log.parent) / "cache" / "uploads"
+    assert [p.name for p in cache.iterdir()] == [f"{digest}.bin"]
+    assert (cache / f"{digest}.bin").read_bytes() == raw
+    assert not Path("/tmp/evil name.csv").exists()
