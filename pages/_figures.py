@@ -97,6 +97,17 @@ def explorer_figure(view: ExplorerView, log_x: bool = False, log_y: bool = False
     return {"data": data, "layout": layout}
 
 
+def empty_figure(message: str) -> go.Figure:
+    """A blank figure carrying ``message`` in its middle (before a run or a fit)."""
+    fig = go.Figure()
+    fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper", yref="paper",
+                       font={"color": "#7b8a8b", "size": 14})
+    fig.update_xaxes(visible=False)
+    fig.update_yaxes(visible=False)
+    fig.update_layout(template="plotly_white", font=FONT, margin={"l": 10, "r": 10, "t": 10, "b": 10})
+    return fig
+
+
 def _layout(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
     settings = {
         "template": "plotly_white", "font": FONT, "margin": {"l": 60, "r": 20, "t": 40, "b": 55},

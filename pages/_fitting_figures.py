@@ -11,7 +11,7 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from core.fitting import DynamicMassCurve, FitCurves, FitResult
-from pages._figures import FONT, GRID
+from pages._figures import FONT, GRID, empty_figure  # noqa: F401 - empty_figure is used as figures.empty_figure
 
 MEASURED = "#95a5a6"
 LEAST_SQUARES = "#18bc9c"
@@ -47,17 +47,6 @@ def _style(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
 def _fitted_only(curves: FitCurves, values: np.ndarray) -> np.ndarray:
     """``values`` with gaps where the sample did not enter the fit (stepped-sine transitions)."""
     return np.where(curves.used, values, np.nan)
-
-
-def empty_figure(message: str) -> go.Figure:
-    """A blank figure carrying ``message`` in its middle (before a fit, or when a plot does not apply)."""
-    fig = go.Figure()
-    fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper", yref="paper",
-                       font={"color": "#7b8a8b", "size": 14})
-    fig.update_xaxes(visible=False)
-    fig.update_yaxes(visible=False)
-    fig.update_layout(template="plotly_white", font=FONT, margin={"l": 10, "r": 10, "t": 10, "b": 10})
-    return fig
 
 
 def displacement_figure(curves: FitCurves, title: str = "") -> go.Figure:

@@ -10,7 +10,7 @@ from core.errors import InerterLabError
 from core.optimize import SWEEP_PARAMS, sweep, table2
 from pages import _optimizer_model as model
 from pages._components import graph
-from pages._figures import SWEEP_AXES, fig9_figure, fig10_figure, sweep_figure
+from pages._figures import SWEEP_AXES, empty_figure, fig9_figure, fig10_figure, sweep_figure
 from pages._ids import AppIds, OptimizerIds as Ids
 
 dash.register_page(__name__, path="/optimizer", name="Optimiser", order=2,
@@ -121,7 +121,8 @@ def _sweep_card() -> dbc.Card:
                     ),
                     _run_controls(Ids.SWEEP_RUN, Ids.SWEEP_CANCEL, Ids.SWEEP_PROGRESS, Ids.SWEEP_STATUS, "Run sweep"),
                     dcc.Store(id=Ids.SWEEP_RESULT),
-                    graph(Ids.SWEEP_GRAPH, "inerterlab-sweep", height="380px"),
+                    graph(Ids.SWEEP_GRAPH, "inerterlab-sweep", height="380px",
+                          figure=empty_figure("Choose a parameter and a range, then Run sweep")),
                     html.Div(id=Ids.SWEEP_TABLE, className="small"),
                     dbc.Button("Download sweep CSV", id=Ids.SWEEP_CSV, size="sm", color="secondary",
                                outline=True, disabled=True),
@@ -165,11 +166,13 @@ def layout(**_query) -> html.Div:
             dbc.Row(
                 [
                     dbc.Col(dbc.Card([dbc.CardHeader("Fig. 9: J1 and J2 against k₂", class_name="fw-semibold"),
-                                      dbc.CardBody(graph(Ids.FIG9, "inerterlab-fig9", height="400px"))]),
+                                      dbc.CardBody(graph(Ids.FIG9, "inerterlab-fig9", height="400px",
+                                                         figure=empty_figure("Run Tab. 2 to draw Fig. 9")))]),
                             lg=6, class_name="mb-4"),
                     dbc.Col(dbc.Card([dbc.CardHeader("Fig. 10: DMF of S1 (dashed) and S2 at each k₂",
                                                      class_name="fw-semibold"),
-                                      dbc.CardBody(graph(Ids.FIG10, "inerterlab-fig10", height="400px"))]),
+                                      dbc.CardBody(graph(Ids.FIG10, "inerterlab-fig10", height="400px",
+                                                         figure=empty_figure("Run Tab. 2 to draw Fig. 10")))]),
                             lg=6, class_name="mb-4"),
                 ]
             ),

@@ -106,3 +106,24 @@ def test_sweep_frame_and_figure_match_the_optimiser():
     csv = page.download_sweep(1, result)
     assert csv["filename"] == "inerterlab-sweep-k1.csv"
     assert np.allclose(pd.read_csv(io.StringIO(csv["content"]))["S2 m_i [kg]"], frame["S2 m_i [kg]"])
+
+
+def test_figures_before_a_run_say_what_to_do():
+    page = optimizer()
+    graphs = {}
+
+    def walk(node):
+        if isinstance(node, (list, tuple)):
+            for child in node:
+                walk(child)
+            return
+        if getattr(node, "id", None) in (page.Ids.FIG9, page.Ids.FIG10, page.Ids.SWEEP_GRAPH):
+            graphs[node.id] = node.figure
+        if hasattr(node, "children"):
+            walk(node.children)
+
+    walk(page.layout())
+    assert set(graphs) == {page.Ids.FIG9, page.Ids.FIG10, page.Ids.SWEEP_GRAPH}
+    texts = {key: fig.layout.annotations[0].text for key, fig in graphs.items()}
+    assert "Fig. 9" in texts[page.Ids.FIG9] and "Fig. 10" in texts[page.Ids.FIG10]
+    assert "Run sweep" in texts[page.Ids.SWEEP_GRAPH]
