@@ -1,7 +1,6 @@
 """/devices driven as a person would: pick a device, type a size, carry m_i to the explorer."""
 
 import math
-import time
 from urllib.parse import parse_qs, urlparse
 
 import pytest
@@ -9,21 +8,12 @@ from selenium.webdriver.common.keys import Keys
 
 from core.devices import DEVICES, design
 from pages import _devices_view as view
+from tests.browser.helpers import wait_until
 
 pytestmark = pytest.mark.browser
 
 TEXT = 'input[name="devices-text-{}"]'
 INERTANCE = "#devices-inertance"
-
-
-def wait_until(predicate, timeout=10.0):
-    end = time.time() + timeout
-    while time.time() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError("condition not met in time")
 
 
 def open_devices(duo, query=""):

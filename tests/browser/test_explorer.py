@@ -1,6 +1,5 @@
 """The explorer driven as a person would: keys on a slider, typing, presets, links, the optimiser."""
 
-import time
 from urllib.parse import parse_qs, urlparse
 
 import pytest
@@ -8,6 +7,7 @@ from selenium.webdriver.common.keys import Keys
 
 from core.defaults import DEVICE_PARAMS
 from pages import _explorer_model as model
+from tests.browser.helpers import wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -21,16 +21,6 @@ def first_trace_y(duo) -> list:
         "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
         "return gd && gd._fullData && gd._fullData.length ? Array.from(gd._fullData[0].y).slice(0, 400) : null;"
     )
-
-
-def wait_until(predicate, timeout=10.0):
-    end = time.time() + timeout
-    while time.time() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError("condition not met in time")
 
 
 def open_explorer(duo, query=""):

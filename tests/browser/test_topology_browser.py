@@ -1,9 +1,9 @@
 """The topology builder driven as a person would: add a branch, edit it, see the DMF change."""
 
-import time
-
 import pytest
 from selenium.webdriver.common.keys import Keys
+
+from tests.browser.helpers import wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -16,16 +16,6 @@ def dmf_curve(duo) -> list | None:
         "const gd = document.querySelector('#topology-dmf .js-plotly-plot');"
         "return gd && gd._fullData && gd._fullData.length ? Array.from(gd._fullData.at(-1).y) : null;"
     )
-
-
-def wait_until(predicate, timeout=10.0):
-    end = time.time() + timeout
-    while time.time() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError("condition not met in time")
 
 
 def test_adding_and_editing_a_branch_changes_the_dmf(duo):
