@@ -9,7 +9,6 @@ from pathlib import Path
 
 import dash
 import pytest
-from plotly.io.json import to_json_plotly
 
 from background import make_background_manager
 from core.defaults import PAPER_TABLE2
