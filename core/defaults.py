@@ -22,6 +22,7 @@ DEFAULTS = MappingProxyType(
         "band.fmin": 0.0,  # [Hz]
         "band.fmax": 50.0,  # [Hz]
         "response.n": 2000,  # points of a frequency response
+        "response.max_n": 1_000_000,  # most points of a frequency grid (8 MB a curve)
         # Device: the paper's prototype (Fig. 5b) and rig (Section 3).
         "device.prototype_core_mass": 0.219,  # [kg]
         "device.prototype_inertance": 28.5,  # [kg]

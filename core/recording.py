@@ -238,7 +238,7 @@ def unit_factor(role: str, unit: str) -> float:
         Multiply values in ``unit`` by this to get [s], [m] or [N].
     """
     factors = UNITS[role]
-    key = _unit_key(unit)
+    key = _unit_key(unit) if isinstance(unit, str) else None  # a number or a list from a JSON caller
     if key not in factors:
         known = ", ".join("N" if u == "n" else "kN" if u == "kn" else u for u in factors)
         raise InerterLabError(
@@ -421,9 +421,12 @@ def preview_table(source: Source, n_rows: int = 20, max_bytes: int | None = None
     """
     raw, name = _read_source(source, max_bytes)
     layout = _layout(raw)
-    frame = pd.read_csv(io.BytesIO(raw), nrows=n_rows, dtype=str, keep_default_na=False,
-                        names=list(range(len(layout.columns))), usecols=range(len(layout.columns)),
-                        **_read_kwargs(layout))
+    try:
+        frame = pd.read_csv(io.BytesIO(raw), nrows=n_rows, dtype=str, keep_default_na=False,
+                            names=list(range(len(layout.columns))), usecols=range(len(layout.columns)),
+                            **_read_kwargs(layout))
+    except (ValueError, pd.errors.ParserError) as exc:  # e.g. a short row among the first ones
+        raise InerterLabError(f"cannot parse the table ({exc}); check the delimiter and header") from exc
     roles: dict[str, str | None] = {}
     units: dict[str, str | None] = {}
     for role in ROLES:
@@ -498,6 +501,9 @@ def read_recording(
     units: dict[str, str] = {}
     factors: dict[str, float] = {}
     for role, i in index.items():
+        if overrides_unit[role] is not None and not isinstance(overrides_unit[role], str):
+            raise InerterLabError(f"the {role} unit must be text such as '{SI_UNIT[role]}', "
+                                  f"got {overrides_unit[role]!r} (--{_FLAG[role]}-unit)")
         header_unit = split_unit(layout.columns[i])[1]
         unit = overrides_unit[role] or header_unit
         if unit is None:

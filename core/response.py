@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import polynomial as P
 
+from core.defaults import DEFAULTS
 from core.errors import InerterLabError
 
 TWO_PI = 2.0 * math.pi
@@ -87,8 +88,9 @@ def check_band(fmin: float, fmax: float) -> None:
 def frequency_grid(fmin: float, fmax: float, n: int) -> np.ndarray:
     """``n`` evenly spaced frequencies from ``fmin`` to ``fmax`` inclusive [Hz]."""
     check_band(fmin, fmax)
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-        raise InerterLabError(f"n must be an integer >= 2 (points of the grid), got {n!r}")
+    n_max = int(DEFAULTS["response.max_n"])
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 2 <= n <= n_max:
+        raise InerterLabError(f"n must be an integer from 2 to {n_max} (points of the grid), got {n!r}")
     return np.linspace(fmin, fmax, int(n))
 
 
@@ -244,6 +246,10 @@ def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Pea
     if abs(_horner(den_s, np.array([1j * omega]))[0]) <= 1e-11 * (np.abs(den_s) @ omega ** np.arange(den_s.size)):
         # A mode the dampers do not reach: a pole on the axis although D has odd terms.
         return Peak(J=math.inf, f_peak_hz=float(f_peak), unbounded=True)
+    if math.isnan(value):
+        # |H| overflowed: the band or the coefficients are out of floating-point reach.
+        raise InerterLabError(f"the band peak over {fmin:g}-{fmax:g} Hz cannot be computed in floating point "
+                              "for these values; use a band and parameters nearer the physical scale")
     return Peak(J=value, f_peak_hz=float(f_peak))
 
 

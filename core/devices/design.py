@@ -125,7 +125,7 @@ def device_type(device: str) -> DeviceType:
     """The registry entry for ``device``, or an InerterLabError listing the known ids."""
     try:
         return DEVICES[device]
-    except KeyError:
+    except (KeyError, TypeError):  # TypeError: an unhashable id (a list from a JSON document)
         raise InerterLabError(
             f"unknown device {device!r}; choose one of {', '.join(DEVICES)}"
         ) from None
@@ -213,9 +213,16 @@ def design(
     if velocity is None:
         velocity = DEFAULTS["device.rig_angular_velocity" if kind.rotary else "device.rig_velocity"]
     v = require_nonnegative(velocity, "relative velocity", "rad/s" if kind.rotary else "m/s")
-    parts = kind.parts(resolved)
-    b = energy_inertance(parts)
-    mass = math.fsum(part.mass for part in parts)
+    try:
+        parts = kind.parts(resolved)
+        b = energy_inertance(parts)
+        mass = math.fsum(part.mass for part in parts)
+        energy = 0.5 * b * v * v
+    except (OverflowError, ZeroDivisionError):
+        b = mass = energy = math.inf
+    if not all(math.isfinite(x) for x in (b, mass, energy)):
+        raise InerterLabError(f"the {kind.name} cannot be computed with these values (a result overflows "
+                              "floating point); use dimensions and speeds nearer a real device's")
     wheels = [part for part in parts if part.role == "flywheel"]
     cores = [part for part in parts if part.role == "core"]
     paper = kind.paper_inertance(resolved) if kind.paper_inertance else None
@@ -234,7 +241,7 @@ def design(
         velocity=v,
         flywheel_speed_rpm=wheels[0].spin_ratio * v * RPM_PER_RAD_S if wheels else None,
         core_speed=cores[0].speed_ratio * v if cores else None,
-        kinetic_energy=0.5 * b * v**2,
+        kinetic_energy=energy,
         usable_as_s2_inerter=not kind.rotary,
         note=note,
         equation=kind.equation,
