@@ -1,0 +1,45 @@
+"""security.harden on a bare Flask server: the signing key, the body cap, the error page."""
+
+from __future__ import annotations
+
+from flask import Flask, request
+
+from security import MAX_REQUEST_BYTES, SECURITY_HEADERS, harden
+
+
+def make(monkeypatch, secret: str | None) -> Flask:
+    if secret is None:
+        monkeypatch.delenv("DASH_SECRET_KEY", raising=False)
+    else:
+        monkeypatch.setenv("DASH_SECRET_KEY", secret)
+    server = Flask("t")
+
+    @server.route("/boom")
+    def boom():
+        raise RuntimeError("secret internals /srv/app.py")
+
+    @server.route("/ok", methods=["GET", "POST"])
+    def ok():
+        return f"{len(request.get_data())}"  # Dash's dispatch reads the body the same way
+
+    return harden(server)
+
+
+def test_dash_secret_key_becomes_the_servers_signing_key(monkeypatch):
+    assert make(monkeypatch, "shared-by-every-host").secret_key == "shared-by-every-host"
+    assert make(monkeypatch, None).secret_key is None  # Dash then keeps a random key in its result store
+
+
+def test_an_error_is_a_plain_500_with_the_headers_and_no_internals(monkeypatch):
+    client = make(monkeypatch, None).test_client()
+    response = client.get("/boom")
+    assert response.status_code == 500
+    assert "secret internals" not in response.text and "RuntimeError" not in response.text
+    assert all(response.headers[k] == v for k, v in SECURITY_HEADERS.items())
+    assert client.get("/missing").status_code == 404
+
+
+def test_the_cap_is_exact(monkeypatch):
+    client = make(monkeypatch, None).test_client()
+    assert client.post("/ok", data=b"x" * MAX_REQUEST_BYTES).status_code == 200
+    assert client.post("/ok", data=b"x" * (MAX_REQUEST_BYTES + 1)).status_code == 413
