@@ -1,15 +1,17 @@
 """gunicorn settings for InerterLab on a 2-core machine: ``gunicorn -c gunicorn.conf.py app:server``.
 
 Every setting can be overridden from the environment (``GUNICORN_WORKERS=4``) or the command line.
-The explorer's callback is CPU-bound numpy (about 10 ms), so processes, not threads, give
-throughput: one worker process a core. A few threads a worker let a slow request (an upload, a
-background-callback poll) wait without blocking the fast ones. benchmarks/load_explorer.py measures it.
+The explorer's callback is numpy plus JSON encoding under the GIL (a few ms), so processes, not
+threads, give throughput. Three workers on two cores beat two (benchmarks/load_explorer.py, 32
+clients: 494 against 387 req/s, p99 237 against 241 ms) because one worker's encoding overlaps
+another's network wait; four lose the tail (p99 331 ms) to scheduling. A few threads a worker let a
+slow request (an upload, a background-callback poll) wait without blocking the fast ones.
 """
 
 import os
 
 bind = os.environ.get("GUNICORN_BIND", f"{os.environ.get('HOST', '127.0.0.1')}:{os.environ.get('PORT', '8000')}")
-workers = int(os.environ.get("GUNICORN_WORKERS", "2"))
+workers = int(os.environ.get("GUNICORN_WORKERS", "3"))
 threads = int(os.environ.get("GUNICORN_THREADS", "4"))
 worker_class = "gthread"
 # The slowest request is a 50 MB upload being parsed (a few seconds); optimisations run in the

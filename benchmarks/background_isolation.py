@@ -105,7 +105,7 @@ def main() -> None:
     args = parser.parse_args()
     env = {"REDIS_URL": args.redis_url} if args.redis_url else {}
     load_before = os.getloadavg()
-    with Gunicorn(workers=2, threads=4, extra_env=env) as server:
+    with Gunicorn(extra_env=env) as server:
         bodies = explorer_bodies(server.url)
         explorer_user(server.url, bodies, 2.0)  # warm both workers
         alone = explorer_user(server.url, bodies, args.seconds)

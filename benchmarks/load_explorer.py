@@ -51,13 +51,16 @@ def free_port() -> int:
 class Gunicorn:
     """gunicorn -c gunicorn.conf.py app:server on 127.0.0.1, in its own process group."""
 
-    def __init__(self, workers: int, threads: int, extra_env: dict | None = None):
+    def __init__(self, workers: int | None = None, threads: int | None = None, extra_env: dict | None = None):
+        """``workers``/``threads`` None: gunicorn.conf.py's own values."""
         self.tmp = tempfile.TemporaryDirectory(prefix="inerterlab-load-")
         self.port = free_port()
         self.url = f"http://{HOST}:{self.port}"
-        env = {**os.environ, "GUNICORN_BIND": f"{HOST}:{self.port}", "GUNICORN_WORKERS": str(workers),
-               "GUNICORN_THREADS": str(threads), "HOME": self.tmp.name,
+        env = {**os.environ, "GUNICORN_BIND": f"{HOST}:{self.port}", "HOME": self.tmp.name,
                "INERTERLAB_CACHE_DIR": str(Path(self.tmp.name) / "cache"), **(extra_env or {})}
+        for name, value in (("GUNICORN_WORKERS", workers), ("GUNICORN_THREADS", threads)):
+            if value is not None:
+                env[name] = str(value)
         env.pop("DASH_DEBUG", None)
         self.log = open(Path(self.tmp.name) / "gunicorn.log", "wb")
         self.proc = subprocess.Popen([sys.executable, "-m", "gunicorn", "-c", str(ROOT / "gunicorn.conf.py"),
@@ -202,7 +205,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--clients", type=int, default=32)
     parser.add_argument("--seconds", type=float, default=30.0)
-    parser.add_argument("--workers", type=int, default=int(os.environ.get("GUNICORN_WORKERS", "2")))
+    parser.add_argument("--workers", type=int, default=int(os.environ.get("GUNICORN_WORKERS", "3")))
     parser.add_argument("--threads", type=int, default=int(os.environ.get("GUNICORN_THREADS", "4")))
     parser.add_argument("--think-ms", type=float, default=0.0, help="pause of each client between requests")
     args = parser.parse_args()
