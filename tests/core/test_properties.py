@@ -141,6 +141,7 @@ def test_frequency_grid_raises_only_our_error(fmin, fmax, n):
 positive = st.floats(min_value=1e-3, max_value=1e7)
 
 
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # overflow on the way to the refusal is expected
 @PROPERTY
 @given(m1=positive, m2=positive, k1=positive, k2=positive, c=st.floats(0, 1e6), b=st.floats(0, 1e4),
        fmin=st.one_of(any_number, anything), fmax=st.one_of(any_number, anything))
