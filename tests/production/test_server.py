@@ -142,3 +142,10 @@ def test_an_upload_is_kept_under_its_digest_never_under_the_users_name(gunicorn_
     assert [p.name for p in cache.iterdir()] == [f"{digest}.bin"]
     assert (cache / f"{digest}.bin").read_bytes() == raw
     assert not Path("/tmp/evil name.csv").exists()
+
+
+def test_gunicorn_opens_no_control_socket_in_home(gunicorn_server):
+    # gunicorn >= 25 would create ~/.gunicorn/gunicorn.ctl; gunicorn.conf.py sets control_socket_disable.
+    home = gunicorn_server.log.parent / "home"
+    assert home.is_dir() and list(home.iterdir()) == []
+    assert "control" not in gunicorn_server.log_text().lower()
