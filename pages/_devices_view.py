@@ -6,7 +6,6 @@ No callbacks and no Dash state here: ``pages/devices.py`` reads its inputs, call
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -18,6 +17,7 @@ from core.devices import DeviceDesign, DeviceType, Param, prototype_pitch, proto
 from core.errors import InerterLabError
 from pages import _explorer_model as explorer_model
 from pages._figures import COLOR_S1, COLOR_S2, FONT, GRID
+from pages._typed import parse_typed
 
 #: The inertance each device type's parts add up to (docs/devices.md), for the schematic's caption.
 FORMULAS: Mapping[str, str] = {
@@ -100,20 +100,7 @@ def parse_number(text: object, label: str, unit: str, positive: bool) -> float:
     positive : bool
         True: the value must be > 0 (a dimension); False: >= 0 (an optional extra).
     """
-    named = f"{label} [{unit}]"
-    if text is None or (isinstance(text, str) and not text.strip()):
-        raise InerterLabError(f"{named} is empty: type a number")
-    try:
-        value = float(str(text).strip().replace(",", "."))  # a decimal comma is a common slip
-    except ValueError:
-        raise InerterLabError(f"{named} must be a number, got {str(text)!r}") from None
-    if not math.isfinite(value):
-        raise InerterLabError(f"{named} must be a finite number, got {str(text)!r}")
-    if positive and value <= 0:
-        raise InerterLabError(f"{named} must be greater than 0, got {value:g}")
-    if value < 0:
-        raise InerterLabError(f"{named} must not be negative, got {value:g}")
-    return value
+    return parse_typed(text, f"{label} [{unit}]", positive)
 
 
 def parse_geometry(

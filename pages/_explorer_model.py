@@ -19,6 +19,7 @@ from core.defaults import DEFAULTS, PAPER_TABLE2, RANGES
 from core.errors import InerterLabError
 from core.quarter_car import s2_coefficients
 from core.response import Peak, band_peak, check_band, frequency_response
+from pages._typed import parse_typed
 
 
 @dataclass(frozen=True)
@@ -101,18 +102,7 @@ def parse_value(name: str, text: object) -> float:
     """
     spec = SPECS[name]
     label = f"{name} ({spec.what}, {spec.unit})"
-    if text is None or (isinstance(text, str) and not text.strip()):
-        raise InerterLabError(f"{label} is empty: type a number")
-    try:
-        value = float(str(text).strip().replace(",", "."))  # a decimal comma is a common slip
-    except ValueError:
-        raise InerterLabError(f"{label} must be a number, got {str(text)!r}") from None
-    if not math.isfinite(value):
-        raise InerterLabError(f"{label} must be a finite number, got {str(text)!r}")
-    if spec.positive and value <= 0:
-        raise InerterLabError(f"{label} must be greater than 0, got {value:g}")
-    if value < 0:
-        raise InerterLabError(f"{label} must not be negative, got {value:g}")
+    value = parse_typed(text, label, spec.positive)
     # Far outside the slider's range the polynomials over- or underflow (J = nan): refuse it.
     lo = spec.minimum / TYPED_RANGE_FACTOR if spec.positive else 0.0
     hi = spec.maximum * TYPED_RANGE_FACTOR
