@@ -120,7 +120,8 @@ def _sweep_card() -> dbc.Card:
                         class_name="g-2 mb-2",
                     ),
                     _run_controls(Ids.SWEEP_RUN, Ids.SWEEP_CANCEL, Ids.SWEEP_PROGRESS, Ids.SWEEP_STATUS, "Run sweep"),
-                    dcc.Store(id=Ids.SWEEP_RESULT),
+                    # Session storage, like Tab. 2's: a finished sweep is still there after another page.
+                    dcc.Store(id=Ids.SWEEP_RESULT, storage_type="session"),
                     graph(Ids.SWEEP_GRAPH, "inerterlab-sweep", height="380px",
                           figure=empty_figure("Choose a parameter and a range, then Run sweep")),
                     html.Div(id=Ids.SWEEP_TABLE, className="small"),
@@ -271,10 +272,11 @@ def run_sweep(set_progress, _clicks, param, start, stop, n, store):
     Output(Ids.SWEEP_TABLE, "children"),
     Output(Ids.SWEEP_CSV, "disabled"),
     Input(Ids.SWEEP_RESULT, "data"),
-    prevent_initial_call=True,
 )
 def show_sweep(result):
-    """The sweep's figure and table."""
+    """The sweep's figure and table (from a finished run, or the one kept from before)."""
+    if not result:
+        return dash.no_update, dash.no_update, True
     frame = model.sweep_frame(result).round(4)
     return sweep_figure(result), dbc.Table.from_dataframe(frame, size="sm", striped=True, responsive=True), False
 

@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 
 from core.defaults import PAPER_TABLE2
+from tests.browser.helpers import wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -59,6 +60,13 @@ def test_a_sweep_can_be_cancelled_and_run_again(duo):
     duo.find_element("#optimizer-sweep-run").click()
     duo.wait_for_contains_text("#optimizer-sweep-status", "Done: 3 points", timeout=60)
     assert len(duo.find_elements("#optimizer-sweep-table tbody tr")) == 3
+    # Away through the navbar and back: the finished sweep is still there.
+    duo.find_element('.nav-link[href="/explorer"]').click()
+    duo.wait_for_element("#explorer-graph", timeout=10)
+    duo.find_element('.nav-link[href="/optimizer"]').click()
+    duo.wait_for_element("#optimizer-sweep-run", timeout=10)
+    wait_until(lambda: len(duo.find_elements("#optimizer-sweep-table tbody tr")) == 3)
+    assert trace_count(duo, "optimizer-sweep-graph") == 2
     assert duo.get_logs() == []
 
 

@@ -127,3 +127,9 @@ def test_figures_before_a_run_say_what_to_do():
     texts = {key: fig.layout.annotations[0].text for key, fig in graphs.items()}
     assert "Fig. 9" in texts[page.Ids.FIG9] and "Fig. 10" in texts[page.Ids.FIG10]
     assert "Run sweep" in texts[page.Ids.SWEEP_GRAPH]
+
+
+def test_show_sweep_without_a_run_keeps_the_placeholder():
+    page = optimizer()
+    figure, table_component, disabled = page.show_sweep(None)
+    assert figure is dash.no_update and table_component is dash.no_update and disabled is True
