@@ -30,6 +30,7 @@ from functools import cached_property
 from pathlib import Path
 
 import numpy as np
+from numpy.polynomial import polynomial as P
 
 from core.errors import InerterLabError
 
@@ -319,7 +320,7 @@ class Network:
         for branch in self.branches:
             if branch.element == "source":
                 continue
-            z = branch.value * np.polynomial.polynomial.polyval(s, ELEMENT_STIFFNESS[branch.element])
+            z = branch.value * P.polyval(s, ELEMENT_STIFFNESS[branch.element])
             idx = [self._index[n] for n in branch.nodes if n != 0]
             for i in idx:
                 k[:, i, i] += z
@@ -375,11 +376,11 @@ class Network:
             for here, there in ((a, b), (b, a)):
                 if here in pos:
                     i = pos[here]
-                    k_ff[i][i] = _padd(k_ff[i][i], z)
+                    k_ff[i][i] = P.polyadd(k_ff[i][i], z)
                     if there in pos:
-                        k_ff[i][pos[there]] = _padd(k_ff[i][pos[there]], -z)
+                        k_ff[i][pos[there]] = P.polyadd(k_ff[i][pos[there]], -z)
                     elif there == self.input:
-                        rhs[i] = _padd(rhs[i], z)  # -K_fi = +Z for a branch to the input
+                        rhs[i] = P.polyadd(rhs[i], z)  # -K_fi = +Z for a branch to the input
         den = _poly_det(k_ff)
         out = pos[self.output]
         k_num = [row[:out] + [rhs[i]] + row[out + 1 :] for i, row in enumerate(k_ff)]
@@ -390,14 +391,6 @@ class Network:
         if np.any(num) and common:
             num, den = num[common:], den[common:]
         return _trim(num[::-1]), _trim(den[::-1])
-
-
-def _padd(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Sum of two ascending-coefficient polynomials."""
-    out = np.zeros(max(len(p), len(q)))
-    out[: len(p)] += p
-    out[: len(q)] += q
-    return out
 
 
 def _poly_det(matrix: Sequence[Sequence[np.ndarray]]) -> np.ndarray:
@@ -419,8 +412,8 @@ def _poly_det(matrix: Sequence[Sequence[np.ndarray]]) -> np.ndarray:
             if cols >> col & 1:
                 entry = matrix[row][col]
                 if np.any(entry):
-                    term = np.polynomial.polynomial.polymul(entry, minor(row + 1, cols & ~(1 << col)))
-                    total = _padd(total, sign * term)
+                    term = P.polymul(entry, minor(row + 1, cols & ~(1 << col)))
+                    total = P.polyadd(total, sign * term)
                 sign = -sign
         memo[cols] = total
         return total

@@ -20,7 +20,7 @@ import numpy as np
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Branch, Network
-from core.response import LEADING_RTOL, band_peak
+from core.response import LEADING_RTOL, band_peak, companion_roots
 
 LAYOUTS = ("S1", "S2")
 
@@ -180,20 +180,6 @@ def paper_eq15_tyre_force(k1: float, x1_dot: float, x0_dot: float) -> float:
     return k1 * (x1_dot - x0_dot)
 
 
-def _companion_roots(coef_asc: list[float]) -> np.ndarray:
-    """Roots of a polynomial with non-zero leading coefficient (ascending ``coef_asc``), as np.roots
-    finds them (companion-matrix eigenvalues) without its checks: the inner loop calls it ~1,000 times."""
-    n = len(coef_asc) - 1
-    companion = np.zeros((n, n))
-    companion[_SUBDIAGONAL[n]] = 1.0
-    lead = coef_asc[-1]
-    companion[:, -1] = [-v / lead for v in coef_asc[:-1]]
-    return np.linalg.eigvals(companion)
-
-
-_SUBDIAGONAL = {n: (np.arange(1, n), np.arange(n - 1)) for n in range(1, 7)}
-
-
 def s2_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
                  fmin: float, fmax: float) -> tuple[float, float]:
     """Exact band peak of S2 (S1 when b = 0) in scalar arithmetic: the optimiser's inner loop.
@@ -259,7 +245,7 @@ def s2_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
     u_hi = (two_pi * fmax) ** 2 / big_w
     candidates = [u_lo, u_hi]
     if len(r) > 1:
-        candidates += [z.real for z in _companion_roots(r) if u_lo < z.real < u_hi]
+        candidates += [z.real for z in companion_roots(r) if u_lo < z.real < u_hi]
     best_u, best_g = u_lo, -1.0
     for u in candidates:
         # |D|^2 as E^2 + u O^2 unexpanded: exact to rounding even at a sharp resonance where E ~ 0.

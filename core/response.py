@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial import polynomial as P
@@ -121,11 +122,14 @@ def frequency_response(num: np.ndarray, den: np.ndarray, f_hz: np.ndarray) -> Re
 
 
 def _split_even_odd(coef_asc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """p(j omega) = E(w) + j omega O(w) with w = omega^2; ascending coefficients of E and O."""
-    even = coef_asc[0::2].copy()
-    odd = coef_asc[1::2].copy()
-    even[1::2] *= -1.0  # j^2 = -1, j^4 = 1, ...
-    odd[1::2] *= -1.0
+    """p(j omega) = E(w) + j omega O(w) with w = omega^2; ascending coefficients of E and O.
+
+    Works on the last axis, so a stack of polynomials (one a row) splits in one call.
+    """
+    even = coef_asc[..., 0::2].copy()
+    odd = coef_asc[..., 1::2].copy()
+    even[..., 1::2] *= -1.0  # j^2 = -1, j^4 = 1, ...
+    odd[..., 1::2] *= -1.0
     return even, odd
 
 
@@ -160,21 +164,39 @@ def _stationary_polynomial(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     return r[: nz[-1] + 1] if nz.size else np.zeros(1)
 
 
-def _roots(coef_asc: np.ndarray) -> np.ndarray:
-    """Complex roots of an ascending-coefficient polynomial (companion-matrix eigenvalues)."""
+@lru_cache(maxsize=None)
+def _subdiagonal(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the ones of an n x n companion matrix."""
+    return np.arange(1, n), np.arange(n - 1)
+
+
+def companion_roots(coef_asc) -> np.ndarray:
+    """Complex roots of a polynomial (ascending coefficients, non-zero leading one).
+
+    The eigenvalues of its companion matrix, as ``np.roots`` finds them, without its checks: the
+    optimiser's inner loop calls it about a thousand times an optimisation.
+
+    Parameters
+    ----------
+    coef_asc : sequence of float
+        Coefficients, lowest power first.
+    """
     n = len(coef_asc) - 1
     if n < 1:
         return np.zeros(0, dtype=complex)
     companion = np.zeros((n, n))
-    companion[1:, :-1] = np.eye(n - 1)
-    companion[:, -1] = -coef_asc[:-1] / coef_asc[-1]
+    companion[_subdiagonal(n)] = 1.0
+    lead = coef_asc[-1]
+    companion[:, -1] = [-v / lead for v in coef_asc[:-1]]
     return np.linalg.eigvals(companion)
 
 
 def _horner(coef_asc: np.ndarray, x: np.ndarray) -> np.ndarray:
-    out = np.zeros_like(x) + coef_asc[-1]
-    for c in coef_asc[-2::-1]:
-        out = out * x + c
+    """p(x) for ascending coefficients on the last axis: one polynomial, or a stack of them (one a
+    row, each evaluated at its own row of ``x``)."""
+    out = np.zeros_like(x) + coef_asc[..., -1:]
+    for k in range(coef_asc.shape[-1] - 2, -1, -1):
+        out = out * x + coef_asc[..., k : k + 1]
     return out
 
 
@@ -229,7 +251,7 @@ def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Pea
 
     p = _magnitude_squared(num_s)
     q = _magnitude_squared(den_s)
-    re = _roots(_stationary_polynomial(p, q)).real
+    re = companion_roots(_stationary_polynomial(p, q)).real
     w = np.concatenate(([w_lo, w_hi], re[(re > w_lo) & (re < w_hi)]))
     # Choose among the candidates by D(j omega) itself, not by the expanded |D|^2: near a sharp
     # resonance |D|^2 is a cancellation of terms of size 1 and its relative error grows as 1/|D|^2.
@@ -290,7 +312,7 @@ def local_maxima(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> 
     dr = _derivative(r)
     found = [
         root.real
-        for root in _roots(r)
+        for root in companion_roots(r)
         if abs(root.imag) <= 1e-6 * max(1.0, abs(root.real))
         and w_lo < root.real < w_hi
         and P.polyval(root.real, dr) < 0
@@ -381,15 +403,15 @@ def band_peak_batch(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) 
         inside = (re > w_lo[:, None]) & (re < w_hi[:, None])
         cand.append(np.where(inside, re, w_lo[:, None]))
     w = np.concatenate(cand, axis=1)
-    q_w = _horner_rows(q, w)
+    q_w = _horner(q, w)
     with np.errstate(divide="ignore", invalid="ignore"):
-        gain = np.where(q_w > 0, _horner_rows(p, w) / q_w, np.inf)
+        gain = np.where(q_w > 0, _horner(p, w) / q_w, np.inf)
     best = np.argmax(gain, axis=1)
     w_best = w[np.arange(len(w)), best]
     f_peak = np.clip(np.sqrt(w_best) * omega_ref / TWO_PI, fmin, fmax)
     s = 1j * TWO_PI * f_peak
     with np.errstate(divide="ignore", invalid="ignore"):
-        value = np.abs(_horner_rows(num_asc, s[:, None])[:, 0] / _horner_rows(den_asc, s[:, None])[:, 0])
+        value = np.abs(_horner(num_asc, s[:, None])[:, 0] / _horner(den_asc, s[:, None])[:, 0])
     lossless = ~np.any(den_s[:, 1::2], axis=1)
     for i in np.flatnonzero(~regular | lossless):
         peak = band_peak(num[i], den[i], fmin, fmax)
@@ -406,10 +428,8 @@ def _conv_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _magnitude_squared_rows(coef_asc: np.ndarray) -> np.ndarray:
-    even = coef_asc[:, 0::2].copy()
-    odd = coef_asc[:, 1::2].copy()
-    even[:, 1::2] *= -1.0
-    odd[:, 1::2] *= -1.0
+    """:func:`_magnitude_squared` of each row of a stack."""
+    even, odd = _split_even_odd(coef_asc)
     sq = _conv_rows(even, even)
     if odd.shape[1]:
         oo = _conv_rows(odd, odd)
@@ -417,10 +437,3 @@ def _magnitude_squared_rows(coef_asc: np.ndarray) -> np.ndarray:
         sq = np.pad(sq, ((0, 0), (0, width - sq.shape[1])))
         sq[:, 1 : 1 + oo.shape[1]] += oo
     return sq
-
-
-def _horner_rows(coef_asc: np.ndarray, x: np.ndarray) -> np.ndarray:
-    out = np.zeros_like(x) + coef_asc[:, -1:]
-    for k in range(coef_asc.shape[1] - 2, -1, -1):
-        out = out * x + coef_asc[:, k : k + 1]
-    return out
