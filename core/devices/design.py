@@ -220,9 +220,10 @@ def design(
         energy = 0.5 * b * v * v
     except (OverflowError, ZeroDivisionError):
         b = mass = energy = math.inf
-    if not all(math.isfinite(x) for x in (b, mass, energy)):
-        raise InerterLabError(f"the {kind.name} cannot be computed with these values (a result overflows "
-                              "floating point); use dimensions and speeds nearer a real device's")
+    # Every dimension is > 0, so a zero mass or inertance is an underflow, as inf is an overflow.
+    if not all(math.isfinite(x) for x in (b, mass, energy)) or mass <= 0 or b <= 0:
+        raise InerterLabError(f"the {kind.name} cannot be computed with these values (a result over- or "
+                              "underflows floating point); use dimensions and speeds nearer a real device's")
     wheels = [part for part in parts if part.role == "flywheel"]
     cores = [part for part in parts if part.role == "core"]
     paper = kind.paper_inertance(resolved) if kind.paper_inertance else None

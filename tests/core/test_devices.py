@@ -517,3 +517,9 @@ def test_cli_bad_input_exits_2_with_one_error_line(args):
     assert out.stdout == ""
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in out.stderr
+
+
+def test_an_underflowing_design_is_refused_not_divided_by_zero():
+    # density x length = 1e-600 underflows to a zero mass (found by tests/core/test_properties.py).
+    with pytest.raises(InerterLabError, match="underflows"):
+        design("hydraulic", {"density": 1e-300, "length": 1e-300})
