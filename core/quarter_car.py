@@ -156,19 +156,25 @@ def dmf_closed_form(layout: str, car: QuarterCar, f_hz: np.ndarray) -> np.ndarra
     Kept literally as printed (a product minus a square), independent of the network assembly, so
     that tests can compare the two.
     """
-    s = 2j * np.pi * np.asarray(f_hz, dtype=float)
+    return np.abs(closed_form_transfer(layout, car, 2j * np.pi * np.asarray(f_hz, dtype=float)))
+
+
+def closed_form_transfer(layout: str, car: QuarterCar, s: np.ndarray) -> np.ndarray:
+    """x2/x0 at ``s`` [rad/s] by the printed Eq. (17) (S1) or Eq. (20) (S2), in the precision of ``s``.
+
+    The product minus a square cancels near a lightly damped resonance (a relative error of ~1e-10
+    in float64 there); the tests pass ``s`` as ``np.clongdouble`` to get a reference finer than that.
+    """
     m1, m2, k1, k2, c = car.m1, car.m2, car.k1, car.k2, car.c
     if check_layout(layout) == "S1":
-        h = k1 * (k2 + c * s) / (
+        return k1 * (k2 + c * s) / (
             (m1 * s**2 + k1 + k2 + c * s) * (m2 * s**2 + k2 + c * s) - (k2 + c * s) ** 2
         )
-    else:
-        mi = car.b
-        h = k1 * (k2 + c * s + mi * s**2) / (
-            (m1 * s**2 + mi * s**2 + k1 + k2 + c * s) * (m2 * s**2 + mi * s**2 + k2 + c * s)
-            - (k2 + c * s + mi * s**2) ** 2
-        )
-    return np.abs(h)
+    mi = car.b
+    return k1 * (k2 + c * s + mi * s**2) / (
+        (m1 * s**2 + mi * s**2 + k1 + k2 + c * s) * (m2 * s**2 + mi * s**2 + k2 + c * s)
+        - (k2 + c * s + mi * s**2) ** 2
+    )
 
 
 def paper_eq15_tyre_force(k1: float, x1_dot: float, x0_dot: float) -> float:

@@ -7,11 +7,22 @@ from hypothesis import strategies as st
 
 from core.errors import InerterLabError
 from core.quarter_car import (
-    QuarterCar, dmf_closed_form, network, paper_eq15_tyre_force, s2_band_peak, s2_coefficients,
+    QuarterCar, closed_form_transfer, dmf_closed_form, network, paper_eq15_tyre_force, s2_band_peak,
+    s2_coefficients,
 )
 from core.response import band_peak, frequency_response
 
 F_HZ = np.linspace(0.0, 50.0, 1001)
+S = 2j * np.pi * F_HZ[1:]
+
+
+def printed_dmf(layout, car, s=S):
+    """Eq. (17) or (20) as printed, in extended precision at the very s the network is solved at.
+
+    In float64 the printed product minus a square loses ~1e-10 near a lightly damped resonance
+    (hypothesis found c = 0, b = 657 kg); the reference must be finer than the bound it checks.
+    """
+    return np.abs(closed_form_transfer(layout, car, s.astype(np.clongdouble))).astype(float)
 
 cars = st.builds(
     QuarterCar,
@@ -23,17 +34,16 @@ cars = st.builds(
 @settings(max_examples=200, deadline=None)
 @given(cars)
 def test_network_solve_equals_eq20(car):
-    h = np.abs(network("S2", car).solve(2j * np.pi * F_HZ[1:]))
-    expected = dmf_closed_form("S2", car, F_HZ[1:])
-    np.testing.assert_allclose(h, expected, rtol=1e-10)
+    h = np.abs(network("S2", car).solve(S))
+    np.testing.assert_allclose(h, printed_dmf("S2", car), rtol=1e-10)
 
 
 @settings(max_examples=200, deadline=None)
 @given(cars)
 def test_network_solve_equals_eq17(car):
     car = QuarterCar(car.m1, car.m2, car.k1, car.k2, car.c, 0.0)
-    h = np.abs(network("S1", car).solve(2j * np.pi * F_HZ[1:]))
-    np.testing.assert_allclose(h, dmf_closed_form("S1", car, F_HZ[1:]), rtol=1e-10)
+    h = np.abs(network("S1", car).solve(S))
+    np.testing.assert_allclose(h, printed_dmf("S1", car), rtol=1e-10)
 
 
 @settings(max_examples=100, deadline=None)
@@ -45,6 +55,13 @@ def test_network_polynomials_equal_expanded_eq20(car):
     # Same polynomial up to a common factor; compare normalised by the constant terms.
     np.testing.assert_allclose(num / den[-1], e_num / e_den[-1], rtol=1e-12)
     np.testing.assert_allclose(den / den[-1], e_den / e_den[-1], rtol=1e-12)
+
+
+def test_float64_closed_form_is_the_printed_formula():
+    car = QuarterCar(c=9019.0, b=214.2)
+    np.testing.assert_allclose(dmf_closed_form("S2", car, F_HZ[1:]), printed_dmf("S2", car), rtol=1e-12)
+    car = QuarterCar(c=7967.0)
+    np.testing.assert_allclose(dmf_closed_form("S1", car, F_HZ[1:]), printed_dmf("S1", car), rtol=1e-12)
 
 
 def test_dmf_at_zero_frequency_is_one():
