@@ -13,6 +13,7 @@ version for display beside it.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +21,7 @@ import numpy as np
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Branch, Network
+from core.params import Param, table
 from core.response import LEADING_RTOL, band_peak, companion_roots
 
 LAYOUTS = ("S1", "S2")
@@ -60,18 +62,31 @@ class QuarterCar:
         return {k: float(getattr(self, k)) for k in ("m1", "m2", "k1", "k2", "c", "b")}
 
 
-_RULES = {
-    "m1": ("> 0", "kg", "the wheel mass"),
-    "m2": ("> 0", "kg", "the body mass"),
-    "k1": ("> 0", "N/m", "the tyre stiffness"),
-    "k2": ("> 0", "N/m", "the suspension stiffness"),
-    "c": (">= 0", "N*s/m", "the damping"),
-    "b": (">= 0", "kg", "the inertance m_i"),
-}
+#: The quarter car's parameters (Fig. 2, Fig. 8): the one table that the CLI flags, the page sliders,
+#: validation and the tests read. Defaults are the paper's vehicle at Tab. 2 row 1 (S1); the physical
+#: range is where the model's numbers are trustworthy (outside it the polynomials' coefficients span
+#: more than double precision can resolve), the slider range what a page offers by default.
+VEHICLE_PARAMS: Mapping[str, Param] = table((
+    Param("m1", "m₁ wheel mass", "kg", defaults.DEFAULTS["vehicle.m1"], minimum=0.1, maximum=1e4,
+          slider=(5.0, 100.0, 0.5), help="the wheel (unsprung) mass"),
+    Param("m2", "m₂ body mass", "kg", defaults.DEFAULTS["vehicle.m2"], minimum=1.0, maximum=1e5,
+          slider=(100.0, 1000.0, 1.0), help="the body (sprung) mass"),
+    Param("k1", "k₁ tyre stiffness", "N/m", defaults.DEFAULTS["vehicle.k1"], minimum=1e2, maximum=1e8,
+          slider=(50e3, 500e3, 1e3), help="the tyre stiffness"),
+    Param("k2", "k₂ suspension stiffness", "N/m", defaults.DEFAULTS["vehicle.k2"], minimum=1.0, maximum=1e7,
+          slider=(10e3, 200e3, 1e3), help="the suspension stiffness"),
+    Param("c", "c suspension damping", "N·s/m", defaults.DEFAULTS["vehicle.c"], minimum=0.0, positive=False,
+          maximum=1e6, slider=(0.0, 30e3, 10.0), help="the suspension damping"),
+    Param("b", "m_i inertance (two-terminal mass)", "kg", 0.0, minimum=0.0, positive=False, maximum=1e5,
+          slider=(0.0, 1000.0, 0.5), help="the inertance m_i of the two-terminal mass"),
+))
 
 
 def validate(m1: float, m2: float, k1: float, k2: float, c: float, b: float = 0.0) -> None:
-    """Raise InerterLabError unless masses and stiffnesses are > 0, c and b >= 0, all finite.
+    """Raise InerterLabError (naming the field) unless every value lies in its physical range.
+
+    Masses and stiffnesses must be > their lower bound, c and b >= 0, all finite and below the upper
+    bound of :data:`VEHICLE_PARAMS`.
 
     Parameters
     ----------
@@ -84,14 +99,8 @@ def validate(m1: float, m2: float, k1: float, k2: float, c: float, b: float = 0.
     b : float
         Inertance [kg].
     """
-    for name, value in zip(_RULES, (m1, m2, k1, k2, c, b)):
-        rule, unit, what = _RULES[name]
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-            raise InerterLabError(f"{name} ({what}) must be a number [{unit}], got {value!r}")
-        if not math.isfinite(value):
-            raise InerterLabError(f"{name} ({what}) must be finite [{unit}], got {value}")
-        if (value <= 0) if rule == "> 0" else (value < 0):
-            raise InerterLabError(f"{name} ({what}) must be {rule} [{unit}], got {value:g}")
+    for name, value in zip(VEHICLE_PARAMS, (m1, m2, k1, k2, c, b)):
+        VEHICLE_PARAMS[name].check(value)
 
 
 def network(layout: str, car: QuarterCar) -> Network:
@@ -115,7 +124,7 @@ def network(layout: str, car: QuarterCar) -> Network:
     if layout == "S2":
         branches.append(Branch("G", "inerter", (2, 3), car.b, "m_i"))
     elif car.b:
-        raise InerterLabError("S1 has no inerter: b applies to S2 only (use --layout S2)")
+        raise InerterLabError("S1 has no inerter: b applies to S2 only", field="b")
     return Network(tuple(branches), output=3, name=layout)
 
 
@@ -123,7 +132,7 @@ def check_layout(layout: str) -> str:
     """The layout name, upper-cased, or InerterLabError."""
     name = str(layout).upper()
     if name not in LAYOUTS:
-        raise InerterLabError(f"unknown layout {layout!r}; use S1 (Fig. 2) or S2 (Fig. 8)")
+        raise InerterLabError(f"unknown layout {layout!r}; use S1 (Fig. 2) or S2 (Fig. 8)", field="layout")
     return name
 
 

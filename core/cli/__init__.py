@@ -50,14 +50,32 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def _options(parser: argparse.ArgumentParser, command: str | None) -> set[str]:
+    """The option strings (``--k2`` ...) of ``command``'s subparser."""
+    for action in parser._subparsers._group_actions if parser._subparsers else ():
+        sub = getattr(action, "choices", {}).get(command)
+        if sub is not None:
+            return {opt for a in sub._actions for opt in a.option_strings}
+    return set()
+
+
+def error_message(exc: InerterLabError, options: set[str]) -> str:
+    """The CLI's words for an engine error: the message, and the flag of its field when it has one."""
+    flag = "--" + exc.field.replace("_", "-") if exc.field else None
+    return f"{exc} ({flag})" if flag in options else str(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one command; return the process exit status (0 ok, 2 bad input)."""
+    parser, options = None, set()
     try:
         argv = list(sys.argv[1:] if argv is None else argv)
-        args = build_parser(argv[0] if argv else None).parse_args(argv)
+        parser = build_parser(argv[0] if argv else None)
+        options = _options(parser, argv[0] if argv else None)
+        args = parser.parse_args(argv)
         payload = args.func(args)
     except InerterLabError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {error_message(exc, options)}", file=sys.stderr)
         return 2
     emit(payload, as_json=getattr(args, "json", False), render=getattr(args, "render", None))
     return 0

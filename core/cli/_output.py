@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 
@@ -51,3 +51,17 @@ def emit(payload: dict, as_json: bool, render: Callable[[dict], str] | None = No
     """Print ``payload`` to stdout as JSON or through ``render`` (default: a key/value table)."""
     text = dumps(payload) if as_json else (render or default_render)(json_ready(payload))
     sys.stdout.write(text + "\n")
+
+
+def add_param_args(parser, params: Iterable) -> None:
+    """One ``--flag`` a :class:`core.params.Param` (default None: the model's default applies).
+
+    The help shows the label, the unit, the physical range and the default, from the table.
+    """
+    for p in params:
+        if p.is_choice:
+            parser.add_argument(p.flag, dest=p.name, choices=p.choices, default=None,
+                                help=f"{p.label}; default {p.default}")
+        else:
+            parser.add_argument(p.flag, dest=p.name, type=float, default=None,
+                                help=f"{p.label} [{p.unit}], {p.range_text}; default {p.default:g}")

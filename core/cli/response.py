@@ -7,19 +7,10 @@ import argparse
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Network, load_network
-from core.quarter_car import QuarterCar, check_layout, network
+from core.quarter_car import VEHICLE_PARAMS, QuarterCar, check_layout, network
+from core.cli._output import add_param_args
 from core.response import band_peak, frequency_grid, frequency_response
 from core.topology import incidence
-
-_VEHICLE = (
-    ("m1", "wheel (unsprung) mass [kg]"),
-    ("m2", "body (sprung) mass [kg]"),
-    ("k1", "tyre stiffness [N/m]"),
-    ("k2", "suspension stiffness [N/m]"),
-    ("c", "suspension damping [N*s/m]"),
-    ("b", "inertance m_i of the two-terminal mass [kg], S2 only"),
-)
-
 
 def add_source_args(parser: argparse.ArgumentParser) -> None:
     """--layout or --network FILE (mutually exclusive): what the command works on."""
@@ -34,8 +25,7 @@ def add_source_args(parser: argparse.ArgumentParser) -> None:
 def add_layout_args(parser: argparse.ArgumentParser, band: bool = True, points: bool = False) -> None:
     """--layout/--network and the vehicle parameters; omitted ones take the paper's values (Tab. 2 row 1)."""
     add_source_args(parser)
-    for name, text in _VEHICLE:
-        parser.add_argument(f"--{name}", type=float, default=None, help=text)
+    add_param_args(parser, VEHICLE_PARAMS.values())
     if band:
         parser.add_argument("--fmin", type=float, default=defaults.DEFAULTS["band.fmin"], help="band start [Hz]")
         parser.add_argument("--fmax", type=float, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
@@ -48,12 +38,12 @@ def car_from_args(args: argparse.Namespace) -> tuple[str, QuarterCar]:
     """The layout and its parameters from the command line, defaults filled in."""
     layout = check_layout(args.layout)
     values = defaults.layout_defaults(layout)
-    for name, _ in _VEHICLE:
+    for name in VEHICLE_PARAMS:
         given = getattr(args, name, None)
         if given is not None:
             values[name] = given
     if layout == "S1" and values["b"]:
-        raise InerterLabError("--b applies to S2 only; S1 (Fig. 2) has no inerter")
+        raise InerterLabError("b applies to S2 only; S1 (Fig. 2) has no inerter", field="b")
     return layout, QuarterCar(**values)
 
 
@@ -62,7 +52,7 @@ def network_from_args(args: argparse.Namespace) -> Network:
     if getattr(args, "network", None) is None:
         layout, car = car_from_args(args)
         return network(layout, car)
-    given = [f"--{name}" for name, _ in _VEHICLE if getattr(args, name, None) is not None]
+    given = [VEHICLE_PARAMS[name].flag for name in VEHICLE_PARAMS if getattr(args, name, None) is not None]
     if given:
         raise InerterLabError(
             f"{', '.join(given)} {'applies' if len(given) == 1 else 'apply'} to --layout only; with "

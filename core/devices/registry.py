@@ -15,6 +15,7 @@ from types import MappingProxyType
 from typing import Any
 
 from core.defaults import DEVICE_PARAMS
+from core.params import Param
 from core.devices.energy import MovingPart
 from core.devices.flywheel import MASS_SOURCES, SHAPES, flywheel
 
@@ -22,70 +23,6 @@ from core.devices.flywheel import MASS_SOURCES, SHAPES, flywheel
 Params = Mapping[str, Any]
 
 TWO_PI = 2.0 * math.pi
-
-
-@dataclass(frozen=True)
-class Param:
-    """One geometry parameter of a device type.
-
-    Attributes
-    ----------
-    name : str
-        Key in the parameter dict; the CLI flag is ``--`` + name with ``_`` as ``-``.
-    label : str
-        Human label with the symbol, e.g. ``"Screw pitch p"``.
-    unit : str
-        SI unit as shown (``"kg"``, ``"m"``, ``"m²"``, ``"kg/m³"``, ``"kg·m²"``, ``"m³/rev"``, ``"-"``).
-    default : float or str
-        Default value (a string for a choice).
-    minimum : float
-        Lower bound [unit]; exclusive when ``positive`` (a dimension), else inclusive (0 for extras).
-    positive : bool
-        True: the value must be > ``minimum`` (= 0); False: >= ``minimum``.
-    slider : tuple of float or None
-        ``(min, max, step)`` for a slider [unit]; None for a choice.
-    choices : tuple of str
-        Allowed values of a choice parameter; empty for a number.
-    active_when : tuple of (str, tuple of str)
-        The parameter applies only when each named choice has one of the listed values.
-    help : str
-        One sentence for a tooltip or ``--help``.
-    """
-
-    name: str
-    label: str
-    unit: str
-    default: float | str
-    minimum: float = 0.0
-    positive: bool = True
-    slider: tuple[float, float, float] | None = None
-    choices: tuple[str, ...] = ()
-    active_when: tuple[tuple[str, tuple[str, ...]], ...] = ()
-    help: str = ""
-
-    @property
-    def is_choice(self) -> bool:
-        """True for a choice (dropdown) parameter, False for a number."""
-        return bool(self.choices)
-
-    def applies(self, values: Mapping[str, object]) -> bool:
-        """Whether this parameter is used under the choices in ``values``."""
-        return all(values.get(key) in allowed for key, allowed in self.active_when)
-
-    def to_dict(self) -> dict:
-        """JSON-ready description (for a page or ``--json`` listings)."""
-        return {
-            "name": self.name,
-            "label": self.label,
-            "unit": self.unit,
-            "default": self.default,
-            "minimum": self.minimum,
-            "positive": self.positive,
-            "slider": list(self.slider) if self.slider else None,
-            "choices": list(self.choices),
-            "active_when": {key: list(allowed) for key, allowed in self.active_when},
-            "help": self.help,
-        }
 
 
 @dataclass(frozen=True)

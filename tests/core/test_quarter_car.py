@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 
 from core.errors import InerterLabError
 from core.quarter_car import (
+    VEHICLE_PARAMS,
     QuarterCar, closed_form_transfer, dmf_closed_form, network, paper_eq15_tyre_force, s2_band_peak,
     s2_coefficients,
 )
@@ -106,14 +107,31 @@ def test_eq15_as_printed_is_not_a_force():
     "kwargs, words",
     [
         ({"m1": 0.0}, "m1"), ({"m2": -350.0}, "m2"), ({"k1": 0.0}, "k1"), ({"k2": -1.0}, "k2"),
-        ({"c": -5.0}, "c (the damping) must be >= 0"), ({"b": -1.0}, "b (the inertance"),
+        ({"c": -5.0}, "c (the suspension damping) must be >= 0"), ({"b": -1.0}, "b (the inertance"),
         ({"m1": float("nan")}, "finite"), ({"k2": float("inf")}, "finite"), ({"c": "abc"}, "number"),
+        ({"k2": 1e30}, "k2 (the suspension stiffness) must be > 1 and <= 1e+07"),
     ],
 )
 def test_invalid_parameters_are_named(kwargs, words):
     with pytest.raises(InerterLabError, match=None) as info:
         QuarterCar(**kwargs)
     assert words in str(info.value)
+    assert info.value.field == next(iter(kwargs))
+
+
+@pytest.mark.parametrize("name", list(VEHICLE_PARAMS))
+def test_each_vehicle_parameter_is_accepted_at_its_range_ends_and_refused_beyond(name):
+    p = VEHICLE_PARAMS[name]
+    base = {"b": 0.0}
+    top = p.maximum
+    QuarterCar(**{**base, name: top})
+    with pytest.raises(InerterLabError) as info:
+        QuarterCar(**{**base, name: top * 1.01})
+    assert info.value.field == name and f"<= {top:g}" in str(info.value)
+    bottom = p.minimum * 1.01 if p.positive else p.minimum
+    QuarterCar(**{**base, name: bottom})
+    with pytest.raises(InerterLabError):
+        QuarterCar(**{**base, name: p.minimum if p.positive else -1e-9})
 
 
 def test_s1_refuses_an_inerter():
