@@ -12,7 +12,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from core.quarter_car import QuarterCar, network, s2_band_peak, s2_coefficients  # noqa: E402
+from core.quarter_car import QuarterCar, network, quarter_car_band_peak, quarter_car_polynomials  # noqa: E402
 from core.response import band_peak, frequency_grid, frequency_response  # noqa: E402
 
 
@@ -39,9 +39,9 @@ def main() -> None:
         ("network assembly + polynomials (S2)",
          median_us(lambda: network("S2", QuarterCar(k2=50e3, c=9019.0, b=214.2)).transfer_polynomials())),
         ("exact peak, general (band_peak)", median_us(lambda: band_peak(*s2, 0.0, 50.0))),
-        ("exact peak, S2 inner loop (s2_band_peak)", median_us(lambda: s2_band_peak(*car, 0.0, 50.0))),
+        ("exact peak, S2 inner loop (quarter_car_band_peak)", median_us(lambda: quarter_car_band_peak(*car, 0.0, 50.0))),
         ("exact peak, general, from parameters",
-         median_us(lambda: band_peak(*s2_coefficients(*car), 0.0, 50.0))),
+         median_us(lambda: band_peak(*quarter_car_polynomials(*car), 0.0, 50.0))),
     ]
     width = max(len(name) for name, _ in rows)
     print(f"{'what':<{width}}  median [us]")

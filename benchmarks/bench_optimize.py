@@ -20,7 +20,7 @@ from scipy.optimize import minimize  # noqa: E402
 
 from core import defaults  # noqa: E402
 from core.optimize import table2  # noqa: E402
-from core.quarter_car import s2_coefficients  # noqa: E402
+from core.quarter_car import quarter_car_polynomials  # noqa: E402
 from core.response import band_peak, evaluate  # noqa: E402
 
 F_GRID = np.linspace(0.0, 50.0, 4001)
@@ -30,7 +30,7 @@ def grid_peak(k2: float, c: float, b: float) -> float:
     """max of the DMF on the dense grid (what a straightforward implementation computes)."""
     if c <= 0 or b < 0:
         return math.inf
-    num, den = s2_coefficients(30.0, 350.0, 230e3, k2, c, b)
+    num, den = quarter_car_polynomials(30.0, 350.0, 230e3, k2, c, b)
     return float(np.abs(evaluate(num, den, F_GRID)).max())
 
 
@@ -51,8 +51,8 @@ def straightforward(k2: float) -> tuple[float, float]:
          for c0 in np.geomspace(1000, 30000, 4) for b0 in (10.0, 100.0, 400.0, 1000.0)),
         key=lambda r: r.fun,
     )
-    j1 = band_peak(*s2_coefficients(30.0, 350.0, 230e3, k2, s1.x[0], 0.0), 0.0, 50.0).J
-    j2 = band_peak(*s2_coefficients(30.0, 350.0, 230e3, k2, s2.x[0], s2.x[1]), 0.0, 50.0).J
+    j1 = band_peak(*quarter_car_polynomials(30.0, 350.0, 230e3, k2, s1.x[0], 0.0), 0.0, 50.0).J
+    j2 = band_peak(*quarter_car_polynomials(30.0, 350.0, 230e3, k2, s2.x[0], s2.x[1]), 0.0, 50.0).J
     return float(j1), float(j2)
 
 

@@ -22,7 +22,7 @@ from scipy.optimize import minimize, minimize_scalar
 
 from core import defaults
 from core.errors import InerterLabError
-from core.quarter_car import check_layout, s2_band_peak, s2_coefficients, validate
+from core.quarter_car import check_layout, quarter_car_band_peak, quarter_car_polynomials, validate
 from core.response import band_peak, band_peak_batch, check_band, local_maxima
 
 #: Relative height within which another local maximum counts as one of the optimum's equal peaks.
@@ -90,17 +90,13 @@ class _Objective:
 
     def __call__(self, c: float, b: float) -> float:
         self.evaluations += 1
-        return s2_band_peak(*self.vehicle, c, b, *self.band)[0]
+        return quarter_car_band_peak(*self.vehicle, c, b, *self.band)[0]
 
     def grid(self, c: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Peaks on the grid c x b, shape (len(c), len(b))."""
         cc, bb = np.meshgrid(c, b, indexing="ij")
-        m1, m2, k1, k2 = self.vehicle
-        mm = m1 + m2
         cf, bf = cc.ravel(), bb.ravel()
-        one = np.ones_like(cf)
-        num = np.stack([k1 * bf, k1 * cf, k1 * k2 * one], axis=1)
-        den = np.stack([m1 * m2 + bf * mm, cf * mm, (k1 * m2 + k2 * mm) * one + bf * k1, cf * k1, k1 * k2 * one], axis=1)
+        num, den = quarter_car_polynomials(*self.vehicle, cf, bf)
         self.evaluations += cf.size
         return band_peak_batch(num, den, *self.band)[0].reshape(cc.shape)
 
@@ -173,7 +169,7 @@ def optimize(
         raise InerterLabError(
             "no damping in the allowed range keeps the band peak finite; raise c_max or narrow the band"
         )
-    num, den = s2_coefficients(m1, m2, k1, k2, c, b)
+    num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
     J = band_peak(num, den, fmin, fmax).J
     tied = tuple(f for f, g in local_maxima(num, den, fmin, fmax) if g >= J * (1 - EQUAL_PEAK_RTOL))
     vehicle = {"m1": m1, "m2": m2, "k1": k1, "k2": k2, "fmin": fmin, "fmax": fmax}
@@ -285,7 +281,7 @@ def improvement_pct(J1: Sequence[float], J2: Sequence[float]) -> dict[str, float
 def paper_J(layout: str, k2: float, c: float, b: float = 0.0, fmin: float = 0.0, fmax: float = 50.0) -> float:
     """J at printed parameters: the band peak of the paper's vehicle with ``k2, c, b`` [-]."""
     v = defaults.vehicle()
-    num, den = s2_coefficients(v["m1"], v["m2"], v["k1"], k2, c, b if check_layout(layout) == "S2" else 0.0)
+    num, den = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], k2, c, b if check_layout(layout) == "S2" else 0.0)
     return band_peak(num, den, fmin, fmax).J
 
 

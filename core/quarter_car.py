@@ -136,27 +136,56 @@ def check_layout(layout: str) -> str:
     return name
 
 
-def s2_coefficients(m1: float, m2: float, k1: float, k2: float, c: float, b: float) -> tuple[np.ndarray, np.ndarray]:
-    """Numerator and denominator of x2/x0 of S2 (S1 when b = 0), descending powers of s.
+def quarter_car_coefficients(m1, m2, k1, k2, c, b):
+    """Coefficients of x2/x0 of S2 (S1 when b = 0), descending powers of s, as two tuples.
 
     Expanding Eq. (20): with P = b s^2 + c s + k2, D = m1 m2 s^4 + k1 m2 s^2 + P ((m1 + m2) s^2 + k1)
-    and N = k1 P. This is the optimiser's inner loop; tests check it equals the network's polynomials.
+    and N = k1 P. The one place this expansion is written: plain arithmetic, so the arguments may be
+    floats (the optimiser's scalar inner loop) or numpy arrays (its vectorised grid).
 
     Parameters
     ----------
-    m1, m2 : float
+    m1, m2 : float or ndarray
         Masses [kg].
-    k1, k2 : float
+    k1, k2 : float or ndarray
         Stiffnesses [N/m].
-    c : float
+    c : float or ndarray
         Damping [N*s/m].
-    b : float
+    b : float or ndarray
         Inertance [kg].
+
+    Returns
+    -------
+    num : tuple
+        ``(k1 b, k1 c, k1 k2)``.
+    den : tuple
+        ``(d4, d3, d2, d1, d0)``.
     """
     mm = m1 + m2
-    num = np.array([k1 * b, k1 * c, k1 * k2])
-    den = np.array([m1 * m2 + b * mm, c * mm, k1 * m2 + k2 * mm + b * k1, c * k1, k1 * k2])
+    num = (k1 * b, k1 * c, k1 * k2)
+    den = (m1 * m2 + b * mm, c * mm, k1 * m2 + k2 * mm + b * k1, c * k1, k1 * k2)
     return num, den
+
+
+def quarter_car_polynomials(m1: float, m2: float, k1: float, k2: float, c: float, b: float) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator of x2/x0 of S2 (S1 when b = 0) as arrays, descending powers of s.
+
+    With array arguments the coefficients lie on the last axis (one polynomial a row). Tests check
+    them against the network's polynomials.
+
+    Parameters
+    ----------
+    m1, m2 : float or ndarray
+        Masses [kg].
+    k1, k2 : float or ndarray
+        Stiffnesses [N/m].
+    c : float or ndarray
+        Damping [N*s/m].
+    b : float or ndarray
+        Inertance [kg].
+    """
+    num, den = quarter_car_coefficients(m1, m2, k1, k2, c, b)
+    return np.stack(np.broadcast_arrays(*num), axis=-1), np.stack(np.broadcast_arrays(*den), axis=-1)
 
 
 def dmf_closed_form(layout: str, car: QuarterCar, f_hz: np.ndarray) -> np.ndarray:
@@ -195,7 +224,7 @@ def paper_eq15_tyre_force(k1: float, x1_dot: float, x0_dot: float) -> float:
     return k1 * (x1_dot - x0_dot)
 
 
-def s2_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
+def quarter_car_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
                  fmin: float, fmax: float) -> tuple[float, float]:
     """Exact band peak of S2 (S1 when b = 0) in scalar arithmetic: the optimiser's inner loop.
 
@@ -225,15 +254,10 @@ def s2_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, b: float,
         Where it is [Hz].
     """
     if c == 0:
-        num, den = s2_coefficients(m1, m2, k1, k2, c, b)
+        num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
         peak = band_peak(num, den, fmin, fmax)
         return peak.J, peak.f_peak_hz
-    mm = m1 + m2
-    d4 = m1 * m2 + b * mm
-    d3 = c * mm
-    d2 = k1 * m2 + k2 * mm + b * k1
-    d1 = c * k1
-    d0 = k1 * k2
+    _, (d4, d3, d2, d1, d0) = quarter_car_coefficients(m1, m2, k1, k2, c, b)
     big_w = math.sqrt(d0 / d4)  # omega_ref^2 [rad^2/s^2]
     root_w = math.sqrt(big_w)
     e1 = -d2 * big_w / d0

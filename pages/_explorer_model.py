@@ -17,7 +17,7 @@ import numpy as np
 from core import defaults
 from core.defaults import DEFAULTS, PAPER_TABLE2, RANGES
 from core.errors import InerterLabError
-from core.quarter_car import s2_coefficients
+from core.quarter_car import quarter_car_polynomials
 from core.response import Peak, band_peak, check_band, frequency_response
 from pages._typed import parse_typed
 
@@ -222,8 +222,8 @@ def explore(values: Mapping[str, float], log_x: bool = False, n: int = N_POINTS)
         Points of each curve.
     """
     v = values
-    num1, den1 = s2_coefficients(v["m1"], v["m2"], v["k1"], v["k2"], v["c1"], 0.0)
-    num2, den2 = s2_coefficients(v["m1"], v["m2"], v["k1"], v["k2"], v["c2"], v["b"])
+    num1, den1 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c1"], 0.0)
+    num2, den2 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c2"], v["b"])
     f_hz = frequency_axis(v["fmin"], v["fmax"], log_x, n)
     return ExplorerView(
         f_hz=f_hz,

@@ -14,7 +14,7 @@ import pandas as pd
 from core import defaults
 from core.errors import InerterLabError
 from core.optimize import SWEEP_PARAMS
-from core.quarter_car import s2_coefficients
+from core.quarter_car import quarter_car_polynomials
 from core.response import frequency_grid, frequency_response
 
 #: Columns of the Tab. 2 CSV, with units.
@@ -84,8 +84,8 @@ def fig10_curves(table: Mapping, n: int = 800) -> list[dict]:
     f_hz = frequency_grid(*defaults.band(), n)
     curves = []
     for r in table["rows"]:
-        num1, den1 = s2_coefficients(v["m1"], v["m2"], v["k1"], r["k2"], r["c1"], 0.0)
-        num2, den2 = s2_coefficients(v["m1"], v["m2"], v["k1"], r["k2"], r["c2"], r["b2"])
+        num1, den1 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], r["k2"], r["c1"], 0.0)
+        num2, den2 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], r["k2"], r["c2"], r["b2"])
         curves.append({"k2": r["k2"], "f_hz": f_hz,
                        "dmf1": frequency_response(num1, den1, f_hz).dmf,
                        "dmf2": frequency_response(num2, den2, f_hz).dmf})

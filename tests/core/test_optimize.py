@@ -8,7 +8,7 @@ import pytest
 from core import defaults
 from core.errors import InerterLabError
 from core.optimize import improvement_pct, optimize, paper_J, sweep, table2
-from core.quarter_car import s2_band_peak, s2_coefficients
+from core.quarter_car import quarter_car_band_peak, quarter_car_polynomials
 from core.response import band_peak
 
 
@@ -16,7 +16,7 @@ def _grid_min(m1, m2, k1, k2, fmin, fmax, cs, bs):
     best = (math.inf, None, None)
     for c in cs:
         for b in bs:
-            J = s2_band_peak(m1, m2, k1, k2, c, b, fmin, fmax)[0]
+            J = quarter_car_band_peak(m1, m2, k1, k2, c, b, fmin, fmax)[0]
             best = min(best, (J, c, b))
     return best
 
@@ -24,7 +24,7 @@ def _grid_min(m1, m2, k1, k2, fmin, fmax, cs, bs):
 def test_s1_optimum_beats_a_dense_brute_force():
     result = optimize("S1", k2=50e3)
     cs = np.linspace(1000, 30000, 2901)
-    brute = min(s2_band_peak(30, 350, 230e3, 50e3, c, 0.0, 0, 50)[0] for c in cs)
+    brute = min(quarter_car_band_peak(30, 350, 230e3, 50e3, c, 0.0, 0, 50)[0] for c in cs)
     assert result.J <= brute * (1 + 1e-12)
     assert result.J == pytest.approx(brute, rel=1e-4)
     assert result.b == 0.0
@@ -44,7 +44,7 @@ def test_s2_optimum_beats_a_brute_force_grid(k2, fmax):
 def test_reported_J_is_the_peak_at_the_reported_parameters():
     for layout in ("S1", "S2"):
         r = optimize(layout, k2=70e3)
-        peak = band_peak(*s2_coefficients(30, 350, 230e3, 70e3, r.c, r.b), 0, 50)
+        peak = band_peak(*quarter_car_polynomials(30, 350, 230e3, 70e3, r.c, r.b), 0, 50)
         assert r.J == pytest.approx(peak.J, rel=1e-12)
         assert r.evaluations > 0 and r.elapsed_s > 0
 

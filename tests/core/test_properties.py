@@ -17,7 +17,7 @@ from core.devices.design import design
 from core.devices.registry import DEVICES
 from core.errors import InerterLabError
 from core.network import Network, network_from_json
-from core.quarter_car import QuarterCar, s2_coefficients
+from core.quarter_car import QuarterCar, quarter_car_polynomials
 from core.recording import preview_table, read_recording
 from core.response import band_peak, frequency_grid
 
@@ -146,7 +146,7 @@ positive = st.floats(min_value=1e-3, max_value=1e7)
 @given(m1=positive, m2=positive, k1=positive, k2=positive, c=st.floats(0, 1e6), b=st.floats(0, 1e4),
        fmin=st.one_of(any_number, anything), fmax=st.one_of(any_number, anything))
 def test_band_peak_of_any_band_raises_only_our_error(m1, m2, k1, k2, c, b, fmin, fmax):
-    num, den = s2_coefficients(m1, m2, k1, k2, c, b)
+    num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
     peak = only_our_error(band_peak, num, den, fmin, fmax)
     if peak is not None:
         assert peak.J >= 0 and not math.isnan(peak.J)

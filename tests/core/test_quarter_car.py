@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 from core.errors import InerterLabError
 from core.quarter_car import (
     VEHICLE_PARAMS,
-    QuarterCar, closed_form_transfer, dmf_closed_form, network, paper_eq15_tyre_force, s2_band_peak,
-    s2_coefficients,
+    QuarterCar, closed_form_transfer, dmf_closed_form, network, paper_eq15_tyre_force, quarter_car_band_peak,
+    quarter_car_polynomials,
 )
 from core.response import band_peak, frequency_response
 
@@ -51,7 +51,7 @@ def test_network_solve_equals_eq17(car):
 @given(cars)
 def test_network_polynomials_equal_expanded_eq20(car):
     num, den = network("S2", car).transfer_polynomials()
-    e_num, e_den = s2_coefficients(car.m1, car.m2, car.k1, car.k2, car.c, car.b)
+    e_num, e_den = quarter_car_polynomials(car.m1, car.m2, car.k1, car.k2, car.c, car.b)
     num = np.pad(num, (len(e_num) - len(num), 0))  # the network drops zero leading terms
     # Same polynomial up to a common factor; compare normalised by the constant terms.
     np.testing.assert_allclose(num / den[-1], e_num / e_den[-1], rtol=1e-12)
@@ -93,8 +93,8 @@ def test_fast_s2_peak_equals_general_method():
         c, b = 10 ** rng.uniform(1, 5), rng.choice([0.0, rng.uniform(0, 2000)])
         fmin = rng.choice([0.0, rng.uniform(0, 5)])
         fmax = fmin + rng.uniform(0.5, 60)
-        J, f = s2_band_peak(m1, m2, k1, k2, c, b, fmin, fmax)
-        peak = band_peak(*s2_coefficients(m1, m2, k1, k2, c, b), fmin, fmax)
+        J, f = quarter_car_band_peak(m1, m2, k1, k2, c, b, fmin, fmax)
+        peak = band_peak(*quarter_car_polynomials(m1, m2, k1, k2, c, b), fmin, fmax)
         assert J == pytest.approx(peak.J, rel=1e-10)
 
 

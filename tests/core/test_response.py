@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.errors import InerterLabError
-from core.quarter_car import QuarterCar, network, s2_coefficients
+from core.quarter_car import QuarterCar, network, quarter_car_polynomials
 from core.response import (
     band_peak, band_peak_batch, evaluate, frequency_grid, frequency_response, local_maxima,
     transfer_function,
@@ -22,7 +22,7 @@ from tests.core.conftest import brute_force_peak
     c=st.floats(300, 3e4), b=st.floats(0, 1500), fmin=st.floats(0, 3), width=st.floats(1, 50),
 )
 def test_peak_equals_dense_brute_force(m1, m2, k1, k2, c, b, fmin, width):
-    num, den = s2_coefficients(m1, m2, k1, k2, c, b)
+    num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
     peak = band_peak(num, den, fmin, fmin + width)
     ref, f_ref = brute_force_peak(num, den, fmin, fmin + width)
     assert peak.J == pytest.approx(ref, rel=1e-9)
@@ -32,7 +32,7 @@ def test_peak_equals_dense_brute_force(m1, m2, k1, k2, c, b, fmin, width):
 
 def test_narrow_lightly_damped_peak_that_a_grid_steps_over():
     # c = 1 N*s/m: the body resonance is ~1e-4 Hz wide; a 4,001-point grid misses most of it.
-    num, den = s2_coefficients(30, 350, 230e3, 50e3, 1.0, 0.0)
+    num, den = quarter_car_polynomials(30, 350, 230e3, 50e3, 1.0, 0.0)
     peak = band_peak(num, den, 0.0, 50.0)
     grid = np.abs(evaluate(num, den, np.linspace(0, 50, 4001))).max()
     assert grid < 0.5 * peak.J
@@ -48,7 +48,7 @@ def test_narrow_lightly_damped_peak_that_a_grid_steps_over():
 
 
 def test_undamped_resonance_in_band_is_reported_unbounded():
-    num, den = s2_coefficients(30, 350, 230e3, 50e3, 0.0, 0.0)
+    num, den = quarter_car_polynomials(30, 350, 230e3, 50e3, 0.0, 0.0)
     peak = band_peak(num, den, 0.0, 50.0)
     assert peak.unbounded and math.isinf(peak.J)
     m = np.diag([30.0, 350.0])
@@ -66,16 +66,16 @@ def test_undamped_resonance_in_band_is_reported_unbounded():
 @pytest.mark.parametrize("b", [1e-65, 1e-20, 1e-9])
 def test_rounding_level_inertance_is_s1(b):
     # A leading coefficient at rounding level must not wreck the root finding (found by hypothesis).
-    s1 = band_peak(*s2_coefficients(10, 100, 5e4, 1e4, 300, 0.0), 0.0, 2.0)
-    tiny = band_peak(*s2_coefficients(10, 100, 5e4, 1e4, 300, b), 0.0, 2.0)
-    batch = band_peak_batch(*map(np.atleast_2d, s2_coefficients(10, 100, 5e4, 1e4, 300, b)), 0.0, 2.0)[0][0]
+    s1 = band_peak(*quarter_car_polynomials(10, 100, 5e4, 1e4, 300, 0.0), 0.0, 2.0)
+    tiny = band_peak(*quarter_car_polynomials(10, 100, 5e4, 1e4, 300, b), 0.0, 2.0)
+    batch = band_peak_batch(*map(np.atleast_2d, quarter_car_polynomials(10, 100, 5e4, 1e4, 300, b)), 0.0, 2.0)[0][0]
     assert tiny.J == pytest.approx(s1.J, rel=1e-9) and batch == pytest.approx(s1.J, rel=1e-9)
-    assert s1.J == pytest.approx(brute_force_peak(*s2_coefficients(10, 100, 5e4, 1e4, 300, 0.0), 0.0, 2.0)[0], rel=1e-9)
+    assert s1.J == pytest.approx(brute_force_peak(*quarter_car_polynomials(10, 100, 5e4, 1e4, 300, 0.0), 0.0, 2.0)[0], rel=1e-9)
 
 
 def test_batch_equals_scalar_peaks():
     rng = np.random.default_rng(3)
-    rows = [s2_coefficients(30, 350, 230e3, 60e3, 10 ** rng.uniform(0, 5), b)
+    rows = [quarter_car_polynomials(30, 350, 230e3, 60e3, 10 ** rng.uniform(0, 5), b)
             for b in np.concatenate([np.zeros(20), rng.uniform(0, 1000, 200)])]
     num, den = map(np.array, zip(*rows))
     J, f = band_peak_batch(num, den, 0.5, 40.0)
@@ -86,7 +86,7 @@ def test_batch_equals_scalar_peaks():
 
 
 def test_local_maxima_of_the_paper_s2_are_two():
-    num, den = s2_coefficients(30, 350, 230e3, 50e3, 9019.0, 214.2)
+    num, den = quarter_car_polynomials(30, 350, 230e3, 50e3, 9019.0, 214.2)
     peaks = local_maxima(num, den, 0.0, 50.0)
     assert len(peaks) == 2
     for f, g in peaks:

@@ -10,7 +10,7 @@ from plotly.io.json import to_json_plotly
 from core.defaults import PAPER_TABLE2, RANGES
 from core.errors import InerterLabError
 from core.optimize import optimize
-from core.quarter_car import s2_coefficients
+from core.quarter_car import quarter_car_polynomials
 from core.response import band_peak
 from pages import _explorer_model as model
 from tests.pages.conftest import run_with_trigger
@@ -83,7 +83,7 @@ def test_preset_in_a_link_is_overridden_by_named_values():
 def test_explore_peaks_equal_the_exact_band_peak_and_the_improvements():
     values = model.preset(1)
     view = model.explore(values)
-    num, den = s2_coefficients(30, 350, 230e3, 50e3, 9019.0, 214.2)
+    num, den = quarter_car_polynomials(30, 350, 230e3, 50e3, 9019.0, 214.2)
     assert view.peak2.J == band_peak(num, den, 0, 50).J
     j1, j2 = view.peak1.J, view.peak2.J
     assert view.improvement_pct == pytest.approx(100 * (j1 - j2) / j1)
