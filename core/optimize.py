@@ -22,6 +22,7 @@ from scipy.optimize import minimize, minimize_scalar
 
 from core import defaults
 from core.errors import InerterLabError
+from core.improvement import mean_improvement_pct
 from core.quarter_car import check_layout, quarter_car_band_peak, quarter_car_polynomials, validate
 from core.response import band_peak, band_peak_batch, check_band, local_maxima
 
@@ -259,23 +260,11 @@ class Table2Result:
 
 
 def improvement_pct(J1: Sequence[float], J2: Sequence[float]) -> dict[str, float]:
-    """Both readings of the paper's undefined "average improvement" [%].
+    """Both readings of the paper's undefined "average improvement" of S2 over S1 [%].
 
-    Parameters
-    ----------
-    J1, J2 : sequence of float
-        Indices of S1 and S2 at the same vehicles [-].
-
-    Returns
-    -------
-    dict
-        ``relative_to_J2``: mean of (J1 - J2)/J2; ``relative_to_J1``: mean of (J1 - J2)/J1.
+    See :func:`core.improvement.mean_improvement_pct`.
     """
-    j1, j2 = np.asarray(J1, float), np.asarray(J2, float)
-    if j1.size == 0:
-        return {"relative_to_J2": math.nan, "relative_to_J1": math.nan}
-    return {"relative_to_J2": float(np.mean((j1 - j2) / j2) * 100),
-            "relative_to_J1": float(np.mean((j1 - j2) / j1) * 100)}
+    return mean_improvement_pct(J1, J2)
 
 
 def paper_J(layout: str, k2: float, c: float, b: float = 0.0, fmin: float = 0.0, fmax: float = 50.0) -> float:

@@ -17,6 +17,7 @@ import numpy as np
 from core import defaults
 from core.defaults import DEFAULTS, PAPER_TABLE2, RANGES
 from core.errors import InerterLabError
+from core.improvement import improvement_pct
 from core.quarter_car import quarter_car_polynomials
 from core.response import Peak, band_peak, check_band, frequency_response
 from pages._typed import parse_typed
@@ -195,10 +196,8 @@ class ExplorerView:
 
 
 def improvement(j1: float, j2: float, reference: float) -> float | None:
-    """``100 (j1 - j2) / reference`` [%], or None when a value is infinite or the reference is 0."""
-    if not all(math.isfinite(v) for v in (j1, j2, reference)) or reference == 0:
-        return None
-    return 100.0 * (j1 - j2) / reference
+    """``100 (j1 - j2) / reference`` [%] (:func:`core.improvement.improvement_pct`)."""
+    return improvement_pct(j1, j2, reference)
 
 
 def frequency_axis(fmin: float, fmax: float, log_x: bool, n: int = N_POINTS) -> np.ndarray:

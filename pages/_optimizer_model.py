@@ -13,6 +13,7 @@ import pandas as pd
 
 from core import defaults
 from core.errors import InerterLabError
+from core.improvement import improvement_pct
 from core.optimize import SWEEP_PARAMS
 from core.quarter_car import quarter_car_polynomials
 from core.response import frequency_grid, frequency_response
@@ -51,8 +52,8 @@ def table2_frame(table: Mapping) -> pd.DataFrame:
             "row": n, "k2": r["k2"], "c1": r["c1"], "paper_c1": paper["c1"], "J1": r["J1"],
             "paper_J1": paper["J1"], "c2": r["c2"], "paper_c2": paper["c2"], "b2": r["b2"],
             "paper_b2": paper["b2"], "J2": r["J2"], "paper_J2": paper["J2"],
-            "improvement_vs_J2": 100 * (r["J1"] - r["J2"]) / r["J2"],
-            "improvement_vs_J1": 100 * (r["J1"] - r["J2"]) / r["J1"],
+            "improvement_vs_J2": improvement_pct(r["J1"], r["J2"], r["J2"]),
+            "improvement_vs_J1": improvement_pct(r["J1"], r["J2"]),
         })
     return pd.DataFrame.from_records(records, columns=list(TABLE2_COLUMNS))
 
