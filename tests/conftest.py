@@ -7,9 +7,13 @@ passes by not running.
 
 from __future__ import annotations
 
+import contextlib
+import io
+import json
 import os
 import shutil
 import socket
+from dataclasses import dataclass
 
 import pytest
 
@@ -82,3 +86,36 @@ def duo(dash_duo, inerterlab_app):
 
     dash_duo.open = open_path
     return dash_duo
+
+
+@dataclass(frozen=True)
+class CliRun:
+    """What one ``python -m core ...`` call returned: exit status, stdout and stderr."""
+
+    code: int
+    out: str
+    err: str
+
+    def json(self):
+        """stdout as the one JSON document it must be (fails the test otherwise)."""
+        assert self.code == 0, self.err
+        return json.loads(self.out)
+
+
+def run_cli(*args: object) -> CliRun:
+    """``python -m core *args`` in this process, through ``core.cli.main`` (no interpreter start-up).
+
+    A subprocess costs about a second of imports; the CLI's own smoke test keeps one real one.
+    """
+    from core.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main([str(a) for a in args])
+    return CliRun(code, out.getvalue(), err.getvalue())
+
+
+@pytest.fixture
+def cli():
+    """``cli("peak", "--layout", "S2", "--json")`` -> :class:`CliRun`, in process."""
+    return run_cli

@@ -8,12 +8,24 @@ import numpy as np
 import pytest
 
 from core.cli import main
+from tests.conftest import run_cli
 from core.quarter_car import QuarterCar, dmf_closed_form
 
 
 def run(*args):
-    proc = subprocess.run([sys.executable, "-m", "core", *args], capture_output=True, text=True, timeout=120)
-    return proc.returncode, proc.stdout, proc.stderr
+    result = run_cli(*args)
+    return result.code, result.out, result.err
+
+
+def test_a_real_process_prints_one_json_document_and_exits_2_on_bad_input():
+    # The one subprocess smoke test of the CLI: the entry point, stdout and the exit status for real.
+    proc = subprocess.run([sys.executable, "-m", "core", "peak", "--layout", "S2", "--json"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["J"] == pytest.approx(1.24519649, rel=1e-7)
+    proc = subprocess.run([sys.executable, "-m", "core", "peak", "--k2", "-1"], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 2 and proc.stderr.startswith("error: ") and "Traceback" not in proc.stderr
 
 
 def test_dmf_json_contract():
