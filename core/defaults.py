@@ -39,15 +39,17 @@ DEFAULTS = MappingProxyType(
         # Production serving (issue 8): a 50 MB upload is ~67 MB as base64 in a JSON callback body.
         "server.max_request_bytes": 72_000_000,  # largest request body the server reads [bytes]
         "explorer.typed_range_factor": 100.0,  # a typed value may lie this far beyond its slider's range
-        # Tolerances.
-        "peak.rel_tol": 1e-9,
-        "optimize.rel_tol": 1e-9,
-        # Network optimiser (core/network_optimize.py): bounds of a free branch the user gives none
-        # for, by element [N/m], [N*s/m], [kg], [kg]; and the search's settings.
-        "network_optimize.bounds.spring": (1e3, 1e6),
-        "network_optimize.bounds.damper": (0.0, 1e5),
-        "network_optimize.bounds.inerter": (0.0, 5e3),
-        "network_optimize.bounds.mass": (1.0, 1e3),
+        # Tolerances of the exact band peak (core/response.py), all relative [-].
+        "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise
+        "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real
+        "peak.undamped_rtol": 1e-11,  # |D(j omega)| this small is a pole on the axis
+        "peak.uncancelled_rtol": 1e-9,  # |N(j omega)| larger than this does not cancel that pole
+        # Search bounds of a free value the user gives none for, by element [N/m], [N*s/m], [kg], [kg]:
+        # the S1/S2 optimiser (c, b) and the network optimiser read the same ones.
+        "bounds.spring": (1e3, 1e6),
+        "bounds.damper": (0.0, 1e5),
+        "bounds.inerter": (0.0, 5e3),
+        "bounds.mass": (1.0, 1e3),
         "network_optimize.popsize": 15,  # differential evolution: members per free parameter
         "network_optimize.maxiter": 200,  # differential evolution generations
         "network_optimize.seed": 0,
@@ -81,11 +83,6 @@ RANGES = MappingProxyType(
         "fmax": (0.5, 200.0, 0.5),  # [Hz]
     }
 )
-
-#: Default search box of the optimiser when the user gives no bound [N*s/m], [kg].
-OPTIMIZE_C_MAX = 1e5
-OPTIMIZE_B_MAX = 5e3
-
 
 def vehicle() -> dict[str, float]:
     """The paper's vehicle as keyword arguments ``m1, m2, k1, k2``.

@@ -84,14 +84,14 @@ class NetworkOptimResult:
 
 
 def default_bounds(element: str) -> tuple[float, float]:
-    """Search bounds of a free branch the user gives none for (``DEFAULTS['network_optimize.bounds.*']``).
+    """Search bounds of a free branch the user gives none for (``DEFAULTS['bounds.*']``).
 
     Parameters
     ----------
     element : str
         ``spring`` [N/m], ``damper`` [N*s/m], ``inerter`` [kg] or ``mass`` [kg].
     """
-    key = f"network_optimize.bounds.{element}"
+    key = f"bounds.{element}"
     if key not in _D:
         raise InerterLabError(f"a {element} has no value to optimise; mark a spring, damper, inerter or mass free")
     low, high = _D[key]

@@ -136,9 +136,9 @@ def optimize(
     fmin, fmax : float
         The band [Hz] (the paper's: 0-50 Hz).
     c_max : float, optional
-        Largest damping allowed [N*s/m]; default ``core.defaults.OPTIMIZE_C_MAX``.
+        Largest damping allowed [N*s/m]; default ``DEFAULTS['bounds.damper'][1]``.
     b_max : float, optional
-        Largest inertance allowed [kg] (a real device's limit); default ``OPTIMIZE_B_MAX``.
+        Largest inertance allowed [kg] (a real device's limit); default ``DEFAULTS['bounds.inerter'][1]``.
 
     Returns
     -------
@@ -148,8 +148,8 @@ def optimize(
     layout = check_layout(layout)
     validate(m1, m2, k1, k2, 0.0, 0.0)
     check_band(fmin, fmax)
-    c_max = _check_bound("c_max", c_max, defaults.OPTIMIZE_C_MAX, "N*s/m")
-    b_max = _check_bound("b_max", b_max, defaults.OPTIMIZE_B_MAX, "kg") if layout == "S2" else 0.0
+    c_max = _check_bound("c_max", c_max, defaults.DEFAULTS["bounds.damper"][1], "N*s/m")
+    b_max = _check_bound("b_max", b_max, defaults.DEFAULTS["bounds.inerter"][1], "kg") if layout == "S2" else 0.0
     objective = _Objective(m1, m2, k1, k2, fmin, fmax)
     c_min = c_max * 1e-7  # c = 0 leaves an undamped resonance; its peak is unbounded
     log_c = np.linspace(math.log(c_min), math.log(c_max), _GRID_C)

@@ -23,7 +23,10 @@ from core.errors import InerterLabError
 
 TWO_PI = 2.0 * math.pi
 #: Relative size below which a leading coefficient of the stationary polynomial is rounding noise.
-LEADING_RTOL = 1e-14
+LEADING_RTOL = DEFAULTS["peak.leading_rtol"]
+_ROOT_IMAG_RTOL = DEFAULTS["peak.root_imag_rtol"]
+_UNDAMPED_RTOL = DEFAULTS["peak.undamped_rtol"]
+_UNCANCELLED_RTOL = DEFAULTS["peak.uncancelled_rtol"]
 
 
 @dataclass(frozen=True)
@@ -45,8 +48,8 @@ class Response:
     phase_deg: np.ndarray
 
     def to_dict(self) -> dict:
-        """The CLI's ``dmf`` document: ``{"f_hz": [...], "dmf": [...]}``."""
-        return {"f_hz": self.f_hz.tolist(), "dmf": self.dmf.tolist()}
+        """Every field: ``{"f_hz": [...], "dmf": [...], "phase_deg": [...]}``."""
+        return {"f_hz": self.f_hz.tolist(), "dmf": self.dmf.tolist(), "phase_deg": self.phase_deg.tolist()}
 
 
 @dataclass(frozen=True)
@@ -68,11 +71,9 @@ class Peak:
     unbounded: bool = False
 
     def to_dict(self) -> dict:
-        """The CLI's ``peak`` document: ``{"J": ..., "f_peak_hz": ...}`` (J null when unbounded)."""
-        out = {"J": self.J if not self.unbounded else None, "f_peak_hz": self.f_peak_hz}
-        if self.unbounded:
-            out["unbounded"] = True
-        return out
+        """Every field: ``{"J": ..., "f_peak_hz": ..., "unbounded": bool}`` (J is ``inf`` when unbounded;
+        :func:`core.serialize.json_ready` writes it as null)."""
+        return {"J": self.J, "f_peak_hz": self.f_peak_hz, "unbounded": self.unbounded}
 
 
 def check_band(fmin: float, fmax: float) -> None:
@@ -265,7 +266,7 @@ def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Pea
     with np.errstate(divide="ignore", invalid="ignore"):
         value = float(np.abs(evaluate(num, den, np.array([f_peak]))[0]))
     omega = math.sqrt(w[best])
-    if abs(_horner(den_s, np.array([1j * omega]))[0]) <= 1e-11 * (np.abs(den_s) @ omega ** np.arange(den_s.size)):
+    if abs(_horner(den_s, np.array([1j * omega]))[0]) <= _UNDAMPED_RTOL * (np.abs(den_s) @ omega ** np.arange(den_s.size)):
         # A mode the dampers do not reach: a pole on the axis although D has odd terms.
         return Peak(J=math.inf, f_peak_hz=float(f_peak), unbounded=True)
     if math.isnan(value):
@@ -286,15 +287,15 @@ def _undamped_pole(num_s: np.ndarray, den_s: np.ndarray, w_lo: float, w_hi: floa
         return None
     for root in P.polyroots(even):
         w = root.real
-        if abs(root.imag) > 1e-9 * max(1.0, abs(w)) or not (w_lo * (1 - 1e-12) <= w <= w_hi * (1 + 1e-12)):
+        if abs(root.imag) > _ROOT_IMAG_RTOL * max(1.0, abs(w)) or not (w_lo * (1 - 1e-12) <= w <= w_hi * (1 + 1e-12)):
             continue
         omega = math.sqrt(w)
         size = np.abs(den_s) @ (omega ** np.arange(den_s.size))
         d = abs(P.polyval(w, even) + 1j * omega * P.polyval(w, odd)) if odd.size else abs(P.polyval(w, even))
-        if d <= 1e-11 * size:
+        if d <= _UNDAMPED_RTOL * size:
             n_size = np.abs(num_s) @ (omega ** np.arange(num_s.size))
             n = abs(P.polyval(1j * omega, num_s))
-            if n > 1e-9 * n_size:  # not cancelled by a zero of N
+            if n > _UNCANCELLED_RTOL * n_size:  # not cancelled by a zero of N
                 return w
     return None
 

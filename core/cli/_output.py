@@ -2,32 +2,11 @@
 
 from __future__ import annotations
 
-import json
-import math
 import sys
 from collections.abc import Callable, Iterable
 from typing import Any
 
-
-def json_ready(value: Any) -> Any:
-    """``value`` with numpy scalars and arrays made plain, and non-finite floats made ``None``.
-
-    JSON has no Infinity or NaN; an unbounded peak is reported by its own flag, its value as null.
-    """
-    if isinstance(value, dict):
-        return {str(k): json_ready(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [json_ready(v) for v in value]
-    if hasattr(value, "tolist"):
-        return json_ready(value.tolist())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
-def dumps(payload: dict) -> str:
-    """The JSON text of a payload (strict: no NaN or Infinity tokens)."""
-    return json.dumps(json_ready(payload), allow_nan=False)
+from core.serialize import dumps, json_ready
 
 
 def _format_value(value: Any) -> str:

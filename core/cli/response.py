@@ -9,7 +9,7 @@ from core.errors import InerterLabError
 from core.network import Network, load_network
 from core.quarter_car import VEHICLE_PARAMS, QuarterCar, check_layout, network
 from core.cli._output import add_param_args
-from core.response import band_peak, frequency_grid, frequency_response
+from core.response import Peak, band_peak, frequency_grid, frequency_response
 from core.topology import incidence
 
 def add_source_args(parser: argparse.ArgumentParser) -> None:
@@ -65,7 +65,8 @@ def _dmf(args: argparse.Namespace) -> dict:
     net = network_from_args(args)
     f_hz = frequency_grid(args.fmin, args.fmax, args.n)
     num, den = net.transfer_polynomials()
-    return frequency_response(num, den, f_hz).to_dict()
+    response = frequency_response(num, den, f_hz)
+    return {"f_hz": response.f_hz, "dmf": response.dmf}
 
 
 def _render_dmf(payload: dict) -> str:
@@ -85,7 +86,15 @@ def _peak(args: argparse.Namespace) -> dict:
             "infinite (J is null); add damping (c > 0)",
             file=sys.stderr,
         )
-    return peak.to_dict()
+    return peak_document(peak)
+
+
+def peak_document(peak: Peak) -> dict:
+    """The ``peak`` contract: ``{"J", "f_peak_hz"}``, J null and ``"unbounded": true`` when unbounded."""
+    out = {"J": None if peak.unbounded else peak.J, "f_peak_hz": peak.f_peak_hz}
+    if peak.unbounded:
+        out["unbounded"] = True
+    return out
 
 
 def _topology(args: argparse.Namespace) -> dict:

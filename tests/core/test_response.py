@@ -4,6 +4,9 @@ import math
 
 import numpy as np
 import pytest
+
+from core.cli.response import peak_document
+from core.serialize import json_ready
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -55,7 +58,8 @@ def test_undamped_resonance_in_band_is_reported_unbounded():
     k = np.array([[280e3, -50e3], [-50e3, 50e3]])
     f_n = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(m, k)).real) / (2 * np.pi))
     assert peak.f_peak_hz == pytest.approx(f_n[0], rel=1e-9) or peak.f_peak_hz == pytest.approx(f_n[1], rel=1e-9)
-    assert peak.to_dict() == {"J": None, "f_peak_hz": peak.f_peak_hz, "unbounded": True}
+    assert json_ready(peak.to_dict()) == {"J": None, "f_peak_hz": peak.f_peak_hz, "unbounded": True}
+    assert peak_document(peak) == {"J": None, "f_peak_hz": peak.f_peak_hz, "unbounded": True}
     # Below the first resonance the same network has a finite peak at the band's top edge.
     below = band_peak(num, den, 0.0, 0.9 * f_n[0])
     assert not below.unbounded
