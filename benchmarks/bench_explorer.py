@@ -20,6 +20,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from pages import _explorer_model as model  # noqa: E402
+from pages import _format as fmt  # noqa: E402
 from pages._ids import AppIds, ExplorerIds  # noqa: E402
 
 GOAL_MS = 15.0
@@ -37,7 +38,7 @@ def figure_callback(dependencies: list[dict]) -> dict:
 def request_body(dep: dict, values: dict) -> dict:
     """The JSON body the renderer posts for the parameters ``values``."""
     text_ids = [{"type": ExplorerIds.TEXT, "param": name} for name in model.NAMES]
-    texts = [{"id": i, "property": "value", "value": model.format_value(values[i["param"]])} for i in text_ids]
+    texts = [{"id": i, "property": "value", "value": fmt.typed(values[i["param"]])} for i in text_ids]
     outputs = []
     for part in dep["output"].strip(".").split("..."):
         component, prop = part.rsplit(".", 1)

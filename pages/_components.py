@@ -7,7 +7,8 @@ import json
 import dash_bootstrap_components as dbc
 from dash import MATCH, Input, Output, clientside_callback, dcc, html
 
-from pages._explorer_model import ParamSpec, format_value
+from pages import _format as fmt
+from pages._explorer_model import ParamSpec
 from pages._figures import graph_config
 from pages._ids import ExplorerIds
 
@@ -15,12 +16,6 @@ from pages._ids import ExplorerIds
 def dom_id(component_id: dict) -> str:
     """The DOM id Dash gives a pattern-matching id (sorted keys, compact JSON)."""
     return json.dumps(component_id, sort_keys=True, separators=(",", ":"))
-
-
-def _mark(value: float, unit: str) -> str:
-    if value and unit in ("N/m", "N·s/m"):
-        return f"{value / 1e3:g}k"
-    return f"{value:g}"
 
 
 def param_row(spec: ParamSpec, value: float, disabled: bool = False) -> html.Div:
@@ -38,15 +33,15 @@ def param_row(spec: ParamSpec, value: float, disabled: bool = False) -> html.Div
                         dcc.Slider(
                             id=slider_id, min=spec.minimum, max=spec.maximum, step=spec.step, value=clamped,
                             updatemode="drag", allow_direct_input=False, disabled=disabled,
-                            marks={spec.minimum: _mark(spec.minimum, spec.unit),
-                                   spec.maximum: _mark(spec.maximum, spec.unit)},
+                            marks={spec.minimum: fmt.slider_mark(spec.minimum, spec.unit),
+                                   spec.maximum: fmt.slider_mark(spec.maximum, spec.unit)},
                         ),
                         xs=7, class_name="pt-2",
                     ),
                     dbc.Col(
                         dbc.InputGroup(
                             [
-                                dbc.Input(id=text_id, value=format_value(value), type="text", inputmode="decimal",
+                                dbc.Input(id=text_id, value=fmt.typed(value), type="text", inputmode="decimal",
                                           disabled=disabled, debounce=False, size="sm",
                                           name=f"explorer-text-{spec.name}", autocomplete="off"),
                                 dbc.InputGroupText(spec.unit, class_name="small"),

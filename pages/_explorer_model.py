@@ -20,6 +20,7 @@ from core.errors import InerterLabError
 from core.improvement import improvement_pct
 from core.quarter_car import quarter_car_polynomials
 from core.response import Peak, band_peak, check_band, frequency_response
+from pages import _format as fmt
 from pages._typed import parse_typed
 
 
@@ -84,11 +85,6 @@ def preset(row: int) -> dict[str, float]:
     fmin, fmax = defaults.band()
     return {**default_values(), **defaults.vehicle(), "k2": printed["k2"], "c1": printed["c1"],
             "c2": printed["c2"], "b": printed["b2"], "fmin": fmin, "fmax": fmax}
-
-
-def format_value(value: float) -> str:
-    """A parameter as the text box shows it: short, exact for the paper's numbers."""
-    return f"{value:.6g}"
 
 
 def parse_value(name: str, text: object) -> float:
@@ -157,7 +153,7 @@ def from_query(query: Mapping[str, object]) -> tuple[dict[str, float], list[str]
 
 def to_query(values: Mapping[str, float]) -> str:
     """The query string (with ``?``) that reproduces ``values``."""
-    return "?" + urlencode({name: format_value(values[name]) for name in NAMES})
+    return "?" + urlencode({name: fmt.typed(values[name]) for name in NAMES})
 
 
 @dataclass(frozen=True)

@@ -14,13 +14,11 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import plotly.graph_objects as go
 
+from pages import _format as fmt
+from pages import _theme as theme
 from pages._explorer_model import ExplorerView
-
-#: S1 is the conventional suspension, S2 the one with the two-terminal mass.
-COLOR_S1 = "#2c3e50"
-COLOR_S2 = "#18bc9c"
-GRID = "#e5e8eb"
-FONT = {"family": "system-ui, -apple-system, 'Segoe UI', Roboto, sans-serif", "size": 13}
+# Kept for the figure modules that still import the style from here (fitting, topology, devices).
+from pages._theme import COLOR_S1, COLOR_S2, FONT, GRID  # noqa: F401
 
 def graph_config(filename: str) -> dict:
     """dcc.Graph ``config``: the toolbar's camera saves ``<filename>.png`` (pages add an SVG button)."""
@@ -37,15 +35,8 @@ def typed_array(values: np.ndarray) -> dict:
     return {"dtype": "f4", "bdata": base64.b64encode(data.tobytes()).decode("ascii")}
 
 
-def _axis(title: str, log: bool) -> dict:
-    return {"title": {"text": title}, "type": "log" if log else "linear", "gridcolor": GRID,
-            "zeroline": False, "showline": True, "linecolor": "#b0b7bf", "ticks": "outside"}
-
-
 def _peak_label(name: str, peak) -> str:
-    if peak.unbounded:
-        return f"{name}: unbounded at {peak.f_peak_hz:.3g} Hz"
-    return f"{name} = {peak.J:.4g} at {peak.f_peak_hz:.3g} Hz"
+    return f"{name} = {fmt.peak_of(peak, f_peak=True)}"
 
 
 def explorer_figure(view: ExplorerView, log_x: bool = False, log_y: bool = False) -> dict:
@@ -81,15 +72,12 @@ def explorer_figure(view: ExplorerView, log_x: bool = False, log_y: bool = False
             "hovertemplate": f"band peak {name}<br>%{{x:.3f}} Hz<br>DMF %{{y:.4f}}<extra></extra>",
         })
     layout = {
-        "font": FONT,
+        "template": theme.TEMPLATE_JSON,
         "margin": {"l": 60, "r": 20, "t": 30, "b": 55},
-        "plot_bgcolor": "white",
-        "paper_bgcolor": "white",
-        "xaxis": _axis("frequency f [Hz]", log_x),
-        "yaxis": _axis("DMF |x₂/x₀| [-]", log_y),
+        "xaxis": theme.axis("frequency f [Hz]", log_x),
+        "yaxis": theme.axis("DMF |x₂/x₀| [-]", log_y),
         # Inside, top right: the curves fall off there, and the toolbar keeps the top edge.
-        "legend": {"x": 0.99, "xanchor": "right", "y": 0.98, "yanchor": "top", "bgcolor": "rgba(255,255,255,0.85)",
-                   "bordercolor": GRID, "borderwidth": 1},
+        "legend": {"x": 0.99, "xanchor": "right", "y": 0.98, "yanchor": "top", "borderwidth": 1},
         "hovermode": "closest",
         # Keeps a user's zoom while sliders move; a change of axis type resets it.
         "uirevision": f"{log_x}-{log_y}",
@@ -101,21 +89,18 @@ def empty_figure(message: str) -> go.Figure:
     """A blank figure carrying ``message`` in its middle (before a run or a fit)."""
     fig = go.Figure()
     fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper", yref="paper",
-                       font={"color": "#7b8a8b", "size": 14})
+                       font={"color": theme.MUTED, "size": 14})
     fig.update_xaxes(visible=False)
     fig.update_yaxes(visible=False)
-    fig.update_layout(template="plotly_white", font=FONT, margin={"l": 10, "r": 10, "t": 10, "b": 10})
-    return fig
+    return theme.apply(fig, margin={"l": 10, "r": 10, "t": 10, "b": 10})
 
 
 def _layout(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
     settings = {
-        "template": "plotly_white", "font": FONT, "margin": {"l": 60, "r": 20, "t": 40, "b": 55},
         "legend": {"orientation": "h", "y": 1.02, "yanchor": "bottom", "x": 0},
         "xaxis_title": x_title, "yaxis_title": y_title,
     }
-    fig.update_layout(**(settings | extra))
-    return fig
+    return theme.apply(fig, **(settings | extra))
 
 
 def fig9_figure(table: Mapping) -> go.Figure:

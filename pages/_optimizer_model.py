@@ -131,7 +131,7 @@ def sweep_frame(result: Mapping) -> pd.DataFrame:
     records = [
         {param: value, "S1 c [N*s/m]": s1["c"], "J1 [-]": s1["J"], "S2 c [N*s/m]": s2["c"],
          "S2 m_i [kg]": s2["b"], "J2 [-]": s2["J"],
-         "(J1-J2)/J2 [%]": 100 * (s1["J"] - s2["J"]) / s2["J"], "(J1-J2)/J1 [%]": 100 * (s1["J"] - s2["J"]) / s1["J"]}
+         "(J1-J2)/J2 [%]": improvement_pct(s1["J"], s2["J"], s2["J"]), "(J1-J2)/J1 [%]": improvement_pct(s1["J"], s2["J"])}
         for value, s1, s2 in zip(result["values"], result["S1"], result["S2"])
     ]
     return pd.DataFrame.from_records(records)

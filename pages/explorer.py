@@ -14,6 +14,7 @@ from core.defaults import DEVICE_PARAMS, PAPER_TABLE2
 from core.errors import InerterLabError
 from core.optimize import optimize
 from pages import _explorer_model as model
+from pages import _format as fmt
 from pages._components import graph, number_card, param_row
 from pages._figures import explorer_figure
 from pages._ids import AppIds, ExplorerIds as Ids
@@ -40,24 +41,16 @@ class Readout:
     query: str
 
 
-def _fmt_j(peak) -> str:
-    return "∞ (undamped mode in band)" if peak.unbounded else f"{peak.J:.4f}"
-
-
-def _fmt_pct(value: float | None) -> str:
-    return "–" if value is None else f"{value:.2f} %"
-
-
 def readout(values: dict, xscale: str, yscale: str) -> Readout:
     """The figure, the numbers and the query string for parsed ``values``."""
     log_x, log_y = xscale == "log", yscale == "log"
     view = model.explore(values, log_x=log_x)
     return Readout(
         figure=explorer_figure(view, log_x, log_y),
-        j1=_fmt_j(view.peak1),
-        j2=_fmt_j(view.peak2),
-        improvement=_fmt_pct(view.improvement_pct),
-        improvement_j2=_fmt_pct(view.improvement_vs_j2_pct),
+        j1=fmt.peak_of(view.peak1),
+        j2=fmt.peak_of(view.peak2),
+        improvement=fmt.percent(view.improvement_pct),
+        improvement_j2=fmt.percent(view.improvement_vs_j2_pct),
         query=model.to_query(values),
     )
 
@@ -294,7 +287,7 @@ def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts):
             return nothing, nothing, nothing, nothing, nothing
         values = model.preset(int(preset_row))
         status = f"Tab. 2 row {preset_row} as printed."
-        return [model.format_value(values[n]) for n in model.NAMES], status, device_text, False, None
+        return [fmt.typed(values[n]) for n in model.NAMES], status, device_text, False, None
     if trigger == Ids.OPTIMISE:
         values, problems = model.parse_values(texts_by_name(texts))
         if problems:
@@ -303,14 +296,14 @@ def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts):
             best = optimised_values(values)
         except InerterLabError as exc:
             return nothing, f"Cannot optimise: {exc}", device_text, nothing, nothing
-        status = (f"Optimised (Eq. 21): S1 c = {best['c1']:.0f} N·s/m; "
-                  f"S2 c = {best['c2']:.0f} N·s/m, m_i = {best['b']:.1f} kg.")
+        status = (f"Optimised (Eq. 21): S1 c = {fmt.fixed(best['c1'], 0, 'N·s/m')}; "
+                  f"S2 c = {fmt.fixed(best['c2'], 0, 'N·s/m')}, m_i = {fmt.fixed(best['b'], 1, 'kg')}.")
         if device_on:
             status += " m_i is now the optimiser's, so 'm_i from device' is off."
-        return [model.format_value(best[n]) for n in model.NAMES], status, device_text, False, nothing
+        return [fmt.typed(best[n]) for n in model.NAMES], status, device_text, False, nothing
     if device_on and device_b is not None:
         new = list(texts)
-        new[model.NAMES.index("b")] = model.format_value(round(device_b, 3))
+        new[model.NAMES.index("b")] = fmt.typed(round(device_b, 3))
         return new, nothing, device_text, nothing, nothing
     return nothing, nothing, device_text, nothing, nothing
 
@@ -324,8 +317,9 @@ def _device_readout(shape: str, device_values: list) -> tuple[object, float | No
         return html.Span(str(exc), className="text-danger"), None
     return (
         html.Span([
-            "m_i = ", html.Strong(f"{design.inertance:.2f} kg"),
-            f" from {design.gravitational_mass:.3g} kg of moving mass: {design.amplification:.0f}× "
+            "m_i = ", html.Strong(fmt.quantity(design.inertance, "kg")),
+            f" from {fmt.quantity(design.gravitational_mass, 'kg', 3)} of moving mass: "
+            f"{fmt.fixed(design.amplification)}× "
             "(Eq. 6: m_i = I (2π/p)²).",
         ]),
         design.inertance,

@@ -6,6 +6,7 @@ from dash import Input, Output, callback, dcc, html
 
 from core.defaults import PAPER_TABLE2
 from pages import _explorer_model as model
+from pages import _format as fmt
 from pages._figures import explorer_figure, graph_config
 from pages._ids import HomeIds as Ids
 
@@ -33,9 +34,9 @@ def benefit(row: int) -> tuple[dict, str]:
     """The home figure and its sentence for Tab. 2 row ``row``."""
     view = model.explore(model.preset(row))
     pct = view.improvement_pct
-    sentence = (f"At k₂ = {PAPER_TABLE2[row - 1]['k2'] / 1e3:.0f} kN/m with the paper's optimised "
-                f"parameters, the worst-case DMF falls from J1 = {view.peak1.J:.3f} (S1) to "
-                f"J2 = {view.peak2.J:.3f} (S2): {pct:.1f} % lower.")
+    sentence = (f"At k₂ = {fmt.fixed(PAPER_TABLE2[row - 1]['k2'] / 1e3, 0, 'kN/m')} with the paper's optimised "
+                f"parameters, the worst-case DMF falls from J1 = {fmt.peak_of(view.peak1, digits=3)} (S1) to "
+                f"J2 = {fmt.peak_of(view.peak2, digits=3)} (S2): {fmt.percent(pct, 1)} lower.")
     return explorer_figure(view), sentence
 
 

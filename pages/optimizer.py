@@ -8,6 +8,7 @@ from core import defaults
 from core.defaults import PAPER_IMPROVEMENT_PCT
 from core.errors import InerterLabError
 from core.optimize import SWEEP_PARAMS, sweep, table2
+from pages import _format as fmt
 from pages import _optimizer_model as model
 from pages._components import graph
 from pages._figures import SWEEP_AXES, empty_figure, fig9_figure, fig10_figure, sweep_figure
@@ -20,10 +21,6 @@ dash.register_page(__name__, path="/optimizer", name="Optimiser", order=2,
 SWEEP_DEFAULTS = {"k2": (20e3, 150e3), "k1": (100e3, 400e3), "m1": (15.0, 80.0), "m2": (200.0, 600.0)}
 
 
-def _fmt(value: float, digits: int = 0) -> str:
-    return f"{value:,.{digits}f}".replace(",", " ")
-
-
 def table2_table(table: dict | None) -> dbc.Table:
     """Tab. 2: our optimum above the paper's printed value in every cell; paper only before a run."""
     header = html.Thead(html.Tr([
@@ -34,7 +31,7 @@ def table2_table(table: dict | None) -> dbc.Table:
     if table is None:
         for n, printed in enumerate(defaults.PAPER_TABLE2, start=1):
             body.append(html.Tr([
-                html.Td(n), html.Td(_fmt(printed["k2"])), html.Td(_cell(None, printed["c1"])), html.Td("–"),
+                html.Td(n), html.Td(fmt.fixed(printed["k2"])), html.Td(_cell(None, printed["c1"])), html.Td("–"),
                 html.Td(_cell(None, printed["c2"])), html.Td(_cell(None, printed["b2"], 1)), html.Td("–"),
                 html.Td("–"),
             ]))
@@ -42,18 +39,18 @@ def table2_table(table: dict | None) -> dbc.Table:
         frame = model.table2_frame(table)
         for r in frame.itertuples(index=False):
             body.append(html.Tr([
-                html.Td(r.row), html.Td(_fmt(r.k2)), html.Td(_cell(r.c1, r.paper_c1)),
+                html.Td(r.row), html.Td(fmt.fixed(r.k2)), html.Td(_cell(r.c1, r.paper_c1)),
                 html.Td(_cell(r.J1, r.paper_J1, 4)), html.Td(_cell(r.c2, r.paper_c2)),
                 html.Td(_cell(r.b2, r.paper_b2, 1)), html.Td(_cell(r.J2, r.paper_J2, 4)),
-                html.Td(f"{r.improvement_vs_J2:.2f} %"),
+                html.Td(fmt.percent(r.improvement_vs_J2)),
             ]))
     return dbc.Table([header, html.Tbody(body)], id=Ids.TABLE, bordered=False, hover=True, size="sm",
                      responsive=True, class_name="table-compare mb-1")
 
 
 def _cell(ours: float | None, paper: float, digits: int = 0) -> html.Div:
-    top = html.Div("–" if ours is None else _fmt(ours, digits), className="fw-semibold")
-    return html.Div([top, html.Div(f"paper {_fmt(paper, digits)}", className="text-muted small")])
+    top = html.Div(fmt.fixed(ours, digits), className="fw-semibold")
+    return html.Div([top, html.Div(f"paper {fmt.fixed(paper, digits)}", className="text-muted small")])
 
 
 def summary(table: dict | None) -> list:
@@ -67,11 +64,11 @@ def summary(table: dict | None) -> list:
         html.P(["The paper reports that S2 improves on S1 'averagely ", html.Strong(f"{PAPER_IMPROVEMENT_PCT} %"),
                 "' but does not define the average. Two readings:"]),
         html.Ul([
-            html.Li([html.Strong("mean of (J1 − J2) / J2"), f": {ours['relative_to_J2']:.2f} % with our optima, "
-                     f"{printed['relative_to_J2']:.2f} % at Tab. 2's printed c and mᵢ. How much higher "
+            html.Li([html.Strong("mean of (J1 − J2) / J2"), f": {fmt.percent(ours['relative_to_J2'])} with our optima, "
+                     f"{fmt.percent(printed['relative_to_J2'])} at Tab. 2's printed c and mᵢ. How much higher "
                      "S1's worst case is than S2's."]),
-            html.Li([html.Strong("mean of (J1 − J2) / J1"), f": {ours['relative_to_J1']:.2f} % with our optima, "
-                     f"{printed['relative_to_J1']:.2f} % at Tab. 2's printed values. The share of S1's "
+            html.Li([html.Strong("mean of (J1 − J2) / J1"), f": {fmt.percent(ours['relative_to_J1'])} with our optima, "
+                     f"{fmt.percent(printed['relative_to_J1'])} at Tab. 2's printed values. The share of S1's "
                      "worst case that the two-terminal mass removes."]),
         ]),
         html.P(f"Computed in {table['elapsed_s']:.1f} s; J is the exact band maximum of the DMF over "

@@ -7,6 +7,7 @@ from selenium.webdriver.common.keys import Keys
 
 from core.defaults import DEVICE_PARAMS
 from pages import _explorer_model as model
+from pages import _format as fmt
 from tests.browser.helpers import wait_until
 
 pytestmark = pytest.mark.browser
@@ -44,7 +45,7 @@ def test_keying_a_slider_moves_text_figure_and_numbers(duo):
     wait_until(lambda: first_trace_y(duo) != before_y)
     wait_until(lambda: duo.find_element("#explorer-j1").text != before_j1)
     # The URL follows, so a reload keeps the view.
-    wait_until(lambda: parse_qs(urlparse(duo.driver.current_url).query).get("k2") == [model.format_value(k2)])
+    wait_until(lambda: parse_qs(urlparse(duo.driver.current_url).query).get("k2") == [fmt.typed(k2)])
     duo.driver.refresh()
     duo.wait_for_element(TEXT.format("k2"), timeout=10)
     assert float(duo.find_element(TEXT.format("k2")).get_attribute("value")) == k2
@@ -123,10 +124,10 @@ def test_device_panel_sets_m_i(duo):
     duo.driver.execute_script("arguments[0].click();", duo.find_element("#explorer-device-on"))
     mass, radius, pitch = (DEVICE_PARAMS[k][0] for k in ("flywheel.mass", "flywheel.radius", "ballscrew.pitch"))
     expected = model.device_inertance("ring", mass, radius, pitch).inertance
-    wait_until(lambda: duo.find_element(TEXT.format("b")).get_attribute("value") == model.format_value(round(expected, 3)))
+    wait_until(lambda: duo.find_element(TEXT.format("b")).get_attribute("value") == fmt.typed(round(expected, 3)))
     assert f"{expected:.2f} kg" in duo.find_element("#explorer-device-readout").text
     assert not duo.find_element(TEXT.format("b")).is_enabled()
     # A disc of the same mass and radius holds half the inertia, so half the m_i.
     duo.driver.execute_script("arguments[0].click();", duo.find_element("input[value=disc]"))
-    wait_until(lambda: duo.find_element(TEXT.format("b")).get_attribute("value") == model.format_value(round(expected / 2, 3)))
+    wait_until(lambda: duo.find_element(TEXT.format("b")).get_attribute("value") == fmt.typed(round(expected / 2, 3)))
     assert duo.get_logs() == []

@@ -13,11 +13,12 @@ from core.optimize import optimize
 from core.quarter_car import quarter_car_polynomials
 from core.response import band_peak
 from pages import _explorer_model as model
+from pages import _format as fmt
 from tests.pages.conftest import run_with_trigger
 
 
 def texts(values):
-    return [model.format_value(values[n]) for n in model.NAMES]
+    return [fmt.typed(values[n]) for n in model.NAMES]
 
 
 def explorer():

@@ -10,6 +10,7 @@ import requests
 
 from core.defaults import DEFAULTS
 from pages import _explorer_model as model
+from pages import _format as fmt
 from security import MAX_REQUEST_BYTES, SECURITY_HEADERS
 from tests.production import _dash_http as dash_http
 
@@ -33,7 +34,7 @@ def post(url: str, payload: dict) -> requests.Response:
 
 
 def default_texts() -> dict[str, str]:
-    return {name: model.format_value(value) for name, value in model.default_values().items()}
+    return {name: fmt.typed(value) for name, value in model.default_values().items()}
 
 
 @pytest.mark.parametrize("path", ["/", "/explorer", "/fitting", "/_dash-layout", "/_dash-dependencies",

@@ -1,0 +1,66 @@
+"""The one look of every figure: colours, font and axis style as a registered Plotly template.
+
+``import pages._theme`` registers ``pio.templates["inerterlab"]`` (plotly_white with our font, grid,
+axis lines and margins). A ``go.Figure`` takes it with :func:`apply`; a figure built as a plain dict
+(the explorer's, redrawn on every slider move) carries :data:`TEMPLATE_JSON`, the small part that
+differs from plotly.js's defaults, so it costs a few hundred bytes, not plotly_white's 10 kB.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import plotly.graph_objects as go
+import plotly.io as pio
+
+#: S1 is the conventional suspension, S2 the one with the two-terminal mass.
+COLOR_S1 = "#2c3e50"
+COLOR_S2 = "#18bc9c"
+#: Light grid lines, the axis line, and the muted text of notes on a figure.
+GRID = "#e5e8eb"
+AXIS_LINE = "#b0b7bf"
+MUTED = "#7b8a8b"
+FONT = {"family": "system-ui, -apple-system, 'Segoe UI', Roboto, sans-serif", "size": 13}
+
+#: The template's name in ``plotly.io.templates``.
+NAME = "inerterlab"
+
+#: Every axis: light grid, a line along the axis, ticks outside, no zero line.
+AXIS = {"gridcolor": GRID, "zeroline": False, "showline": True, "linecolor": AXIS_LINE, "ticks": "outside",
+        "automargin": True}
+
+_LAYOUT = {
+    "font": FONT,
+    "plot_bgcolor": "white",
+    "paper_bgcolor": "white",
+    "colorway": [COLOR_S1, COLOR_S2, "#3498db", "#e74c3c", "#f39c12", "#8e44ad", "#95a5a6"],
+    "margin": {"l": 60, "r": 20, "t": 40, "b": 55},
+    "xaxis": AXIS,
+    "yaxis": AXIS,
+    "legend": {"bgcolor": "rgba(255,255,255,0.85)", "bordercolor": GRID, "borderwidth": 0},
+    "hoverlabel": {"font": {"family": FONT["family"]}},
+}
+
+#: Only our settings, for dict figures (plotly.js's defaults underneath are white already).
+TEMPLATE_JSON: dict = {"layout": copy.deepcopy(_LAYOUT)}
+
+
+def _register() -> go.layout.Template:
+    template = go.layout.Template(pio.templates["plotly_white"])
+    template.layout.update(copy.deepcopy(_LAYOUT))
+    pio.templates[NAME] = template
+    return template
+
+
+TEMPLATE: go.layout.Template = _register()
+
+
+def apply(fig: go.Figure, **layout) -> go.Figure:
+    """``fig`` in the InerterLab template, with ``layout`` settings on top; returns ``fig``."""
+    fig.update_layout(template=NAME, **layout)
+    return fig
+
+
+def axis(title: str, log: bool = False, **extra) -> dict:
+    """An axis dict for a dict figure: ``title``, linear or log, and the template's style."""
+    return {**AXIS, "title": {"text": title}, "type": "log" if log else "linear", **extra}

@@ -1,0 +1,58 @@
+"""The one number format and the one figure template, checked against hand-written expectations."""
+
+import math
+
+import plotly.graph_objects as go
+import plotly.io as pio
+import pytest
+
+from core.response import Peak
+from pages import _format as fmt
+from pages import _theme as theme
+
+
+@pytest.mark.parametrize("value, text", [(214.2, "214.2"), (50e3, "50000"), (7967.0, "7967"),
+                                         (0.1234567, "0.123457"), (1.5e-7, "1.5e-07")])
+def test_typed_keeps_six_significant_digits(value, text):
+    assert fmt.typed(value) == text
+    assert float(fmt.typed(value)) == pytest.approx(value, rel=5e-6)
+
+
+@pytest.mark.parametrize("value, unit, digits, text", [
+    (28.46, "kg", 4, "28.46 kg"), (0.0, "m", 4, "0 m"), (2.5e-5, "m²", 4, "2.500 × 10⁻⁵ m²"),
+    (3.2e7, "N/m", 3, "3.20 × 10⁷ N/m"), (None, "kg", 4, "–"), (math.nan, "kg", 4, "–"), (12.0, "", 4, "12"),
+])
+def test_quantity_uses_powers_of_ten_outside_one_thousandth_to_a_million(value, unit, digits, text):
+    assert fmt.quantity(value, unit, digits) == text
+
+
+def test_fixed_groups_thousands_with_a_space_and_percent_has_its_sign():
+    assert fmt.fixed(9019.4) == "9 019"
+    assert fmt.fixed(1234567.891, 2, "N") == "1 234 567.89 N"
+    assert fmt.fixed(None) == fmt.MISSING
+    assert fmt.percent(28.894) == "28.89 %" and fmt.percent(None) == "–" and fmt.percent(3.14159, 1) == "3.1 %"
+
+
+def test_peak_writes_an_unbounded_peak_in_words():
+    bounded = Peak(J=1.234567, f_peak_hz=1.56, unbounded=False)
+    assert fmt.peak_of(bounded) == "1.2346"
+    assert fmt.peak_of(bounded, f_peak=True) == "1.2346 at 1.56 Hz"
+    assert fmt.peak(math.inf) == fmt.UNBOUNDED
+    assert fmt.peak_of(Peak(J=math.inf, f_peak_hz=7.0, unbounded=True)) == fmt.UNBOUNDED
+
+
+def test_slider_marks_write_thousands_of_stiffness_with_k():
+    assert fmt.slider_mark(30e3, "N·s/m") == "30k" and fmt.slider_mark(0.0, "N/m") == "0"
+    assert fmt.slider_mark(0.5, "Hz") == "0.5"
+
+
+def test_template_is_registered_and_carries_the_axis_style():
+    template = pio.templates[theme.NAME]
+    assert template.layout.xaxis.gridcolor == theme.GRID and template.layout.yaxis.showline is True
+    assert template.layout.font.family == theme.FONT["family"]
+    fig = theme.apply(go.Figure(), title="x")
+    assert fig.layout.template.layout.xaxis.linecolor == theme.AXIS_LINE and fig.layout.title.text == "x"
+    # The dict figures' template is the same style without plotly_white's bulk.
+    assert theme.TEMPLATE_JSON["layout"]["xaxis"] == theme.AXIS
+    assert len(pio.to_json(go.layout.Template(theme.TEMPLATE_JSON))) < 2000
+    assert theme.axis("f [Hz]", log=True)["type"] == "log"
