@@ -59,6 +59,9 @@ PARAMS: tuple[ParamSpec, ...] = (
 SPECS: Mapping[str, ParamSpec] = {p.name: p for p in PARAMS}
 NAMES: tuple[str, ...] = tuple(SPECS)
 
+#: The text-box format; pages/_devices_view.py still reads it here (its owner moves it to pages._format).
+format_value = fmt.typed
+
 #: Points of each curve (the issue's 2 x 2,000).
 N_POINTS: int = int(DEFAULTS["response.n"])
 
