@@ -1,6 +1,6 @@
 """Presets as data: the paper's S1, S2 and common inerter struts, one JSON file each.
 
-A preset file is a network description (see :meth:`core.network.Network.from_dict`) plus
+A preset file is a network description (see :func:`core.network.network_from_dict`) plus
 ``id``, ``title``, ``description``, ``reference`` and ``free``: the branches a user may mark free
 for the optimiser, each with its search bounds ``[low, high]`` in the branch's units. Adding a
 preset is adding a file here; no code changes.
@@ -11,7 +11,6 @@ Branch letters follow the paper (A k2, B c, C m2, D m1, E k1, F the source, G th
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Mapping
@@ -19,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from core.errors import InerterLabError
-from core.network import Network, read_json
+from core.network import Network, read_document
 
 PRESET_DIR = Path(__file__).resolve().parent
 
@@ -87,6 +86,11 @@ def parse_free(free: object, network: Network) -> dict[str, tuple[float, float]]
     -------
     dict
         ``{name: (low, high)}`` with 0 <= low <= high, finite, in the branch's units.
+
+    Raises
+    ------
+    InerterLabError
+        With ``field`` ``"free.<name>"`` for the entry at fault.
     """
     if not isinstance(free, Mapping):
         raise InerterLabError("'free' must be an object {branch name: [low, high]}")
@@ -94,18 +98,18 @@ def parse_free(free: object, network: Network) -> dict[str, tuple[float, float]]
     out = {}
     for name, bounds in free.items():
         if name not in names:
-            raise InerterLabError(f"'free' names branch {name!r}, which the network lacks; use one of {sorted(names)}")
+            raise InerterLabError(f"'free' names branch {name!r}, which the network lacks; use one of {sorted(names)}", field=f"free.{name}")
         if names[name].element == "source":
-            raise InerterLabError(f"'free' names the source {name!r}; a source has no value to optimise")
+            raise InerterLabError(f"'free' names the source {name!r}; a source has no value to optimise", field=f"free.{name}")
         if (
             not isinstance(bounds, (list, tuple))
             or len(bounds) != 2
             or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in bounds)
         ):
-            raise InerterLabError(f"'free' bounds of {name!r} must be two finite numbers [low, high], got {bounds!r}")
+            raise InerterLabError(f"'free' bounds of {name!r} must be two finite numbers [low, high], got {bounds!r}", field=f"free.{name}")
         low, high = float(bounds[0]), float(bounds[1])
         if not 0 <= low <= high:
-            raise InerterLabError(f"'free' bounds of {name!r} must satisfy 0 <= low <= high, got [{low}, {high}]")
+            raise InerterLabError(f"'free' bounds of {name!r} must satisfy 0 <= low <= high, got [{low}, {high}]", field=f"free.{name}")
         out[name] = (low, high)
     return out
 
@@ -138,9 +142,9 @@ def load_preset(preset_id: str) -> Preset:
     """
     path = preset_path(preset_id)
     try:
-        return Preset.from_dict(json.loads(path.read_text(encoding="utf-8")), id=preset_id)
-    except (InerterLabError, json.JSONDecodeError) as exc:
-        raise InerterLabError(f"preset file {path.name}: {exc}") from None
+        return Preset.from_dict(read_document(path), id=preset_id)
+    except InerterLabError as exc:
+        raise InerterLabError(f"preset file {path.name}: {exc}", field=exc.field) from None
 
 
 def presets() -> tuple[Preset, ...]:
@@ -158,8 +162,8 @@ def load_preset_file(path: str | os.PathLike) -> Preset:
     path : str or path-like
         The file.
     """
-    data = read_json(path)
+    data = read_document(path)
     try:
         return Preset.from_dict(data, id=Path(path).stem)
     except InerterLabError as exc:
-        raise InerterLabError(f"{path}: {exc}") from None
+        raise InerterLabError(f"{path}: {exc}", field=exc.field) from None

@@ -1,9 +1,8 @@
-"""Networks from JSON: the contract, closed forms derived by hand, every validation error, the CLI."""
+"""Networks from JSON: the contract, closed forms derived by hand (every node), every validation error, the CLI."""
 
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,8 +11,6 @@ from core.errors import InerterLabError
 from core.network import Network, load_network, network_from_json
 from core.quarter_car import QuarterCar, network
 from core.response import band_peak, evaluate
-
-ROOT = Path(__file__).resolve().parents[2]
 M1, M2, K1, K2 = 30.0, 350.0, 230e3, 50e3
 F_HZ = np.linspace(0.05, 50.0, 400)
 
@@ -42,6 +39,12 @@ def quarter_car_closed_form(strut_impedance, s):
     """
     p = K2 + strut_impedance(s)
     return K1 * p / (M1 * M2 * s**4 + K1 * M2 * s**2 + p * ((M1 + M2) * s**2 + K1))
+
+
+def wheel_closed_form(strut_impedance, s):
+    """x1/x0 of the same car (JSON node 2): the body equation gives x1 = x2 (m2 s^2 + P) / P."""
+    p = K2 + strut_impedance(s)
+    return K1 * (M2 * s**2 + p) / (M1 * M2 * s**4 + K1 * M2 * s**2 + p * ((M1 + M2) * s**2 + K1))
 
 
 def both_ways(net: Network):
@@ -124,6 +127,79 @@ def test_s2_from_json_is_eq20():
     np.testing.assert_allclose(poly, expected, rtol=1e-10)
 
 
+# ------------------------------------------------------------------ every node, one denominator
+
+B_SERIES, C_SERIES = 180.0, 6500.0
+SERIES = car({"name": "G", "element": "inerter", "value": B_SERIES, "nodes": [2, 4]},
+             {"name": "B", "element": "damper", "value": C_SERIES, "nodes": [4, 3]})
+
+
+def series_closed_forms(s):
+    """x/x0 of wheel (2), body (3) and joint (4) of the series inerter-damper car, by hand.
+
+    The joint carries one force: b s^2 (x4 - x2) = c s (x3 - x4), so x4 = (b s x2 + c x3) / (b s + c).
+    """
+    strut = lambda s: B_SERIES * C_SERIES * s**2 / (B_SERIES * s + C_SERIES)  # noqa: E731
+    x2, x3 = wheel_closed_form(strut, s), quarter_car_closed_form(strut, s)
+    return {2: x2, 3: x3, 4: (B_SERIES * s * x2 + C_SERIES * x3) / (B_SERIES * s + C_SERIES)}
+
+
+@pytest.mark.parametrize("cancel", [True, False])
+def test_every_node_matches_its_hand_derivation(cancel):
+    net = Network.from_dict(SERIES)
+    s = 2j * np.pi * F_HZ
+    for node, expected in series_closed_forms(s).items():
+        num, den = net.transfer_polynomials(node, cancel=cancel)
+        np.testing.assert_allclose(evaluate(num, den, F_HZ), expected, rtol=1e-10, err_msg=f"node {node}")
+        np.testing.assert_allclose(net.solve(s, node), expected, rtol=1e-10, err_msg=f"node {node}")
+    assert net.transfer_polynomials(1, cancel=cancel)[0].tolist() == net.transfer_polynomials(1, cancel=cancel)[1].tolist()
+    for default, body in zip(net.transfer_polynomials(cancel=cancel), net.transfer_polynomials(3, cancel=cancel)):
+        np.testing.assert_array_equal(default, body)
+
+
+def test_uncancelled_denominator_is_the_same_for_every_node_and_keeps_the_joint_factor_s():
+    net = Network.from_dict(SERIES)
+    dens = [net.transfer_polynomials(node, cancel=False)[1] for node in (1, 2, 3, 4)]
+    assert all(np.array_equal(d, dens[0]) for d in dens)
+    assert dens[0][-1] == 0.0  # det K_ff(0) = 0: the joint's factor s
+    assert net.transfer_polynomials(cancel=True)[1][-1] != 0.0
+
+
+@pytest.mark.parametrize("cancel", [True, False])
+def test_node_transfers_share_one_denominator(cancel):
+    net = Network.from_dict(SERIES)
+    shared = net.node_transfers(cancel=cancel)
+    assert shared.nodes == (1, 2, 3, 4) and shared.cancelled == (1 if cancel else 0)
+    s = 2j * np.pi * F_HZ
+    forms = series_closed_forms(s)
+    for node in (2, 3, 4):
+        num = shared.numerator(node)
+        assert len(num) == len(shared.denominator)
+        np.testing.assert_allclose(evaluate(num, shared.denominator, F_HZ), forms[node], rtol=1e-10)
+    np.testing.assert_allclose(evaluate(shared.numerator(1), shared.denominator, F_HZ), 1.0, rtol=1e-12)
+    # Suspension travel x3 - x2 as one polynomial over the same denominator.
+    travel = shared.numerator(3) - shared.numerator(2)
+    np.testing.assert_allclose(evaluate(travel, shared.denominator, F_HZ), forms[3] - forms[2], rtol=1e-9, atol=1e-12)
+    back = shared.to_dict()
+    assert json.loads(json.dumps(back)) == back and back["numerators"]["4"] == shared.numerator(4).tolist()
+
+
+def test_node_transfers_of_s2_equal_eq20_at_the_body():
+    net = network("S2", QuarterCar(c=9019.0, b=214.2))
+    shared = net.node_transfers()
+    num, den = net.transfer_polynomials()
+    f = np.array([0.0, 1.3, 9.7, 50.0])
+    np.testing.assert_allclose(evaluate(shared.numerator(3), shared.denominator, f), evaluate(num, den, f), rtol=1e-13)
+
+
+@pytest.mark.parametrize("node", [0, 7, 2.5, True, "3"])
+def test_a_node_without_a_transfer_function_is_refused(node):
+    net = Network.from_dict(SERIES)
+    with pytest.raises(InerterLabError) as info:
+        net.transfer_polynomials(node)
+    assert info.value.field == "node" and "free node" in str(info.value)
+
+
 # ------------------------------------------------------------------ the contract
 
 
@@ -164,16 +240,19 @@ def test_load_network_reads_a_file(tmp_path):
 # ------------------------------------------------------------------ validation, one test each
 
 
-def error_of(data) -> str:
+def error_of(data, field: str | None = "any") -> str:
+    """The message of the error ``data`` raises; with ``field``, its field must be that."""
     with pytest.raises(InerterLabError) as info:
         Network.from_dict(data)
+    if field != "any":
+        assert info.value.field == field
     return str(info.value)
 
 
 def test_node_not_connected_to_the_input():
     data = car({"name": "B", "element": "damper", "value": 5e3, "nodes": [2, 3]})
     data["branches"].append({"name": "H", "element": "spring", "value": 1e4, "nodes": [4, 5]})
-    msg = error_of(data)
+    msg = error_of(data, "branches")
     assert "[4, 5]" in msg and "not connected to the input" in msg
 
 
@@ -182,34 +261,34 @@ def test_floating_internal_node_makes_the_system_singular():
     data = car({"name": "B", "element": "damper", "value": 5e3, "nodes": [2, 3]})
     data["branches"] += [{"name": "G", "element": "inerter", "value": 0.0, "nodes": [2, 4]},
                          {"name": "H", "element": "damper", "value": 0.0, "nodes": [4, 3]}]
-    msg = error_of(data)
+    msg = error_of(data, "branches")
     assert "singular" in msg and "[4]" in msg
 
 
 def test_mass_whose_nodes_do_not_include_ground():
-    msg = error_of(car({"name": "G", "element": "mass", "value": 50.0, "nodes": [2, 3]}))
+    msg = error_of(car({"name": "G", "element": "mass", "value": 50.0, "nodes": [2, 3]}), "branches[1].nodes")
     assert "'G'" in msg and "must be 0" in msg and "inerter" in msg
 
 
 def test_unknown_element():
-    msg = error_of(car({"name": "B", "element": "dashpot", "value": 5e3, "nodes": [2, 3]}))
+    msg = error_of(car({"name": "B", "element": "dashpot", "value": 5e3, "nodes": [2, 3]}), "branches[1].element")
     assert "unknown element 'dashpot'" in msg and "damper" in msg
 
 
 def test_negative_value():
-    msg = error_of(car({"name": "B", "element": "damper", "value": -5.0, "nodes": [2, 3]}))
+    msg = error_of(car({"name": "B", "element": "damper", "value": -5.0, "nodes": [2, 3]}), "branches[1].value")
     assert "'B'" in msg and ">= 0" in msg and "-5" in msg
 
 
 def test_duplicate_names():
-    msg = error_of(car({"name": "A", "element": "damper", "value": 5e3, "nodes": [2, 3]}))
+    msg = error_of(car({"name": "A", "element": "damper", "value": 5e3, "nodes": [2, 3]}), "branches[1].name")
     assert "duplicate branch names ['A']" in msg
 
 
 def test_input_inconsistent_with_the_source():
     data = car({"name": "B", "element": "damper", "value": 5e3, "nodes": [2, 3]})
     data["input"] = 2
-    msg = error_of(data)
+    msg = error_of(data, "input")
     assert "'input' is node 2" in msg and "'F' drives node 1" in msg
 
 
@@ -221,28 +300,28 @@ def test_malformed_json_names_line_and_column():
 
 
 def test_missing_keys():
-    msg = error_of({"branches": []})
+    msg = error_of({"branches": []}, "input")
     assert "lacks ['input', 'output']" in msg
 
 
 def test_no_source():
     data = car({"name": "B", "element": "damper", "value": 5e3, "nodes": [2, 3]})
     data["branches"] = [b for b in data["branches"] if b["element"] != "source"]
-    assert "exactly one 'source'" in error_of(data)
+    assert "exactly one 'source'" in error_of(data, "branches")
 
 
 def test_value_missing():
-    msg = error_of(car({"name": "B", "element": "damper", "nodes": [2, 3]}))
+    msg = error_of(car({"name": "B", "element": "damper", "nodes": [2, 3]}), "branches[1].value")
     assert "'B' lacks a 'value'" in msg
 
 
 def test_output_not_a_node():
     data = car({"name": "B", "element": "damper", "value": 5e3, "nodes": [2, 3]}, output=7)
-    assert "output node 7" in error_of(data)
+    assert "output node 7" in error_of(data, "output")
 
 
 def test_node_numbers_must_be_integers():
-    msg = error_of(car({"name": "B", "element": "damper", "value": 5e3, "nodes": [2, "3"]}))
+    msg = error_of(car({"name": "B", "element": "damper", "value": 5e3, "nodes": [2, "3"]}), "branches[1].nodes")
     assert "'B'" in msg and "integers" in msg
 
 
@@ -250,11 +329,7 @@ def test_not_an_object():
     assert "must be a JSON object" in error_of([1, 2])
 
 
-# ------------------------------------------------------------------ CLI
-
-
-def run(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "core", *args], capture_output=True, text=True, cwd=ROOT)
+# ------------------------------------------------------------------ CLI (in process, one real subprocess)
 
 
 @pytest.fixture
@@ -264,28 +339,36 @@ def s2_file(tmp_path):
     return str(path)
 
 
-def test_cli_dmf_network_equals_layout(s2_file):
+def test_cli_network_file_smoke_test_in_a_real_process(s2_file):
+    # The one subprocess of this file: --network through the real entry point, stdout and exit status.
+    proc = subprocess.run([sys.executable, "-m", "core", "peak", "--network", s2_file, "--json"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["J"] == pytest.approx(1.24519649, rel=1e-7)
+
+
+def test_cli_dmf_network_equals_layout(cli, s2_file):
     band = ["--fmin", "0.5", "--fmax", "20", "--n", "50", "--json"]
-    by_file = json.loads(run("dmf", "--network", s2_file, *band).stdout)
-    by_layout = json.loads(run("dmf", "--layout", "S2", *band).stdout)
+    by_file = cli("dmf", "--network", s2_file, *band).json()
+    by_layout = cli("dmf", "--layout", "S2", *band).json()
     assert by_file.keys() == by_layout.keys() == {"f_hz", "dmf"}
     np.testing.assert_allclose(by_file["dmf"], by_layout["dmf"], rtol=1e-12)
 
 
-def test_cli_peak_network_equals_layout(s2_file):
-    by_file = json.loads(run("peak", "--network", s2_file, "--json").stdout)
-    by_layout = json.loads(run("peak", "--layout", "S2", "--json").stdout)
+def test_cli_peak_network_equals_layout(cli, s2_file):
+    by_file = cli("peak", "--network", s2_file, "--json").json()
+    by_layout = cli("peak", "--layout", "S2", "--json").json()
     assert by_file.keys() == by_layout.keys()
     assert by_file["J"] == pytest.approx(by_layout["J"], rel=1e-12)
 
 
-def test_cli_topology_keeps_file_order_and_sorts_nodes(tmp_path):
+def test_cli_topology_keeps_file_order_and_sorts_nodes(cli, tmp_path):
     data = car({"name": "G", "element": "inerter", "value": 180.0, "nodes": [2, 4]},
                {"name": "B", "element": "damper", "value": 6500.0, "nodes": [4, 3]})
     data["branches"].reverse()
     path = tmp_path / "strut.json"
     path.write_text(json.dumps(data))
-    out = json.loads(run("topology", "--network", str(path), "--json").stdout)
+    out = cli("topology", "--network", str(path), "--json").json()
     assert [b["name"] for b in out["branches"]] == ["F", "E", "D", "C", "B", "G", "A"]
     assert out["nodes"] == [0, 1, 2, 3, 4]
     # Column G (the inerter, 2-4) does not mark row 0; column D (the mass m1) does.
@@ -295,9 +378,9 @@ def test_cli_topology_keeps_file_order_and_sorts_nodes(tmp_path):
     assert matrix[:, names.index("D")].tolist() == [1, 0, 1, 0, 0]
 
 
-def test_cli_topology_network_has_the_layout_form(s2_file):
-    by_file = json.loads(run("topology", "--network", s2_file, "--json").stdout)
-    by_layout = json.loads(run("topology", "--layout", "S2", "--json").stdout)
+def test_cli_topology_network_has_the_layout_form(cli, s2_file):
+    by_file = cli("topology", "--network", s2_file, "--json").json()
+    by_layout = cli("topology", "--layout", "S2", "--json").json()
     assert by_file == by_layout
 
 
@@ -313,25 +396,26 @@ BAD_FILES = {
 }
 
 
-# Every bad file through peak; the malformed one through every command (each run is a process).
+# Every bad file through peak; the malformed one through every command.
 CASES = [("peak", kind) for kind in sorted(BAD_FILES)] + [("dmf", "malformed"), ("topology", "malformed")]
 
 
 @pytest.mark.parametrize("command, kind", CASES)
-def test_cli_bad_file_exits_2_with_one_error_line(tmp_path, command, kind):
+def test_cli_bad_file_exits_2_with_one_error_line(cli, tmp_path, command, kind):
     path = tmp_path / f"{kind}.json"
     path.write_text(BAD_FILES[kind])
-    proc = run(command, "--network", str(path), "--json")
-    assert proc.returncode == 2
-    assert proc.stdout == ""
-    lines = proc.stderr.strip().splitlines()
+    run = cli(command, "--network", str(path), "--json")
+    assert run.code == 2
+    assert run.out == ""
+    lines = run.err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and str(path) in lines[0]
+    assert "(--" not in lines[0]  # a field of the file is no option of the command
 
 
-def test_cli_missing_file_and_both_sources(s2_file):
-    proc = run("peak", "--network", "/nonexistent/net.json")
-    assert proc.returncode == 2 and proc.stderr.startswith("error: ") and "does not exist" in proc.stderr
-    proc = run("peak", "--network", s2_file, "--layout", "S1")
-    assert proc.returncode == 2 and "not allowed with" in proc.stderr
-    proc = run("dmf", "--network", s2_file, "--c", "100")
-    assert proc.returncode == 2 and "--c applies to --layout only" in proc.stderr
+def test_cli_missing_file_and_both_sources(cli, s2_file):
+    run = cli("peak", "--network", "/nonexistent/net.json")
+    assert run.code == 2 and run.err.startswith("error: ") and "does not exist" in run.err
+    run = cli("peak", "--network", s2_file, "--layout", "S1")
+    assert run.code == 2 and "not allowed with" in run.err
+    run = cli("dmf", "--network", s2_file, "--c", "100")
+    assert run.code == 2 and "--c applies to --layout only" in run.err
