@@ -67,7 +67,7 @@ def main() -> None:
     client.get("/explorer")
     dep = figure_callback(client.get("/_dash-dependencies").get_json())
     base = model.default_values()
-    lo, hi, step = model.SPECS["k2"].minimum, model.SPECS["k2"].maximum, model.SPECS["k2"].step
+    lo, hi, step = model.PARAMS["k2"].slider
     k2_walk = [lo + ((i * 7) % int((hi - lo) / step)) * step for i in range(args.n + 10)]
     times_ms, sizes = [], []
     for i, k2 in enumerate(k2_walk):

@@ -107,11 +107,11 @@ def explorer_bodies(url: str, n: int = 240) -> list[bytes]:
     """``n`` slider moves of k2 (and c1, so no two neighbours are equal) as request bodies."""
     dep = figure_callback(requests.get(url + "/_dash-dependencies", timeout=10).json())
     base = model.default_values()
-    spec = model.SPECS["k2"]
-    steps = int((spec.maximum - spec.minimum) / spec.step)
+    lo, hi, step = model.PARAMS["k2"].slider
+    steps = int((hi - lo) / step)
     bodies = []
     for i in range(n):
-        values = {**base, "k2": spec.minimum + ((i * 7) % steps) * spec.step, "c1": 5000.0 + 10.0 * (i % 300)}
+        values = {**base, "k2": lo + ((i * 7) % steps) * step, "c1": 5000.0 + 10.0 * (i % 300)}
         bodies.append(json.dumps(request_body(dep, values)).encode())
     return bodies
 

@@ -38,7 +38,6 @@ DEFAULTS = MappingProxyType(
         "fitting.plot_points": 4000,  # samples of a fitted curve handed to a plot
         # Production serving (issue 8): a 50 MB upload is ~67 MB as base64 in a JSON callback body.
         "server.max_request_bytes": 72_000_000,  # largest request body the server reads [bytes]
-        "explorer.typed_range_factor": 100.0,  # a typed value may lie this far beyond its slider's range
         # Tolerances of the exact band peak (core/response.py), all relative [-].
         "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise
         "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real
@@ -70,19 +69,6 @@ PAPER_TABLE2 = (
 #: The printed average improvement of S2 over S1 (Section 4, Fig. 9) [%].
 PAPER_IMPROVEMENT_PCT = 28.89
 
-#: Slider ranges (min, max, step) in SI units; the sliders show kN/m and kN*s/m where marked.
-RANGES = MappingProxyType(
-    {
-        "m1": (5.0, 100.0, 0.5),  # [kg]
-        "m2": (100.0, 1000.0, 1.0),  # [kg]
-        "k1": (50e3, 500e3, 1e3),  # [N/m]
-        "k2": (10e3, 200e3, 1e3),  # [N/m]
-        "c": (0.0, 30e3, 10.0),  # [N*s/m]
-        "b": (0.0, 1000.0, 0.5),  # [kg]
-        "fmin": (0.0, 100.0, 0.1),  # [Hz]
-        "fmax": (0.5, 200.0, 0.5),  # [Hz]
-    }
-)
 
 def vehicle() -> dict[str, float]:
     """The paper's vehicle as keyword arguments ``m1, m2, k1, k2``.

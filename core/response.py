@@ -20,6 +20,7 @@ from numpy.polynomial import polynomial as P
 
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
+from core.params import Param, table
 
 TWO_PI = 2.0 * math.pi
 #: Relative size below which a leading coefficient of the stationary polynomial is rounding noise.
@@ -74,6 +75,17 @@ class Peak:
         """Every field: ``{"J": ..., "f_peak_hz": ..., "unbounded": bool}`` (J is ``inf`` when unbounded;
         :func:`core.serialize.json_ready` writes it as null)."""
         return {"J": self.J, "f_peak_hz": self.f_peak_hz, "unbounded": self.unbounded}
+
+
+#: The frequency band of J (Eq. 21): the table the explorer's sliders and typed boxes read. The upper
+#: end is where a plotted grid still resolves the quarter car's modes (1-15 Hz); the band's pair rule
+#: (fmin < fmax) is :func:`check_band`'s.
+BAND_PARAMS = table((
+    Param("fmin", "band from", "Hz", DEFAULTS["band.fmin"], minimum=0.0, positive=False, maximum=1e4,
+          slider=(0.0, 100.0, 0.1), help="the lower band edge"),
+    Param("fmax", "band to", "Hz", DEFAULTS["band.fmax"], minimum=0.0, maximum=1e4,
+          slider=(0.5, 200.0, 0.5), help="the upper band edge"),
+))
 
 
 def check_band(fmin: float, fmax: float) -> None:

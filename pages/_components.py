@@ -7,8 +7,8 @@ import json
 import dash_bootstrap_components as dbc
 from dash import MATCH, Input, Output, clientside_callback, dcc, html
 
+from core.params import Param
 from pages import _format as fmt
-from pages._explorer_model import ParamSpec
 from pages._figures import graph_config
 from pages._ids import ExplorerIds
 
@@ -18,23 +18,27 @@ def dom_id(component_id: dict) -> str:
     return json.dumps(component_id, sort_keys=True, separators=(",", ":"))
 
 
-def param_row(spec: ParamSpec, value: float, disabled: bool = False) -> html.Div:
-    """A parameter's label with unit, its live slider and a text box that takes any typed value."""
-    slider_id = {"type": ExplorerIds.SLIDER, "param": spec.name}
-    text_id = {"type": ExplorerIds.TEXT, "param": spec.name}
-    clamped = min(max(value, spec.minimum), spec.maximum)
+def param_row(param: Param, value: float, disabled: bool = False) -> html.Div:
+    """A parameter's label with unit, its live slider and a text box that takes any typed value.
+
+    The slider covers ``param.slider``; the box takes anything in the physical range
+    (``param.range_text``), which its tooltip states.
+    """
+    lo, hi, step = param.slider
+    slider_id = {"type": ExplorerIds.SLIDER, "param": param.name}
+    text_id = {"type": ExplorerIds.TEXT, "param": param.name}
+    clamped = min(max(value, lo), hi)
     return html.Div(
         [
-            dbc.Label(f"{spec.label} [{spec.unit}]", html_for=dom_id(text_id),
+            dbc.Label(f"{param.label} [{param.unit}]", html_for=dom_id(text_id),
                       class_name="small mb-0 fw-semibold"),
             dbc.Row(
                 [
                     dbc.Col(
                         dcc.Slider(
-                            id=slider_id, min=spec.minimum, max=spec.maximum, step=spec.step, value=clamped,
+                            id=slider_id, min=lo, max=hi, step=step, value=clamped,
                             updatemode="drag", allow_direct_input=False, disabled=disabled,
-                            marks={spec.minimum: fmt.slider_mark(spec.minimum, spec.unit),
-                                   spec.maximum: fmt.slider_mark(spec.maximum, spec.unit)},
+                            marks={lo: fmt.slider_mark(lo, param.unit), hi: fmt.slider_mark(hi, param.unit)},
                         ),
                         xs=7, class_name="pt-2",
                     ),
@@ -43,8 +47,8 @@ def param_row(spec: ParamSpec, value: float, disabled: bool = False) -> html.Div
                             [
                                 dbc.Input(id=text_id, value=fmt.typed(value), type="text", inputmode="decimal",
                                           disabled=disabled, debounce=False, size="sm",
-                                          name=f"explorer-text-{spec.name}", autocomplete="off"),
-                                dbc.InputGroupText(spec.unit, class_name="small"),
+                                          name=f"explorer-text-{param.name}", autocomplete="off"),
+                                dbc.InputGroupText(param.unit, class_name="small"),
                             ],
                             size="sm",
                         ),
@@ -55,7 +59,8 @@ def param_row(spec: ParamSpec, value: float, disabled: bool = False) -> html.Div
             ),
         ],
         className="mb-2 param-row",
-        **{"data-param": spec.name},
+        title=f"{param.help}: type any value {param.range_text} {param.unit}",
+        **{"data-param": param.name},
     )
 
 

@@ -7,57 +7,41 @@ Tab. 2 does: each layout has its own damping.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from urllib.parse import urlencode
 
 import numpy as np
 
 from core import defaults
-from core.defaults import DEFAULTS, PAPER_TABLE2, RANGES
+from core.defaults import DEFAULTS, PAPER_TABLE2
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
-from core.quarter_car import quarter_car_polynomials
-from core.response import Peak, band_peak, check_band, frequency_response
+from core.optimize import optimize
+from core.params import Param, table
+from core.quarter_car import VEHICLE_PARAMS, quarter_car_polynomials
+from core.response import BAND_PARAMS, Peak, band_peak, check_band, frequency_response
 from pages import _format as fmt
 from pages._typed import parse_typed
 
 
-@dataclass(frozen=True)
-class ParamSpec:
-    """One explorer parameter: its slider, its unit and the rule a typed value must satisfy."""
-
-    name: str
-    label: str
-    unit: str
-    what: str
-    default: float
-    minimum: float
-    maximum: float
-    step: float
-    positive: bool  # True: > 0; False: >= 0
+def _explorer_params() -> Mapping[str, Param]:
+    # S1 and S2 each have their own damping (as in Tab. 2), both the quarter car's 'c'; S2's m_i is 'b'.
+    car, band = VEHICLE_PARAMS, BAND_PARAMS
+    return table((
+        car["k2"],
+        replace(car["c"], name="c1", label="c of S1 (damper only)", help="the damping of S1"),
+        replace(car["c"], name="c2", label="c of S2 (with m_i)", default=DEFAULTS["s2.c"], help="the damping of S2"),
+        replace(car["b"], label="m_i inertial mass of S2", default=DEFAULTS["s2.b"]),
+        car["m1"], car["m2"], car["k1"],
+        band["fmin"], band["fmax"],
+    ))
 
 
-def _spec(name: str, label: str, unit: str, what: str, default: float, range_key: str, positive: bool) -> ParamSpec:
-    lo, hi, step = RANGES[range_key]
-    return ParamSpec(name, label, unit, what, float(default), lo, hi, step, positive)
-
-
-#: The explorer's parameters in display order; the query string uses the same names, SI units.
-PARAMS: tuple[ParamSpec, ...] = (
-    _spec("k2", "k₂ suspension stiffness", "N/m", "the suspension stiffness", DEFAULTS["vehicle.k2"], "k2", True),
-    _spec("c1", "c of S1 (damper only)", "N·s/m", "the damping of S1", DEFAULTS["vehicle.c"], "c", False),
-    _spec("c2", "c of S2 (with m_i)", "N·s/m", "the damping of S2", DEFAULTS["s2.c"], "c", False),
-    _spec("b", "m_i inertial mass of S2", "kg", "the inertance m_i of S2", DEFAULTS["s2.b"], "b", False),
-    _spec("m1", "m₁ wheel mass", "kg", "the wheel mass", DEFAULTS["vehicle.m1"], "m1", True),
-    _spec("m2", "m₂ body mass", "kg", "the body mass", DEFAULTS["vehicle.m2"], "m2", True),
-    _spec("k1", "k₁ tyre stiffness", "N/m", "the tyre stiffness", DEFAULTS["vehicle.k1"], "k1", True),
-    _spec("fmin", "band from", "Hz", "the lower band edge", DEFAULTS["band.fmin"], "fmin", False),
-    _spec("fmax", "band to", "Hz", "the upper band edge", DEFAULTS["band.fmax"], "fmax", True),
-)
-SPECS: Mapping[str, ParamSpec] = {p.name: p for p in PARAMS}
-NAMES: tuple[str, ...] = tuple(SPECS)
+#: The explorer's parameters in display order, from the quarter car's and the band's tables; the
+#: query string uses the same names, SI units.
+PARAMS: Mapping[str, Param] = _explorer_params()
+NAMES: tuple[str, ...] = tuple(PARAMS)
 
 #: The text-box format; pages/_devices_view.py still reads it here (its owner moves it to pages._format).
 format_value = fmt.typed
@@ -65,13 +49,10 @@ format_value = fmt.typed
 #: Points of each curve (the issue's 2 x 2,000).
 N_POINTS: int = int(DEFAULTS["response.n"])
 
-#: A typed value may lie this factor beyond its slider's range, no further.
-TYPED_RANGE_FACTOR: float = float(DEFAULTS["explorer.typed_range_factor"])
-
 
 def default_values() -> dict[str, float]:
     """Every explorer parameter at the paper's Tab. 2 row 1 values."""
-    return {p.name: p.default for p in PARAMS}
+    return {name: float(p.default) for name, p in PARAMS.items()}
 
 
 def preset(row: int) -> dict[str, float]:
@@ -93,6 +74,9 @@ def preset(row: int) -> dict[str, float]:
 def parse_value(name: str, text: object) -> float:
     """A typed value of parameter ``name`` as a float, or InerterLabError naming the problem.
 
+    The value must lie in the parameter's physical range (``PARAMS[name].range_text``): outside it
+    the polynomials' coefficients span more than double precision resolves.
+
     Parameters
     ----------
     name : str
@@ -100,16 +84,9 @@ def parse_value(name: str, text: object) -> float:
     text : str or float or None
         What the user typed (or a slider's number).
     """
-    spec = SPECS[name]
-    label = f"{name} ({spec.what}, {spec.unit})"
-    value = parse_typed(text, label, spec.positive)
-    # Far outside the slider's range the polynomials over- or underflow (J = nan): refuse it.
-    lo = spec.minimum / TYPED_RANGE_FACTOR if spec.positive else 0.0
-    hi = spec.maximum * TYPED_RANGE_FACTOR
-    if not lo <= value <= hi:
-        raise InerterLabError(f"{label} = {value:g} is outside what the explorer computes reliably: "
-                              f"type a value from {lo:g} to {hi:g}")
-    return value
+    param = PARAMS[name]
+    value = parse_typed(text, f"{name} ({param.help}, {param.unit})", param.positive)
+    return param.check(value)
 
 
 def parse_values(texts: Mapping[str, object]) -> tuple[dict[str, float], list[str]]:
@@ -119,9 +96,9 @@ def parse_values(texts: Mapping[str, object]) -> tuple[dict[str, float], list[st
     """
     values: dict[str, float] = {}
     errors: list[str] = []
-    for spec in PARAMS:
+    for name, param in PARAMS.items():
         try:
-            values[spec.name] = parse_value(spec.name, texts.get(spec.name, spec.default))
+            values[name] = parse_value(name, texts.get(name, param.default))
         except InerterLabError as exc:
             errors.append(str(exc))
     if "fmin" in values and "fmax" in values:
@@ -232,6 +209,15 @@ def explore(values: Mapping[str, float], log_x: bool = False, n: int = N_POINTS)
         fmin=v["fmin"],
         fmax=v["fmax"],
     )
+
+
+def optimised_values(values: Mapping[str, float]) -> dict[str, float]:
+    """``values`` with c1 from optimising S1, and c2, b from optimising S2, on the same vehicle and band."""
+    car = {k: values[k] for k in ("m1", "m2", "k1", "k2")}
+    band = {"fmin": values["fmin"], "fmax": values["fmax"]}
+    s1 = optimize("S1", **car, **band)
+    s2 = optimize("S2", **car, **band)
+    return {**values, "c1": s1.c, "c2": s2.c, "b": s2.b}
 
 
 #: The explorer's device panel: a ball screw turning a flywheel (Tab. 1 row 3, Fig. 5).

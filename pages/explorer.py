@@ -1,7 +1,7 @@
 """/explorer: live S1 and S2 DMF curves from sliders, presets of Tab. 2, the optimiser, a device panel.
 
 Callbacks only read inputs, call ``pages._explorer_model`` (which calls ``core``) and
-``pages._figures``, and return. The URL query string carries the parameters (SI units).
+``pages._explorer_figures``, and return. The URL query string carries the parameters (SI units).
 """
 
 from dataclasses import dataclass
@@ -12,11 +12,10 @@ from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback,
 
 from core.defaults import DEVICE_PARAMS, PAPER_TABLE2
 from core.errors import InerterLabError
-from core.optimize import optimize
 from pages import _explorer_model as model
 from pages import _format as fmt
 from pages._components import graph, number_card, param_row
-from pages._figures import explorer_figure
+from pages._explorer_figures import explorer_figure
 from pages._ids import AppIds, ExplorerIds as Ids
 
 dash.register_page(__name__, path="/explorer", name="Explorer", order=1,
@@ -115,7 +114,7 @@ def _controls(values: dict) -> list:
     for title, names in GROUPS:
         cards.append(dbc.Card(
             [dbc.CardHeader(title, class_name="small fw-semibold"),
-             dbc.CardBody([param_row(model.SPECS[n], values[n]) for n in names])],
+             dbc.CardBody([param_row(model.PARAMS[n], values[n]) for n in names])],
             class_name="mb-3",
         ))
     cards.append(_device_panel(on=False))
@@ -253,15 +252,6 @@ def update_figure(texts, xscale, yscale, store):
             None, False, invalid, store)
 
 
-def optimised_values(values: dict) -> dict:
-    """``values`` with c1 from optimising S1, and c2, b from optimising S2, on the same vehicle and band."""
-    car = {k: values[k] for k in ("m1", "m2", "k1", "k2")}
-    band = {"fmin": values["fmin"], "fmax": values["fmax"]}
-    s1 = optimize("S1", **car, **band)
-    s2 = optimize("S2", **car, **band)
-    return {**values, "c1": s1.c, "c2": s2.c, "b": s2.b}
-
-
 @callback(
     # The sliders' sync callback writes the same boxes, so this output is a declared duplicate.
     Output({"type": Ids.TEXT, "param": ALL}, "value", allow_duplicate=True),
@@ -293,7 +283,7 @@ def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts):
         if problems:
             return nothing, "Fix the values marked red first.", device_text, nothing, nothing
         try:
-            best = optimised_values(values)
+            best = model.optimised_values(values)
         except InerterLabError as exc:
             return nothing, f"Cannot optimise: {exc}", device_text, nothing, nothing
         status = (f"Optimised (Eq. 21): S1 c = {fmt.fixed(best['c1'], 0, 'N·s/m')}; "
@@ -317,7 +307,7 @@ def _device_readout(shape: str, device_values: list) -> tuple[object, float | No
         return html.Span(str(exc), className="text-danger"), None
     return (
         html.Span([
-            "m_i = ", html.Strong(fmt.quantity(design.inertance, "kg")),
+            "m_i = ", html.Strong(fmt.fixed(design.inertance, 2, "kg")),
             f" from {fmt.quantity(design.gravitational_mass, 'kg', 3)} of moving mass: "
             f"{fmt.fixed(design.amplification)}× "
             "(Eq. 6: m_i = I (2π/p)²).",

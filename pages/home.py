@@ -7,7 +7,8 @@ from dash import Input, Output, callback, dcc, html
 from core.defaults import PAPER_TABLE2
 from pages import _explorer_model as model
 from pages import _format as fmt
-from pages._figures import explorer_figure, graph_config
+from pages._explorer_figures import explorer_figure
+from pages._figures import graph_config
 from pages._ids import HomeIds as Ids
 
 dash.register_page(__name__, path="/", name="Home", order=0, title="InerterLab",

@@ -11,7 +11,8 @@ from core.optimize import SWEEP_PARAMS, sweep, table2
 from pages import _format as fmt
 from pages import _optimizer_model as model
 from pages._components import graph
-from pages._figures import SWEEP_AXES, empty_figure, fig9_figure, fig10_figure, sweep_figure
+from pages._figures import empty_figure
+from pages._optimizer_figures import SWEEP_AXES, fig9_figure, fig10_figure, sweep_figure
 from pages._ids import AppIds, OptimizerIds as Ids
 
 dash.register_page(__name__, path="/optimizer", name="Optimiser", order=2,

@@ -125,7 +125,7 @@ def test_device_panel_sets_m_i(duo):
     mass, radius, pitch = (DEVICE_PARAMS[k][0] for k in ("flywheel.mass", "flywheel.radius", "ballscrew.pitch"))
     expected = model.device_inertance("ring", mass, radius, pitch).inertance
     wait_until(lambda: duo.find_element(TEXT.format("b")).get_attribute("value") == fmt.typed(round(expected, 3)))
-    assert f"{expected:.2f} kg" in duo.find_element("#explorer-device-readout").text
+    assert fmt.fixed(expected, 2, "kg") in duo.find_element("#explorer-device-readout").text
     assert not duo.find_element(TEXT.format("b")).is_enabled()
     # A disc of the same mass and radius holds half the inertia, so half the m_i.
     duo.driver.execute_script("arguments[0].click();", duo.find_element("input[value=disc]"))

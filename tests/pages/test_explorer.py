@@ -7,11 +7,11 @@ import dash
 import pytest
 from plotly.io.json import to_json_plotly
 
-from core.defaults import PAPER_TABLE2, RANGES
+from core.defaults import PAPER_TABLE2
 from core.errors import InerterLabError
 from core.optimize import optimize
-from core.quarter_car import quarter_car_polynomials
-from core.response import band_peak
+from core.quarter_car import VEHICLE_PARAMS, quarter_car_polynomials
+from core.response import BAND_PARAMS, band_peak
 from pages import _explorer_model as model
 from pages import _format as fmt
 from tests.pages.conftest import run_with_trigger
@@ -97,10 +97,29 @@ def test_improvement_is_none_when_a_peak_is_infinite():
     assert model.improvement(math.inf, 1.2, math.inf) is None
 
 
-def test_slider_ranges_come_from_core_defaults():
-    for spec in model.PARAMS:
-        key = {"c1": "c", "c2": "c"}.get(spec.name, spec.name)
-        assert (spec.minimum, spec.maximum, spec.step) == RANGES[key]
+def test_every_explorer_parameter_is_the_quarter_cars_or_the_bands():
+    # One schema: c1 and c2 are the quarter car's 'c' (own name, label and default), the rest as listed.
+    assert model.NAMES == ("k2", "c1", "c2", "b", "m1", "m2", "k1", "fmin", "fmax")
+    for name, param in model.PARAMS.items():
+        source = BAND_PARAMS.get(name) or VEHICLE_PARAMS[{"c1": "c", "c2": "c"}.get(name, name)]
+        assert (param.slider, param.minimum, param.maximum, param.positive, param.unit) == (
+            source.slider, source.minimum, source.maximum, source.positive, source.unit), name
+    assert model.default_values() == {"k2": 50e3, "c1": 7967.0, "c2": 9019.0, "b": 214.2, "m1": 30.0,
+                                      "m2": 350.0, "k1": 230e3, "fmin": 0.0, "fmax": 50.0}
+
+
+@pytest.mark.parametrize("name", ["k2", "c1", "c2", "b", "m1", "m2", "k1", "fmin", "fmax"])
+def test_a_typed_value_is_taken_to_the_ends_of_the_physical_range_and_no_further(name):
+    param = model.PARAMS[name]
+    assert model.parse_value(name, fmt.typed(param.maximum)) == param.maximum
+    with pytest.raises(InerterLabError, match=name) as info:
+        model.parse_value(name, fmt.typed(param.maximum * 1.01))
+    assert info.value.field == name and param.unit in str(info.value)
+    low = param.minimum * 1.01 if param.positive and param.minimum else param.minimum
+    if low or not param.positive:
+        assert model.parse_value(name, repr(low)) == low
+    # Beyond the slider the box still takes a value: a typed k2 of 300 kN/m is fine.
+    assert model.parse_value(name, repr(param.slider[1] * 1.5)) == param.slider[1] * 1.5
 
 
 def test_device_panel_uses_eq6_for_a_ring():

@@ -8,7 +8,9 @@ import pytest
 
 from core.quarter_car import QuarterCar, dmf_closed_form
 from pages import _explorer_model as model
-from pages._figures import explorer_figure, fig9_figure, fig10_figure, sweep_figure, typed_array
+from pages._explorer_figures import explorer_figure
+from pages._figures import typed_array
+from pages._optimizer_figures import fig9_figure, fig10_figure, sweep_figure
 
 
 def decode(array) -> np.ndarray:
