@@ -8,7 +8,6 @@ A file or a choice that cannot be read shows an alert; the last good files and r
 """
 
 
-import base64
 import math
 from dataclasses import dataclass
 from enum import StrEnum
@@ -18,11 +17,11 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import ALL, Input, Output, State, callback, clientside_callback, ctx, dcc, html
 
-from core.cli._output import dumps
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
-from core.fitting import dynamic_mass_curve, fit_recordings, fitted_curves, results_csv
-from core.recording import ROLES, bytes_from_data_url, preview_table, read_recording, split_unit, unit_factor
+from core.fitting import dynamic_mass_curve, fit_least_squares, fitted_curves, results_csv
+from core.recording import ROLES, field_name, preview_table, read_recording, split_unit, unit_factor
+from core.serialize import dumps
 from pages import _fitting_figures as figures
 from pages import _upload_store as upload_store
 from pages._components import graph
@@ -101,18 +100,16 @@ ROLE_LABELS = {"time": "Time", "displacement": "Displacement x", "force": "Force
 PREVIEW_ROWS = 8
 MAX_BYTES = DEFAULTS["fitting.max_upload_bytes"]
 
-# The engine's messages name the CLI flags; on the page the pickers do that job.
-_PAGE_WORDS = {"--time-col": "the Time column picker", "--disp-col": "the Displacement column picker",
-               "--force-col": "the Force column picker", "--time-unit": "the Time unit picker",
-               "--disp-unit": "the Displacement unit picker", "--force-unit": "the Force unit picker"}
+#: The page's name for each field an engine error can carry (the CLI adds its flag instead).
+FIELD_LABELS = {field_name(role, kind): f"the {label} {kind.replace('col', 'column')} picker"
+                for role, label in (("time", "Time"), ("displacement", "Displacement"), ("force", "Force"))
+                for kind in ("col", "unit")}
 
 
 def page_message(exc: Exception) -> str:
-    """An engine error in the page's words (pickers instead of CLI flags)."""
-    text = str(exc)
-    for flag, words in _PAGE_WORDS.items():
-        text = text.replace(flag, words)
-    return text
+    """An engine error with the page's label of its field (``... (the Time column picker)``)."""
+    label = FIELD_LABELS.get(getattr(exc, "field", None))
+    return f"{exc} ({label})" if label else str(exc)
 
 
 def _mb(n_bytes: float) -> str:
@@ -124,9 +121,7 @@ def _mb(n_bytes: float) -> str:
 # --------------------------------------------------------------------------------------------------
 
 
-def data_url(raw: bytes) -> str:
-    """``raw`` as the data URL a browser upload delivers."""
-    return "data:text/csv;base64," + base64.b64encode(raw).decode("ascii")
+data_url = upload_store.data_url
 
 
 def example_data_url(name: str) -> str:
@@ -195,7 +190,7 @@ def add_files(files: dict | None, meta: dict | None, uploads: list[tuple[str, st
     good, fixable, refused = [], [], []
     for name, contents in uploads:
         try:
-            raw = bytes_from_data_url(contents)
+            raw = upload_store.bytes_from_data_url(contents)
             preview = preview_table(raw, n_rows=PREVIEW_ROWS, max_bytes=MAX_BYTES).to_dict()
         except InerterLabError as exc:
             refused.append(html.Li([html.Strong(name), f": {page_message(exc)}"]))
@@ -369,7 +364,7 @@ def fit_view(files: dict, settings: dict, included: list[str], current: str | No
             recordings.append(read_recording(raw, name=name, max_bytes=MAX_BYTES, **read_kwargs(settings.get(name, {}))))
         except InerterLabError as exc:
             raise InerterLabError(f"{name}: {page_message(exc)}") from exc
-    result = fit_recordings(recordings)
+    result = fit_least_squares(recordings)
     index = included.index(current) if current in included else 0
     curves = fitted_curves(recordings[index], result, index=index)
     title = included[index] + (f" ({index + 1} of {len(included)})" if len(included) > 1 else "")

@@ -23,20 +23,21 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from core.cli._output import dumps
 from core.errors import InerterLabError
 from core.fitting import (
     DELTA_NOTE,
+    device_force,
+    dynamic_mass,
     dynamic_mass_curve,
+    fit_least_squares,
     fit_paper,
-    fit_recording,
-    fit_recordings,
     fit_sine,
     fitted_curves,
     results_csv,
     split_by_frequency,
 )
 from core.recording import read_recording, recording_from_arrays
+from core.serialize import dumps
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
@@ -70,8 +71,8 @@ def sine_recording(b, c, f_c=0.0, k=0.0, f=4.0, amp=5e-3, x0=0.0, f0=0.0, sigma_
     x = amp * np.sin(w * t + 0.3)
     v = amp * w * np.cos(w * t + 0.3)
     a = -amp * w * w * np.sin(w * t + 0.3)
-    force = b * a + c * v + f_c * np.sign(v) + k * x + f0 + rng.normal(0, sigma_f, t.size)
-    return t, x + x0 + rng.normal(0, sigma_x, t.size), force
+    force = b * a + c * v + f_c * np.sign(v) + k * x + f0 + rng.normal(0, sigma_f, t.size)  # written out: the
+    return t, x + x0 + rng.normal(0, sigma_x, t.size), force  # model under test is not its own reference
 
 
 def se_closed_form(sigma, n, amp, w):
@@ -87,7 +88,7 @@ def se_closed_form(sigma, n, amp, w):
 
 @pytest.fixture(scope="module")
 def paper_result():
-    return fit_recording(read_recording(EXAMPLES / "paper_eq9_eq12.csv"))
+    return fit_least_squares(read_recording(EXAMPLES / "paper_eq9_eq12.csv"))
 
 
 def test_paper_method_gives_the_printed_inertance(paper_result):
@@ -121,7 +122,7 @@ def test_least_squares_on_the_paper_signals_separates_damping(paper_result):
 
 def test_paper_delta_are_mean_absolute_errors():
     """The noisy example was made with noise sized so that mean |e| equals the paper's Δ1, Δ2."""
-    result = fit_recording(read_recording(EXAMPLES / "paper_eq9_eq12_noisy.csv"))
+    result = fit_least_squares(read_recording(EXAMPLES / "paper_eq9_eq12_noisy.csv"))
     paper = result.paper
     # Mean |e| of N = 6290 Gaussian samples scatters by sqrt(pi/2 - 1)/sqrt(N) = 0.95 %: 4 % is > 4 sigma.
     assert paper.in_units("ms", "mm")["delta1"] == pytest.approx(0.0358, rel=0.04)
@@ -157,7 +158,7 @@ def test_round_trip_one_frequency(header, scale, sep):
     t, x, force = sine_recording(b, c, f_c, f=f, amp=amp, x0=x0, f0=f0, sigma_f=sigma, sigma_x=2e-6,
                                  cycles=cycles, fs=fs, seed=1)
     rec = read_recording(csv_text(t, x, force, header, scale, sep))
-    result = fit_recording(rec)
+    result = fit_least_squares(rec)
     se = se_closed_form(sigma, t.size, amp, 2 * math.pi * f)
     assert result.inertance == pytest.approx(b, abs=5 * se["inertance"])
     assert result.damping == pytest.approx(c, abs=5 * se["damping"])
@@ -179,7 +180,7 @@ def test_round_trip_one_frequency(header, scale, sep):
 def test_stiffness_is_absorbed_at_one_frequency():
     b, k, f = 30.0, 20e3, 5.0
     t, x, force = sine_recording(b, 500.0, k=k, f=f)
-    result = fit_recording(recording_from_arrays(t, x, force))
+    result = fit_least_squares(recording_from_arrays(t, x, force))
     assert result.stiffness is None
     assert result.inertance == pytest.approx(b - k / (2 * math.pi * f) ** 2, rel=1e-8)
 
@@ -191,7 +192,7 @@ def test_several_recordings_give_b_c_k_and_b_of_f():
         t, x, force = sine_recording(b, c, f_c, k=k, f=f, amp=0.1 / (2 * math.pi * f), f0=3.0 * i,
                                      x0=1e-3 * i, sigma_f=1.0, cycles=6, seed=i)
         recs.append(recording_from_arrays(t, x, force, name=f"f{f}"))
-    result = fit_recordings(recs)
+    result = fit_least_squares(recs)
     assert result.stiffness == pytest.approx(k, rel=0.01)
     assert result.inertance == pytest.approx(b, rel=0.01)
     assert result.damping == pytest.approx(c, rel=0.01)
@@ -209,7 +210,7 @@ def test_several_recordings_give_b_c_k_and_b_of_f():
 
 def test_stepped_sine_example_gives_its_parameters():
     rec = read_recording(EXAMPLES / "stepped_sine.tsv")
-    result = fit_recording(rec)
+    result = fit_least_squares(rec)
     # 5 steps, sigma_F = 2 N over ~1500 used samples: SE(b) ~ 0.01 kg, SE(k) ~ 10 N/m.
     assert result.inertance == pytest.approx(30.0, rel=0.005)
     assert result.damping == pytest.approx(800.0, rel=0.01)
@@ -231,7 +232,7 @@ def test_stepped_sine_example_gives_its_parameters():
 
 
 def test_rig_example_gives_its_parameters():
-    result = fit_recording(read_recording(EXAMPLES / "rig_realistic.csv"))
+    result = fit_least_squares(read_recording(EXAMPLES / "rig_realistic.csv"))
     se = se_closed_form(3.0, 1998, 0.123 / (8 * math.pi), 8 * math.pi)
     assert result.inertance == pytest.approx(28.5, abs=5 * se["inertance"])
     assert result.damping == pytest.approx(1200.0, abs=5 * se["damping"])
@@ -248,7 +249,7 @@ def test_non_sinusoidal_displacement_uses_the_smoothing_differentiator():
     v = 4e-3 * w1 * np.cos(w1 * t) + 1e-3 * w2 * np.cos(w2 * t + 1.0)
     a = -4e-3 * w1**2 * np.sin(w1 * t) - 1e-3 * w2**2 * np.sin(w2 * t + 1.0)
     force = b * a + c * v + k * x + np.random.default_rng(3).normal(0, 0.5, t.size)
-    result = fit_recording(recording_from_arrays(t, x, force))
+    result = fit_least_squares(recording_from_arrays(t, x, force))
     assert result.derivatives == ("savgol",)
     # A cubic Savitzky-Golay over a tenth of the period differentiates these tones to < 1 %.
     assert result.inertance == pytest.approx(b, rel=0.03)
@@ -273,7 +274,7 @@ def test_fit_sine_recovers_a_short_record():
 def test_fitted_curves_for_plots():
     t, x, force = sine_recording(28.5, 1200.0, 35.0, f0=5.0, sigma_f=2.0, cycles=40, fs=5000.0)
     rec = recording_from_arrays(t, x, force)
-    result = fit_recording(rec)
+    result = fit_least_squares(rec)
     curves = fitted_curves(rec, result, max_points=1000)
     assert 500 < curves.t.size <= 1000
     assert np.std(curves.residual) == pytest.approx(2.0, rel=0.1)
@@ -295,9 +296,66 @@ def test_results_as_json_and_csv(paper_result):
     assert by[("least_squares", "stiffness")]["value"] == ""
 
 
+def test_fit_least_squares_returns_the_parameters_the_model_takes():
+    """pvlib's pattern: data from known parameters through the model, fit, the same parameters back."""
+    truth = {"b": 30.0, "c": 800.0, "f_c": 12.0, "k": 2e4, "F0": -5.0}
+    recordings = []
+    for f in (2.0, 7.0):
+        w = 2 * math.pi * f
+        t = np.arange(0.0, 6.0 / f, 1 / 2000.0)
+        arg = w * t + 0.3  # no sample at xd = 0, where sgn(xd) of the fitted and the true xd may differ
+        x, v, a = 0.01 / w * np.sin(arg), 0.01 * np.cos(arg), -0.01 * w * np.sin(arg)
+        recordings.append(recording_from_arrays(t, x, device_force(x, v, a, **truth), name=f"{f} Hz"))
+    result = fit_least_squares(recordings)
+    for index in (0, 1):
+        assert result.params(index) == pytest.approx(truth, rel=1e-6, abs=1e-6)
+
+
+def test_device_force_is_the_written_model():
+    rng = np.random.default_rng(2)
+    x, v, a = rng.normal(size=(3, 50))
+    expected = 2.0 * a + 3.0 * v + 4.0 * np.sign(v) + 5.0 * x + 6.0
+    np.testing.assert_allclose(device_force(x, v, a, b=2.0, c=3.0, f_c=4.0, k=5.0, F0=6.0), expected, rtol=1e-14)
+    np.testing.assert_allclose(device_force(x, v, a, b=2.0, c=3.0), 2.0 * a + 3.0 * v, rtol=1e-14)
+
+
+@pytest.mark.parametrize("f", [1.5, 4.0, 20.0])
+def test_dynamic_mass_is_what_the_amplitude_ratio_measures(f):
+    b, c, k = 25.0, 900.0, 3e4
+    t, x, force = sine_recording(b, c, k=k, f=f, cycles=8, fs=200 * f)
+    assert abs(dynamic_mass(f, b, c, k)) == pytest.approx(fit_paper(recording_from_arrays(t, x, force)).inertance,
+                                                          rel=1e-8)
+
+
+def test_to_dict_holds_every_attribute(paper_result):
+    full = paper_result.to_dict()
+    keys = {"inertance": "inertance_kg", "damping": "damping_Ns_per_m", "friction": "friction_N",
+            "stiffness": "stiffness_N_per_m", "force_offset": "force_offset_N", "stderr": "stderr", "ci95": "ci95",
+            "r2": "r2", "residual_rms": "residual_rms_N", "frequency": "frequency_hz", "n_samples": "n_samples",
+            "phase_force_vs_acceleration": "phase_force_vs_acceleration_rad", "derivatives": "derivatives",
+            "savgol_window": "savgol_window", "warnings": "warnings", "frequencies": "frequencies",
+            "paper": "paper_method"}
+    assert set(keys) == set(type(paper_result).__dataclass_fields__)
+    for name, key in keys.items():
+        value = getattr(paper_result, name)
+        if name == "paper":
+            value = value.to_dict()
+        elif name == "frequencies":
+            value = [p.to_dict() for p in value]
+        elif name == "ci95":
+            value = {k: None if v is None else list(v) for k, v in value.items()}
+        elif isinstance(value, tuple):
+            value = list(value)
+        assert full[key] == value, name
+    paper = paper_result.paper
+    assert full["paper_method"]["force_phase_rad"] == paper.force_phase
+    assert full["frequencies"][0]["paper_method"] == paper.to_dict()
+    assert full["model"] == "F = b*xdd + c*xd + f_c*sgn(xd) + F0"
+
+
 def test_no_recordings():
     with pytest.raises(InerterLabError, match="no recording"):
-        fit_recordings([])
+        fit_least_squares([])
 
 
 # ------------------------------------------------------------------------------------------ examples
@@ -316,15 +374,13 @@ def test_examples_are_regenerated_byte_for_byte(tmp_path):
 # ------------------------------------------------------------------------------------------------ CLI
 
 
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "core", "fit", *map(str, args)], capture_output=True,
-                          text=True, cwd=ROOT, timeout=120)
+def fit_cli(cli, *args):
+    return cli("fit", *args)
 
 
-def test_cli_json_contract():
-    proc = run_cli(EXAMPLES / "paper_eq9_eq12.csv", "--json")
-    assert proc.returncode == 0, proc.stderr
-    out = json.loads(proc.stdout)
+def test_cli_json_contract(cli):
+    run = fit_cli(cli, EXAMPLES / "paper_eq9_eq12.csv", "--json")
+    out = run.json()
     assert list(out) == ["inertance_kg", "damping_Ns_per_m", "friction_N", "stiffness_N_per_m",
                          "frequency_hz", "r2", "paper_method", "warnings"]
     assert list(out["paper_method"]) == ["inertance_kg", "n1", "n2", "n3", "n4", "delta1", "delta2"]
@@ -333,29 +389,40 @@ def test_cli_json_contract():
     assert out["damping_Ns_per_m"] == pytest.approx(C_PAPER, rel=1e-6)
     assert out["stiffness_N_per_m"] is None
     assert out["frequency_hz"] == pytest.approx(99.9 / (2 * math.pi), rel=1e-6)
-    assert proc.stderr == ""
+    assert run.err == ""
 
 
-def test_cli_overrides_and_stepped_sine(tmp_path):
+def test_cli_document_is_picked_from_the_lossless_dict(paper_result):
+    from core.cli.fit import document
+
+    full = json.loads(dumps(paper_result.to_dict()))
+    doc = document(full, per_frequency=True)
+    assert {k: doc[k] for k in ("inertance_kg", "r2", "frequency_hz")} == {k: full[k] for k in
+                                                                          ("inertance_kg", "r2", "frequency_hz")}
+    assert doc["paper_method"] == {k: full["paper_method"][k] for k in doc["paper_method"]}
+    (point,) = doc["per_frequency"]
+    assert point["phase_force_vs_acceleration_deg"] == pytest.approx(math.degrees(PHI), abs=1e-4)
+    assert "paper_method" not in point and "phase_force_vs_acceleration_rad" not in point
+
+
+def test_cli_overrides_and_stepped_sine(cli, tmp_path):
     t, x, force = sine_recording(28.5, 1200.0, 35.0, f=4.0, sigma_f=1.0)
     path = tmp_path / "odd.csv"
     path.write_text(csv_text(t, x, force, ("a", "b", "c"), (1e3, 1e3, 1e-3)))
-    proc = run_cli(path, "--time-col", "a", "--disp-col", "b", "--force-col", "c", "--time-unit", "ms",
-                   "--disp-unit", "mm", "--force-unit", "kN", "--json")
-    assert proc.returncode == 0, proc.stderr
-    assert json.loads(proc.stdout)["inertance_kg"] == pytest.approx(28.5, rel=0.01)
-    proc = run_cli(EXAMPLES / "stepped_sine.tsv", "--json", "--per-frequency")
-    out = json.loads(proc.stdout)
+    run = fit_cli(cli, path, "--time-col", "a", "--disp-col", "b", "--force-col", "c", "--time-unit", "ms",
+                  "--disp-unit", "mm", "--force-unit", "kN", "--json")
+    assert run.json()["inertance_kg"] == pytest.approx(28.5, rel=0.01)
+    out = fit_cli(cli, EXAMPLES / "stepped_sine.tsv", "--json", "--per-frequency").json()
     assert out["stiffness_N_per_m"] == pytest.approx(20e3, rel=0.005)
     assert len(out["frequency_hz"]) == len(out["per_frequency"]) == 5
     assert out["paper_method"]["inertance_kg"] is None
 
 
-def test_cli_warnings_go_to_stderr_without_json():
-    proc = run_cli(EXAMPLES / "rig_realistic.csv")
-    assert proc.returncode == 0
-    assert "inertance_kg" in proc.stdout and "warning" not in proc.stdout
-    assert "warning: dropped 2 of 2000 rows" in proc.stderr
+def test_cli_warnings_go_to_stderr_without_json(cli):
+    run = fit_cli(cli, EXAMPLES / "rig_realistic.csv")
+    assert run.code == 0
+    assert "inertance_kg" in run.out and "warning" not in run.out
+    assert "warning: dropped 2 of 2000 rows" in run.err
 
 
 @pytest.mark.parametrize(
@@ -371,19 +438,74 @@ def test_cli_warnings_go_to_stderr_without_json():
         (b"t,x,F\n" + b"".join(f"{30 - i},{i % 3},1\n".encode() for i in range(30)), "time is not increasing"),
     ],
 )
-def test_cli_bad_files_exit_2_with_one_line(tmp_path, content, message):
+def test_cli_bad_files_exit_2_with_one_line(cli, tmp_path, content, message):
     path = tmp_path / "bad.csv"
     path.write_bytes(content)
-    proc = run_cli(path, "--json")
-    assert proc.returncode == 2
-    assert proc.stdout == ""
-    lines = proc.stderr.strip().splitlines()
+    run = fit_cli(cli, path, "--json")
+    assert run.code == 2
+    assert run.out == ""
+    lines = run.err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0]
-    assert "Traceback" not in proc.stderr
+    assert "Traceback" not in run.err
 
 
-def test_cli_missing_file_and_bad_unit(tmp_path):
-    proc = run_cli(tmp_path / "nope.csv", "--json")
-    assert proc.returncode == 2 and proc.stderr.startswith("error: no such file")
-    proc = run_cli(EXAMPLES / "paper_eq9_eq12.csv", "--force-unit", "lbf", "--json")
-    assert proc.returncode == 2 and "unknown force unit 'lbf'" in proc.stderr
+@pytest.mark.parametrize(("content", "flag"), [
+    (b"t,x,velocity\n" + b"1,2,3\n" * 30, "(--force-col)"),
+    (b"t,x,F\n" + b"".join(f"{30 - i},{i % 3},1\n".encode() for i in range(30)), "(--time-col)"),
+    (b"t [h],x,F\n" + b"".join(f"{i},{i % 3},1\n".encode() for i in range(30)), "(--time-unit)"),
+    (b"".join(f"{i},{i % 3},1\n".encode() for i in range(30)), "(--time-col)"),  # no header
+])
+def test_cli_names_the_flag_of_the_field_at_fault(cli, tmp_path, content, flag):
+    """The engine names the field; the CLI adds its flag (and the engine's words never hold one)."""
+    path = tmp_path / "bad.csv"
+    path.write_bytes(content)
+    run = fit_cli(cli, path, "--json")
+    assert run.code == 2 and run.err.rstrip().endswith(flag)
+    assert run.err.count("--") == 1
+
+
+def test_cli_missing_file_and_bad_unit(cli, tmp_path):
+    run = fit_cli(cli, tmp_path / "nope.csv", "--json")
+    assert run.code == 2 and run.err.startswith("error: no such file")
+    run = fit_cli(cli, EXAMPLES / "paper_eq9_eq12.csv", "--force-unit", "lbf", "--json")
+    assert run.code == 2 and "unknown force unit 'lbf'" in run.err and run.err.rstrip().endswith("(--force-unit)")
+
+
+def test_cli_reads_a_local_file_above_the_upload_limit(cli, tmp_path):
+    """The 50 MB limit is the web page's: a local file of any size is read (a comment pads it past 50 MB)."""
+    from core.defaults import DEFAULTS
+
+    limit = DEFAULTS["fitting.max_upload_bytes"]
+    path = tmp_path / "big.csv"
+    with path.open("wb") as out:
+        out.write((EXAMPLES / "paper_eq9_eq12.csv").read_bytes())
+        out.write(b"# " + b"." * limit + b"\n")
+    assert path.stat().st_size > limit
+    assert fit_cli(cli, path, "--json").json()["paper_method"]["inertance_kg"] == pytest.approx(PAPER_MI, rel=1e-5)
+    with pytest.raises(InerterLabError, match="above the limit of 50 MB"):  # an upload keeps its limit
+        read_recording(path, max_bytes=limit)
+
+
+def test_cli_fits_a_headerless_file_by_column_index(cli, tmp_path):
+    b, c, f_c = 28.5, 1200.0, 35.0
+    t, x, force = sine_recording(b, c, f_c, f=4.0, sigma_f=1.0, seed=4)
+    path = tmp_path / "raw.csv"
+    path.write_text(csv_text(t, x, force, scale=(1e3, 1e3, 1e-3)).split("\n", 1)[1])  # t ms, x mm, F kN
+    run = fit_cli(cli, path, "--json")
+    assert run.code == 2 and "no header row" in run.err and "by its 0-based index" in run.err
+    out = fit_cli(cli, path, "--time-col", "0", "--disp-col", "1", "--force-col", "2", "--time-unit", "ms",
+                  "--disp-unit", "mm", "--force-unit", "kN", "--json").json()
+    assert out["inertance_kg"] == pytest.approx(b, rel=0.01) and out["damping_Ns_per_m"] == pytest.approx(c, rel=0.01)
+    assert out["friction_N"] == pytest.approx(f_c, rel=0.05)
+
+
+def test_one_real_process_fits_the_paper_file_and_exits_2_on_a_bad_one(tmp_path):
+    # The fit command's one subprocess smoke test: the entry point, stdout and the exit status for real.
+    proc = subprocess.run([sys.executable, "-m", "core", "fit", str(EXAMPLES / "paper_eq9_eq12.csv"), "--json"],
+                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert json.loads(proc.stdout)["paper_method"]["inertance_kg"] == pytest.approx(PAPER_MI, rel=1e-5)
+    (tmp_path / "bad.csv").write_bytes(b"t,x,F\n")
+    proc = subprocess.run([sys.executable, "-m", "core", "fit", str(tmp_path / "bad.csv")], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode == 2 and proc.stdout == "" and proc.stderr.startswith("error: ")

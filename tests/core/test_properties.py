@@ -116,6 +116,23 @@ def test_random_column_and_unit_choices_raise_only_our_error(path, time_col, dis
                    time_unit=t_unit, disp_unit=x_unit, force_unit=f_unit)
 
 
+preamble_lines = st.lists(st.text(alphabet="abcdefghijklmnopqrstuvwxyz ABCXYZ:.-/,;\t=", min_size=0, max_size=40),
+                          min_size=1, max_size=6)
+
+
+@PROPERTY
+@given(st.sampled_from(EXAMPLES), preamble_lines)
+def test_a_preamble_of_words_before_the_header_changes_nothing(path, lines):
+    """A data-acquisition export's preamble (words, blank lines) is skipped to the header row."""
+    raw = path.read_bytes()[:20000]
+    raw = raw[: raw.rindex(b"\n") + 1]
+    plain = read_recording(raw)
+    with_preamble = read_recording("\n".join(lines).encode() + b"\n" + raw)
+    for name in ("t", "x", "force"):
+        np.testing.assert_array_equal(getattr(with_preamble, name), getattr(plain, name))
+    assert with_preamble.columns == plain.columns
+
+
 # -------------------------------------------------------------------------------- parameter validation
 
 car_values = st.one_of(any_number, anything, st.floats(min_value=1e-300, max_value=1e300))

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import base64
 import math
 
 import numpy as np
 import pytest
 
 from core.errors import InerterLabError
-from core.recording import bytes_from_data_url, preview_table, read_recording, split_unit
+from core.recording import preview_table, read_recording, split_unit
 
 N = 50
 T = np.arange(N) * 1e-3  # [s]
@@ -196,7 +195,7 @@ def test_nan_rows_leaving_too_few_samples():
         read_recording("\n".join(lines) + "\n")
 
 
-def test_size_limit_for_bytes_and_paths(tmp_path):
+def test_size_limit_for_bytes_and_paths_only_when_given(tmp_path):
     text = table(["t", "x", "F"], [T, X, F])
     with pytest.raises(InerterLabError, match="above the limit"):
         read_recording(text.encode(), max_bytes=100)
@@ -204,13 +203,81 @@ def test_size_limit_for_bytes_and_paths(tmp_path):
     path.write_text(text)
     with pytest.raises(InerterLabError, match="above the limit"):
         read_recording(path, max_bytes=100)
+    assert read_recording(path).n_samples == N  # no limit by default: the page passes its own
     with pytest.raises(InerterLabError, match="no such file"):
         read_recording(tmp_path / "absent.csv")
 
 
 def test_same_column_for_two_roles():
-    with pytest.raises(InerterLabError, match="same column"):
+    with pytest.raises(InerterLabError, match="same column") as info:
         read_recording(table(["t", "x", "F"], [T, X, F]), force_col="x")
+    assert info.value.field == "force_col"
+
+
+# ------------------------------------------------------------------------------------------ preambles, no header
+
+PREAMBLE = "Rig export v2.1\nOperator: J. Smith, bench 3\nDate: 2024-05-01 14:02\n\n"
+
+
+@pytest.mark.parametrize("sep", [",", ";", "\t", "  "])
+def test_a_data_acquisition_preamble_is_skipped_to_the_header(sep):
+    text = PREAMBLE + table(["t [ms]", "x (mm)", "Force (kN)"], [T * 1e3, X * 1e3, F * 1e-3], sep=sep)
+    rec = read_recording(text)
+    assert_si(rec)
+    assert rec.columns == {"time": "t [ms]", "displacement": "x (mm)", "force": "Force (kN)"}
+    preview = preview_table(text.encode())
+    assert preview.columns == ("t [ms]", "x (mm)", "Force (kN)") and preview.has_header
+    assert preview.skipped_lines == 5 and preview.n_rows == N
+
+
+def test_a_preamble_with_numbers_and_the_delimiter_in_it():
+    preamble = "Rig export v2.1\nSample rate,1000,Hz\nChannels: 3\nGain;2.5\n\n"
+    text = preamble + table(["t [s]", "x [m]", "F [N]"], [T, X, F])
+    assert_si(read_recording(text))
+
+
+def test_a_whitespace_file_with_a_decimal_comma_and_a_header():
+    text = table(["t [s]", "x [m]", "F [N]"], [T, X, F], sep="  ", decimal=",")
+    rec = read_recording(text)
+    assert rec.delimiter == "whitespace"
+    assert_si(rec)
+
+
+def test_a_file_without_header_is_read_by_column_index():
+    text = table(["t", "x", "F"], [F, T * 1e3, X * 1e3], sep=";").split("\n", 1)[1]  # force first, no header
+    with pytest.raises(InerterLabError, match="no header row.*0-based index") as info:
+        read_recording(text)
+    assert info.value.field == "time_col"
+    rec = read_recording(text, time_col=1, disp_col="2", force_col=0, time_unit="ms", disp_unit="mm")
+    assert_si(rec)
+    assert rec.columns == {"time": "1", "displacement": "2", "force": "0"}
+    assert any("no unit for the force column 0 (the file has no header)" in w for w in rec.warnings)
+    preview = preview_table(text)
+    assert preview.columns == ("0", "1", "2") and not preview.has_header
+    assert preview.roles == {"time": None, "displacement": None, "force": None} and preview.n_rows == N
+    with pytest.raises(InerterLabError, match="no column '3' for force.*0 to 2 by index"):
+        read_recording(text, time_col=1, disp_col=2, force_col=3)
+
+
+@pytest.mark.parametrize(("kwargs", "content", "field"), [
+    ({}, table(["a", "x", "F"], [T, X, F]), "time_col"),
+    ({"force_col": "zz"}, table(["t", "x", "F"], [T, X, F]), "force_col"),
+    ({"disp_unit": "inch"}, table(["t", "x", "F"], [T, X, F]), "disp_unit"),
+    ({"force_unit": 3}, table(["t", "x", "F"], [T, X, F]), "force_unit"),
+    ({}, table(["t", "x", "F"], [T[::-1], X, F]), "time_col"),
+    ({}, table(["t", "x", "F"], [T, np.full(N, 0.3), F]), "disp_col"),
+    ({}, "", "file"),
+])
+def test_errors_name_their_field_and_no_command_line_flag(kwargs, content, field):
+    with pytest.raises(InerterLabError) as info:
+        read_recording(content.encode(), **kwargs)
+    assert info.value.field == field
+    assert "--" not in str(info.value)
+
+
+def test_warnings_name_no_command_line_flag():
+    rec = read_recording(table(["t", "x", "F", "load"], [T, X, F, F]))
+    assert len(rec.warnings) == 4 and not any("--" in w for w in rec.warnings)
 
 
 # ------------------------------------------------------------------------------------------ helpers
@@ -239,13 +306,6 @@ def test_preview_without_recognisable_columns_still_shows_the_table():
     preview = preview_table(table(["a", "b", "c"], [T, X, F]))
     assert preview.roles == {"time": None, "displacement": None, "force": None}
     assert len(preview.rows) == 20
-
-
-def test_bytes_from_data_url():
-    raw = b"t,x,F\n1,2,3\n"
-    url = "data:text/csv;base64," + base64.b64encode(raw).decode()
-    assert bytes_from_data_url(url) == raw
-    assert bytes_from_data_url(base64.b64encode(raw).decode()) == raw
 
 
 def test_recording_summary_is_json_ready():

@@ -12,7 +12,7 @@ import dash
 import numpy as np
 import pytest
 
-from core.fitting import dynamic_mass_curve, fit_recording, fit_recordings, fitted_curves, results_csv
+from core.fitting import dynamic_mass_curve, fit_least_squares, fitted_curves, results_csv
 from core.recording import read_recording
 from pages import _fitting_figures as figures
 from tests.pages.conftest import run_with_trigger
@@ -112,7 +112,7 @@ class Session:
 
 
 def core_fit(*names):
-    return fit_recordings([read_recording(EXAMPLES / n) for n in names])
+    return fit_least_squares([read_recording(EXAMPLES / n) for n in names])
 
 
 # --------------------------------------------------------------------------- both methods on the examples
@@ -345,7 +345,7 @@ def test_every_example_is_described_with_its_generating_parameters():
 @pytest.fixture(scope="module")
 def paper_fit():
     rec = read_recording(EXAMPLES / "paper_eq9_eq12.csv")
-    result = fit_recording(rec)
+    result = fit_least_squares(rec)
     return rec, result, fitted_curves(rec, result)
 
 
@@ -382,7 +382,7 @@ def test_loop_figure_draws_the_inerter_line_with_b_and_the_ratio_line_with_m_i(p
 
 def test_residual_figure_leaves_gaps_where_the_fit_did_not_use_the_samples():
     rec = read_recording(EXAMPLES / "stepped_sine.tsv")
-    result = fit_recording(rec)
+    result = fit_least_squares(rec)
     curves = fitted_curves(rec, result)
     assert not curves.used.all()
     fig = figures.residual_figure(curves)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import base64
 import hashlib
 import os
 import time
@@ -45,3 +46,16 @@ def test_files_unused_for_a_day_are_pruned(store):
     os.utime(path, (stale, stale))
     assert store.prune() == 1
     assert not path.exists() and store.get(new) == b"new"
+
+
+def test_a_data_url_gives_back_the_bytes(store):
+    raw = b"t,x,F\n1,2,3\n"
+    assert store.bytes_from_data_url(store.data_url(raw)) == raw
+    assert store.bytes_from_data_url("data:text/csv;base64," + base64.b64encode(raw).decode()) == raw
+    assert store.bytes_from_data_url(base64.b64encode(raw).decode()) == raw  # bare base64
+
+
+@pytest.mark.parametrize("contents", ["data:text/csv;base64,abc", None, 7])
+def test_a_broken_data_url_says_upload_again(store, contents):
+    with pytest.raises(InerterLabError, match="upload the file again"):
+        store.bytes_from_data_url(contents)
