@@ -1,4 +1,5 @@
-"""Production hardening of the Flask server under the Dash app: headers, a body cap, no tracebacks.
+"""Production hardening of the Flask server under the Dash app: headers, a strict
+Content-Security-Policy, a body cap, no tracebacks.
 
 ``harden(server)`` is called once by app.py. It holds for every way the app is served
 (``python app.py``, gunicorn, the test servers), so what the tests see is what production sends.
@@ -17,28 +18,79 @@ from core.defaults import DEFAULTS
 #: JSON callback body: 4/3 x 50 MB = 66.7 MB, plus the page's other state; 72 MB covers that.
 MAX_REQUEST_BYTES: int = int(DEFAULTS["server.max_request_bytes"])
 
-#: Sent with every response. The app needs its own origin only (Bootstrap is vendored in assets/),
-#: but Dash and Plotly evaluate inline scripts and styles, hence 'unsafe-inline'/'unsafe-eval'.
+#: Sent with every response, beside the Content-Security-Policy (:func:`content_security_policy`).
 SECURITY_HEADERS: dict[str, str] = {
     "X-Content-Type-Options": "nosniff",
     "X-Frame-Options": "DENY",
-    "Content-Security-Policy": "frame-ancestors 'none'",
     "Referrer-Policy": "same-origin",
     "Cross-Origin-Opener-Policy": "same-origin",
 }
+
+#: The policy's directives; ``script-src`` gets the SHA-256 of each of Dash's inline scripts.
+#: The app needs its own origin only (Bootstrap and plotly.js are served by the app, no CDN).
+#: Scripts: no 'unsafe-inline', no 'unsafe-eval' (plotly.js 3+ and Dash's bundles call
+#: ``Function(...)`` only as a fallback where ``globalThis`` is missing; tests/browser/test_csp.py).
+#: Styles need 'unsafe-inline': Dash's renderer, its core components and plotly.js add ``<style>``
+#: elements at run time (CSS-in-JS; with ``style-src 'self'`` Chromium refuses dozens on every
+#: page), which no hash or nonce given at page load can cover. A style cannot run code, so scripts
+#: stay strict. Images: ``data:``/``blob:`` for plotly's PNG/SVG export.
+CSP_DIRECTIVES: dict[str, str] = {
+    "default-src": "'self'",
+    "script-src": "'self'",
+    "style-src": "'self' 'unsafe-inline'",
+    "img-src": "'self' data: blob:",
+    "font-src": "'self' data:",
+    "connect-src": "'self'",
+    "object-src": "'none'",
+    "base-uri": "'self'",
+    "form-action": "'self'",
+    "frame-ancestors": "'none'",
+}
+
+
+def content_security_policy(script_hashes: list[str] | tuple[str, ...] = ()) -> str:
+    """The Content-Security-Policy header value.
+
+    Parameters
+    ----------
+    script_hashes : sequence of str
+        CSP source expressions of the inline scripts to allow (``'sha256-...'``), as
+        ``dash.Dash.csp_hashes()`` returns them.
+    """
+    directives = dict(CSP_DIRECTIVES)
+    directives["script-src"] = " ".join([directives["script-src"], *script_hashes])
+    return "; ".join(f"{name} {value}" for name, value in directives.items())
+
+
+def _dash_app_of(server: Flask):
+    """The Dash app that serves through ``server``, if one was created (None for a bare Flask)."""
+    from dash import _get_app
+
+    candidate = _get_app.APP
+    return candidate if candidate is not None and getattr(candidate, "server", None) is server else None
 
 
 def _plain(status: int, text: str) -> Response:
     return Response(text + "\n", status=status, mimetype="text/plain")
 
 
-def harden(server: Flask) -> Flask:
-    """Add security headers, cap request bodies, hide tracebacks and take the signing key.
+def _inline_pending() -> list:
+    """Clientside callbacks declared since the app last collected its inline scripts."""
+    from dash import _callback
+
+    return _callback.GLOBAL_INLINE_SCRIPTS
+
+
+def harden(server: Flask, dash_app=None) -> Flask:
+    """Add security headers and the CSP, cap request bodies, hide tracebacks, take the signing key.
 
     Parameters
     ----------
     server : flask.Flask
         The Dash app's server (``app.server``).
+    dash_app : dash.Dash, optional
+        The app whose inline scripts the CSP allows by hash; default: the Dash app created on
+        ``server`` (none for a bare Flask server: then no inline script runs).
 
     Returns
     -------
@@ -49,6 +101,9 @@ def harden(server: Flask) -> Flask:
     -----
     ``DASH_SECRET_KEY`` becomes ``server.secret_key``: Dash signs background-job handles and
     page tokens with it, so every host and worker behind one address must share it.
+
+    The script hashes are taken on the first response, when every page has declared its
+    clientside callbacks (each is an inline script of the index page), and kept.
     """
     secret = os.environ.get("DASH_SECRET_KEY")
     if secret:
@@ -57,10 +112,24 @@ def harden(server: Flask) -> Flask:
     # Never let an exception reach the WSGI server's own (possibly verbose) error page.
     server.config["PROPAGATE_EXCEPTIONS"] = False
 
+    policy: dict[int, str] = {}  # number of inline scripts -> header (they are fixed after start-up)
+
+    def _policy() -> str:
+        app = dash_app if dash_app is not None else _dash_app_of(server)
+        if app is None:
+            return policy.setdefault(0, content_security_policy())
+        # pylint: disable=protected-access
+        count = len(app._inline_scripts) + len(_inline_pending())
+        if count not in policy:
+            policy.clear()
+            policy[count] = content_security_policy(app.csp_hashes())
+        return policy[count]
+
     @server.after_request
     def _security_headers(response: Response) -> Response:
         for name, value in SECURITY_HEADERS.items():
             response.headers.setdefault(name, value)
+        response.headers.setdefault("Content-Security-Policy", _policy())
         return response
 
     @server.errorhandler(RequestEntityTooLarge)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from flask import Flask, request
 
-from security import MAX_REQUEST_BYTES, SECURITY_HEADERS, harden
+from security import MAX_REQUEST_BYTES, SECURITY_HEADERS, content_security_policy, harden
 
 
 def make(monkeypatch, secret: str | None) -> Flask:
@@ -43,3 +43,16 @@ def test_the_cap_is_exact(monkeypatch):
     client = make(monkeypatch, None).test_client()
     assert client.post("/ok", data=b"x" * MAX_REQUEST_BYTES).status_code == 200
     assert client.post("/ok", data=b"x" * (MAX_REQUEST_BYTES + 1)).status_code == 413
+
+
+def test_a_bare_server_gets_the_strict_policy_without_any_inline_script(monkeypatch):
+    response = make(monkeypatch, None).test_client().get("/ok")
+    policy = response.headers["Content-Security-Policy"]
+    assert policy == content_security_policy()
+    assert "script-src 'self';" in policy and "unsafe-eval" not in policy
+
+
+def test_the_dash_apps_inline_scripts_are_allowed_by_their_hash(inerterlab_app):
+    response = inerterlab_app.server.test_client().get("/explorer")
+    assert response.headers["Content-Security-Policy"] == content_security_policy(inerterlab_app.csp_hashes())
+    assert "'sha256-" in response.headers["Content-Security-Policy"]

@@ -45,7 +45,11 @@ def test_every_response_carries_the_security_headers(gunicorn_server, path):
     for name, value in SECURITY_HEADERS.items():
         assert response.headers.get(name) == value, name
     assert response.headers["X-Frame-Options"] == "DENY"
-    assert "frame-ancestors 'none'" in response.headers["Content-Security-Policy"]
+    policy = response.headers["Content-Security-Policy"]
+    assert "frame-ancestors 'none'" in policy and "object-src 'none'" in policy
+    script_src = policy.split("script-src ")[1].split(";")[0].split()
+    assert script_src[0] == "'self'" and "'unsafe-inline'" not in script_src and "'unsafe-eval'" not in script_src
+    assert len(script_src) > 1  # the hashes of Dash's inline scripts, computed by each gunicorn worker
 
 
 def test_the_explorer_callback_answers_with_the_figure(gunicorn_server):
