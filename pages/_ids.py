@@ -69,3 +69,60 @@ class OptimizerIds(StrEnum):
     SWEEP_TABLE = "optimizer-sweep-table"
     SWEEP_CSV = "optimizer-sweep-csv-button"
     SWEEP_DOWNLOAD = "optimizer-sweep-download"
+
+
+class TopologyIds(StrEnum):
+    # Pattern-matching types of the builder's rows carry {"type": NAME, "row": i}; likewise ELEMENT ... REMOVE.
+    PRESET = "topology-preset"
+    ADD = "topology-add"
+    UPLOAD = "topology-upload"
+    UPLOAD_ALERT = "topology-upload-alert"
+    SAVE = "topology-save"
+    DOWNLOAD = "topology-download"
+    ROWS = "topology-rows"
+    OUTPUT_NODE = "topology-output-node"
+    ALERT = "topology-alert"
+    NETWORK = "topology-network"  # last good Network.to_dict()
+    GRAPH = "topology-graph"
+    MATRIX = "topology-matrix"
+    MATRIX_TABLE = "topology-matrix-table"
+    DMF = "topology-dmf"
+    READOUT = "topology-readout"
+    READOUT_J = "topology-readout-j"
+    S1_GRAPH = "topology-paper-s1"  # the paper's layouts beside their printed matrices
+    S1_MATRIX = "topology-matrix-s1"
+    S2_GRAPH = "topology-paper-s2"
+    S2_MATRIX = "topology-matrix-s2"
+    NAME = "topology-name"
+    ELEMENT = "topology-element"
+    VALUE = "topology-value"
+    NODE_A = "topology-node-a"
+    NODE_B = "topology-node-b"
+    SYMBOL = "topology-symbol"
+    REMOVE = "topology-remove"
+
+
+class DevicesIds(StrEnum):
+    DEVICE = "devices-device"
+    RESET = "devices-reset"
+    SCHEMATIC = "devices-schematic"
+    CAPTION = "devices-caption"
+    GEOMETRY = "devices-geometry"
+    # Pattern-matching types: {"type": ROW, "param": "radius"}, likewise SLIDER, TEXT, CHOICE.
+    ROW = "devices-row"
+    SLIDER = "devices-slider"
+    TEXT = "devices-text"
+    CHOICE = "devices-choice"
+    LINEAR = "devices-linear"  # the velocity box of linear devices
+    ROTARY = "devices-rotary"  # the angular speed and conversion boxes of rotary ones
+    VELOCITY = "devices-velocity"
+    ANGULAR_VELOCITY = "devices-angular-velocity"
+    CONVERSION = "devices-conversion-pitch"
+    ALERT = "devices-alert"
+    RESULTS = "devices-results"
+    INERTANCE = "devices-inertance"
+    PAPER = "devices-paper"
+    USE = "devices-use"
+    USE_REASON = "devices-use-reason"
+    PROTOTYPE = "devices-prototype"
+    TYPED = "devices-typed"  # {device: {name: text or choice}}: what was typed, per device

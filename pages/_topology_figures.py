@@ -1,7 +1,8 @@
 """Pure builders of the topology page: a network drawn as a graph (Fig. 2b, Fig. 8b), its node-branch
 matrix as a table with the paper's point highlighted, and the DMF against S1 and S2.
 
-Inputs are ``core`` objects (Network, Topology, Response); outputs are figures or html components.
+Inputs are ``core`` objects (Network, Topology) and the page model's Curves; outputs are figures or
+html components in the one template (``pages._theme``).
 No callbacks here.
 """
 
@@ -16,7 +17,9 @@ from dash import html
 
 from core.network import ELEMENT_UNITS, Network
 from core.topology import Topology
-from pages._figures import COLOR_S1, COLOR_S2, FONT, GRID
+from pages import _theme as theme
+from pages._theme import COLOR_S1, COLOR_S2
+from pages._topology_model import Curve
 
 #: Eq. (1) and Eq. (13) as printed in the paper: rows nodes 0-3, columns A-F (G).
 PAPER_EQ1 = ((0, 0, 1, 1, 0, 1), (0, 0, 0, 0, 1, 1), (1, 1, 0, 1, 1, 0), (1, 1, 1, 0, 0, 0))
@@ -32,6 +35,7 @@ ELEMENT_STYLE = {
 }
 COLOR_MASS_MARK = "#f6d7b0"  # a mass column's mark in row 0
 COLOR_INERTER = "#c9f1e8"  # the inerter's column, row 0 empty
+COLOR_BUILT = "#8e44ad"  # the network being built, against S1 and S2
 
 #: Where the paper's nodes sit: ground at the bottom, road to the left, wheel, then body on top.
 BASE_POSITIONS = {0: (0.0, 0.0), 1: (-1.8, 1.1), 2: (0.0, 2.0), 3: (0.0, 4.0)}
@@ -149,10 +153,10 @@ def network_figure(network: Network, title: str = "", height: int = 420) -> go.F
     ))
     xs = [x for x, _ in pos.values()]
     ys = [y for _, y in pos.values()]
-    fig.update_layout(
+    theme.apply(
+        fig,
         title={"text": title, "x": 0.02, "font": {"size": 14}} if title else None,
         height=height, margin={"l": 10, "r": 10, "t": 40 if title else 10, "b": 10},
-        font=FONT, plot_bgcolor="white", paper_bgcolor="white",
         legend={"orientation": "h", "y": -0.02, "x": 0.0, "yanchor": "top"},
         xaxis={"visible": False, "range": [min(xs) - 1.2, max(xs) + 3.2]},
         yaxis={"visible": False, "range": [min(ys) - 0.6, max(ys) + 0.6], "scaleanchor": "x"},
@@ -203,27 +207,26 @@ def matrix_table(topology: Topology | dict, matrix: Sequence[Sequence[int]] | No
     return html.Table(children, className="table table-sm table-bordered mb-1 w-auto caption-top", **extra)
 
 
-def dmf_figure(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], height: int = 360) -> go.Figure:
+def dmf_figure(curves: Sequence[Curve], height: int = 360) -> go.Figure:
     """DMF curves |x_out/x_in| against frequency (Eq. 16): the built network against S1 and S2.
 
     Parameters
     ----------
-    curves : sequence of (label, f_hz [Hz], dmf [-])
-        The first two are drawn as S1 and S2, the rest in bold.
+    curves : sequence of Curve
+        ``label``, ``f_hz`` [Hz] and ``dmf`` [-] of each; the first two are drawn as S1 and S2, the
+        rest in bold.
     height : int
         Figure height [px].
     """
     styles = [{"color": COLOR_S1, "width": 2, "dash": "dot"}, {"color": COLOR_S2, "width": 2, "dash": "dash"}]
     fig = go.Figure()
-    for i, (label, f_hz, dmf) in enumerate(curves):
-        line = styles[i] if i < len(styles) else {"color": "#8e44ad", "width": 3}
-        fig.add_trace(go.Scatter(x=f_hz, y=dmf, mode="lines", name=label, line=line,
-                                 hovertemplate="%{x:.3g} Hz, DMF %{y:.4g}<extra>" + label + "</extra>"))
-    fig.update_layout(
-        height=height, margin={"l": 60, "r": 10, "t": 10, "b": 45}, font=FONT,
-        plot_bgcolor="white", paper_bgcolor="white",
+    for i, c in enumerate(curves):
+        line = styles[i] if i < len(styles) else {"color": COLOR_BUILT, "width": 3}
+        fig.add_trace(go.Scatter(x=c.f_hz, y=c.dmf, mode="lines", name=c.label, line=line,
+                                 hovertemplate="%{x:.3g} Hz, DMF %{y:.4g}<extra>" + c.label + "</extra>"))
+    return theme.apply(
+        fig, height=height, margin={"l": 60, "r": 10, "t": 30, "b": 45},  # the toolbar sits above the plot
         legend={"x": 0.98, "xanchor": "right", "y": 0.98},
-        xaxis={"title": {"text": "f [Hz]"}, "type": "log", "gridcolor": GRID, "showline": True, "linecolor": "#b0b7bf"},
-        yaxis={"title": {"text": "DMF |x2/x0| [-]"}, "gridcolor": GRID, "showline": True, "linecolor": "#b0b7bf"},
+        xaxis={"title": {"text": "f [Hz]"}, "type": "log"},
+        yaxis={"title": {"text": "DMF |x_out/x_in| [-]"}},
     )
-    return fig

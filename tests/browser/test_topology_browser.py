@@ -54,4 +54,20 @@ def test_a_bad_edit_shows_an_alert_and_keeps_the_view(duo):
     node.send_keys("2")
     duo.wait_for_contains_text("#topology-alert", "Showing the last valid network", timeout=10)
     assert duo.find_element(J).text == j
+    # The error's field marks the boxes at fault: both nodes of row 3, nothing else.
+    wait_until(lambda: "is-invalid" in node.get_attribute("class"))
+    marked = [e.get_attribute("name") for e in duo.driver.find_elements("css selector", ".branch-row .is-invalid")]
+    assert sorted(marked) == ["topology-node-a-2", "topology-node-b-2"]
+    assert duo.get_logs() == []
+
+
+def test_a_phone_does_not_scroll_sideways(duo):
+    # 390 px, the width of a common phone, as a device (the window itself cannot be that narrow).
+    duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                               {"width": 390, "height": 2400, "deviceScaleFactor": 1, "mobile": True})
+    duo.open("/topology")
+    duo.wait_for_element(".branch-row[data-branch='G']", timeout=10)
+    wait_until(lambda: duo.find_element(J).text.strip())
+    widths = duo.driver.execute_script("return [window.innerWidth, document.documentElement.scrollWidth]")
+    assert widths[0] == 390 and widths[1] <= 390, widths
     assert duo.get_logs() == []

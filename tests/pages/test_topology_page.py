@@ -1,4 +1,4 @@
-"""The topology page's callbacks called directly: edits, presets, uploads, removal, save, bad input."""
+"""The topology page's model, layout and callbacks called directly, compared with ``core``'s numbers."""
 
 import base64
 import json
@@ -14,10 +14,13 @@ from app import app  # noqa: F401  (registers the pages)
 from core.errors import InerterLabError
 from core.network import Network
 from core.presets import load_preset, preset_ids
+from core.quarter_car import quarter_car_band_peak
 from core.response import band_peak, evaluate
-from pages import topology as page
-from pages._topology_figures import PAPER_EQ1, PAPER_EQ13, matrix_table, network_figure, node_positions
 from core.topology import incidence
+from pages import _topology_model as model
+from pages import topology as page
+from pages._ids import TopologyIds as Ids
+from pages._topology_figures import PAPER_EQ1, PAPER_EQ13, matrix_table, network_figure, node_positions
 
 
 def triggered(func, prop_id: str, value, *args):
@@ -30,7 +33,7 @@ def triggered(func, prop_id: str, value, *args):
 
 def columns(rows):
     """The callbacks' per-field lists (names, elements, values, node a, node b, symbols)."""
-    return [[row[key] for row in rows] for key in page.KEYS]
+    return [[row[key] for row in rows] for key in model.KEYS]
 
 
 def upload_of(text: str) -> str:
@@ -42,50 +45,98 @@ def rows_in(children) -> list[str]:
     return [div.to_plotly_json()["props"]["data-branch"] for div in children[1:]]
 
 
-S2_ROWS = page.rows_from_network(load_preset("s2").network)
+def walk(component):
+    """Every component of a layout tree, depth first."""
+    yield component
+    children = getattr(component, "children", None)
+    for child in children if isinstance(children, (list, tuple)) else [children]:
+        if hasattr(child, "to_plotly_json"):
+            yield from walk(child)
 
 
-# ------------------------------------------------------------------ helpers
+def by_id(layout, component_id):
+    """The component of ``layout`` with ``component_id`` (exactly one)."""
+    found = [c for c in walk(layout) if getattr(c, "id", None) == component_id]
+    assert len(found) == 1, f"{component_id}: {len(found)} components"
+    return found[0]
+
+
+def table_entries(table) -> list[list[int]]:
+    """The 0/1 entries of a matrix table, rows in order."""
+    body = table.children[-1]
+    return [[int(td.children) for td in tr.children[1:]] for tr in body.children]
+
+
+S2_ROWS = model.rows_from_network(load_preset("s2").network)
+
+
+# ------------------------------------------------------------------ the model
 
 
 @pytest.mark.parametrize("preset_id", preset_ids())
 def test_rows_round_trip_every_preset(preset_id):
     network = load_preset(preset_id).network
-    back = page.network_from_rows(page.rows_from_network(network), network.output)
+    back = model.network_from_rows(model.rows_from_network(network), network.output)
     assert back == network
 
 
 @pytest.mark.parametrize(
-    "edit, message",
+    "edit, message, field",
     [
-        ({"node_a": None}, "row 2 (B): a node number is missing"),
-        ({"node_a": 2.5}, "row 2 (B): node 2.5 is not an integer"),
-        ({"value": None}, "row 2 (B): the value is missing"),
-        ({"element": "mass"}, "must be 0"),
-        ({"value": -3.0}, "must be >= 0"),
-        ({"name": "A"}, "duplicate branch names ['A']"),
+        ({"node_a": None}, "row 2 (B): a node number is missing", "branches[1].nodes"),
+        ({"node_a": 2.5}, "row 2 (B): node 2.5 is not an integer", "branches[1].nodes"),
+        ({"value": None}, "row 2 (B): the value is missing", "branches[1].value"),
+        ({"element": "mass"}, "must be 0", "branches[1].nodes"),
+        ({"value": -3.0}, "must be >= 0", "branches[1].value"),
+        ({"name": "A"}, "duplicate branch names ['A']", "branches[1].name"),
     ],
 )
-def test_bad_rows_name_the_problem(edit, message):
+def test_bad_rows_name_the_problem_and_the_box(edit, message, field):
     rows = [dict(r) for r in S2_ROWS]
     rows[1].update(edit)
     with pytest.raises(InerterLabError) as info:
-        page.network_from_rows(rows, 3)
-    assert message in str(info.value)
+        model.network_from_rows(rows, 3)
+    assert message in str(info.value) and info.value.field == field
+
+
+def test_invalid_cells_mark_the_row_and_box_of_the_field():
+    cells, output = model.invalid_cells("branches[4].nodes", 7)
+    assert cells["node_a"] == cells["node_b"] == [False] * 4 + [True] + [False] * 2
+    assert not any(cells["value"]) and not output
+    cells, output = model.invalid_cells("output", 7)
+    assert output and not any(any(v) for v in cells.values())
+    assert not any(any(v) for v in model.invalid_cells("branches", 7)[0].values())
+    assert not any(any(v) for v in model.invalid_cells(None, 7)[0].values())
 
 
 def test_new_branch_takes_the_next_free_letter():
-    assert page.new_branch(S2_ROWS)["name"] == "H"
+    assert model.new_branch(S2_ROWS)["name"] == "H"
+
+
+def test_reference_curves_are_s1_and_s2_of_tab2_row1():
+    # Against the scalar Eq. (17)/(20) band peak at the printed c and m_i, independent of the network.
+    s1, s2 = model.reference_curves()
+    assert s1.peak.J == pytest.approx(quarter_car_band_peak(30, 350, 230e3, 50e3, 7967, 0, 0, 50)[0], rel=1e-9)
+    assert s2.peak.J == pytest.approx(quarter_car_band_peak(30, 350, 230e3, 50e3, 9019, 214.2, 0, 50)[0], rel=1e-9)
+    assert (s1.label, s2.label) == ("S1", "S2") and s1.f_hz[0] == pytest.approx(0.1) and s1.f_hz[-1] == 50
 
 
 # ------------------------------------------------------------------ the live view
 
 
 def test_rebuild_shows_the_network_and_its_dmf():
-    data, graph, matrix, dmf, readout, alert, is_open = page.rebuild(3, *columns(S2_ROWS))
+    data, graph, matrix, dmf, readout, alert, is_open, output_bad, *invalid = page.rebuild(3, *columns(S2_ROWS))
     network = Network.from_dict(data)
     assert network == load_preset("s2").network
-    assert not is_open and alert is None
+    assert not is_open and alert is None and output_bad is False
+    assert invalid == [[False] * 7] * 6
+    # The matrix is the network's node-branch matrix (Eq. 13), the readout its exact band peak.
+    np.testing.assert_array_equal(table_entries(matrix.children[0]), incidence(network).matrix)
+    assert matrix.children[1].children == "Row 0 marks the masses C, D; the inerter's column G leaves it empty."
+    j = by_id(readout, Ids.READOUT_J).children
+    peak = band_peak(*network.transfer_polynomials(), 0, 50)
+    assert j == f"{peak.J:.4f} at {peak.f_peak_hz:.3g} Hz"
+    assert [t.name for t in dmf.data] == ["S1", "S2", "your network"]
     # The builder's curve is |x2/x0| of the network, point by point (Eq. 20 via the network).
     curve = dmf.data[-1]
     num, den = network.transfer_polynomials()
@@ -94,31 +145,39 @@ def test_rebuild_shows_the_network_and_its_dmf():
 
 
 def test_adding_a_branch_changes_the_dmf():
-    children, *_ = triggered(page.restructure, f"{page.Ids.ADD}.n_clicks", 1,
+    children, *_ = triggered(page.restructure, f"{Ids.ADD}.n_clicks", 1,
                              "s2", 1, [0] * 7, None, None, 3, *columns(S2_ROWS))
     assert rows_in(children) == list("ABCDEFGH")
-    rows = [*S2_ROWS, page.new_branch(S2_ROWS)]
+    rows = [*S2_ROWS, model.new_branch(S2_ROWS)]
     before = page.rebuild(3, *columns(S2_ROWS))[3].data[-1].y
     after = page.rebuild(3, *columns(rows))[3].data[-1].y
     assert np.max(np.abs(np.asarray(after) - np.asarray(before))) > 1e-3
 
 
-def test_a_bad_edit_keeps_the_last_good_view_and_says_why():
+def test_a_bad_edit_keeps_the_last_good_view_says_why_and_marks_the_box():
     rows = [dict(r) for r in S2_ROWS]
     rows[2]["node_a"] = 2  # the mass C between 2 and 3: not a mass any more
     out = page.rebuild(3, *columns(rows))
     assert all(item is dash.no_update for item in out[:5])
     assert out[6] is True and "Showing the last valid network" in out[5] and "'C'" in out[5]
+    invalid = dict(zip(model.KEYS, out[8:]))
+    assert invalid["node_a"] == invalid["node_b"] == [False, False, True, False, False, False, False]
+    assert not any(invalid["value"]) and out[7] is False
+
+
+def test_an_output_node_that_is_no_free_node_marks_the_output_box():
+    out = page.rebuild(7, *columns(S2_ROWS))
+    assert out[6] is True and "output node 7" in out[5] and out[7] is True
 
 
 def test_preset_choice_loads_its_rows():
-    children, output, _, is_open = triggered(page.restructure, f"{page.Ids.PRESET}.value", "series_inerter_damper",
+    children, output, _, is_open = triggered(page.restructure, f"{Ids.PRESET}.value", "series_inerter_damper",
                                              "series_inerter_damper", 0, [0] * 7, None, None, 3, *columns(S2_ROWS))
     assert rows_in(children) == list("ABCDEFG") and output == 3 and not is_open
 
 
 def test_remove_drops_that_row_only_on_a_real_click():
-    remove_id = json.dumps({"row": 6, "type": page.Ids.REMOVE}, separators=(",", ":"))
+    remove_id = json.dumps({"row": 6, "type": Ids.REMOVE}, separators=(",", ":"))
     args = ("s2", 0, [0] * 7, None, None, 3, *columns(S2_ROWS))
     untouched = triggered(page.restructure, f"{remove_id}.n_clicks", 0, *args)
     assert all(item is dash.no_update for item in untouched)
@@ -129,7 +188,7 @@ def test_remove_drops_that_row_only_on_a_real_click():
 def test_upload_of_a_good_file_replaces_the_rows():
     text = json.dumps(load_preset("spring_series_inerter_damper").to_dict())
     children, output, alert, is_open = triggered(
-        page.restructure, f"{page.Ids.UPLOAD}.contents", upload_of(text),
+        page.restructure, f"{Ids.UPLOAD}.contents", upload_of(text),
         "s2", 0, [0] * 7, upload_of(text), "strut.json", 3, *columns(S2_ROWS))
     assert rows_in(children) == list("ABCDEFGH") and output == 3 and not is_open
 
@@ -144,7 +203,7 @@ def test_upload_of_a_good_file_replaces_the_rows():
 )
 def test_upload_of_a_bad_file_alerts_and_loses_nothing(text, message):
     children, output, alert, is_open = triggered(
-        page.restructure, f"{page.Ids.UPLOAD}.contents", upload_of(text),
+        page.restructure, f"{Ids.UPLOAD}.contents", upload_of(text),
         "s2", 0, [0] * 7, upload_of(text), "strut.json", 3, *columns(S2_ROWS))
     assert children is dash.no_update and output is dash.no_update
     assert is_open is True and "Not loaded, nothing changed" in alert and message in alert
@@ -162,9 +221,26 @@ def test_value_box_is_disabled_for_the_source_only():
     assert page.source_has_no_value("damper") is False
 
 
-def test_layout_query_chooses_the_preset_and_ignores_unknown_ones():
-    assert page.layout(preset="series_inerter_damper") is not None
-    assert page.layout(preset="nope") is not None
+@pytest.mark.parametrize("query, shown", [("series_inerter_damper", "series_inerter_damper"), ("nope", "s2")])
+def test_layout_query_chooses_the_preset_and_ignores_unknown_ones(query, shown):
+    layout = page.layout(preset=query)
+    network = load_preset(shown).network
+    assert by_id(layout, Ids.PRESET).value == shown
+    assert rows_in(by_id(layout, Ids.ROWS).children) == [b.name for b in network.branches]
+    assert Network.from_dict(by_id(layout, Ids.NETWORK).data) == network
+    assert by_id(layout, Ids.OUTPUT_NODE).value == network.output
+
+
+@pytest.mark.parametrize("table_id, preset_id, printed", [(Ids.S1_MATRIX, "s1", PAPER_EQ1),
+                                                          (Ids.S2_MATRIX, "s2", PAPER_EQ13)])
+def test_layout_shows_the_paper_matrices_computed_and_printed(table_id, preset_id, printed):
+    layout = page.layout()
+    computed = by_id(layout, table_id)
+    np.testing.assert_array_equal(table_entries(computed), incidence(load_preset(preset_id).network).matrix)
+    np.testing.assert_array_equal(table_entries(computed), printed)
+    verdicts = [c.children for c in walk(layout) if isinstance(getattr(c, "children", None), str)
+                and c.children.startswith("The two agree entry by entry")]
+    assert verdicts == ["The two agree entry by entry."] * 2
 
 
 # ------------------------------------------------------------------ figures and matrices
