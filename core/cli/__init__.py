@@ -28,6 +28,7 @@ COMMANDS = {
     "fit": "core.cli.fit",
     "optimize-network": "core.cli.network",
     "presets": "core.cli.network",
+    "simulate": "core.cli.simulate",
 }
 COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 
