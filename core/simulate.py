@@ -38,6 +38,7 @@ from scipy.signal import lfilter
 
 from core.errors import InerterLabError
 from core.network import Network
+from core.response import companion_roots
 from core.ride import GRAVITY, RidePolynomials, polynomials_of
 from core.road_profiles import SAMPLES_PER_PERIOD, RoadProfile, RoadTest
 
@@ -115,7 +116,7 @@ def chain_form(den, nums: Mapping[str, object]) -> ChainForm:
         raise InerterLabError("the network has no dynamics (its denominator is a constant)", field="network")
     lead = den[0]
     den = den / lead
-    poles = np.roots(den).astype(complex)
+    poles = companion_roots(den[::-1]).astype(complex)
     poles = poles[np.lexsort((poles.imag, np.abs(poles)))]  # slowest first, a pair side by side
     names = tuple(nums)
     n = poles.size
@@ -351,11 +352,9 @@ def simulate(design: Network | RidePolynomials, road: RoadTest | RoadProfile | N
     check_time_step(form, test.dt)
     q0 = steady_state(form, *profile.components) if profile.components is not None else None
     states = chain_states(form, profile.x0, test.dt, q0)
-    y = form.direct[:, None] * profile.x0
-    for k in range(form.poles.size):
-        # Re(c q) term by term: with so few states a BLAS product is no faster and may start threads.
-        c = form.coefficients[:, k:k + 1]
-        y += c.real * states[k].real - c.imag * states[k].imag
+    # Re(C Q) as one real product: numpy's complex matmul of these thin shapes takes 15 ms, the real one 0.1.
+    c = np.hstack([form.coefficients.real, -form.coefficients.imag])
+    y = c @ np.concatenate([states.real, states.imag]) + form.direct[:, None] * profile.x0
     series = dict(zip(form.outputs, y))
     load = polys.mass * GRAVITY
     warnings = list(profile.warnings)
