@@ -1,57 +1,31 @@
 """/devices: the eight two-terminal masses of Tab. 1, from geometry to inertance, live.
 
 The inputs are built from the registry's parameter records (``core.devices.DEVICES``), so the page
-knows no device. Callbacks read their inputs, call ``core.devices.design`` and the builders of
-``pages._devices_view``, and return. ``?device=lever`` opens a device.
+knows no device. Callbacks read their inputs, call ``core.devices.design`` and the helpers of
+``pages._devices_model`` and ``pages._devices_figures``, and return. ``?device=lever`` opens a device.
+The slider/text sync runs in the browser (``assets/devices/devices.js``).
 """
 
 from __future__ import annotations
 
-from enum import StrEnum
-
 import dash
 import dash_bootstrap_components as dbc
-from dash import ALL, MATCH, Input, Output, State, callback, clientside_callback, ctx, dcc, html
+from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback, clientside_callback, ctx, dcc, html
 
-from core.devices import DEVICES, DeviceType, Param, design, device_type
+from core.devices import DEVICES, DeviceType, Param, design, device_type, prototype_ratio
 from core.errors import InerterLabError
-from pages import _devices_view as view
+from pages import _devices_model as model
+from pages import _format as fmt
 from pages._components import graph
+from pages._devices_figures import prototype_figure
 from pages._ids import AppIds
+from pages._ids import DevicesIds as Ids
 
 dash.register_page(__name__, path="/devices", name="Devices", order=3, title="InerterLab · Device designer",
                    description="The eight two-terminal masses of Tab. 1, from geometry to inertance")
 
 #: The paper's prototype (Fig. 5): the device the page opens with.
 DEFAULT_DEVICE = "ballscrew"
-
-
-class Ids(StrEnum):
-    """Component ids of this page (kept here while the page is its only user)."""
-
-    DEVICE = "devices-device"
-    RESET = "devices-reset"
-    SCHEMATIC = "devices-schematic"
-    CAPTION = "devices-caption"
-    GEOMETRY = "devices-geometry"
-    # Pattern-matching types: {"type": ROW, "param": "radius"}, likewise SLIDER, TEXT, CHOICE.
-    ROW = "devices-row"
-    SLIDER = "devices-slider"
-    TEXT = "devices-text"
-    CHOICE = "devices-choice"
-    LINEAR = "devices-linear"  # the velocity box of linear devices
-    ROTARY = "devices-rotary"  # the angular speed and conversion boxes of rotary ones
-    VELOCITY = "devices-velocity"
-    ANGULAR_VELOCITY = "devices-angular-velocity"
-    CONVERSION = "devices-conversion-pitch"
-    ALERT = "devices-alert"
-    RESULTS = "devices-results"
-    INERTANCE = "devices-inertance"
-    PAPER = "devices-paper"
-    USE = "devices-use"
-    USE_REASON = "devices-use-reason"
-    PROTOTYPE = "devices-prototype"
-    TYPED = "devices-typed"  # {device: {name: text or choice}}: what was typed, per device
 
 
 SHOWN, HIDDEN = {}, {"display": "none"}
@@ -80,10 +54,6 @@ def picker(device: str) -> dbc.RadioItems:
     )
 
 
-def _mark(value: float) -> str:
-    return f"{value:g}"
-
-
 def _number_row(p: Param, text: object, shown: bool) -> html.Div:
     lo, hi, step = p.slider
     try:
@@ -96,7 +66,8 @@ def _number_row(p: Param, text: object, shown: bool) -> html.Div:
             dbc.Row(
                 [
                     dbc.Col(dcc.Slider(id={"type": Ids.SLIDER, "param": p.name}, min=lo, max=hi, step=step,
-                                       value=at, updatemode="drag", marks={lo: _mark(lo), hi: _mark(hi)}),
+                                       value=at, updatemode="drag",
+                                       marks={lo: fmt.slider_mark(lo, p.unit), hi: fmt.slider_mark(hi, p.unit)}),
                             xs=7, class_name="pt-2"),
                     dbc.Col(dbc.InputGroup(
                         [dbc.Input(id={"type": Ids.TEXT, "param": p.name}, value=str(text), type="text",
@@ -118,7 +89,7 @@ def _choice_row(p: Param, value: object) -> html.Div:
         [
             html.Label(p.label, title=p.help, className="small mb-0 fw-semibold d-block"),
             dbc.RadioItems(id={"type": Ids.CHOICE, "param": p.name}, value=value, inline=True,
-                           options=[{"label": view.CHOICE_LABELS.get(c, c), "value": c} for c in p.choices],
+                           options=[{"label": model.CHOICE_LABELS.get(c, c), "value": c} for c in p.choices],
                            class_name="small"),
         ],
         id={"type": Ids.ROW, "param": p.name}, className="mb-2", **{"data-param": p.name},
@@ -130,9 +101,9 @@ def geometry(kind: DeviceType, typed: dict | None = None) -> list:
 
     ``typed`` holds what was typed before (text or choice by name); the rest take their defaults.
     """
-    values = {p.name: view.format_value(p.default) if not p.is_choice else p.default for p in kind.params}
+    values = {p.name: fmt.typed(p.default) if not p.is_choice else p.default for p in kind.params}
     values.update(typed or {})
-    shown = view.visible(kind, values)
+    shown = model.visible(kind, values)
     return [_choice_row(p, values[p.name]) if p.is_choice else _number_row(p, values[p.name], shown[p.name])
             for p in kind.params]
 
@@ -140,7 +111,7 @@ def geometry(kind: DeviceType, typed: dict | None = None) -> list:
 def _typed_box(box_id: str, label: str, value: float, unit: str, help_text: str) -> html.Div:
     return html.Div(dbc.InputGroup(
         [dbc.InputGroupText(label, class_name="small"),
-         dbc.Input(id=box_id, value=view.format_value(value), type="text", inputmode="decimal", size="sm",
+         dbc.Input(id=box_id, value=fmt.typed(value), type="text", inputmode="decimal", size="sm",
                    name=box_id, autocomplete="off"),
          dbc.InputGroupText(unit, class_name="small")],
         size="sm", class_name="mb-1",
@@ -151,14 +122,14 @@ def operating_point(rotary: bool) -> list:
     """The relative velocity (mm/s, or rad/s and a conversion screw for rotary terminals)."""
     return [
         html.Div(
-            [_typed_box(Ids.VELOCITY, "Relative velocity v", view.VELOCITY_MM_S, "mm/s",
+            [_typed_box(Ids.VELOCITY, "Relative velocity v", model.VELOCITY_MM_S, "mm/s",
                         "relative terminal velocity; the paper's rig ran at 123 mm/s")],
             id=Ids.LINEAR, style=HIDDEN if rotary else SHOWN,
         ),
         html.Div(
-            [_typed_box(Ids.ANGULAR_VELOCITY, "Relative angular speed ω", view.ANGULAR_VELOCITY_RAD_S, "rad/s",
+            [_typed_box(Ids.ANGULAR_VELOCITY, "Relative angular speed ω", model.ANGULAR_VELOCITY_RAD_S, "rad/s",
                         "relative angular speed of the terminals (2π rad/s = 1 rev/s)"),
-             _typed_box(Ids.CONVERSION, "Conversion screw lead p", view.CONVERSION_PITCH, "m",
+             _typed_box(Ids.CONVERSION, "Conversion screw lead p", model.CONVERSION_PITCH, "m",
                         "lead of a screw that turns this rotary device into a linear inerter"),
              html.Div("A rotary device sits between body and wheel through such a screw: m_i = b_rot (2π/p)².",
                       className="small text-muted")],
@@ -173,7 +144,7 @@ def _caption(kind: DeviceType) -> list:
         html.Div(f"{kind.motion_transformation} · {kind.transmission} · {kind.mass_core}",
                  className="text-muted"),
         html.Div(kind.description),
-        html.Div(html.Code(view.FORMULAS[kind.id], className="text-body"), className="mt-1"),
+        html.Div(html.Code(model.FORMULAS[kind.id], className="text-body"), className="mt-1"),
     ]
 
 
@@ -183,10 +154,10 @@ def _result(title: str, value: str, hint: str, value_id: str | None = None) -> d
         [html.Div(title, className="small text-muted"),
          html.Div(value, className="fs-5 fw-bold number", **extra),
          html.Div(hint, className="small text-muted")],
-        class_name="py-2 px-3"), class_name="h-100"), sm=6, xl=4, class_name="mb-2")
+        class_name="py-2 px-3"), class_name="h-100"), xs=6, xl=4, class_name="mb-2")
 
 
-def results_panel(shown: view.DesignView) -> list:
+def results_panel(shown: model.DesignView) -> list:
     """The numbers of one design, its S2 verdict and note, the lever's Eq. (3), the explorer button."""
     link = shown.explorer
     parts = [
@@ -286,8 +257,8 @@ def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
                                             html.P(
                                                 "The paper gives m_i = 28.5 kg from a 0.219 kg flywheel but neither "
                                                 "radius nor pitch. Eq. (6) fixes only their ratio: "
-                                                f"2πr/p = {view.prototype_ratio('ring'):.2f} for a thin ring, "
-                                                f"{view.prototype_ratio('disc'):.2f} for a solid disc. Every "
+                                                f"2πr/p = {prototype_ratio('ring'):.2f} for a thin ring, "
+                                                f"{prototype_ratio('disc'):.2f} for a solid disc. Every "
                                                 "point of a curve fits the prototype; the ball screw is marked.",
                                                 className="small mb-1",
                                             ),
@@ -308,23 +279,9 @@ def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
 
 # --- callbacks ----------------------------------------------------------------------------------
 
-# A parameter's slider and text box follow each other in the browser; a text that does not parse
-# leaves the slider where it is (the server names the problem).
+# A parameter's slider and text box follow each other in the browser (assets/devices/devices.js).
 clientside_callback(
-    """
-    function (sliderValue, textValue) {
-        const noUpdate = window.dash_clientside.no_update;
-        const trigger = window.dash_clientside.callback_context.triggered_id;
-        if (trigger && trigger.type === "devices-slider") {
-            if (sliderValue === null || sliderValue === undefined) { return [noUpdate, noUpdate]; }
-            return [noUpdate, String(Number(sliderValue.toPrecision(6)))];
-        }
-        const text = textValue === null || textValue === undefined ? "" : String(textValue).trim();
-        const number = Number(text.replace(",", "."));
-        if (text === "" || !Number.isFinite(number)) { return [noUpdate, noUpdate]; }
-        return [number, noUpdate];
-    }
-    """,
+    ClientsideFunction(namespace="devices", function_name="syncSliderText"),
     Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
     Output({"type": Ids.TEXT, "param": MATCH}, "value"),
     Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
@@ -361,7 +318,7 @@ def show_device(device, _reset, typed):
 def show_applying(choices, device):
     """Rows of parameters that do not apply under the choices are hidden (their text is kept)."""
     kind = device_type(device)
-    shown = view.visible(kind, view.choice_values(kind, choices))
+    shown = model.visible(kind, model.choice_values(kind, choices))
     return [SHOWN if shown[p.name] else HIDDEN for p in kind.params]
 
 
@@ -387,16 +344,16 @@ def show_applying(choices, device):
 def update_design(texts, choices, velocity, angular_velocity, conversion, device, typed, store):
     """Geometry to design: the results, the prototype figure, or the problems with the last results kept."""
     kind = device_type(device)
-    numbers = view.number_params(kind)
+    numbers = model.number_params(kind)
     if len(texts) != len(numbers):
         raise dash.exceptions.PreventUpdate  # the geometry of another device is still on its way
-    chosen = view.choice_values(kind, choices)
+    chosen = model.choice_values(kind, choices)
     typed = {**(typed or {}), device: {**{p.name: t for p, t in zip(numbers, texts)}, **chosen}}
-    params, problems = view.parse_geometry(kind, texts, chosen)
+    params, problems = model.parse_geometry(kind, texts, chosen)
     messages = list(problems.values())
     velocity_bad = False
     try:
-        speed = view.parse_velocity(kind, velocity, angular_velocity)
+        speed = model.parse_velocity(kind, velocity, angular_velocity)
     except InerterLabError as exc:
         messages.append(str(exc))
         velocity_bad = True
@@ -411,7 +368,7 @@ def update_design(texts, choices, velocity, angular_velocity, conversion, device
     if result is None:
         nothing = dash.no_update
         return (nothing, nothing, [html.Div(m) for m in messages], True, invalid, *flags, nothing, typed)
-    shown = view.design_view(result, conversion, (store or {}).get("explorer"))
+    shown = model.design_view(result, conversion, (store or {}).get("explorer"))
     conversion_bad = kind.rotary and shown.explorer.href is None
-    return (results_panel(shown), view.prototype_figure(result), None, False, invalid, *flags, conversion_bad,
+    return (results_panel(shown), prototype_figure(result), None, False, invalid, *flags, conversion_bad,
             typed)

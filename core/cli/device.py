@@ -96,12 +96,12 @@ def _pitch(args: argparse.Namespace) -> dict:
 
 
 def _render_design(payload: dict) -> str:
-    head = {k: v for k, v in payload.items() if k not in ("parts", "params", "note")}
+    head = {k: v for k, v in payload.items() if k not in ("parts", "params", "note", "paper_note")}
     lines = [default_render(head), "", "parameters:"]
     lines += [f"  {k} = {v:.6g}" if isinstance(v, float) else f"  {k} = {v}" for k, v in payload["params"].items()]
     lines += ["", "moving parts (contribution to the inertance):"]
     lines += [f"  {q['name']:<28} {q['contribution']:.6g}" for q in payload["parts"]]
-    lines += ["", payload["note"]]
+    lines += ["", payload["note"]] + ([payload["paper_note"]] if payload.get("paper_note") else [])
     return "\n".join(lines)
 
 

@@ -24,7 +24,7 @@ _ROTARY_NOTE = (
     "(rotary_to_linear)."
 )
 _LEVER_NOTE = (
-    " The paper's Eq. (3)-(4) print m_i = (b/a) m; a block at arm b moves b/a times as fast as the "
+    "The paper's Eq. (3)-(4) print m_i = (b/a) m; a block at arm b moves b/a times as fast as the "
     "terminal at arm a and the lever multiplies its inertial force by b/a again, so the energy "
     "principle gives (b/a)² m. The two agree only for b = a."
 )
@@ -65,11 +65,14 @@ class DeviceDesign:
     usable_as_s2_inerter : bool
         Whether it can serve directly as the S2 inerter (linear terminals).
     note : str
-        Caveats: the conversion a rotary device needs, the paper's lever formula.
+        What the terminals mean for S2: linear ones serve directly, rotary ones need a
+        linear-to-rotary stage (:func:`rotary_to_linear`).
     equation : str or None
         The paper's equation for this device.
     paper_inertance : float or None
         The paper's formula value where it differs from the energy principle (lever, Eq. (3)) [kg].
+    paper_note : str or None
+        Why ``paper_inertance`` differs from ``inertance``; None where the paper's formula agrees.
     parts : tuple of MovingPart
         The moving parts whose kinetic energy makes the inertance.
     params : tuple of (str, value)
@@ -92,6 +95,7 @@ class DeviceDesign:
     note: str
     equation: str | None
     paper_inertance: float | None
+    paper_note: str | None
     parts: tuple[MovingPart, ...]
     params: tuple[tuple[str, Any], ...]
 
@@ -116,6 +120,7 @@ class DeviceDesign:
             "note": self.note,
             "equation": self.equation,
             "paper_inertance_kg": self.paper_inertance,
+            "paper_note": self.paper_note,
             "parts": [part.to_dict() for part in self.parts],
             "params": dict(self.params),
         }
@@ -227,9 +232,6 @@ def design(
     wheels = [part for part in parts if part.role == "flywheel"]
     cores = [part for part in parts if part.role == "core"]
     paper = kind.paper_inertance(resolved) if kind.paper_inertance else None
-    note = _ROTARY_NOTE if kind.rotary else _LINEAR_NOTE
-    if paper is not None:
-        note += _LEVER_NOTE
     return DeviceDesign(
         device=kind.id,
         name=kind.name,
@@ -244,9 +246,10 @@ def design(
         core_speed=cores[0].speed_ratio * v if cores else None,
         kinetic_energy=energy,
         usable_as_s2_inerter=not kind.rotary,
-        note=note,
+        note=_ROTARY_NOTE if kind.rotary else _LINEAR_NOTE,
         equation=kind.equation,
         paper_inertance=paper,
+        paper_note=_LEVER_NOTE if paper is not None else None,
         parts=parts,
         params=tuple(resolved.items()),
     )

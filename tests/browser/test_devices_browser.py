@@ -7,7 +7,7 @@ import pytest
 from selenium.webdriver.common.keys import Keys
 
 from core.devices import DEVICES, design
-from pages import _devices_view as view
+from pages import _format as fmt
 from tests.browser.helpers import wait_until
 
 pytestmark = pytest.mark.browser
@@ -38,7 +38,7 @@ def retype(duo, name, text):
 
 def test_pick_type_and_carry_m_i_to_the_explorer(duo):
     open_devices(duo)
-    duo.wait_for_text_to_equal(INERTANCE, view.format_quantity(design("ballscrew").inertance, "kg"), timeout=10)
+    duo.wait_for_text_to_equal(INERTANCE, fmt.quantity(design("ballscrew").inertance, "kg"), timeout=10)
     pick(duo, "lever")
     duo.wait_for_text_to_equal(INERTANCE, "25 kg", timeout=10)  # (b/a)^2 m = 5^2 * 1 kg
     assert "Eq. (3)" in duo.find_element("#devices-paper").text
@@ -56,10 +56,10 @@ def test_pick_type_and_carry_m_i_to_the_explorer(duo):
 
 def test_bad_geometry_is_named_and_the_last_result_kept(duo):
     open_devices(duo, "?device=ballscrew")
-    duo.wait_for_text_to_equal(INERTANCE, view.format_quantity(design("ballscrew").inertance, "kg"), timeout=10)
+    duo.wait_for_text_to_equal(INERTANCE, fmt.quantity(design("ballscrew").inertance, "kg"), timeout=10)
     duo.find_element('#devices-geometry input[value="annulus"]').click()
     duo.wait_for_element(TEXT.format("inner_radius"), timeout=10)
-    expected = view.format_quantity(design("ballscrew", {"shape": "annulus"}).inertance, "kg")
+    expected = fmt.quantity(design("ballscrew", {"shape": "annulus"}).inertance, "kg")
     duo.wait_for_text_to_equal(INERTANCE, expected, timeout=10)
     box = retype(duo, "inner_radius", "0.05")  # above the radius 0.029 m
     duo.wait_for_contains_text("#devices-alert", "smaller than its radius", timeout=10)
@@ -70,7 +70,7 @@ def test_bad_geometry_is_named_and_the_last_result_kept(duo):
     assert "is-invalid" in box.get_attribute("class")
     retype(duo, "radius", "0.06")
     wait_until(lambda: not duo.find_elements("#devices-alert"))
-    expected = view.format_quantity(
+    expected = fmt.quantity(
         design("ballscrew", {"shape": "annulus", "radius": 0.06, "inner_radius": 0.05}).inertance, "kg")
     duo.wait_for_text_to_equal(INERTANCE, expected, timeout=10)
     assert duo.get_logs() == []
@@ -79,7 +79,7 @@ def test_bad_geometry_is_named_and_the_last_result_kept(duo):
 def test_rotary_device_converts_or_says_why_not(duo):
     open_devices(duo, "?device=rotary_gearrack")
     b_rot = design("rotary_gearrack").inertance
-    duo.wait_for_text_to_equal(INERTANCE, view.format_quantity(b_rot, "kg·m²"), timeout=10)
+    duo.wait_for_text_to_equal(INERTANCE, fmt.quantity(b_rot, "kg·m²"), timeout=10)
     href = duo.find_element("#devices-use").get_attribute("href")
     b = float(parse_qs(urlparse(href).query)["b"][0])
     assert b == pytest.approx(b_rot * (2 * math.pi / 0.016) ** 2, rel=1e-5)  # b_rot (2 pi / p)^2
@@ -88,4 +88,16 @@ def test_rotary_device_converts_or_says_why_not(duo):
     box.send_keys(Keys.BACKSPACE)
     duo.wait_for_contains_text("#devices-use-reason", "Conversion screw lead p [m] is empty", timeout=10)
     wait_until(lambda: not duo.find_element("#devices-use").is_enabled())
+    assert duo.get_logs() == []
+
+
+def test_a_phone_does_not_scroll_sideways(duo):
+    # 390 px, the width of a common phone, as a device (the window itself cannot be that narrow).
+    duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                               {"width": 390, "height": 2400, "deviceScaleFactor": 1, "mobile": True})
+    open_devices(duo, "?device=lever")
+    duo.wait_for_text_to_equal(INERTANCE, "25 kg", timeout=10)
+    assert design("lever").paper_note in duo.find_element("#devices-paper").text
+    widths = duo.driver.execute_script("return [window.innerWidth, document.documentElement.scrollWidth]")
+    assert widths[0] == 390 and widths[1] <= 390, widths
     assert duo.get_logs() == []

@@ -29,6 +29,7 @@ from core.devices import (
     rotary_to_linear,
 )
 from core.errors import InerterLabError
+from tests.conftest import CliRun, run_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 TWO_PI = 2.0 * math.pi
@@ -64,7 +65,14 @@ def test_lever_paper_formula_agrees_only_for_equal_arms():
     assert same.inertance == pytest.approx(same.paper_inertance) == pytest.approx(2.0)
     longer = design("lever", {"mass": 2.0, "arm_a": 0.1, "arm_b": 0.3})
     assert longer.inertance == pytest.approx(18.0) and longer.paper_inertance == pytest.approx(6.0)
-    assert "(b/a)²" in longer.note and "Eq. (3)" in longer.note
+    assert "(b/a)²" in longer.paper_note and "Eq. (3)" in longer.paper_note
+    assert "Eq. (3)" not in longer.note and same.paper_note == longer.paper_note  # the terminals' note apart
+
+
+@pytest.mark.parametrize("device", [d for d in DEVICES if d != "lever"])
+def test_only_the_lever_has_a_paper_formula_of_its_own(device):
+    res = design(device)
+    assert res.paper_inertance is None and res.paper_note is None
 
 
 @given(rho=st.floats(500, 1500), length=dim, a1=dim, a2=dim)
@@ -430,31 +438,36 @@ def test_prototype_pitch_validation():
 
 # --- command line --------------------------------------------------------------------------------
 
-def run_cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "core", "device", *args], cwd=ROOT,
-                          capture_output=True, text=True, timeout=60)
+def device_cli(*args: str) -> CliRun:
+    """``python -m core device *args`` in this process."""
+    return run_cli("device", *args)
+
+
+def test_cli_device_smoke_test_in_a_real_process():
+    # The one subprocess of the device commands: the entry point, stdout and exit status for real.
+    proc = subprocess.run([sys.executable, "-m", "core", "device", "ballscrew", "--json"], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["inertance_kg"] == pytest.approx(design("ballscrew").inertance, rel=REL)
 
 
 def test_cli_ballscrew_contract():
-    out = run_cli("ballscrew", "--mass", "0.219", "--radius", "0.03", "--pitch", "0.016524",
-                  "--shape", "ring", "--json")
-    assert out.returncode == 0, out.stderr
-    data = json.loads(out.stdout)
+    out = device_cli("ballscrew", "--mass", "0.219", "--radius", "0.03", "--pitch", "0.016524",
+                     "--shape", "ring", "--json")
+    data = out.json()
     assert data["inertance_kg"] == pytest.approx(0.219 * 0.03**2 * (TWO_PI / 0.016524) ** 2, rel=REL)
     assert data["gravitational_mass_kg"] == pytest.approx(0.219)
     assert data["amplification"] == pytest.approx(data["inertance_kg"] / 0.219)
     assert data["flywheel_speed_rpm"] == pytest.approx(60 * 0.123 / 0.016524)
     assert data["usable_as_s2_inerter"] is True
-    annulus = json.loads(run_cli("ballscrew", "--mass", "0.2", "--radius", "0.05", "--inner-radius", "0.03",
-                                 "--pitch", "0.01", "--shape", "annulus", "--json").stdout)
+    annulus = device_cli("ballscrew", "--mass", "0.2", "--radius", "0.05", "--inner-radius", "0.03",
+                         "--pitch", "0.01", "--shape", "annulus", "--json").json()
     assert annulus["inertance_kg"] == pytest.approx(0.1 * (0.05**2 + 0.03**2) * (TWO_PI / 0.01) ** 2, rel=REL)
 
 
 def test_cli_hydraulic_contract():
-    out = run_cli("hydraulic", "--density", "870", "--length", "2", "--piston-area", "2e-3",
-                  "--channel-area", "5e-5", "--json")
-    assert out.returncode == 0, out.stderr
-    data = json.loads(out.stdout)
+    data = device_cli("hydraulic", "--density", "870", "--length", "2", "--piston-area", "2e-3",
+                      "--channel-area", "5e-5", "--json").json()
     assert data["inertance_kg"] == pytest.approx(870 * 2 * 2e-3**2 / 5e-5, rel=REL)
     assert data["gravitational_mass_kg"] == pytest.approx(870 * 2 * 5e-5, rel=REL)
     assert data["amplification"] == pytest.approx(1600.0, rel=REL)
@@ -462,9 +475,7 @@ def test_cli_hydraulic_contract():
 
 @pytest.mark.parametrize("device", list(DEVICES))
 def test_cli_every_device_prints_its_inertance_key(device):
-    out = run_cli(device, "--json")
-    assert out.returncode == 0, out.stderr
-    data = json.loads(out.stdout)
+    data = device_cli(device, "--json").json()
     key = "inertance_kgm2" if DEVICES[device].rotary else "inertance_kg"
     assert data[key] == pytest.approx(design(device).inertance, rel=REL)
     assert {"gravitational_mass_kg", "amplification", "flywheel_speed_rpm", "kinetic_energy_j",
@@ -472,20 +483,21 @@ def test_cli_every_device_prints_its_inertance_key(device):
 
 
 def test_cli_dash_alias_density_route_and_table():
-    alias = json.loads(run_cli("rotary-gear", "--gear-ratio", "3", "--json").stdout)
+    alias = device_cli("rotary-gear", "--gear-ratio", "3", "--json").json()
     assert alias["device"] == "rotary_gear"
-    dens = json.loads(run_cli("ballscrew", "--shape", "disc", "--radius", "0.03", "--thickness", "0.005",
-                              "--material-density", "7850", "--pitch", "0.016", "--json").stdout)
+    dens = device_cli("ballscrew", "--shape", "disc", "--radius", "0.03", "--thickness", "0.005",
+                      "--material-density", "7850", "--pitch", "0.016", "--json").json()
     assert dens["gravitational_mass_kg"] == pytest.approx(7850 * math.pi * 0.03**2 * 0.005, rel=REL)
-    table = run_cli("lever", "--mass", "1", "--arm-a", "0.1", "--arm-b", "0.2")
-    assert table.returncode == 0 and "inertance_kg" in table.stdout and "paper_inertance_kg" in table.stdout
+    table = device_cli("lever", "--mass", "1", "--arm-a", "0.1", "--arm-b", "0.2")
+    assert table.code == 0 and "inertance_kg" in table.out and "paper_inertance_kg" in table.out
+    assert table.out.rstrip().endswith(design("lever").paper_note)  # the lever's explanation, in full
 
 
 def test_cli_pitch_and_list():
-    data = json.loads(run_cli("pitch", "--radius", "0.02", "0.03", "--json").stdout)
+    data = device_cli("pitch", "--radius", "0.02", "0.03", "--json").json()
     assert data["drive_ratio"] == pytest.approx([prototype_ratio()] * 2)
     assert data["pitch_m"][1] == pytest.approx(TWO_PI * 0.03 / prototype_ratio())
-    listing = json.loads(run_cli("list", "--json").stdout)
+    listing = device_cli("list", "--json").json()
     assert [d["id"] for d in listing["devices"]] == list(DEVICES)
 
 
@@ -512,11 +524,11 @@ def test_cli_pitch_and_list():
     ],
 )
 def test_cli_bad_input_exits_2_with_one_error_line(args):
-    out = run_cli(*args, "--json") if args else run_cli()
-    assert out.returncode == 2
-    assert out.stdout == ""
-    lines = out.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in out.stderr
+    out = device_cli(*args, "--json") if args else device_cli()
+    assert out.code == 2
+    assert out.out == ""
+    lines = out.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in out.err
 
 
 def test_an_underflowing_design_is_refused_not_divided_by_zero():

@@ -12,16 +12,19 @@ from dash._utils import AttributeDict
 
 import app  # noqa: F401  (registers the pages, so pages.devices can be imported)
 from core.devices import DEVICES, design
-from pages import _devices_view as view
+from pages import _devices_figures as figures
+from pages import _devices_model as view
+from pages import _format as fmt
 from pages import _explorer_model as explorer_model
 from pages import devices as page
+from pages._ids import DevicesIds
 
-Ids = page.Ids
+Ids = DevicesIds
 TWO_PI = 2.0 * math.pi
 
 
 def defaults_texts(device: str) -> list[str]:
-    return [view.format_value(p.default) for p in view.number_params(DEVICES[device])]
+    return [fmt.typed(p.default) for p in view.number_params(DEVICES[device])]
 
 
 def default_choices(device: str) -> list[str]:
@@ -32,7 +35,7 @@ def run(device: str, changes: dict | None = None, choices: dict | None = None, v
         angular="6.283185307179586", conversion="0.016", typed=None, store=None):
     """update_design with the defaults of ``device``, some boxes typed over."""
     kind = DEVICES[device]
-    texts = [(changes or {}).get(p.name, view.format_value(p.default)) for p in view.number_params(kind)]
+    texts = [(changes or {}).get(p.name, fmt.typed(p.default)) for p in view.number_params(kind)]
     chosen = [(choices or {}).get(p.name, p.default) for p in view.choice_params(kind)]
     out = page.update_design(texts, chosen, velocity, angular, conversion, device, typed or {}, store or {})
     names = ("results", "figure", "alert", "alert_open", "invalid", "velocity_invalid", "angular_invalid",
@@ -74,7 +77,7 @@ def test_defaults_show_the_core_design(device):
     out = run(device)
     expected = design(device)
     unit = "kg·m²" if expected.rotary else "kg"
-    assert shown_inertance(out) == view.format_quantity(expected.inertance, unit)
+    assert shown_inertance(out) == fmt.quantity(expected.inertance, unit)
     assert out["alert_open"] is False
     assert out["invalid"] == [False] * len(view.number_params(DEVICES[device]))
 
@@ -98,7 +101,7 @@ def test_flywheel_speed_follows_the_chosen_velocity():
     assert f"{rpm:.4g} rpm" in text_of(out["results"])
     assert "at v = 246 mm/s" in text_of(out["results"])
     energy = 0.5 * design("ballscrew").inertance * 0.246**2
-    assert view.format_quantity(energy, "J") in text_of(out["results"])
+    assert fmt.quantity(energy, "J") in text_of(out["results"])
 
 
 def test_lever_shows_eq_3_beside_the_energy_principle():
@@ -107,8 +110,8 @@ def test_lever_shows_eq_3_beside_the_energy_principle():
     paper = text_of(find(out["results"], Ids.PAPER))
     assert "(b/a) m = 6 kg" in paper and "(b/a)² m = 18 kg" in paper
     assert "Eq. (3) prints 6 kg" in text_of(out["results"][0])  # beside the physical value
-    # The explanation sits beside the two values, once.
-    assert "agree only for b = a" in paper
+    # The engine's explanation (its own field, not cut out of a note) sits beside the two values, once.
+    assert paper.endswith(design("lever").paper_note) and "agree only for b = a" in paper
     assert text_of(out["results"]).count("agree only for b = a") == 1
     assert "Usable as the S2 inerter" in text_of(out["results"])
 
@@ -224,13 +227,13 @@ def test_rotary_device_without_a_valid_lead_disables_the_button(conversion):
     assert button.disabled is True
     assert "Conversion screw lead p [m]" in text_of(find(out["results"], Ids.USE_REASON))
     assert out["conversion_invalid"] is True
-    assert shown_inertance(out) == view.format_quantity(design("rotary_gear").inertance, "kg·m²")
+    assert shown_inertance(out) == fmt.quantity(design("rotary_gear").inertance, "kg·m²")
 
 
 def test_rotary_amplification_is_an_equivalent_radius():
     out = run("rotary_screw")
     r_eq = math.sqrt(1.0 * (0.016 / TWO_PI) ** 2 / 1.0)  # sqrt(b/m) = p / 2 pi
-    assert view.format_quantity(1e3 * r_eq, "mm") in text_of(out["results"])
+    assert fmt.quantity(1e3 * r_eq, "mm") in text_of(out["results"])
 
 
 # --- switching devices: what was typed comes back -------------------------------------------------
@@ -253,7 +256,7 @@ def test_switching_back_restores_the_typed_values_and_reset_restores_defaults():
     assert src.endswith("devices/lever.svg") and linear == page.SHOWN and rotary == page.HIDDEN
     with_trigger(f"{Ids.RESET}.n_clicks")
     rows, *_ = page.show_device("lever", 1, typed)
-    assert row_value(rows, "arm_b") == view.format_value(DEVICES["lever"].param("arm_b").default)
+    assert row_value(rows, "arm_b") == fmt.typed(DEVICES["lever"].param("arm_b").default)
 
 
 def test_rotary_device_shows_angular_speed_and_conversion():
@@ -280,7 +283,7 @@ def test_unknown_device_in_the_link_falls_back_with_a_warning():
 # --- the prototype figure ---------------------------------------------------------------------------
 
 def test_prototype_curves_keep_2_pi_r_over_p():
-    fig = view.prototype_figure(design("ballscrew"))
+    fig = figures.prototype_figure(design("ballscrew"))
     ring, disc, marker = fig.data
     ratio_ring = math.sqrt(28.5 / 0.219)  # (2 pi r / p)^2 = b / m, Eq. (6)
     for r, p in zip(ring.x, ring.y):
@@ -292,7 +295,7 @@ def test_prototype_curves_keep_2_pi_r_over_p():
 
 
 def test_prototype_figure_marks_only_a_ball_screw():
-    assert len(view.prototype_figure(design("rackpinion")).data) == 2
+    assert len(figures.prototype_figure(design("rackpinion")).data) == 2
     assert len(run("lever")["figure"].data) == 2
     assert len(run("ballscrew")["figure"].data) == 3
 
@@ -305,4 +308,4 @@ def test_prototype_figure_marks_only_a_ball_screw():
      (1.2e7, "kg", "1.200 × 10⁷ kg")],
 )
 def test_format_quantity(value, unit, text):
-    assert view.format_quantity(value, unit) == text
+    assert fmt.quantity(value, unit) == text

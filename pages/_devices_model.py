@@ -1,7 +1,8 @@
-"""The device designer's pure helpers: typed text to parameters, a design to what the page shows.
+"""What the device designer shows: typed text to parameters, a design to the strings of its panel.
 
-No callbacks and no Dash state here: ``pages/devices.py`` reads its inputs, calls
-``core.devices.design`` and hands the result to :func:`design_view`; the tests call these directly.
+Pure Python over ``core``: no dash, no plotly. ``pages/devices.py`` reads its inputs, calls
+``core.devices.design`` and hands the result to :func:`design_view`; the figure is in
+``pages/_devices_figures.py``; the tests call these directly. Numbers are written by ``pages._format``.
 """
 
 from __future__ import annotations
@@ -9,14 +10,11 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-import numpy as np
-import plotly.graph_objects as go
-
 from core.defaults import DEFAULTS, DEVICE_PARAMS
-from core.devices import DeviceDesign, DeviceType, Param, prototype_pitch, prototype_ratio, rotary_to_linear
+from core.devices import DeviceDesign, DeviceType, Param, rotary_to_linear
 from core.errors import InerterLabError
 from pages import _explorer_model as explorer_model
-from pages._figures import COLOR_S1, COLOR_S2, FONT, GRID
+from pages import _format as fmt
 from pages._typed import parse_typed
 
 #: The inertance each device type's parts add up to (docs/devices.md), for the schematic's caption.
@@ -46,27 +44,6 @@ ANGULAR_VELOCITY_RAD_S: float = DEFAULTS["device.rig_angular_velocity"]
 #: Lead of the screw that turns a rotary device (Tab. 1 rows 5-8) into a linear inerter [m]:
 #: the ball screw's default, so a converted device is comparable with row 3.
 CONVERSION_PITCH: float = DEVICE_PARAMS["ballscrew.pitch"][0]
-
-#: Flywheel radii of the prototype figure [m].
-PROTOTYPE_RADII = (0.005, 0.06)
-
-
-def format_value(value: float) -> str:
-    """A number as a text box shows it: short, exact for the registry's defaults."""
-    return f"{value:.6g}"
-
-
-def format_quantity(value: float, unit: str, digits: int = 4) -> str:
-    """``value`` with ``digits`` significant digits and its unit; powers of ten for tiny or huge ones."""
-    if value == 0 or 1e-3 <= abs(value) < 1e6:
-        return f"{value:.{digits}g} {unit}".rstrip()
-    mantissa, exponent = f"{value:.{digits - 1}e}".split("e")
-    return f"{mantissa} × 10{_superscript(int(exponent))} {unit}".rstrip()
-
-
-def _superscript(n: int) -> str:
-    return str(n).translate(str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"))
-
 
 def number_params(kind: DeviceType) -> tuple[Param, ...]:
     """The numeric parameters in display order (the order of the page's text boxes)."""
@@ -181,12 +158,12 @@ def explorer_link(result: DeviceDesign, conversion_pitch: object,
         except InerterLabError as exc:
             return Explorer(None, None, f"Rotary terminals need a conversion screw: {exc}.")
         b = rotary_to_linear(result.inertance, lead)
-        reason = (f"Through a screw of lead {format_quantity(1e3 * lead, 'mm')}: "
-                  f"m_i = b_rot (2π/p)² = {format_quantity(b, 'kg')}.")
+        reason = (f"Through a screw of lead {fmt.quantity(1e3 * lead, 'mm')}: "
+                  f"m_i = b_rot (2π/p)² = {fmt.quantity(b, 'kg')}.")
     else:
         b = result.inertance
-        reason = f"Carries m_i = {format_quantity(b, 'kg')} to the explorer's S2."
-    values = {**explorer_model.default_values(), **(explorer_values or {}), "b": float(explorer_model.format_value(b))}
+        reason = f"Carries m_i = {fmt.quantity(b, 'kg')} to the explorer's S2."
+    values = {**explorer_model.default_values(), **(explorer_values or {}), "b": float(fmt.typed(b))}
     return Explorer(b, "/explorer" + explorer_model.to_query(values), reason)
 
 
@@ -212,8 +189,8 @@ class DesignView:
 
 def _velocity_text(result: DeviceDesign) -> str:
     if result.rotary:
-        return f"at ω = {result.velocity:.4g} rad/s"
-    return f"at v = {1e3 * result.velocity:.4g} mm/s"
+        return f"at ω = {fmt.quantity(result.velocity, 'rad/s')}"
+    return f"at v = {fmt.quantity(1e3 * result.velocity, 'mm/s')}"
 
 
 def design_view(result: DeviceDesign, conversion_pitch: object = CONVERSION_PITCH,
@@ -232,74 +209,35 @@ def design_view(result: DeviceDesign, conversion_pitch: object = CONVERSION_PITC
     unit = "kg·m²" if result.rotary else "kg"
     at = _velocity_text(result)
     if result.rotary:
-        amplification = format_quantity(result.equivalent_radius * 1e3, "mm")
+        amplification = fmt.quantity(result.equivalent_radius * 1e3, "mm")
         amplification_hint = "b/m has units here: √(b/m), the radius of a ring of equal mass"
     else:
-        amplification = f"{result.amplification:.4g} ×"
+        amplification = fmt.quantity(result.amplification, "×")
         amplification_hint = "inertial over gravitational mass"
     if result.flywheel_speed_rpm is not None:
-        speed, speed_hint = f"{result.flywheel_speed_rpm:.4g} rpm", f"flywheel {at}"
+        speed, speed_hint = fmt.quantity(result.flywheel_speed_rpm, "rpm"), f"flywheel {at}"
     else:
-        speed, speed_hint = format_quantity(result.core_speed, "m/s"), f"mass core (no flywheel) {at}"
-    paper, note = None, result.note
+        speed, speed_hint = fmt.quantity(result.core_speed, "m/s"), f"mass core (no flywheel) {at}"
+    paper = None
     if result.paper_inertance is not None:
-        # The core's note ends with the lever's explanation; it goes beside the two values instead.
-        note, _, why = result.note.partition(" The paper's")
-        paper = (f"Eq. (3) gives (b/a) m = {format_quantity(result.paper_inertance, 'kg')}, the energy principle "
-                 f"(b/a)² m = {format_quantity(result.inertance, 'kg')} (a, b: the lever arms). The paper's{why}")
+        paper = (f"Eq. (3) gives (b/a) m = {fmt.quantity(result.paper_inertance, 'kg')}, the energy principle "
+                 f"(b/a)² m = {fmt.quantity(result.inertance, 'kg')} (a, b: the lever arms). {result.paper_note}")
     return DesignView(
-        inertance=format_quantity(result.inertance, unit),
+        inertance=fmt.quantity(result.inertance, unit),
         inertance_hint=("rotational inertance (rotary terminals)" if result.rotary
-                        else f"m_i; Eq. (3) prints {format_quantity(result.paper_inertance, 'kg')}" if paper
+                        else f"m_i; Eq. (3) prints {fmt.quantity(result.paper_inertance, 'kg')}" if paper
                         else "inertial mass m_i"),
-        gravitational_mass=format_quantity(result.gravitational_mass, "kg"),
+        gravitational_mass=fmt.quantity(result.gravitational_mass, "kg"),
         amplification=amplification,
         amplification_hint=amplification_hint,
         speed=speed,
         speed_hint=speed_hint,
-        kinetic_energy=format_quantity(result.kinetic_energy, "J"),
+        kinetic_energy=fmt.quantity(result.kinetic_energy, "J"),
         kinetic_energy_hint=f"½ b v² {at}",
         s2_usable=result.usable_as_s2_inerter,
         s2_title=("Usable as the S2 inerter" if result.usable_as_s2_inerter
                   else "Not directly usable as the S2 inerter"),
-        note=note,
+        note=result.note,
         paper=paper,
         explorer=explorer_link(result, conversion_pitch, explorer_values),
     )
-
-
-def prototype_figure(current: DeviceDesign | None = None) -> go.Figure:
-    """The (r, p) of the paper's prototype: 28.5 kg from a 0.219 kg flywheel (Fig. 5b, Eq. (5)-(6)).
-
-    Parameters
-    ----------
-    current : DeviceDesign, optional
-        A ball-screw design to mark at its (r, p) with its m_i; None marks nothing.
-    """
-    radii = np.linspace(*PROTOTYPE_RADII, 60)
-    fig = go.Figure()
-    for shape, color, dash_style in (("ring", COLOR_S2, "solid"), ("disc", COLOR_S1, "dash")):
-        curve = prototype_pitch(radii, shape=shape)
-        ratio = prototype_ratio(shape)
-        fig.add_trace(go.Scatter(
-            x=1e3 * curve.radius, y=1e3 * curve.pitch, mode="lines", name=f"{shape}: 2πr/p = {ratio:.2f}",
-            line={"color": color, "dash": dash_style, "width": 2.5},
-            hovertemplate=f"{shape}: r = %{{x:.1f}} mm, p = %{{y:.2f}} mm<extra></extra>",
-        ))
-    if current is not None and current.device == "ballscrew":
-        params = dict(current.params)
-        fig.add_trace(go.Scatter(
-            x=[1e3 * params["radius"]], y=[1e3 * params["pitch"]], mode="markers+text",
-            name="this design", text=[f"m_i = {current.inertance:.3g} kg"], textposition="top center",
-            marker={"color": "#e74c3c", "size": 11, "symbol": "x"},
-            hovertemplate="this design: r = %{x:.1f} mm, p = %{y:.2f} mm<extra></extra>",
-        ))
-    axis = {"gridcolor": GRID, "zeroline": False, "showline": True, "linecolor": "#b0b7bf", "ticks": "outside"}
-    fig.update_layout(
-        font=FONT, template="plotly_white", margin={"l": 55, "r": 10, "t": 10, "b": 45},
-        xaxis={**axis, "title": {"text": "flywheel radius r [mm]"}, "range": [0, 1e3 * PROTOTYPE_RADII[1]]},
-        yaxis={**axis, "title": {"text": "screw pitch p [mm]"}, "rangemode": "tozero"},
-        legend={"x": 0.02, "y": 0.98, "bgcolor": "rgba(255,255,255,0.8)"},
-        uirevision="prototype",
-    )
-    return fig
