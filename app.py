@@ -12,7 +12,7 @@ import pkgutil
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import Dash, dcc, html
+from dash import ClientsideFunction, Dash, Input, Output, State, clientside_callback, dcc, html
 
 from background import make_background_manager
 from pages._ids import AppIds
@@ -20,7 +20,7 @@ from security import harden
 
 
 def navbar() -> dbc.Navbar:
-    """The navbar, one link a registered page in ``order``."""
+    """The navbar, one link a registered page in ``order``; below Bootstrap's lg the links fold into a menu."""
     links = [
         dbc.NavItem(dbc.NavLink(page["name"], href=page["relative_path"], active="exact"))
         for page in sorted(dash.page_registry.values(), key=lambda p: p["order"])
@@ -32,15 +32,30 @@ def navbar() -> dbc.Navbar:
                     [html.Img(src=dash.get_asset_url("logo.svg"), height="28px", className="me-2"), "InerterLab"],
                     href="/",
                 ),
-                dbc.Nav(links, navbar=True, className="ms-auto flex-wrap"),
+                dbc.NavbarToggler([html.Span(className="navbar-toggler-icon"), html.Span("Menu", className="visually-hidden")],
+                                  id=AppIds.NAV_TOGGLER, n_clicks=0),
+                dbc.Collapse(dbc.Nav(links, navbar=True, className="ms-auto"), id=AppIds.NAV_COLLAPSE,
+                             is_open=False, navbar=True),
             ],
             fluid=True,
         ),
         id=AppIds.NAVBAR,
         color="primary",
         dark=True,
+        expand="lg",
         className="mb-3",
     )
+
+
+# The menu opens and closes with its button and closes when a link is followed (in the browser).
+clientside_callback(
+    ClientsideFunction(namespace="inerterlab", function_name="toggleMenu"),
+    Output(AppIds.NAV_COLLAPSE, "is_open"),
+    Input(AppIds.NAV_TOGGLER, "n_clicks"),
+    Input("_pages_location", "pathname"),
+    State(AppIds.NAV_COLLAPSE, "is_open"),
+    prevent_initial_call=True,
+)
 
 
 def register_pages() -> None:

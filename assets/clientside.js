@@ -1,6 +1,11 @@
 // Callbacks that run in the browser: no server round trip for slider/text sync or the URL.
 window.dash_clientside = Object.assign({}, window.dash_clientside, {
     inerterlab: {
+        // The navbar's menu on a narrow screen: its button toggles it, following a link closes it.
+        toggleMenu: function (nClicks, pathname, isOpen) {
+            const trigger = window.dash_clientside.callback_context.triggered_id;
+            return trigger === "app-navbar-toggler" ? !isOpen : false;
+        },
         // One parameter's slider and text box follow each other. A text that does not parse
         // leaves the slider where it is; the server names the problem.
         syncSliderText: function (sliderValue, textValue) {

@@ -10,6 +10,8 @@ class AppIds(StrEnum):
 
     STORE = "app-store"  # app-wide state carried between pages (JSON-ready dict)
     NAVBAR = "app-navbar"
+    NAV_TOGGLER = "app-navbar-toggler"  # the menu button of a narrow screen
+    NAV_COLLAPSE = "app-navbar-collapse"  # the links it shows and hides
 
 
 class HomeIds(StrEnum):

@@ -62,14 +62,16 @@ def fig10_figure(curves: Sequence[Mapping]) -> go.Figure:
         c1 = f"rgba(44,62,80,{shade:.2f})"
         c2 = f"rgba(24,188,156,{shade:.2f})"
         label = f"k₂ = {curve['k2'] / 1e3:.0f} kN/m"
-        f_hz = np.asarray(curve["f_hz"])
-        fig.add_scatter(x=f_hz, y=np.asarray(curve["dmf1"]), name=f"S1, {label}", legendgroup=label,
-                        mode="lines", line={"color": c1, "dash": "dash", "width": 1.6})
-        fig.add_scatter(x=f_hz, y=np.asarray(curve["dmf2"]), name=f"S2, {label}", legendgroup=label,
+        # float32 (7 digits) halves what the browser downloads; a plot needs no more.
+        f_hz = np.asarray(curve["f_hz"], dtype=np.float32)
+        # One legend entry a k2 (S2's line; clicking it hides both): half the entries, so the
+        # legend fits above the plot on a phone too.
+        fig.add_scatter(x=f_hz, y=np.asarray(curve["dmf1"], dtype=np.float32), name=f"S1, {label}", legendgroup=label,
+                        mode="lines", line={"color": c1, "dash": "dash", "width": 1.6}, showlegend=False)
+        fig.add_scatter(x=f_hz, y=np.asarray(curve["dmf2"], dtype=np.float32), name=f"S2, {label}", legendgroup=label,
                         mode="lines", line={"color": c2, "width": 2})
     fig.update_traces(hovertemplate="%{fullData.name}<br>%{x:.3f} Hz<br>DMF %{y:.4f}<extra></extra>")
-    return _layout(fig, "frequency f [Hz]", "DMF |x₂/x₀| [-]",
-                   legend={"orientation": "v", "x": 1.01, "y": 1, "yanchor": "top"})
+    return _layout(fig, "frequency f [Hz]", "DMF |x₂/x₀| [-]")
 
 
 #: Axis titles of sweepable parameters: (title, divisor from SI).

@@ -6,6 +6,8 @@ Inputs are the JSON documents of ``core.optimize`` (``Table2Result.to_dict()``,
 
 from __future__ import annotations
 
+import functools
+import json
 from collections.abc import Mapping
 
 import numpy as np
@@ -14,7 +16,7 @@ import pandas as pd
 from core import defaults
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
-from core.optimize import SWEEP_PARAMS
+from core.optimize import SWEEP_PARAMS, table2
 from core.quarter_car import quarter_car_polynomials
 from core.response import frequency_grid, frequency_response
 
@@ -35,6 +37,19 @@ TABLE2_COLUMNS = {
     "improvement_vs_J2": "(J1-J2)/J2 [%]",
     "improvement_vs_J1": "(J1-J2)/J1 [%]",
 }
+
+
+def paper_table2() -> dict:
+    """Tab. 2 reproduced on the paper's vehicle (``Table2Result.to_dict()``): what the page opens with.
+
+    Computed once a process (0.16 s) and handed out as a fresh copy, so no caller can change it.
+    """
+    return json.loads(_paper_table2_json())
+
+
+@functools.lru_cache(maxsize=1)
+def _paper_table2_json() -> str:
+    return json.dumps(table2().to_dict())
 
 
 def table2_frame(table: Mapping) -> pd.DataFrame:
@@ -66,7 +81,7 @@ def paper_improvement(table: Mapping) -> dict[str, float]:
             "relative_to_J1": float(np.mean((j1 - j2) / j1) * 100)}
 
 
-def fig10_curves(table: Mapping, n: int = 800) -> list[dict]:
+def fig10_curves(table: Mapping, n: int = 400) -> list[dict]:
     """DMF of S1 and S2 at each row's optimum over the paper's band, for Fig. 10.
 
     Parameters

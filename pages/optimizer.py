@@ -22,43 +22,32 @@ dash.register_page(__name__, path="/optimizer", name="Optimiser", order=2,
 SWEEP_DEFAULTS = {"k2": (20e3, 150e3), "k1": (100e3, 400e3), "m1": (15.0, 80.0), "m2": (200.0, 600.0)}
 
 
-def table2_table(table: dict | None) -> dbc.Table:
-    """Tab. 2: our optimum above the paper's printed value in every cell; paper only before a run."""
+def table2_table(table: dict) -> dbc.Table:
+    """Tab. 2: our optimum above the paper's printed value in every cell."""
     header = html.Thead(html.Tr([
         html.Th("No."), html.Th("k₂ [N/m]"), html.Th("S1 c [N·s/m]"), html.Th("J1 [-]"),
         html.Th("S2 c [N·s/m]"), html.Th("S2 mᵢ [kg]"), html.Th("J2 [-]"), html.Th("(J1−J2)/J2"),
     ]))
-    body = []
-    if table is None:
-        for n, printed in enumerate(defaults.PAPER_TABLE2, start=1):
-            body.append(html.Tr([
-                html.Td(n), html.Td(fmt.fixed(printed["k2"])), html.Td(_cell(None, printed["c1"])), html.Td("–"),
-                html.Td(_cell(None, printed["c2"])), html.Td(_cell(None, printed["b2"], 1)), html.Td("–"),
-                html.Td("–"),
-            ]))
-    else:
-        frame = model.table2_frame(table)
-        for r in frame.itertuples(index=False):
-            body.append(html.Tr([
-                html.Td(r.row), html.Td(fmt.fixed(r.k2)), html.Td(_cell(r.c1, r.paper_c1)),
-                html.Td(_cell(r.J1, r.paper_J1, 4)), html.Td(_cell(r.c2, r.paper_c2)),
-                html.Td(_cell(r.b2, r.paper_b2, 1)), html.Td(_cell(r.J2, r.paper_J2, 4)),
-                html.Td(fmt.percent(r.improvement_vs_J2)),
-            ]))
+    body = [
+        html.Tr([
+            html.Td(r.row), html.Td(fmt.fixed(r.k2)), html.Td(_cell(r.c1, r.paper_c1)),
+            html.Td(_cell(r.J1, r.paper_J1, 4)), html.Td(_cell(r.c2, r.paper_c2)),
+            html.Td(_cell(r.b2, r.paper_b2, 1)), html.Td(_cell(r.J2, r.paper_J2, 4)),
+            html.Td(fmt.percent(r.improvement_vs_J2)),
+        ])
+        for r in model.table2_frame(table).itertuples(index=False)
+    ]
     return dbc.Table([header, html.Tbody(body)], id=Ids.TABLE, bordered=False, hover=True, size="sm",
                      responsive=True, class_name="table-compare mb-1")
 
 
-def _cell(ours: float | None, paper: float, digits: int = 0) -> html.Div:
+def _cell(ours: float, paper: float, digits: int = 0) -> html.Div:
     top = html.Div(fmt.fixed(ours, digits), className="fw-semibold")
     return html.Div([top, html.Div(f"paper {fmt.fixed(paper, digits)}", className="text-muted small")])
 
 
-def summary(table: dict | None) -> list:
+def summary(table: dict) -> list:
     """Both definitions of the average improvement, ours and at the paper's printed values."""
-    if table is None:
-        return [html.P(f"The paper reports an average improvement of {PAPER_IMPROVEMENT_PCT} % "
-                       "without saying which average. Run the optimiser to see both readings.")]
     ours = table["improvement_pct"]
     printed = model.paper_improvement(table)
     return [
@@ -121,7 +110,7 @@ def _sweep_card() -> dbc.Card:
                     # Session storage, like Tab. 2's: a finished sweep is still there after another page.
                     dcc.Store(id=Ids.SWEEP_RESULT, storage_type="session"),
                     graph(Ids.SWEEP_GRAPH, "inerterlab-sweep", height="380px",
-                          figure=empty_figure("Choose a parameter and a range, then Run sweep")),
+                          figure=empty_figure("Choose a parameter and a range,<br>then Run sweep")),
                     html.Div(id=Ids.SWEEP_TABLE, className="small"),
                     dbc.Button("Download sweep CSV", id=Ids.SWEEP_CSV, size="sm", color="secondary",
                                outline=True, disabled=True),
@@ -134,29 +123,35 @@ def _sweep_card() -> dbc.Card:
 
 
 def layout(**_query) -> html.Div:
-    """The optimiser page."""
+    """The optimiser page, open with Tab. 2 computed (cached a process, 0.16 s the first time).
+
+    Tab. 2 and its summary are in the layout; Fig. 9 and Fig. 10 are drawn by the first callback
+    from the same result, because Dash repeats every page's layout in each page's HTML (its
+    validation layout) and two figures there would weigh down every page of the app.
+    """
+    table = model.paper_table2()
     return html.Div(
         [
             html.H2("Optimiser", className="h3"),
             html.P(
-                "For each suspension stiffness k₂ of Tab. 2, find the damping c of S1, and the damping c and "
+                "For each suspension stiffness k₂ of Tab. 2, the damping c of S1, and the damping c and "
                 "inertial mass mᵢ of S2, that make the worst DMF over 0-50 Hz as small as possible "
                 "(J, Eq. 21). The paper's printed values are shown under ours.",
                 className="text-muted",
             ),
             # Session storage: a finished run is still there after a visit to another page.
-            dcc.Store(id=Ids.RESULT, storage_type="session"),
+            dcc.Store(id=Ids.RESULT, storage_type="session", data=table),
             dbc.Card(
                 [
                     dbc.CardHeader("Tab. 2: optimised parameters of S1 and S2", class_name="fw-semibold"),
                     dbc.CardBody(
                         [
-                            _run_controls(Ids.RUN, Ids.CANCEL, Ids.PROGRESS, Ids.STATUS, "Run Tab. 2"),
-                            html.Div(table2_table(None), id=f"{Ids.TABLE}-wrap"),
+                            _run_controls(Ids.RUN, Ids.CANCEL, Ids.PROGRESS, Ids.STATUS, "Run Tab. 2 again"),
+                            html.Div(table2_table(table), id=f"{Ids.TABLE}-wrap"),
                             dbc.Button("Download Tab. 2 CSV", id=Ids.CSV, size="sm", color="secondary",
-                                       outline=True, disabled=True, class_name="mb-3"),
+                                       outline=True, class_name="mb-3"),
                             dcc.Download(id=Ids.DOWNLOAD),
-                            html.Div(summary(None), id=Ids.SUMMARY, className="small"),
+                            html.Div(summary(table), id=Ids.SUMMARY, className="small"),
                         ]
                     ),
                 ],
@@ -166,12 +161,12 @@ def layout(**_query) -> html.Div:
                 [
                     dbc.Col(dbc.Card([dbc.CardHeader("Fig. 9: J1 and J2 against k₂", class_name="fw-semibold"),
                                       dbc.CardBody(graph(Ids.FIG9, "inerterlab-fig9", height="400px",
-                                                         figure=empty_figure("Run Tab. 2 to draw Fig. 9")))]),
+                                                         figure=empty_figure("Drawing Fig. 9 …")))]),
                             lg=6, class_name="mb-4"),
                     dbc.Col(dbc.Card([dbc.CardHeader("Fig. 10: DMF of S1 (dashed) and S2 at each k₂",
                                                      class_name="fw-semibold"),
                                       dbc.CardBody(graph(Ids.FIG10, "inerterlab-fig10", height="400px",
-                                                         figure=empty_figure("Run Tab. 2 to draw Fig. 10")))]),
+                                                         figure=empty_figure("Drawing Fig. 10 …")))]),
                             lg=6, class_name="mb-4"),
                 ]
             ),
@@ -206,7 +201,7 @@ def run_table2(set_progress, _clicks):
     Input(Ids.RESULT, "data"),
 )
 def show_table2(table):
-    """Table, both improvements, Fig. 9 and Fig. 10 from a finished run (or the kept one)."""
+    """Table, both improvements, Fig. 9 and Fig. 10 from the page's Tab. 2, a new run or the kept one."""
     if not table:
         return dash.no_update, dash.no_update, dash.no_update, dash.no_update, True
     return (table2_table(table), summary(table), fig9_figure(table),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import time
 
 
@@ -14,3 +15,48 @@ def wait_until(predicate, timeout: float = 10.0):
             return value
         time.sleep(0.1)
     raise AssertionError("condition not met in time")
+
+
+def walk(node):
+    """Every Dash component of a layout tree, depth first (strings and None are skipped)."""
+    if isinstance(node, (list, tuple)):
+        for child in node:
+            yield from walk(child)
+        return
+    if node is None or isinstance(node, (str, int, float)):
+        return
+    yield node
+    yield from walk(getattr(node, "children", None))
+
+
+def component_ids(tree) -> list[str]:
+    """The DOM ids of a layout tree (a pattern-matching id as Dash writes it: sorted compact JSON)."""
+    ids = []
+    for component in walk(tree):
+        value = getattr(component, "id", None)
+        if isinstance(value, dict):
+            value = json.dumps(value, sort_keys=True, separators=(",", ":"))
+        if value is not None:
+            ids.append(str(value))
+    return ids
+
+
+def text_of(node) -> str:
+    """The text a component shows (its string children, joined)."""
+    if isinstance(node, str):
+        return node
+    if isinstance(node, (list, tuple)):
+        return "".join(text_of(child) for child in node)
+    if node is None or isinstance(node, (int, float)):
+        return "" if node is None else str(node)
+    return text_of(getattr(node, "children", None))
+
+
+def page_heading(tree) -> str:
+    """The first h1 or h2 of a page's layout: what the page shows as its title."""
+    from dash import html
+
+    for component in walk(tree):
+        if isinstance(component, (html.H1, html.H2)):
+            return text_of(component).strip()
+    return ""

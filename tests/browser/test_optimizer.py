@@ -18,10 +18,20 @@ def trace_count(duo, graph_id):
     )
 
 
+def test_the_page_opens_with_tab2_and_both_figures_drawn(duo):
+    duo.open("/optimizer")
+    duo.wait_for_element("#optimizer-table", timeout=10)
+    # No click: Tab. 2 is computed, the paper's values under ours, and Fig. 9/10 drawn.
+    rows = duo.find_elements("#optimizer-table tbody tr")
+    assert len(rows) == len(PAPER_TABLE2) and "%" in rows[0].text and "paper 9 019" in rows[0].text
+    wait_until(lambda: trace_count(duo, "optimizer-fig9") == 4 and trace_count(duo, "optimizer-fig10") == 12)
+    assert duo.find_element("#optimizer-csv-button").is_enabled()
+    assert duo.get_logs() == []
+
+
 def test_run_table2_fills_the_table_and_figures(duo):
     duo.open("/optimizer")
     duo.wait_for_element("#optimizer-run", timeout=10)
-    # Before a run the table shows the paper's printed values.
     assert "paper 9 019" in duo.find_element("#optimizer-table").text
     duo.find_element("#optimizer-run").click()
     duo.wait_for_contains_text("#optimizer-status", "Done", timeout=60)

@@ -1,31 +1,95 @@
-"""Every page loads in Chromium with its content and no console error."""
+"""Every registered page in Chromium: its own content, no console error, no sideways scroll on a phone.
 
+The pages come from ``dash.page_registry``, so a page added later is covered without editing this file.
+"""
+
+import dash
 import pytest
+
+import app  # noqa: F401 - registers every page, so the parameters below list them
+from tests.browser.helpers import page_heading, wait_until
 
 pytestmark = pytest.mark.browser
 
-PAGES = {
-    "/": "A mass with two terminals",
-    "/explorer": "Explorer",
-    "/optimizer": "Optimiser",
-    "/fitting": "Rig-data fitting",
-    "/devices": "Device designer",
-    "/topology": "Topology",
-}
+PHONE_WIDTH = 390  # an iPhone 12-15 in CSS pixels
 
 
-@pytest.mark.parametrize("path", list(PAGES))
-def test_page_loads_without_console_errors(duo, path):
+def registered_pages():
+    return sorted(dash.page_registry.values(), key=lambda p: p["order"])
+
+
+def expected_heading(path: str) -> str:
+    page = next(p for p in dash.page_registry.values() if p["path"] == path)
+    return page_heading(page["layout"]())
+
+
+def settled(duo) -> bool:
+    """No callback in flight and every graph drawn by plotly.js."""
+    return duo.driver.execute_script(
+        "if (document.querySelector('[data-dash-is-loading=\"true\"]')) return false;"
+        "return Array.from(document.querySelectorAll('.dash-graph'))"
+        ".every(g => g.querySelector('.js-plotly-plot .main-svg'));"
+    )
+
+
+def open_page(duo, path: str) -> None:
     duo.open(path)
-    duo.wait_for_contains_text("h1, h2", PAGES[path].split()[0], timeout=10)
-    assert PAGES[path] in duo.find_element("#_pages_content").text
+    heading = expected_heading(path)
+    wait_until(lambda: heading in duo.find_element("#_pages_content").text)
+    wait_until(lambda: settled(duo))
+
+
+def phone(duo) -> None:
+    """A 390 px wide mobile viewport (a desktop window this narrow is clamped to 500 px by Chromium)."""
+    duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                               {"width": PHONE_WIDTH, "height": 844, "deviceScaleFactor": 1, "mobile": True})
+
+
+@pytest.mark.parametrize("path", [p["path"] for p in registered_pages()])
+def test_page_shows_its_own_content_without_console_errors(duo, path):
+    open_page(duo, path)
+    content = duo.find_element("#_pages_content")
+    shown = content.find_element("css selector", "h1, h2").text.strip()
+    assert shown == expected_heading(path)
+    assert duo.get_logs() == []
+
+
+@pytest.mark.parametrize("path", [p["path"] for p in registered_pages()])
+def test_no_page_scrolls_sideways_on_a_phone(duo, path):
+    phone(duo)
+    open_page(duo, path)
+    width, scroll_width, too_wide = duo.driver.execute_script(
+        "const w = document.documentElement.clientWidth;"
+        "const wide = Array.from(document.querySelectorAll('body *'))"
+        "  .filter(e => e.getBoundingClientRect().right > w + 0.5)"
+        "  .map(e => e.tagName + (e.id ? '#' + e.id : '') + '.' + String(e.className).slice(0, 40));"
+        "return [window.innerWidth, document.documentElement.scrollWidth, wide.slice(0, 5)];"
+    )
+    assert width == PHONE_WIDTH
+    assert scroll_width <= PHONE_WIDTH, f"{path} is {scroll_width} px wide: {too_wide}"
+    assert duo.get_logs() == []
+
+
+def test_the_navbar_folds_into_a_menu_on_a_phone(duo):
+    phone(duo)
+    open_page(duo, "/")
+    toggler = duo.find_element("#app-navbar-toggler")
+    link = duo.find_element("#app-navbar a.nav-link[href='/explorer']")
+    assert toggler.is_displayed() and not link.is_displayed()
+    toggler.click()
+    wait_until(lambda: link.is_displayed())
+    link.click()
+    duo.wait_for_element(".param-row", timeout=10)
+    # Following a link folds the menu again.
+    wait_until(lambda: not duo.find_element("#app-navbar a.nav-link[href='/optimizer']").is_displayed())
     assert duo.get_logs() == []
 
 
 def test_navbar_links_every_page(duo):
-    duo.open("/")
+    open_page(duo, "/")
     hrefs = {a.get_attribute("pathname") for a in duo.find_elements("#app-navbar .nav-link")}
-    assert hrefs == set(PAGES)
+    assert hrefs == {p["path"] for p in registered_pages()}
+    assert not duo.find_element("#app-navbar-toggler").is_displayed()
     duo.find_element("#app-navbar a.nav-link[href='/optimizer']").click()
     duo.wait_for_contains_text("#_pages_content", "Tab. 2", timeout=10)
     assert duo.get_logs() == []

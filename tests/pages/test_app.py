@@ -5,6 +5,7 @@ import subprocess
 import sys
 import time
 import urllib.request
+from html import escape
 from pathlib import Path
 
 import dash
@@ -13,6 +14,9 @@ import pytest
 from background import make_background_manager
 from core.defaults import PAPER_TABLE2
 from pages import _explorer_model as model
+from pages._components import dom_id
+from pages._ids import AppIds, ExplorerIds, HomeIds, OptimizerIds
+from tests.browser.helpers import component_ids, page_heading, walk
 from tests.conftest import free_port
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -49,10 +53,64 @@ def test_background_manager_is_diskcache_in_the_cache_dir(tmp_path, monkeypatch)
     assert Path(manager.handle.directory) == tmp_path
 
 
-def test_every_page_renders_on_the_server(inerterlab_app):
+def registered_pages():
+    return sorted(dash.page_registry.values(), key=lambda p: p["order"])
+
+
+def test_every_page_lays_out_its_own_content(inerterlab_app):
+    # Each registered page's layout(), called as Dash calls it: a heading of its own and ids no other
+    # page uses (a page that raised, returned the shell or copied another would fail here).
+    seen_headings, seen_ids = {}, {}
+    for page in registered_pages():
+        tree = page["layout"]()
+        heading = page_heading(tree)
+        assert heading, f"{page['path']} has no h1/h2"
+        assert heading not in seen_headings, f"{page['path']} repeats the heading of {seen_headings.get(heading)}"
+        seen_headings[heading] = page["path"]
+        ids = component_ids(tree)
+        assert ids, f"{page['path']} has no component with an id"
+        assert len(ids) == len(set(ids)), f"{page['path']} repeats an id"
+        for other_path, other_ids in seen_ids.items():
+            assert not set(ids) & other_ids, f"{page['path']} and {other_path} share ids {set(ids) & other_ids}"
+        seen_ids[page["path"]] = set(ids)
+
+
+def test_the_explorer_optimiser_and_home_lay_out_their_figures_and_controls(inerterlab_app):
+    explorer = component_ids(dash.page_registry["pages.explorer"]["layout"](preset="2"))
+    for name in model.NAMES:
+        assert dom_id({"type": ExplorerIds.SLIDER, "param": name}) in explorer
+        assert dom_id({"type": ExplorerIds.TEXT, "param": name}) in explorer
+    assert {ExplorerIds.GRAPH, ExplorerIds.J1, ExplorerIds.J2, ExplorerIds.IMPROVEMENT} <= set(explorer)
+    optimizer = component_ids(dash.page_registry["pages.optimizer"]["layout"]())
+    assert {OptimizerIds.TABLE, OptimizerIds.FIG9, OptimizerIds.FIG10, OptimizerIds.SWEEP_RUN} <= set(optimizer)
+    home = component_ids(dash.page_registry["pages.home"]["layout"]())
+    assert {HomeIds.GRAPH, HomeIds.K2} <= set(home)
+
+
+def test_each_path_is_served_with_its_own_title_and_description(inerterlab_app):
+    # The HTML is the same shell for every path except its meta title and description, which Dash
+    # takes from the page registered there: an unregistered path would get the app's.
     client = inerterlab_app.server.test_client()
-    for path in ("/", "/explorer?preset=2", "/optimizer", "/fitting", "/devices", "/topology"):
-        assert client.get(path).status_code == 200, path
+    for page in registered_pages():
+        response = client.get(page["relative_path"])
+        assert response.status_code == 200, page["path"]
+        html_text = response.get_data(as_text=True)
+        assert f'property="og:title" content="{escape(page["title"])}"' in html_text, page["path"]
+        assert f'content="{escape(page["description"])}"' in html_text, page["path"]
+
+
+def test_navbar_folds_into_a_menu_on_a_narrow_screen(inerterlab_app):
+    from app import navbar
+
+    import dash_bootstrap_components as dbc
+
+    bar = navbar()
+    assert bar.expand == "lg"
+    found = {getattr(c, "id", None): c for c in walk(bar)}
+    assert isinstance(found[AppIds.NAV_TOGGLER], dbc.NavbarToggler)
+    assert isinstance(found[AppIds.NAV_COLLAPSE], dbc.Collapse) and found[AppIds.NAV_COLLAPSE].navbar is True
+    links = [c.href for c in walk(found[AppIds.NAV_COLLAPSE]) if isinstance(c, dbc.NavLink)]
+    assert links == [p["relative_path"] for p in registered_pages()]
 
 
 def test_home_sentence_states_the_benefit_of_each_row():

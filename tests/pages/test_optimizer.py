@@ -108,21 +108,47 @@ def test_sweep_frame_and_figure_match_the_optimiser():
     assert np.allclose(pd.read_csv(io.StringIO(csv["content"]))["S2 m_i [kg]"], frame["S2 m_i [kg]"])
 
 
-def test_figures_before_a_run_say_what_to_do():
+def walk(node, found=None):
+    """Every component of a layout tree that has an id, by id."""
+    found = {} if found is None else found
+    if isinstance(node, (list, tuple)):
+        for child in node:
+            walk(child, found)
+        return found
+    if isinstance(getattr(node, "id", None), str):
+        found[node.id] = node
+    if hasattr(node, "children"):
+        walk(node.children, found)
+    return found
+
+
+def test_the_page_opens_with_tab2_computed(table):
     page = optimizer()
-    graphs = {}
+    found = walk(page.layout())
+    kept = found[page.Ids.RESULT].data
+    # The optimiser's own Tab. 2, not the printed one: every J and c is ours, to the optimiser's tolerance.
+    assert [r["J2"] for r in kept["rows"]] == pytest.approx([r["J2"] for r in table["rows"]], rel=1e-9)
+    assert [r["c1"] for r in kept["rows"]] == pytest.approx([r["c1"] for r in table["rows"]], rel=1e-6)
+    cells = str(found[page.Ids.TABLE].children)
+    assert f"{kept['rows'][0]['J1']:.4f}" in cells and "paper 9 019" in cells and "%" in cells
+    assert f"{table['improvement_pct']['relative_to_J2']:.2f} %" in str(found[page.Ids.SUMMARY].children)
+    assert getattr(found[page.Ids.CSV], "disabled", False) is False
+    # The first callback draws Fig. 9 and Fig. 10 from the same result: never empty axes.
+    _, _, fig9, fig10, csv_disabled = page.show_table2(kept)
+    assert len(fig9.data) == 4 and len(fig10.data) == 12 and csv_disabled is False
+    assert list(fig9.data[1].y) == pytest.approx([r["J2"] for r in kept["rows"]])
 
-    def walk(node):
-        if isinstance(node, (list, tuple)):
-            for child in node:
-                walk(child)
-            return
-        if getattr(node, "id", None) in (page.Ids.FIG9, page.Ids.FIG10, page.Ids.SWEEP_GRAPH):
-            graphs[node.id] = node.figure
-        if hasattr(node, "children"):
-            walk(node.children)
 
-    walk(page.layout())
+def test_the_cached_tab2_is_a_fresh_copy_each_time():
+    first = model.paper_table2()
+    first["rows"].clear()
+    assert len(model.paper_table2()["rows"]) == len(PAPER_TABLE2)
+
+
+def test_figures_say_what_comes_until_drawn_and_the_sweep_what_to_do():
+    page = optimizer()
+    graphs = {key: node.figure for key, node in walk(page.layout()).items()
+              if key in (page.Ids.FIG9, page.Ids.FIG10, page.Ids.SWEEP_GRAPH)}
     assert set(graphs) == {page.Ids.FIG9, page.Ids.FIG10, page.Ids.SWEEP_GRAPH}
     texts = {key: fig.layout.annotations[0].text for key, fig in graphs.items()}
     assert "Fig. 9" in texts[page.Ids.FIG9] and "Fig. 10" in texts[page.Ids.FIG10]
