@@ -14,9 +14,10 @@ From road velocity v0 = s x0 (white under the road Psi(n) = kappa n^-2), the out
 acceleration s x2/x0 (J1), the dynamic tyre load k1 (x1 - x0) / (s x0) (J3) and the suspension
 travel (x2 - x1) / (s x0) (J5); an RMS response is 2 pi sqrt(V kappa) ||H||_2.
 
-The H2 norm is exact: Astrom's Routh-table algorithm on the polynomials (Introduction to Stochastic
-Control Theory, 1970, ch. 5), O(n^2) scalar operations, never a sampled sum. The engine's own
-measures are core.ride's on a Network; tests check that both agree.
+The H2 norm is core.ride's (exact: Astrom's Routh-table algorithm, never a sampled sum); what this
+module adds is the strut's polynomials straight from its tree, without assembling a Network and
+its determinants (about 20 times faster, for the optimiser's inner loop). Tests check that both
+give the same transfer functions and the same measures as core.ride on the Network.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ import math
 from collections.abc import Sequence
 
 from core.catalogue.structures import Strut, Tree
+from core.ride import h2_norm_squared, wk_polynomials
+from core.road import Road
 
 Poly = list  # ascending coefficients, plain floats: degree <= 12 here, so lists beat numpy
 
@@ -121,72 +124,19 @@ def quarter_car_polys(strut: Strut, values: Sequence[float], m1: float, m2: floa
     }
 
 
-def _trim(a: Poly) -> Poly:
-    end = len(a)
-    while end > 1 and a[end - 1] == 0.0:
-        end -= 1
-    return a[:end]
+#: The polynomial whose ratio to D is each ride measure's transfer function from road velocity.
+H2_OUTPUT = {"J1": "acc", "J1w": "acc", "J3": "tyre", "J5": "travel"}
+_WK_NUM, _WK_DEN = (list(p[::-1]) for p in wk_polynomials())  # ascending
 
 
-def h2_squared(num: Poly, den: Poly) -> float:
-    """||H||_2^2 = (1/2 pi) integral of |H(j omega)|^2 d omega of H = num/den (ascending) [unit^2 / s].
+def ride_value(polys: dict[str, Poly], measure: str, road: Road) -> float:
+    """J1 [m/s^2], J1w [m/s^2], J3 [N] or J5 [m] of the quarter car's polynomials on ``road``.
 
-    Astrom's algorithm: the Routh table of the denominator and the same reduction on the
-    numerator; ||H||^2 = sum of beta_k^2 / (2 alpha_k). ``inf`` when the denominator is not Hurwitz
-    (an alpha_k <= 0: a pole on or right of the imaginary axis) or H is not strictly proper.
-    Frequency is scaled by the geometric mean of the poles first, so that the coefficients are
-    of one size.
+    2 pi sqrt(V kappa) ||H||_2 with the exact norm of :func:`core.ride.h2_norm_squared` (Wk of
+    ISO 2631-1 multiplied in for J1w); ``inf`` when a mode is undamped.
     """
-    den = _trim(list(den))
-    num = _trim(list(num))
-    n = len(den) - 1
-    if not any(num):
-        return 0.0
-    if len(num) > n or n < 1 or den[0] == 0.0:
-        return math.inf
-    w = (abs(den[0]) / abs(den[n])) ** (1.0 / n)  # s = w sigma
-    a = [den[n - i] * w ** (n - i) for i in range(n + 1)]  # descending in sigma
-    lead = a[0]
-    if lead < 0:
-        lead = -lead
-        a = [-x for x in a]
-        num = [-x for x in num]
-    a = [x / lead for x in a]
-    b = [0.0] * (n + 1)  # b[1..n]: descending coefficients of s^(n-1) ... s^0
-    for power, coef in enumerate(num):
-        b[n - power] = coef * w**power / lead
-    total = 0.0
-    for k in range(n, 0, -1):
-        if a[1] <= 0.0:
-            return math.inf
-        alpha = a[0] / a[1]
-        beta = b[1] / a[1]
-        total += beta * beta / (2.0 * alpha)
-        new_a = [a[i + 1] if i % 2 == 0 else a[i + 1] - alpha * (a[i + 2] if i + 2 <= k else 0.0)
-                 for i in range(k)]
-        new_b = [0.0] + [b[i + 1] - beta * a[i + 1] if i % 2 == 0 else b[i + 1] for i in range(1, k)]
-        a, b = new_a, new_b
-    return total * w
-
-
-#: The ride measures the catalogue optimises and the polynomial each one's numerator is.
-H2_OUTPUT = {"J1": "acc", "J3": "tyre", "J5": "travel"}
-
-
-def road_gain(kappa: float, speed: float) -> float:
-    """2 pi sqrt(V kappa): the RMS of a unit-H2-norm output under the road kappa n^-2 [m/s^(1/2)].
-
-    Parameters
-    ----------
-    kappa : float
-        Road roughness of Psi(n) = kappa n^-2, two-sided [m^3/cycle].
-    speed : float
-        Vehicle speed [m/s].
-    """
-    return 2.0 * math.pi * math.sqrt(speed * kappa)
-
-
-def rms(polys: dict[str, Poly], measure: str, kappa: float, speed: float) -> float:
-    """J1 [m/s^2], J3 [N] or J5 [m] of the quarter car's polynomials; ``inf`` if undamped."""
-    sq = h2_squared(polys[H2_OUTPUT[measure]], polys["den"])
-    return road_gain(kappa, speed) * math.sqrt(sq) if math.isfinite(sq) else math.inf
+    num, den = polys[H2_OUTPUT[measure]], polys["den"]
+    if measure == "J1w":
+        num, den = _mul(num, _WK_NUM), _mul(den, _WK_DEN)
+    sq = h2_norm_squared(num[::-1], den[::-1])
+    return road.rms_factor * math.sqrt(sq) if math.isfinite(sq) else math.inf

@@ -5,7 +5,7 @@ v = low (high / low)^u with u in [0, 1], so that one tolerance fits a 10 N*s/m d
 10 MN/m spring alike. The measure's landscape can have several basins, so the search starts from
 several Sobol points of the unit box (seeded: deterministic) and keeps the best local optimum:
 
-- the H2 measures J1, J3, J5 are smooth in the values: bounded SLSQP (it needs about a third of
+- the H2 measures J1, J1w, J3, J5 are smooth in the values: bounded SLSQP (it needs about a third of
   the evaluations of Nelder-Mead, and unlike scipy's L-BFGS-B no BLAS calls per iteration, which
   cost milliseconds each on a loaded machine);
 - the paper's band peak J (Eq. 21) is a min-max, not smooth where two peaks are equal (where its
@@ -29,21 +29,21 @@ import numpy as np
 from scipy import optimize
 from scipy.stats import qmc
 
-from core.catalogue.measures import H2_OUTPUT, quarter_car_polys, rms
+from core.catalogue.build import CAR_KEYS
+from core.catalogue.measures import quarter_car_polys, ride_value
 from core.catalogue.structures import ELEMENT_OF, Strut
+from core.defaults import DEFAULTS
 from core.errors import InerterLabError
-from core.response import band_peak
+from core.quarter_car import VEHICLE_PARAMS
+from core.response import band_peak, check_band
+from core.ride import MEASURE_LABELS, MEASURE_UNITS, MEASURES as RIDE_MEASURES
+from core.road import Road
 
-#: Measures a catalogue can rank by; all are minimised.
-MEASURES = ("J", "J1", "J3", "J5")
+#: Measures a catalogue can rank by (all minimised): the paper's band peak and core.ride's four.
+MEASURES = ("J", *RIDE_MEASURES)
 #: What each measure is, with its unit.
-MEASURE_TEXT = {
-    "J": ("band peak of the DMF over the band (Eq. 21)", "-"),
-    "J1": ("RMS body acceleration", "m/s²"),
-    "J1w": ("RMS body acceleration, ISO 2631-1 Wk weighted", "m/s²"),
-    "J3": ("RMS dynamic tyre load", "N"),
-    "J5": ("RMS suspension travel", "m"),
-}
+MEASURE_TEXT = {"J": ("band peak of the DMF (Eq. 21)", "-"),
+                **{m: (MEASURE_LABELS[m], MEASURE_UNITS[m]) for m in RIDE_MEASURES}}
 #: Default search bounds of a strut's values by element, (low, high) in [N/m], [N*s/m], [kg]: wide
 #: enough that a value on a bound means the element wants to vanish or to become rigid.
 DEFAULT_BOUNDS = {"spring": (1e2, 1e7), "damper": (1e1, 1e6), "inerter": (1e-1, 1e4)}
@@ -60,6 +60,10 @@ def default_starts(free: int) -> int:
     return 4 + 2 * free
 
 
+def _default_car() -> dict:
+    return {name: float(VEHICLE_PARAMS[name].default) for name in CAR_KEYS}
+
+
 @dataclass(frozen=True)
 class Question:
     """What is asked of every strut of a catalogue.
@@ -67,40 +71,41 @@ class Question:
     Attributes
     ----------
     measure : str
-        ``J``, ``J1``, ``J3`` or ``J5`` (see :data:`MEASURE_TEXT`).
+        ``J``, ``J1``, ``J1w``, ``J3`` or ``J5`` (see :data:`MEASURE_TEXT`).
     car : dict
-        ``m1``, ``m2`` [kg], ``k1``, ``k2`` [N/m].
-    kappa : float
-        Road roughness of Psi(n) = kappa n^-2, two-sided [m^3/cycle] (unused by J).
-    speed : float
-        Vehicle speed [m/s] (unused by J).
+        ``m1``, ``m2`` [kg], ``k1``, ``k2`` [N/m]; default the paper's vehicle.
+    road : Road
+        The random road of the ride measures (unused by J); default Smith & Wang's.
     fmin, fmax : float
         The band of J [Hz] (unused by the ride measures).
     bounds : dict
         ``{element: (low, high)}`` for ``spring``, ``damper``, ``inerter``; 0 < low <= high.
+        Elements not given keep :data:`DEFAULT_BOUNDS`.
     starts : int or None
         Local searches per strut; None: :func:`default_starts`.
     seed : int
         Seed of the Sobol starting points.
-    road : str or None
-        The ISO 8608 class kappa came from, for display only (not part of the key).
     """
 
     measure: str = "J1"
-    car: dict = field(default_factory=lambda: {"m1": 30.0, "m2": 350.0, "k1": 230e3, "k2": 50e3})
-    kappa: float = 5e-7
-    speed: float = 25.0
-    fmin: float = 0.0
-    fmax: float = 50.0
+    car: dict = field(default_factory=_default_car)
+    road: Road = field(default_factory=Road)
+    fmin: float = DEFAULTS["band.fmin"]
+    fmax: float = DEFAULTS["band.fmax"]
     bounds: dict = field(default_factory=lambda: dict(DEFAULT_BOUNDS))
     starts: int | None = None
     seed: int = 0
-    road: str | None = None
 
     def __post_init__(self) -> None:
         if self.measure not in MEASURES:
             raise InerterLabError(f"unknown measure {self.measure!r}; use one of {', '.join(MEASURES)}",
                                   field="objective")
+        car = {**_default_car(), **dict(self.car)}
+        unknown = sorted(set(car) - set(CAR_KEYS))
+        if unknown:
+            raise InerterLabError(f"unknown car parameter(s) {unknown}; a catalogue's car is {', '.join(CAR_KEYS)}",
+                                  field=unknown[0])
+        object.__setattr__(self, "car", {name: VEHICLE_PARAMS[name].check(car[name]) for name in CAR_KEYS})
         bounds = {**DEFAULT_BOUNDS, **{k: tuple(map(float, v)) for k, v in self.bounds.items()}}
         for element, (low, high) in bounds.items():
             if element not in DEFAULT_BOUNDS:
@@ -110,21 +115,23 @@ class Question:
                 raise InerterLabError(f"bounds of the {element} must satisfy 0 < low <= high, finite (the "
                                       f"search is on a log scale); got [{low:g}, {high:g}]", field="bounds")
         object.__setattr__(self, "bounds", bounds)
-        object.__setattr__(self, "car", {k: float(self.car[k]) for k in ("m1", "m2", "k1", "k2")})
+        if self.measure == "J":
+            check_band(self.fmin, self.fmax)
         if self.starts is not None and (isinstance(self.starts, bool) or not isinstance(self.starts, int)
                                         or self.starts < 1):
             raise InerterLabError(f"starts must be a positive integer, got {self.starts!r}", field="starts")
 
     def to_dict(self) -> dict:
         """JSON-ready and lossless (:meth:`from_dict` inverts it)."""
-        return {"measure": self.measure, "car": dict(self.car), "kappa": self.kappa, "speed": self.speed,
+        return {"measure": self.measure, "car": dict(self.car), "road": self.road.to_dict(),
                 "fmin": self.fmin, "fmax": self.fmax, "bounds": {k: list(v) for k, v in self.bounds.items()},
-                "starts": self.starts, "seed": self.seed, "road": self.road}
+                "starts": self.starts, "seed": self.seed}
 
     @classmethod
     def from_dict(cls, data: Mapping) -> Question:
         """The question of :meth:`to_dict`."""
-        return cls(**{**data, "bounds": {k: tuple(v) for k, v in data["bounds"].items()}})
+        return cls(**{**data, "road": Road.from_dict(data["road"]),
+                      "bounds": {k: tuple(v) for k, v in data["bounds"].items()}})
 
     def relevant(self) -> dict:
         """What the answer depends on: the ride measures ignore the band, J the road."""
@@ -133,7 +140,7 @@ class Question:
         if self.measure == "J":
             out.update(fmin=self.fmin, fmax=self.fmax)
         else:
-            out.update(kappa=self.kappa, speed=self.speed)
+            out.update(kappa=self.road.kappa, speed=self.road.speed)
         return out
 
     def key(self, strut: Strut) -> str:
@@ -210,14 +217,14 @@ def measure_value(strut: Strut, values, question: Question) -> float:
     Returns
     -------
     float
-        J [-] (exact band peak, :func:`core.response.band_peak`), J1 [m/s^2], J3 [N] or J5 [m];
+        J [-] (exact band peak, :func:`core.response.band_peak`), J1 or J1w [m/s^2], J3 [N] or J5 [m];
         ``inf`` when an undamped mode makes it unbounded.
     """
     polys = quarter_car_polys(strut, values, **question.car)
     if question.measure == "J":
         return band_peak(np.array(polys["x2"][::-1]), np.array(polys["den"][::-1]),
                          question.fmin, question.fmax).J
-    return rms(polys, question.measure, question.kappa, question.speed)
+    return ride_value(polys, question.measure, question.road)
 
 
 def optimise_strut(strut: Strut, question: Question, worker: str | None = None) -> StrutOptimum:

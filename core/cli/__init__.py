@@ -29,6 +29,7 @@ COMMANDS = {
     "optimize-network": "core.cli.network",
     "presets": "core.cli.network",
     "simulate": "core.cli.simulate",
+    "catalogue": "core.cli.catalogue",
 }
 COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 

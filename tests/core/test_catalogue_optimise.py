@@ -10,24 +10,30 @@ import pytest
 from scipy.integrate import quad
 
 from core.catalogue.build import strut_network
-from core.catalogue.measures import h2_squared, quarter_car_polys
+from core.catalogue.measures import quarter_car_polys
 from core.catalogue.optimise import Question, StrutOptimum, measure_value, optimise_strut
 from core.catalogue.structures import Strut, struts
 from core.network import Network
 from core.response import band_peak
+from core.ride import ride_measures
+from core.road import Road
 from tests.core.conftest import brute_force_peak
 
 #: Smith & Wang (2004): m2 250 kg, m1 35 kg, k1 150 kN/m; road kappa 5e-7 m^3/cycle at V 25 m/s.
 SW_CAR = {"m1": 35.0, "m2": 250.0, "k1": 150e3}
-SW_ROAD = {"kappa": 5e-7, "speed": 25.0}
+SW_ROAD = Road(kappa=5e-7, speed=25.0)
 
 
 def sw_question(k2: float, measure: str = "J1", **kw) -> Question:
-    return Question(measure=measure, car={**SW_CAR, "k2": k2}, **SW_ROAD, **kw)
+    return Question(measure=measure, car={**SW_CAR, "k2": k2}, road=SW_ROAD, **kw)
 
 
-def road_factor(kappa=SW_ROAD["kappa"], speed=SW_ROAD["speed"]) -> float:
-    return (2 * math.pi) ** 2 * speed * kappa
+#: Values of the size a suspension has: an inerter [kg], a damper [N*s/m], a spring [N/m].
+TYPICAL = {"b": 300.0, "c": 5e3, "k": 8e4}
+
+
+def road_factor() -> float:
+    return (2 * math.pi) ** 2 * SW_ROAD.speed * SW_ROAD.kappa
 
 
 @pytest.mark.parametrize("c", [800.0, 5231.0, 20e3])
@@ -63,24 +69,27 @@ def quadrature_rms(network_body: Network, network_wheel: Network, measure: str, 
 def test_ride_measures_match_quadrature_of_the_networks_own_solve(strut_id, measure):
     strut = Strut.parse(strut_id)
     rng = np.random.default_rng(len(strut_id))
-    scale = {"b": 300.0, "c": 5e3, "k": 8e4}
-    values = [scale[leaf.letter] * rng.uniform(0.3, 3.0) for leaf in strut.leaves]
+    values = [TYPICAL[leaf.letter] * rng.uniform(0.3, 3.0) for leaf in strut.leaves]
     car = {**SW_CAR, "k2": 60e3}
     body = strut_network(strut, dict(zip(strut.symbols, values)), car)
     wheel = Network(body.branches, output=2)
     expected = quadrature_rms(body, wheel, measure, car["k1"])
-    got = measure_value(strut, values, Question(measure=measure, car=car, **SW_ROAD))
+    got = measure_value(strut, values, Question(measure=measure, car=car, road=SW_ROAD))
     assert got == pytest.approx(expected, rel=1e-7)
 
 
-def test_h2_of_first_and_second_order_systems():
-    # 1/(s + a): ||H||^2 = 1/(2a); w0^2/(s^2 + 2 z w0 s + w0^2): w0/(4 z).
-    assert h2_squared([1.0], [3.0, 1.0]) == pytest.approx(1 / 6, rel=1e-14)
-    w0, z = 7.0, 0.05
-    assert h2_squared([w0**2], [w0**2, 2 * z * w0, 1.0]) == pytest.approx(w0 / (4 * z), rel=1e-12)
-    assert h2_squared([1.0], [1.0, 0.0, 1.0]) == math.inf  # undamped
-    assert h2_squared([1.0], [-1.0, 1.0]) == math.inf  # unstable
-    assert h2_squared([0.0, 1.0], [1.0, 1.0]) == math.inf  # not strictly proper
+@pytest.mark.parametrize("measure", ["J1", "J1w", "J3", "J5"])
+def test_ride_measures_are_core_rides_on_the_network(measure):
+    car = {"m1": 30.0, "m2": 350.0, "k1": 230e3, "k2": 50e3}
+    road = Road.from_class("C", 20.0)
+    rng = np.random.default_rng(11)
+    for strut in struts(4):
+        if not strut.damped:
+            continue
+        values = [TYPICAL[leaf.letter] * rng.uniform(0.3, 3.0) for leaf in strut.leaves]
+        network = strut_network(strut, dict(zip(strut.symbols, values)), car)
+        got = measure_value(strut, values, Question(measure=measure, car=car, road=road))
+        assert got == pytest.approx(ride_measures(network, road).value(measure), rel=1e-9), strut.id
 
 
 def test_band_peak_is_the_networks_own():
@@ -163,7 +172,7 @@ def test_store_keys_depend_on_what_the_answer_depends_on():
     assert base.key(strut) != sw_question(120e3, "J3").key(strut)
     assert base.key(strut) != sw_question(120e3, bounds={"damper": (5.0, 5e4)}).key(strut)
     assert base.key(strut) == sw_question(120e3, bounds={"spring": (5.0, 5e4)}).key(strut)  # no spring in it
-    assert base.key(strut) == Question(**{**base.to_dict(), "fmax": 20.0, "bounds": base.bounds}).key(strut)
+    assert base.key(strut) == Question.from_dict({**base.to_dict(), "fmax": 20.0}).key(strut)
     assert base.key(strut) != base.key(Strut.parse("p(b,c)"))
 
 

@@ -1,0 +1,309 @@
+"""A whole catalogue: every strut optimised for one question, ranked, from the store where it can be.
+
+:func:`run_catalogue` looks every strut's key up in the store, computes the missing ones -- in this
+process, in a local process pool on the machine's cores, or as Celery tasks
+(:mod:`core.catalogue.distributed`) -- stores them, and ranks all against the optimised
+conventional strut S1 (the damper alone, ``c``) with :func:`core.improvement.improvement_pct`.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+
+from core.catalogue.build import strut_network
+from core.catalogue.measures import strut_stiffness
+from core.catalogue.optimise import MEASURE_TEXT, Question, StrutOptimum, optimise_strut
+from core.catalogue.store import MemoryStore, default_store
+from core.catalogue.structures import Strut, struts
+from core.errors import InerterLabError
+from core.improvement import improvement_pct
+from core.network import Network
+
+Progress = Callable[[int, int], None]
+Cancelled = Callable[[], bool]
+#: The conventional strut S1 (Fig. 2): the damper alone. Every improvement is over its optimum.
+S1_ID = "c"
+#: Optima within this relative distance, whose struts' dynamic stiffnesses Z(j omega) also agree
+#: within ``SAME_Z_RTOL`` at ``SAME_Z_OMEGA``, are reported as the same admittance.
+SAME_VALUE_RTOL = 1e-6
+SAME_Z_RTOL = 1e-3
+SAME_Z_OMEGA = (3.0, 30.0, 300.0)  # [rad/s]
+WORKER_KINDS = ("local", "celery")
+
+
+@dataclass(frozen=True)
+class CatalogueEntry:
+    """One ranked strut.
+
+    Attributes
+    ----------
+    strut : Strut
+    optimum : StrutOptimum
+    improvement_pct : float or None
+        100 (S1 - this) / S1 [%] of the measure; None when unbounded.
+    from_store : bool
+        Whether the answer came from the store rather than this run.
+    same_as : tuple of str
+        Ids of other entries that reach the same optimum with the same dynamic stiffness
+        (networks whose admittance families meet there; not merged, see docs/catalogue.md).
+    """
+
+    strut: Strut
+    optimum: StrutOptimum
+    improvement_pct: float | None
+    from_store: bool = False
+    same_as: tuple = ()
+
+    def network(self, car: dict) -> Network | None:
+        """The quarter-car network at the optimum (None when unbounded: it has no optimum)."""
+        if self.optimum.unbounded:
+            return None
+        return strut_network(self.strut, self.optimum.params, car)
+
+    def to_dict(self, car: dict) -> dict:
+        """The CLI's entry: ``id, expression, elements, network, params, value, improvement_pct,
+        on_bound, worker`` and ``unbounded, from_store, same_as, bounds``."""
+        network = self.network(car)
+        return {
+            "id": self.strut.id,
+            "expression": self.strut.expression,
+            "elements": self.strut.elements,
+            "network": None if network is None else network.to_dict(),
+            "params": dict(self.optimum.params),
+            "value": None if self.optimum.unbounded else self.optimum.value,
+            "improvement_pct": self.improvement_pct,
+            "on_bound": list(self.optimum.on_bound),
+            "worker": self.optimum.worker,
+            "unbounded": self.optimum.unbounded,
+            "from_store": self.from_store,
+            "same_as": list(self.same_as),
+            "bounds": {k: list(v) for k, v in self.optimum.bounds.items()},
+        }
+
+
+@dataclass(frozen=True)
+class Catalogue:
+    """A ranked catalogue: best first, unbounded struts last.
+
+    Attributes
+    ----------
+    question : Question
+    max_elements : int
+    entries : tuple of CatalogueEntry
+        Best first (a cancelled run has only the finished ones).
+    reference : StrutOptimum
+        The optimised S1 every improvement is measured against.
+    elapsed_s : float
+        Wall time [s].
+    computed, stored : int
+        Struts optimised by this run, and answered from the store.
+    workers : str
+        ``local`` or ``celery``, with the number of processes where known.
+    cancelled : bool
+        True when the run was stopped before every strut was done.
+    """
+
+    question: Question
+    max_elements: int
+    entries: tuple
+    reference: StrutOptimum
+    elapsed_s: float
+    computed: int
+    stored: int
+    workers: str
+    cancelled: bool = False
+
+    @property
+    def best(self) -> CatalogueEntry:
+        """The best entry."""
+        return self.entries[0]
+
+    def entry(self, strut_id: str) -> CatalogueEntry:
+        """The entry of a strut (its id need not be canonical)."""
+        wanted = Strut.parse(strut_id).id
+        for entry in self.entries:
+            if entry.strut.id == wanted:
+                return entry
+        raise InerterLabError(f"strut {strut_id!r} is not in this catalogue", field="network")
+
+    def to_dict(self) -> dict:
+        """The CLI document: ``{"count", "networks", "best"}`` plus what the answer is to."""
+        car = self.question.car
+        text, unit = MEASURE_TEXT[self.question.measure]
+        return {
+            "count": len(self.entries),
+            "networks": [e.to_dict(car) for e in self.entries],
+            "best": self.best.strut.id if self.entries else None,
+            "objective": self.question.measure,
+            "objective_text": text,
+            "unit": unit,
+            "s1": {"id": S1_ID, "params": dict(self.reference.params), "value": self.reference.value},
+            "max_elements": self.max_elements,
+            "question": self.question.to_dict(),
+            "elapsed_s": self.elapsed_s,
+            "computed": self.computed,
+            "stored": self.stored,
+            "workers": self.workers,
+            "cancelled": self.cancelled,
+        }
+
+
+def solve(strut_id: str, question: dict, worker: str | None = None) -> dict:
+    """One strut's optimum as a JSON-ready dict: the unit of work of the pool and the Celery tasks.
+
+    Parameters
+    ----------
+    strut_id : str
+        The strut's id.
+    question : dict
+        :meth:`Question.to_dict`.
+    worker : str, optional
+        The worker's name, recorded in the result.
+    """
+    return optimise_strut(Strut.parse(strut_id), Question.from_dict(question), worker=worker).to_dict()
+
+
+def local_jobs() -> int:
+    """Cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _run_local(ids: Sequence[str], question: Question, jobs: int, on_done: Callable[[dict], None],
+               cancelled: Cancelled | None) -> bool:
+    """Solve ``ids`` here (jobs = 1) or in a pool of ``jobs`` processes; False when cancelled."""
+    doc = question.to_dict()
+    if jobs <= 1 or len(ids) <= 1:
+        for strut_id in ids:
+            if cancelled is not None and cancelled():
+                return False
+            on_done(solve(strut_id, doc))
+        return True
+    with ProcessPoolExecutor(max_workers=min(jobs, len(ids))) as pool:
+        pending = {pool.submit(solve, strut_id, doc) for strut_id in ids}
+        while pending:
+            done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
+            for future in done:
+                on_done(future.result())
+            if pending and cancelled is not None and cancelled():
+                for future in pending:
+                    future.cancel()
+                pool.shutdown(wait=False, cancel_futures=True)
+                return False
+    return True
+
+
+def _same_admittance(entries: list[CatalogueEntry]) -> list[CatalogueEntry]:
+    """``entries`` (ranked) with ``same_as`` filled in: equal optima with equal Z(j omega)."""
+    def z_of(entry: CatalogueEntry) -> list[complex]:
+        n, d = strut_stiffness(entry.strut.tree, [entry.optimum.params[s] for s in entry.strut.symbols])
+        return [sum(c * (1j * w) ** k for k, c in enumerate(n)) / sum(c * (1j * w) ** k for k, c in enumerate(d))
+                for w in SAME_Z_OMEGA]
+
+    finite = [e for e in entries if not e.optimum.unbounded]
+    zs = {e.strut.id: z_of(e) for e in finite}
+    same: dict[str, list[str]] = {e.strut.id: [] for e in entries}
+    for i, a in enumerate(finite):
+        for b in finite[i + 1:]:
+            if b.optimum.value > a.optimum.value * (1 + SAME_VALUE_RTOL):
+                break
+            if all(abs(za - zb) <= SAME_Z_RTOL * abs(za) for za, zb in zip(zs[a.strut.id], zs[b.strut.id])):
+                same[a.strut.id].append(b.strut.id)
+                same[b.strut.id].append(a.strut.id)
+    return [CatalogueEntry(e.strut, e.optimum, e.improvement_pct, e.from_store, tuple(same[e.strut.id]))
+            for e in entries]
+
+
+def rank(found: dict[str, StrutOptimum], reference: StrutOptimum, from_store: set[str]) -> list[CatalogueEntry]:
+    """Entries best first: by value, unbounded last, ties by fewer elements then id."""
+    entries = []
+    for strut_id, optimum in found.items():
+        pct = None if optimum.unbounded else improvement_pct(reference.value, optimum.value)
+        entries.append(CatalogueEntry(Strut.parse(strut_id), optimum, pct, strut_id in from_store))
+    entries.sort(key=lambda e: (e.optimum.unbounded, e.optimum.value, e.strut.elements, e.strut.id))
+    return _same_admittance(entries)
+
+
+def run_catalogue(
+    max_elements: int,
+    question: Question,
+    workers: str = "local",
+    jobs: int | None = None,
+    store=None,
+    progress: Progress | None = None,
+    cancelled: Cancelled | None = None,
+    redis_url: str | None = None,
+) -> Catalogue:
+    """Optimise every strut of up to ``max_elements`` elements for ``question`` and rank them.
+
+    Parameters
+    ----------
+    max_elements : int
+        1 to 5 (2, 6, 20, 83, 388 struts).
+    question : Question
+        Measure, car, road, bounds, starts, seed.
+    workers : {"local", "celery"}
+        ``local``: this process (``jobs = 1``) or a process pool of ``jobs`` (default: the cores);
+        ``celery``: one task per strut on the Celery workers of ``redis_url`` (default ``$REDIS_URL``).
+    jobs : int, optional
+        Processes of the local pool.
+    store : store, False or None
+        Where answers are looked up and kept (:mod:`core.catalogue.store`); None: the default
+        store; False: none (everything is computed, nothing kept).
+    progress : callable, optional
+        ``progress(done, total)`` after each strut (stored ones count as done at once).
+    cancelled : callable, optional
+        Polled between struts; when it returns True the run stops and returns what is done.
+
+    Returns
+    -------
+    Catalogue
+    """
+    start = time.perf_counter()
+    every = struts(max_elements)
+    if workers not in WORKER_KINDS:
+        raise InerterLabError(f"workers must be one of {', '.join(WORKER_KINDS)}, got {workers!r}", field="workers")
+    store = MemoryStore() if store is False else (default_store() if store is None else store)
+    keys = {s.id: question.key(s) for s in every}
+    kept = store.get_many(keys.values())
+    found = {sid: StrutOptimum.from_dict(kept[key]) for sid, key in keys.items() if key in kept}
+    from_store = set(found)
+    total = len(every)
+
+    def on_done(doc: dict, keep: bool = True) -> None:
+        optimum = StrutOptimum.from_dict(doc)
+        found[optimum.strut_id] = optimum
+        if keep:
+            store.put(keys[optimum.strut_id], doc)
+        if progress is not None:
+            progress(len(found), total)
+
+    if progress is not None:
+        progress(len(found), total)
+    # S1 first, here: every improvement needs it, even a cancelled run's.
+    if S1_ID not in found:
+        on_done(solve(S1_ID, question.to_dict()))
+    missing = [s.id for s in every if s.id not in found]
+    if workers == "celery":
+        from core.catalogue.distributed import run_on_celery
+
+        finished = run_on_celery(missing, question, lambda doc: on_done(doc, keep=False), cancelled, redis_url)
+        label = "celery"
+    else:
+        jobs = local_jobs() if jobs is None else int(jobs)
+        if jobs < 1:
+            raise InerterLabError(f"jobs must be at least 1, got {jobs}", field="jobs")
+        finished = _run_local(missing, question, jobs, on_done, cancelled)
+        label = f"local ({jobs} job{'s' if jobs > 1 else ''})"
+    reference = found[S1_ID]
+    entries = rank(found, reference, from_store)
+    return Catalogue(question, max_elements, tuple(entries), reference, time.perf_counter() - start,
+                     computed=len(found) - len(from_store), stored=len(from_store), workers=label,
+                     cancelled=not finished)
+
