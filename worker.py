@@ -22,3 +22,8 @@ import app as shell  # noqa: E402
 manager = shell.app._background_manager  # Dash keeps no public handle on it
 assert isinstance(manager, CeleryManager)
 celery_app = manager.handle
+
+# The catalogue's tasks (one strut each) run on the same workers (core/catalogue/distributed.py).
+from core.catalogue.distributed import register_tasks  # noqa: E402
+
+register_tasks(celery_app)

@@ -1,0 +1,58 @@
+"""The catalogue on Celery: a real redis-server and two real Celery workers (worker.py, one process
+each); a catalogue of 20 networks is split into one task per network, both workers take tasks, the
+answers equal a local run's, and the second time the Redis store answers without any task."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+from core.catalogue.optimise import Question
+from core.catalogue.run import run_catalogue
+from core.catalogue.store import RedisStore
+from tests.production.conftest import app_env, start, wait_until
+
+pytestmark = [pytest.mark.slow]
+
+SECRET = "test-secret-shared-by-every-host"
+ARGS = ("catalogue", "--max-elements", "3", "--objective", "J1", "--starts", "3", "--workers", "celery", "--json")
+
+
+@pytest.fixture(scope="module")
+def two_workers(redis_url, tmp_path_factory):
+    """Two Celery workers, ``w1@host`` and ``w2@host``, one process each, sharing ``redis_url``."""
+    tmp = tmp_path_factory.mktemp("catalogue-celery")
+    env = app_env(tmp, REDIS_URL=redis_url, DASH_SECRET_KEY=SECRET)
+    workers = []
+    try:
+        for name in ("w1", "w2"):
+            workers.append(start([sys.executable, "-m", "celery", "-A", "worker", "worker", "-n", f"{name}@%h",
+                                  "--loglevel", "info", "--concurrency", "1", "--pool", "prefork",
+                                  "--without-mingle", "--without-gossip"], tmp / f"{name}.log", env))
+        for worker in workers:
+            wait_until(lambda w=worker: " ready." in w.log_text(), worker, "celery worker", timeout=120)
+        yield workers
+    finally:
+        for worker in workers:
+            worker.stop(timeout=20)
+
+
+def test_both_workers_take_tasks_and_the_store_answers_the_second_time(cli, monkeypatch, redis_url, two_workers):
+    monkeypatch.setenv("REDIS_URL", redis_url)
+    RedisStore(redis_url).clear()
+    doc = cli(*ARGS).json()
+    assert doc["count"] == 20 and doc["workers"] == "celery"
+    hosts = {entry["worker"] for entry in doc["networks"] if entry["id"] != "c"}  # S1 is solved by the caller
+    assert None not in hosts
+    assert {h.split("@")[0] for h in hosts} == {"w1", "w2"}, hosts
+    for worker in two_workers:
+        assert "inerterlab.catalogue.solve" in worker.log_text()
+
+    # The same answers as a local run of the same question.
+    local = run_catalogue(3, Question(measure="J1", starts=3), jobs=1, store=False).to_dict()
+    assert [(e["id"], e["value"]) for e in doc["networks"]] == [(e["id"], e["value"]) for e in local["networks"]]
+
+    again = cli(*ARGS).json()
+    assert (again["computed"], again["stored"]) == (0, 20)
+    assert [e["value"] for e in again["networks"]] == [e["value"] for e in doc["networks"]]
