@@ -27,7 +27,7 @@ Three modules, one way each:
   -> ``Network.from_dict(data)``; writing is ``Network.to_dict()``.
 """
 
-from core.network.io import decode_json, load_network, network_from_dict, network_from_json, read_document
+from core.network.io import build_from, decode_json, load_network, network_from_dict, network_from_json, read_document
 from core.network.model import ELEMENT_UNITS, ELEMENTS, Branch, Network, branch_field, check_branch
 from core.network.polynomials import ELEMENT_STIFFNESS, NodeTransfers, node_transfers, transfer_polynomials
 
@@ -39,6 +39,7 @@ __all__ = [
     "Network",
     "NodeTransfers",
     "branch_field",
+    "build_from",
     "check_branch",
     "decode_json",
     "load_network",

@@ -1,20 +1,24 @@
 """Reading and writing networks: the JSON description (docs/networks.md) to a Network and back.
 
-One path reads a network: a file (:func:`load_network`) or text (:func:`network_from_json`) is
-decoded by :func:`decode_json`, and every decoded description goes through
-:func:`network_from_dict` (``Network.from_dict``), which checks its shape and builds the Network
-(the Network checks its physics). Writing is ``Network.to_dict()``.
+One path reads a network: a file (:func:`read_document`) or text (:func:`decode_json`) is decoded,
+and the document goes through :func:`network_from_dict` (``Network.from_dict``), which checks its
+shape and builds the Network (the Network checks its physics); :func:`build_from` names the source
+in any error. :func:`load_network` and :func:`network_from_json` are those steps in one call; a
+preset file takes the same path with its own builder. Writing is ``Network.to_dict()``.
 """
 
 from __future__ import annotations
 
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import TypeVar
 
 from core.errors import InerterLabError
 from core.network.model import ELEMENT_UNITS, ELEMENTS, Branch, Network, branch_field
+
+T = TypeVar("T")
 
 
 def _branch(index: int, item: object) -> Branch:
@@ -143,9 +147,22 @@ def read_document(path: str | os.PathLike) -> object:
     return decode_json(text, source=str(path))
 
 
-def _named(source: str, exc: InerterLabError) -> InerterLabError:
-    """``exc`` with its message prefixed by where the description came from, field kept."""
-    return InerterLabError(f"{source}: {exc}", field=exc.field)
+def build_from(data: object, source: str, build: Callable[[object], T]) -> T:
+    """``build(data)``, an error's message prefixed by where the document came from (its field kept).
+
+    Parameters
+    ----------
+    data : object
+        A decoded document (:func:`decode_json`, :func:`read_document`).
+    source : str
+        Its file name or what it is, for messages.
+    build : callable
+        :func:`network_from_dict`, or a reader of a richer document (a preset).
+    """
+    try:
+        return build(data)
+    except InerterLabError as exc:
+        raise InerterLabError(f"{source}: {exc}", field=exc.field) from None
 
 
 def network_from_json(text: str | bytes, source: str = "the network JSON") -> Network:
@@ -163,11 +180,7 @@ def network_from_json(text: str | bytes, source: str = "the network JSON") -> Ne
     InerterLabError
         When the text is not JSON (with line and column) or not a valid network.
     """
-    data = decode_json(text, source)
-    try:
-        return network_from_dict(data)
-    except InerterLabError as exc:
-        raise _named(source, exc) from None
+    return build_from(decode_json(text, source), source, network_from_dict)
 
 
 def load_network(path: str | os.PathLike) -> Network:
@@ -178,8 +191,4 @@ def load_network(path: str | os.PathLike) -> Network:
     path : str or path-like
         The file.
     """
-    data = read_document(path)
-    try:
-        return network_from_dict(data)
-    except InerterLabError as exc:
-        raise _named(str(path), exc) from None
+    return build_from(read_document(path), str(path), network_from_dict)

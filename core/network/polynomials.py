@@ -112,7 +112,8 @@ def check_node(network: Network, node: int | None) -> int:
     return int(node)
 
 
-def transfer_polynomials(network: Network, node: int | None = None, cancel: bool = True) -> tuple[np.ndarray, np.ndarray]:
+def transfer_polynomials(network: Network, node: int | None = None,
+                         cancel: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Numerator and denominator of x_node / x_in(s), coefficients in descending powers of s.
 
     Parameters

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from core.errors import InerterLabError
-from core.network import Network, read_document
+from core.network import Network, build_from, read_document
 
 PRESET_DIR = Path(__file__).resolve().parent
 
@@ -98,18 +98,22 @@ def parse_free(free: object, network: Network) -> dict[str, tuple[float, float]]
     out = {}
     for name, bounds in free.items():
         if name not in names:
-            raise InerterLabError(f"'free' names branch {name!r}, which the network lacks; use one of {sorted(names)}", field=f"free.{name}")
+            raise InerterLabError(f"'free' names branch {name!r}, which the network lacks; use one of "
+                                  f"{sorted(names)}", field=f"free.{name}")
         if names[name].element == "source":
-            raise InerterLabError(f"'free' names the source {name!r}; a source has no value to optimise", field=f"free.{name}")
+            raise InerterLabError(f"'free' names the source {name!r}; a source has no value to optimise",
+                                  field=f"free.{name}")
         if (
             not isinstance(bounds, (list, tuple))
             or len(bounds) != 2
             or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in bounds)
         ):
-            raise InerterLabError(f"'free' bounds of {name!r} must be two finite numbers [low, high], got {bounds!r}", field=f"free.{name}")
+            raise InerterLabError(f"'free' bounds of {name!r} must be two finite numbers [low, high], got {bounds!r}",
+                                  field=f"free.{name}")
         low, high = float(bounds[0]), float(bounds[1])
         if not 0 <= low <= high:
-            raise InerterLabError(f"'free' bounds of {name!r} must satisfy 0 <= low <= high, got [{low}, {high}]", field=f"free.{name}")
+            raise InerterLabError(f"'free' bounds of {name!r} must satisfy 0 <= low <= high, got [{low}, {high}]",
+                                  field=f"free.{name}")
         out[name] = (low, high)
     return out
 
@@ -141,10 +145,8 @@ def load_preset(preset_id: str) -> Preset:
     Preset
     """
     path = preset_path(preset_id)
-    try:
-        return Preset.from_dict(read_document(path), id=preset_id)
-    except InerterLabError as exc:
-        raise InerterLabError(f"preset file {path.name}: {exc}", field=exc.field) from None
+    return build_from(read_document(path), f"preset file {path.name}",
+                      lambda data: Preset.from_dict(data, id=preset_id))
 
 
 def presets() -> tuple[Preset, ...]:
@@ -162,8 +164,4 @@ def load_preset_file(path: str | os.PathLike) -> Preset:
     path : str or path-like
         The file.
     """
-    data = read_document(path)
-    try:
-        return Preset.from_dict(data, id=Path(path).stem)
-    except InerterLabError as exc:
-        raise InerterLabError(f"{path}: {exc}", field=exc.field) from None
+    return build_from(read_document(path), str(path), lambda data: Preset.from_dict(data, id=Path(path).stem))

@@ -107,15 +107,27 @@ def test_unknown_preset():
 def test_free_entry_naming_a_missing_branch():
     data = load_preset("s2").to_dict()
     data["free"]["Z"] = [0, 1]
-    with pytest.raises(InerterLabError, match="'free' names branch 'Z'"):
+    with pytest.raises(InerterLabError, match="'free' names branch 'Z'") as info:
         Preset.from_dict(data)
+    assert info.value.field == "free.Z"
 
 
 def test_free_bounds_out_of_order():
     data = load_preset("s2").to_dict()
     data["free"]["B"] = [10.0, 1.0]
-    with pytest.raises(InerterLabError, match="0 <= low <= high"):
+    with pytest.raises(InerterLabError, match="0 <= low <= high") as info:
         Preset.from_dict(data)
+    assert info.value.field == "free.B"
+
+
+def test_a_bad_preset_file_names_the_file_and_keeps_the_field(tmp_path):
+    data = load_preset("s2").to_dict()
+    data["branches"][1]["value"] = -1.0  # B, the damper
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(InerterLabError) as info:
+        load_preset_file(path)
+    assert str(info.value).startswith(f"{path}: branch 'B'") and info.value.field == "branches[1].value"
 
 
 def test_plain_network_file_has_no_free_entry(tmp_path):
