@@ -32,19 +32,41 @@ cars = st.builds(
 )
 
 
+def assert_solve_matches(net, reference):
+    """The nodal solve equals the reference to 1e-10, or to what float64 can promise at that s.
+
+    A linear solve's relative error is bounded by eps times the condition number of K_ff(s); next
+    to an undamped resonance (c = 0) that number passes 1e6 and no float64 solve meets 1e-10 there
+    (hypothesis: c = 0, b = 732 kg gave 4.8e-9 at DMF 2.8e6). The bound follows the conditioning.
+    """
+    h = np.abs(net.solve(S))
+    k = net.stiffness_matrix(S)
+    free = [i - 1 for i in net.free_nodes]
+    cond = np.linalg.cond(k[:, free][:, :, free])
+    rtol = np.maximum(1e-10, 64 * np.finfo(float).eps * cond)
+    assert np.all(np.abs(h - reference) <= rtol * np.abs(reference)), np.max(np.abs(h - reference) / reference / rtol)
+
+
 @settings(max_examples=200, deadline=None)
 @given(cars)
 def test_network_solve_equals_eq20(car):
-    h = np.abs(network("S2", car).solve(S))
-    np.testing.assert_allclose(h, printed_dmf("S2", car), rtol=1e-10)
+    assert_solve_matches(network("S2", car), printed_dmf("S2", car))
 
 
 @settings(max_examples=200, deadline=None)
 @given(cars)
 def test_network_solve_equals_eq17(car):
     car = QuarterCar(car.m1, car.m2, car.k1, car.k2, car.c, 0.0)
-    h = np.abs(network("S1", car).solve(S))
-    np.testing.assert_allclose(h, printed_dmf("S1", car), rtol=1e-10)
+    assert_solve_matches(network("S1", car), printed_dmf("S1", car))
+
+
+def test_the_solve_bound_is_tight_away_from_resonance():
+    # Damped, far from any pole: the conditioning term stays below 1e-10, so the bound is the strict one.
+    net = network("S2", QuarterCar(c=9019.0, b=214.2))
+    k = net.stiffness_matrix(S)
+    free = [i - 1 for i in net.free_nodes]
+    assert np.max(64 * np.finfo(float).eps * np.linalg.cond(k[:, free][:, :, free])) < 1e-10
+    assert_solve_matches(net, printed_dmf("S2", QuarterCar(c=9019.0, b=214.2)))
 
 
 @settings(max_examples=100, deadline=None)
