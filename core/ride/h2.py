@@ -1,0 +1,171 @@
+"""Exact H2 norms of rational transfer functions, and ISO 2631-1's Wk weighting as one.
+
+||H||_2^2 = (1/2 pi) integral |H(j w)|^2 dw by Åström's polynomial (Routh-table) algorithm: exact
+arithmetic on the coefficients, never a sampled sum. Plain Python floats: a quarter car's norm is a
+few microseconds, the optimisers' inner loop.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+def pmul(p: Sequence[float], q: Sequence[float]) -> tuple[float, ...]:
+    """Product of two polynomials (descending coefficients)."""
+    out = [0.0] * (len(p) + len(q) - 1)
+    for i, a in enumerate(p):
+        for j, c in enumerate(q):
+            out[i + j] += a * c
+    return tuple(out)
+
+
+def psub(p: Sequence[float], q: Sequence[float]) -> list[float]:
+    """p - q (descending coefficients, aligned at the constant term)."""
+    n = max(len(p), len(q))
+    p = [0.0] * (n - len(p)) + list(p)
+    q = [0.0] * (n - len(q)) + list(q)
+    return [a - c for a, c in zip(p, q)]
+
+
+# A constant term this small beside the polynomials' own is rounding of an exact zero.
+_ZERO_RTOL = 1e-9
+
+
+def divide_by_s(p: Sequence[float], scale: float) -> list[float] | None:
+    """p / s when p's constant term is zero to rounding (relative to ``scale``), else None."""
+    if abs(p[-1]) > _ZERO_RTOL * scale:
+        return None
+    return list(p[:-1]) or [0.0]
+
+
+# ISO 2631-1 Annex A, Wk: band limits f1, f2 (Butterworth, Q = 1/sqrt 2), a-v transition f3, f4, Q4,
+# upward step f5, Q5, f6, Q6 [Hz]. The step is normalised to 1 at high frequency (its DC gain is
+# (f5/f6)^2), which is what ISO 2631-1's Table 3 tabulates (|Wk| = 0.482 at 1 Hz, 1.054 at 6.3 Hz).
+WK_CONSTANTS = {"f1": 0.4, "f2": 100.0, "f3": 12.5, "f4": 12.5, "Q4": 0.63,
+                "f5": 2.37, "Q5": 0.91, "f6": 3.35, "Q6": 0.91}
+
+
+def wk_polynomials() -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """ISO 2631-1 Wk (vertical, seated) as one rational filter, descending powers of s [rad/s].
+
+    Wk = Hh Hl Ht Hs: high-pass s^2/(s^2 + sqrt2 w1 s + w1^2), low-pass w2^2/(s^2 + sqrt2 w2 s + w2^2),
+    a-v transition (1 + s/w3)/(1 + s/(Q4 w4) + s^2/w4^2) and upward step
+    (s^2 + w5 s/Q5 + w5^2)/(s^2 + w6 s/Q6 + w6^2), w = 2 pi f.
+
+    Returns
+    -------
+    num, den : tuple of float
+        Degree 5 over degree 8.
+    """
+    w = {k: 2.0 * math.pi * v for k, v in WK_CONSTANTS.items() if k.startswith("f")}
+    q4, q5, q6 = WK_CONSTANTS["Q4"], WK_CONSTANTS["Q5"], WK_CONSTANTS["Q6"]
+    r2 = math.sqrt(2.0)
+    w1, w2, w3, w4, w5, w6 = (w[f"f{i}"] for i in range(1, 7))
+    num = pmul(pmul(pmul((1.0, 0.0, 0.0), (w2 * w2,)), (w4 * w4 / w3, w4 * w4)), (1.0, w5 / q5, w5 * w5))
+    den = pmul(pmul(pmul((1.0, r2 * w1, w1 * w1), (1.0, r2 * w2, w2 * w2)),
+                      (1.0, w4 / q4, w4 * w4)), (1.0, w6 / q6, w6 * w6))
+    return num, den
+
+
+#: Wk's numerator and denominator, descending powers of s.
+WK_NUM, WK_DEN = wk_polynomials()
+
+
+def wk_weighting(f_hz: np.ndarray) -> np.ndarray:
+    """|Wk| of ISO 2631-1 at ``f_hz`` [Hz] [-]."""
+    s = 2j * np.pi * np.asarray(f_hz, dtype=float)
+    return np.abs(np.polyval(WK_NUM, s) / np.polyval(WK_DEN, s))
+
+
+def h2_norm_squared(num: Sequence[float], den: Sequence[float]) -> float:
+    """||N/D||_2^2 = (1/2 pi) integral |N(jw)/D(jw)|^2 dw, exactly (Åström's algorithm).
+
+    Åström, *Introduction to Stochastic Control Theory* (1970), Ch. 5 Thm 2.2: the Routh table of D
+    gives alpha_k, the same reduction of N gives beta_k, and the integral is sum beta_k^2 / (2 alpha_k).
+    Frequencies are first scaled by w = (d_n / d_0)^(1/n) so the coefficients are of comparable size.
+
+    Parameters
+    ----------
+    num, den : sequence of float
+        Descending powers of s.
+
+    Returns
+    -------
+    float
+        The squared norm [unit^2 * rad/s]; ``inf`` when D is not Hurwitz (an undamped or unstable
+        mode, e.g. c = 0) or N/D is not strictly proper; 0 for N = 0.
+    """
+    den = list(den)
+    while den and den[0] == 0.0:
+        den.pop(0)
+    num = list(num)
+    while num and num[0] == 0.0:
+        num.pop(0)
+    n = len(den) - 1
+    if not num:
+        return 0.0
+    if n < 1 or len(num) > n:
+        return math.inf
+    lead = den[0]
+    if den[-1] / lead <= 0.0:
+        return math.inf
+    w = (den[-1] / lead) ** (1.0 / n)
+    inv = 1.0 / w
+    # s = w sigma: the coefficient of s^(n-i) in D gains w^(n-i); of s^(n-1-j) in N, w^(n-1-j); / (lead w^n).
+    a, f = [], 1.0 / lead
+    for d in den:
+        a.append(d * f)
+        f *= inv
+    off = n - len(num)  # N padded to n coefficients b_1 .. b_n
+    b, f = [0.0] * off, inv ** (off + 1) / lead
+    for c in num:
+        b.append(c * f)
+        f *= inv
+    # The Routh table in two rows (even- and odd-indexed coefficients of D) and N split alike:
+    # A_{k-1} = A_odd + (A_even - alpha s A_odd), B_{k-1} = B_k - beta A_odd.
+    r0, r1, be, bo = a[0::2], a[1::2], b[0::2], b[1::2]
+    total = 0.0
+    for _ in range(n):
+        a1 = r1[0]
+        if not a1 > 0.0:  # Routh: D is not Hurwitz (an undamped or unstable mode)
+            return math.inf
+        alpha, beta = r0[0] / a1, be[0] / a1
+        total += beta * be[0] / (2.0 * r0[0])
+        tail = r1[1:]
+        be, bo = bo, [x - beta * y for x, y in zip(be[1:], tail)]
+        tail.append(0.0)
+        r0, r1 = r1, [x - alpha * y for x, y in zip(r0[1:], tail)]
+    return total * w
+
+
+
+def h2_quartic(b1: float, b2: float, b3: float, b4: float,
+                a0: float, a1: float, a2: float, a3: float, a4: float) -> float:
+    """:func:`h2_norm_squared` of (b1 s^3 + b2 s^2 + b3 s + b4) / (a0 s^4 + ... + a4), unrolled.
+
+    The same Routh-table steps in scalar arithmetic (a0 > 0 assumed): the optimisers' inner loop.
+    """
+    if not (a1 > 0.0 and a4 > 0.0):
+        return math.inf
+    alpha = a0 / a1
+    beta = b1 / a1
+    total = beta * b1 / (2.0 * a0)
+    b3 -= beta * a3
+    c1 = a2 - alpha * a3
+    if not c1 > 0.0:
+        return math.inf
+    alpha = a1 / c1
+    beta = b2 / c1
+    total += beta * b2 / (2.0 * a1)
+    b4 -= beta * a4
+    c2 = a3 - alpha * a4
+    if not c2 > 0.0:
+        return math.inf
+    beta = b3 / c2
+    total += beta * b3 / (2.0 * c1)
+    beta = b4 / a4
+    return total + beta * b4 / (2.0 * c2)
+
+
