@@ -1,5 +1,6 @@
 """The performance index J of Eq. (21): the least band peak of the DMF over the damping c (S1) or
-over c and the inertance b = m_i (S2), and the paper's Tab. 2 and Fig. 9 built from it.
+over c and the inertance b = m_i (S2), and the paper's Tab. 2 and Fig. 9 built from it. The same
+optimiser minimises a ride measure instead (``objective="J1"`` ..., :mod:`core.ride.search`).
 
 J is a min over parameters of a max over frequency: non-smooth where two peaks are equal, which is
 where optima sit. The search is global by construction:
@@ -25,6 +26,9 @@ from core.errors import InerterLabError
 from core.improvement import mean_improvement_pct
 from core.quarter_car import check_layout, quarter_car_band_peak, quarter_car_polynomials, validate
 from core.response import band_peak, band_peak_batch, check_band, local_maxima
+from core.ride import RideMeasures, quarter_car_measures
+from core.ride.search import check_constraints, check_objective, quarter_car_search
+from core.road import Road
 
 #: Relative height within which another local maximum counts as one of the optimum's equal peaks.
 EQUAL_PEAK_RTOL = 1e-4
@@ -58,6 +62,17 @@ class OptimResult:
         Wall time [s].
     vehicle : dict
         ``m1, m2, k1, k2, fmin, fmax`` the optimum is for.
+    objective : str
+        What was minimised: ``"J"`` (the band peak, Eq. 21) or a ride measure ``"J1"``, ``"J1w"``,
+        ``"J3"``, ``"J5"`` (``core.ride``).
+    value : float
+        The objective at ``c, b`` [its unit]; equal to ``J`` for the objective J.
+    road : Road or None
+        The road of a ride objective.
+    constraints : dict
+        ``{measure: limit}`` met at the optimum.
+    measures : RideMeasures or None
+        The four ride measures at ``c, b`` (ride objectives).
     """
 
     layout: str
@@ -68,17 +83,33 @@ class OptimResult:
     evaluations: int
     elapsed_s: float
     vehicle: Mapping[str, float] = field(default_factory=dict, compare=False)
+    objective: str = "J"
+    value: float = math.nan
+    road: Road | None = None
+    constraints: Mapping[str, float] = field(default_factory=dict)
+    measures: RideMeasures | None = None
 
     def to_dict(self) -> dict:
-        """The CLI's ``optimize`` document."""
-        return {
+        """JSON-ready and lossless: the CLI's ``optimize`` keys, then ``objective``, ``value`` and,
+        for a ride objective, the road, the limits and the four measures at the optimum."""
+        out = {
             "c": self.c,
             "b": self.b,
             "J": self.J,
             "f_peak_hz": list(self.f_peak_hz),
             "evaluations": self.evaluations,
             "elapsed_s": self.elapsed_s,
+            "objective": self.objective,
+            "value": self.value,
+            "layout": self.layout,
+            "vehicle": dict(self.vehicle),
         }
+        if self.road is not None:
+            out["road"] = self.road.to_dict()
+            out["constraints"] = dict(self.constraints)
+        if self.measures is not None:
+            out["measures"] = self.measures.to_dict()
+        return out
 
 
 class _Objective:
@@ -106,9 +137,9 @@ def _check_bound(name: str, value: float | None, default: float, unit: str) -> f
     if value is None:
         return default
     if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) or not math.isfinite(value):
-        raise InerterLabError(f"{name} must be a finite number [{unit}], got {value!r}")
+        raise InerterLabError(f"{name} must be a finite number [{unit}], got {value!r}", field=name)
     if value <= 0:
-        raise InerterLabError(f"{name} must be > 0 [{unit}], got {value:g}")
+        raise InerterLabError(f"{name} must be > 0 [{unit}], got {value:g}", field=name)
     return float(value)
 
 
@@ -122,8 +153,11 @@ def optimize(
     fmax: float = defaults.DEFAULTS["band.fmax"],
     c_max: float | None = None,
     b_max: float | None = None,
+    objective: str = "J",
+    road: Road | None = None,
+    constraints: Mapping[str, float | None] | None = None,
 ) -> OptimResult:
-    """J of Eq. (21): the least band peak of the DMF over c (S1) or over (c, b) (S2).
+    """J of Eq. (21) -- the least band peak of the DMF -- or the least ride measure, over c (S1) or (c, b) (S2).
 
     Parameters
     ----------
@@ -139,17 +173,41 @@ def optimize(
         Largest damping allowed [N*s/m]; default ``DEFAULTS['bounds.damper'][1]``.
     b_max : float, optional
         Largest inertance allowed [kg] (a real device's limit); default ``DEFAULTS['bounds.inerter'][1]``.
+    objective : {"J", "J1", "J1w", "J3", "J5"}
+        ``J`` the band peak (Eq. 21, the default); the others the ride measures of ``core.ride`` on
+        ``road`` (RMS body acceleration, Wk-weighted, dynamic tyre load, suspension travel).
+    road : Road, optional
+        The road of a ride objective; default Smith & Wang's (kappa 5e-7 m^3/cycle, V 25 m/s).
+    constraints : mapping, optional
+        ``{measure: limit}``, e.g. ``{"J3": 600.0, "J5": 0.01}``: minimise the objective subject to
+        each measure <= its limit [N, m, m/s^2] (ride objectives only).
 
     Returns
     -------
     OptimResult
+        ``value`` is the objective at the reported ``c, b``; ``J`` is their band peak in every case.
     """
     start = time.perf_counter()
     layout = check_layout(layout)
     validate(m1, m2, k1, k2, 0.0, 0.0)
     check_band(fmin, fmax)
+    objective = check_objective(objective)
     c_max = _check_bound("c_max", c_max, defaults.DEFAULTS["bounds.damper"][1], "N*s/m")
     b_max = _check_bound("b_max", b_max, defaults.DEFAULTS["bounds.inerter"][1], "kg") if layout == "S2" else 0.0
+    limits = check_constraints(constraints)
+    if objective == "J" and limits:
+        raise InerterLabError("limits on ride measures need a ride objective (J1, J1w, J3 or J5)", field="objective")
+    vehicle = {"m1": m1, "m2": m2, "k1": k1, "k2": k2, "fmin": fmin, "fmax": fmax}
+    if objective != "J":
+        road = Road() if road is None else road
+        c, b, found = quarter_car_search(objective, layout, m1, m2, k1, k2, c_max, b_max, road.rms_factor, limits)
+        num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
+        peak = band_peak(num, den, fmin, fmax)
+        tied = tuple(f for f, g in local_maxima(num, den, fmin, fmax) if g >= peak.J * (1 - EQUAL_PEAK_RTOL))
+        measures = quarter_car_measures(m1, m2, k1, k2, c, b, road)
+        return OptimResult(layout, float(c), float(b), float(peak.J), tied, found.evaluations,
+                           time.perf_counter() - start, vehicle, objective, measures.value(objective), road,
+                           limits, measures)
     objective = _Objective(m1, m2, k1, k2, fmin, fmax)
     c_min = c_max * 1e-7  # c = 0 leaves an undamped resonance; its peak is unbounded
     log_c = np.linspace(math.log(c_min), math.log(c_max), _GRID_C)
@@ -173,9 +231,8 @@ def optimize(
     num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
     J = band_peak(num, den, fmin, fmax).J
     tied = tuple(f for f, g in local_maxima(num, den, fmin, fmax) if g >= J * (1 - EQUAL_PEAK_RTOL))
-    vehicle = {"m1": m1, "m2": m2, "k1": k1, "k2": k2, "fmin": fmin, "fmax": fmax}
     return OptimResult(layout, float(c), float(b), float(J), tied, objective.evaluations,
-                       time.perf_counter() - start, vehicle)
+                       time.perf_counter() - start, vehicle, value=float(J))
 
 
 def _seeds(peaks: np.ndarray) -> list[tuple[int, int]]:

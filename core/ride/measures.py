@@ -187,3 +187,24 @@ def quarter_car_measures(m1: float, m2: float, k1: float, k2: float, c: float, b
     return RideMeasures(j1, j1w, j3, j3 / load, j5, road, load,
                         unbounded=not all(math.isfinite(v) for v in (j1, j1w, j3, j5)))
 
+
+
+def polynomial_measure(polys: RidePolynomials, measure: str, rms_factor: float) -> float:
+    """One measure of any design's :class:`RidePolynomials` (what :func:`measures_of` computes four of).
+
+    Parameters
+    ----------
+    polys : RidePolynomials
+    measure : {"J1", "J1w", "J3", "J5"}
+    rms_factor : float
+        ``Road.rms_factor`` = 2 pi sqrt(V kappa).
+    """
+    if measure == "J1":
+        return rms_factor * _norm(polys, "body_acc")
+    if measure == "J1w":
+        return rms_factor * _norm(polys, "body_acc", (WK_NUM, WK_DEN))
+    if measure == "J3":
+        return rms_factor * _norm(polys, "tyre_load")
+    if measure == "J5":
+        return rms_factor * _norm(polys, "travel")
+    raise InerterLabError(f"unknown ride measure {measure!r}; use one of {', '.join(MEASURES)}", field="objective")
