@@ -28,6 +28,9 @@ from core.road import Road
 
 PARETO_X = ("J1", "J1w")
 PARETO_Y = ("J3",)
+#: The y-optimal end is re-solved for the least x at y <= (1 + this) * least y: where y is flat
+#: near its minimum that costs nothing in y and can gain much in x.
+END_RELAX = 1e-6
 #: Most points a front may ask for.
 MAX_POINTS = 200
 
@@ -126,8 +129,10 @@ def trace_front(solve: Solve, x: str, y: str, n: int) -> list[ParetoPoint]:
     points = [ParetoPoint(a_params, a)]
     if y_hi > y_lo * (1 + 1e-9):
         # The y-optimal end's x can be poor where y is flat: minimise x at (just above) the least y.
+        b_limit = None
         try:
-            b_params, b = solve(x, {y: y_lo * (1 + 1e-6)}, b_params)
+            b_params, b = solve(x, {y: y_lo * (1 + END_RELAX)}, b_params)
+            b_limit = y_lo * (1 + END_RELAX)
         except InerterLabError:
             pass
         start = a_params
@@ -138,7 +143,7 @@ def trace_front(solve: Solve, x: str, y: str, n: int) -> list[ParetoPoint]:
                 continue
             points.append(ParetoPoint(params, m, float(limit)))
             start = params
-        points.append(ParetoPoint(b_params, b))
+        points.append(ParetoPoint(b_params, b, b_limit))
     return non_dominated(points, x, y)
 
 

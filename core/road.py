@@ -42,7 +42,7 @@ ROAD_PARAMS: Mapping[str, Param] = table((
     Param("road", "ISO 8608 road class", "-", "", choices=ROAD_CLASSES,
           help="the ISO 8608 road class (A very good ... H very poor)"),
     Param("kappa", "κ road roughness", "m³/cycle", SMITH_WANG_KAPPA, minimum=0.0, maximum=1e-1,
-          help="the road roughness kappa of Psi(n) = kappa n^-2 (two-sided)"),
+          help="the road roughness, Psi(n) = kappa n^-2 two-sided"),
     Param("speed", "V speed", "m/s", SMITH_WANG_SPEED, minimum=0.0, maximum=150.0,
           slider=(1.0, 50.0, 0.5), help="the vehicle speed"),
 ))

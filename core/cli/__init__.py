@@ -30,6 +30,9 @@ COMMANDS = {
     "presets": "core.cli.network",
     "simulate": "core.cli.simulate",
     "catalogue": "core.cli.catalogue",
+    "ride": "core.cli.ride",
+    "pareto": "core.cli.ride",
+    "compare-layouts": "core.cli.ride",
 }
 COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 

@@ -6,7 +6,9 @@ import argparse
 
 from core import defaults
 from core.errors import InerterLabError
+from core.cli.ride import add_limit_args, add_road_args, limits_from_args, road_from_args
 from core.network_optimize import optimize_network
+from core.ride import MEASURES
 from core.presets import load_preset_file, preset_ids, preset_path, presets
 
 
@@ -50,8 +52,15 @@ def _optimize(args: argparse.Namespace) -> dict:
         fmax=args.fmax,
         known_bounds=preset.free,
         seed=args.seed,
+        objective=args.objective or "J",
+        road=road_from_args(args) if args.objective not in (None, "J") else None,
+        constraints=limits_from_args(args),
     )
-    return result.to_dict()
+    doc = result.to_dict()
+    if args.objective is None:
+        doc.pop("objective")
+        doc.pop("value")
+    return doc
 
 
 def _render_optimize(payload: dict) -> str:
@@ -61,7 +70,9 @@ def _render_optimize(payload: dict) -> str:
     for name, value in payload["values"].items():
         low, high = payload["bounds"][name]
         lines.append(f"  {name} = {value:.8g}   (start {payload['start_values'][name]:.8g}, bounds {low:g}..{high:g})")
-    lines.append(f"{payload['evaluations']} band peaks computed")
+    if "objective" in payload:
+        lines.append(f"objective {payload['objective']} = {payload['value']:.8g}")
+    lines.append(f"{payload['evaluations']} evaluations")
     return "\n".join(lines)
 
 
@@ -98,6 +109,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--fmax", type=float, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
     p.add_argument("--seed", type=int, default=defaults.DEFAULTS["network_optimize.seed"],
                    help="seed of the global search")
+    p.add_argument("--objective", default=None, choices=("J", *MEASURES),
+                   help="J: the band peak (the default); J1, J1w, J3, J5: a ride measure on the road")
+    add_road_args(p)
+    add_limit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.set_defaults(func=_optimize, render=_render_optimize)
 

@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 
 from core import defaults
+from core.cli.ride import add_limit_args, add_road_args, limits_from_args, road_from_args
 from core.optimize import optimize, table2
+from core.ride import MEASURES
 
 
 def _optimize(args: argparse.Namespace) -> dict:
@@ -13,8 +15,25 @@ def _optimize(args: argparse.Namespace) -> dict:
     for name in vehicle:
         if getattr(args, name) is not None:
             vehicle[name] = getattr(args, name)
-    result = optimize(args.layout, **vehicle, fmin=args.fmin, fmax=args.fmax, c_max=args.c_max, b_max=args.b_max)
-    return result.to_dict()
+    objective = args.objective or "J"
+    ride = objective != "J"
+    limits = limits_from_args(args)
+    result = optimize(args.layout, **vehicle, fmin=args.fmin, fmax=args.fmax, c_max=args.c_max, b_max=args.b_max,
+                      objective=objective, road=road_from_args(args) if ride else None, constraints=limits)
+    return optimize_document(result.to_dict(), args.objective is not None)
+
+
+def optimize_document(full: dict, with_objective: bool) -> dict:
+    """The ``optimize`` contract from ``OptimResult.to_dict()``: c, b, J, f_peak_hz, evaluations,
+    elapsed_s; with --objective also objective and value (and, for a ride measure, the road and the
+    four measures at the optimum)."""
+    doc = {k: full[k] for k in ("c", "b", "J", "f_peak_hz", "evaluations", "elapsed_s")}
+    if with_objective:
+        doc.update(objective=full["objective"], value=full["value"])
+        for key in ("road", "constraints", "measures"):
+            if key in full:
+                doc[key] = full[key]
+    return doc
 
 
 def _table2(args: argparse.Namespace) -> dict:
@@ -50,6 +69,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--fmax", type=float, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
     p.add_argument("--c-max", dest="c_max", type=float, default=None, help="largest damping [N*s/m]")
     p.add_argument("--b-max", dest="b_max", type=float, default=None, help="largest inertance [kg], S2")
+    p.add_argument("--objective", default=None, choices=("J", *MEASURES),
+                   help="J: the band peak (Eq. 21, the default); J1, J1w, J3, J5: a ride measure on the road")
+    add_road_args(p)
+    add_limit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.set_defaults(func=_optimize)
 

@@ -5,7 +5,6 @@ See :mod:`core.ride` for the table of outputs.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -136,14 +135,9 @@ def ride_polynomials(network: Network) -> RidePolynomials:
             f"the ride measures need a body mass: the output node {network.output} has no mass branch",
             field="network")
     mass = sum(b.value for b in network.branches if b.element == "mass")
-    num2, den2 = network.transfer_polynomials()
-    num1, den1 = dataclasses.replace(network, output=wheel).transfer_polynomials()
-    # Both denominators are det K_ff; they differ only by the powers of s each cancelled.
-    if len(den1) > len(den2):
-        num2, den2 = np.append(num2, np.zeros(len(den1) - len(den2))), den1
-    elif len(den2) > len(den1):
-        num1 = np.append(num1, np.zeros(len(den2) - len(den1)))
-    return RidePolynomials(tuple(map(float, den2)), tuple(map(float, num2)), tuple(map(float, num1)), k1, float(mass))
+    nodes = network.node_transfers()  # x1 and x2 over one denominator
+    return RidePolynomials(tuple(nodes.denominator.tolist()), tuple(nodes.numerator(network.output).tolist()),
+                           tuple(nodes.numerator(wheel).tolist()), k1, float(mass))
 
 
 def polynomials_of(design: Network | RidePolynomials) -> RidePolynomials:

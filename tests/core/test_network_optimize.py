@@ -118,11 +118,39 @@ def test_cli_optimize_network_json():
         (["--free", "B", "--bounds", "G=0:1"], "not in --free"),
     ],
 )
-def test_cli_optimize_network_errors(args, message):
-    proc = subprocess.run(
-        [sys.executable, "-m", "core", "optimize-network", "--network", str(PRESET_DIR / "s2.json"), *args],
-        capture_output=True, text=True, cwd=ROOT,
-    )
-    assert proc.returncode == 2 and proc.stdout == ""
-    assert proc.stderr.startswith("error: ") and message in proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1
+def test_cli_optimize_network_errors(cli, args, message):
+    run = cli("optimize-network", "--network", str(PRESET_DIR / "s2.json"), *args)
+    assert run.code == 2 and run.out == ""
+    assert run.err.startswith("error: ") and message in run.err
+    assert len(run.err.strip().splitlines()) == 1
+
+
+def test_engine_errors_name_fields_not_flags():
+    with pytest.raises(InerterLabError) as info:
+        resolve_bounds(load_preset("s2").network, [])
+    assert info.value.field == "free" and "--" not in str(info.value)
+    with pytest.raises(InerterLabError) as info:
+        resolve_bounds(load_preset("s2").network, {"B": (5.0, 1.0)})
+    assert info.value.field == "bounds"
+
+
+def test_ride_objective_beats_a_grid_and_is_achieved_by_the_values():
+    from core.ride import ride_measures
+    from core.road import Road
+
+    strut = load_preset("series_inerter_damper").network.with_values({"A": 120e3, "C": 250.0, "D": 35.0,
+                                                                       "E": 150e3})
+    result = optimize_network(strut, {"B": (100.0, 3e4), "G": (0.0, 3000.0)}, objective="J1")
+    best = min(ride_measures(strut.with_values({"B": c, "G": b}), Road()).J1
+               for c in np.geomspace(1e3, 3e4, 25) for b in np.linspace(0.0, 3000.0, 25))
+    assert result.value <= best * (1 + 1e-9)
+    assert result.value == ride_measures(result.network, Road()).J1
+    assert result.value <= 2.083  # issue 14: about 16 % better than S1's 2.489 at this k2
+    assert result.J == pytest.approx(band_peak_of(result.network, 0.0, 50.0), rel=1e-12)
+    limited = optimize_network(strut, ["B", "G"], known_bounds={"B": (100.0, 3e4), "G": (0.0, 3000.0)},
+                               objective="J1", constraints={"J5": 0.9 * result.measures.J5})
+    assert limited.measures.J5 <= 0.9 * result.measures.J5 * (1 + 1e-7)
+    assert limited.value >= result.value
+    with pytest.raises(InerterLabError) as info:
+        optimize_network(strut, ["B"], objective="J1", constraints={"J3": 1.0})
+    assert info.value.field == "j3_max"
