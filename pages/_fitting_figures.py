@@ -11,12 +11,13 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from core.fitting import DynamicMassCurve, FitCurves, FitResult
-from pages._figures import FONT, GRID, empty_figure  # noqa: F401 - empty_figure is used as figures.empty_figure
+from pages import _theme as theme
+from pages._figures import empty_figure
 
 MEASURED = "#95a5a6"
-LEAST_SQUARES = "#18bc9c"
+LEAST_SQUARES = theme.COLOR_S2
 PAPER = "#e67e22"
-INERTER = "#2c3e50"
+INERTER = theme.COLOR_S1
 
 #: Recordings shorter than this are plotted in ms, like Fig. 7 [s].
 _MS_BELOW = 5.0
@@ -31,17 +32,13 @@ def _time_axis(t: np.ndarray) -> tuple[np.ndarray, str]:
 
 
 def _style(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
-    axis = {"gridcolor": GRID, "zeroline": False, "showline": True, "linecolor": "#b0b7bf", "ticks": "outside"}
-    fig.update_xaxes(**axis)
-    fig.update_yaxes(**axis)
     settings = {
-        # The legend goes under the x axis: the toolbar keeps the top edge.
-        "template": "plotly_white", "font": FONT, "margin": {"l": 60, "r": 15, "t": 30, "b": 40},
+        # The legend goes under the x axis: the toolbar keeps the top edge, and a phone's width too.
+        "margin": {"l": 60, "r": 15, "t": 30, "b": 40},
         "legend": {"orientation": "h", "y": -0.2, "yanchor": "top", "x": 0, "font": {"size": 12}},
         "xaxis_title": x_title, "yaxis_title": y_title, "hovermode": "closest",
     }
-    fig.update_layout(**(settings | extra))
-    return fig
+    return theme.apply(fig, **(settings | extra))
 
 
 def _fitted_only(curves: FitCurves, values: np.ndarray) -> np.ndarray:
@@ -194,3 +191,27 @@ def dynamic_mass_figure(curve: DynamicMassCurve) -> go.Figure:
     # The model curve spans half to one and a half times the measured band: log spreads it evenly.
     fig.update_xaxes(type="log")
     return fig
+
+
+#: The page's six figures, by the name :func:`fit_figures` gives them.
+FIGURES = ("displacement", "force", "residual", "loop", "frequency", "dynamic_mass")
+
+
+def fit_figures(outcome) -> dict[str, go.Figure]:
+    """All six figures of a fit (a ``pages._fitting_model.FitOutcome``), by the names of :data:`FIGURES`."""
+    curves, result = outcome.curves, outcome.result
+    several = len(result.frequencies) > 1
+    return {
+        "displacement": displacement_figure(curves, outcome.title),
+        "force": force_figure(curves, outcome.title),
+        "residual": residual_figure(curves),
+        "loop": loop_figure(curves, result, outcome.index),
+        "frequency": frequency_figure(result) if several else empty_figure(
+            "b(f) and c(f) need several frequencies:<br>a stepped sine, or several files ticked together"),
+        "dynamic_mass": dynamic_mass_figure(outcome.dynamic),
+    }
+
+
+def empty_figures(message: str) -> dict[str, go.Figure]:
+    """Six blank figures carrying ``message`` (once every file is removed)."""
+    return {name: empty_figure(message) for name in FIGURES}

@@ -128,3 +128,42 @@ class DevicesIds(StrEnum):
     USE_REASON = "devices-use-reason"
     PROTOTYPE = "devices-prototype"
     TYPED = "devices-typed"  # {device: {name: text or choice}}: what was typed, per device
+
+
+class FittingIds(StrEnum):
+    UPLOAD = "fitting-upload"
+    LIMITS = "fitting-limits"  # {"upload", "rejected", "max_file", "max_batch"} for assets/fitting.js
+    REJECTED = "fitting-rejected"  # files the browser held back: {"files", "together": [{name, size}], "at": ms}
+    LISTENER = "fitting-listener"
+    EXAMPLE = "fitting-example"
+    EXAMPLE_NOTE = "fitting-example-note"
+    LOAD_EXAMPLE = "fitting-load-example"
+    CLEAR = "fitting-clear"
+    FILES = "fitting-files"  # {file name: key of its bytes in pages._upload_store}
+    META = "fitting-meta"  # {"order", "previews", "problems", "current", "included", "fresh"}
+    SETTINGS = "fitting-settings"  # {file name: {role: {"col": header, "unit": unit}}}
+    RESULT = "fitting-result"  # {"names", "csv", "json"} of the last good fit
+    UPLOAD_ALERT = "fitting-upload-alert"
+    SIZE_ALERT = "fitting-size-alert"
+    FIT_ALERT = "fitting-fit-alert"
+    CURRENT = "fitting-current"
+    INCLUDE = "fitting-include"
+    # Pattern-matching types: {"type": COL, "role": "time"} and {"type": UNIT, "role": "time"}.
+    COL = "fitting-col"
+    UNIT = "fitting-unit"
+    PREVIEW = "fitting-preview"
+    PAPER_NOTE = "fitting-paper-note"
+    FINDING = "fitting-finding"
+    PAPER_CARD = "fitting-paper"
+    LSQ_CARD = "fitting-lsq"
+    WARNINGS = "fitting-warnings"
+    GRAPH_X = "fitting-graph-x"
+    GRAPH_F = "fitting-graph-force"
+    GRAPH_RESIDUAL = "fitting-graph-residual"
+    GRAPH_LOOP = "fitting-graph-loop"
+    GRAPH_FREQ = "fitting-graph-frequency"
+    GRAPH_DYNAMIC = "fitting-graph-dynamic-mass"
+    CSV = "fitting-csv-button"
+    JSON = "fitting-json-button"
+    DOWNLOAD_CSV = "fitting-download-csv"
+    DOWNLOAD_JSON = "fitting-download-json"

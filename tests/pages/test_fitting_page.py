@@ -13,8 +13,10 @@ import numpy as np
 import pytest
 
 from core.fitting import dynamic_mass_curve, fit_least_squares, fitted_curves, results_csv
-from core.recording import read_recording
+from core.recording import ROLES, read_recording
 from pages import _fitting_figures as figures
+from pages import _fitting_model as model
+from pages._upload_store import data_url
 from tests.pages.conftest import run_with_trigger
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -43,7 +45,7 @@ class Session:
     def __init__(self):
         p = page()
         self.p = p
-        self.files, self.meta, self.settings, self.result = {}, p.empty_meta(), {}, {}
+        self.files, self.meta, self.settings, self.result = {}, model.empty_meta(), {}, {}
         self.current, self.included = None, []
         self.cols, self.units = [None] * 3, [None] * 3
         self.alert = None
@@ -57,7 +59,7 @@ class Session:
         return self._loaded(out)
 
     def upload_examples(self, *names):
-        return self.upload([(n, self.p.example_data_url(n)) for n in names])
+        return self.upload([(n, model.example_data_url(n)) for n in names])
 
     def load_example(self, name):
         p = self.p
@@ -88,10 +90,17 @@ class Session:
     def pick(self, kind, role, value):
         """The user chooses ``value`` in the column (``kind="col"``) or unit picker of ``role``."""
         p = self.p
-        i = p.ROLES.index(role)
+        i = ROLES.index(role)
         (self.cols if kind == "col" else self.units)[i] = value
         type_id = p.Ids.COL if kind == "col" else p.Ids.UNIT
         return self.sync(json.dumps({"role": role, "type": type_id}, separators=(",", ":")) + ".value")
+
+    def pick_all(self, choices):
+        """Choose ``(role, column, unit)`` for each role, then tick the current file alone."""
+        for role, col, unit in choices:
+            self.pick("col", role, col)
+            self.pick("unit", role, unit)
+        return self.tick([self.current])
 
     def tick(self, names):
         self.included = list(names)
@@ -183,9 +192,8 @@ def _recording_csv(b, c, k, freq, v_amp=0.1, fs=1000.0, cycles=6):
 
 def test_several_files_at_two_frequencies_separate_the_stiffness_from_the_inertance():
     s = Session()
-    p = s.p
-    s.upload([("f3.csv", p.data_url(_recording_csv(20.0, 500.0, 5000.0, 3.0))),
-              ("f9.csv", p.data_url(_recording_csv(20.0, 500.0, 5000.0, 9.0)))])
+    s.upload([("f3.csv", data_url(_recording_csv(20.0, 500.0, 5000.0, 3.0))),
+              ("f9.csv", data_url(_recording_csv(20.0, 500.0, 5000.0, 9.0)))])
     assert s.included == ["f3.csv", "f9.csv"]
     got = s.json
     assert got["inertance_kg"] == pytest.approx(20.0, rel=1e-4)
@@ -210,19 +218,43 @@ def test_a_unit_picked_by_hand_refits_at_once():
 def test_a_file_without_recognisable_names_is_loaded_and_fitted_once_its_columns_are_picked():
     s = Session()
     raw = (EXAMPLES / "paper_eq9_eq12.csv").read_bytes().replace(b"t [ms],x [mm],F [N]", b"ch1,ch2,ch3")
-    s.upload([("unnamed.csv", s.p.data_url(raw))])
+    s.upload([("unnamed.csv", data_url(raw))])
     alert, is_open, color = s.alert
     assert is_open and color == "warning"
     assert "unnamed.csv" in text_of(alert) and "no time column" in text_of(alert)
     assert "the Time column picker" in text_of(alert)  # the page's words, not the CLI's --time-col
     assert s.included == [] and s.current == "unnamed.csv"
-    for role, col, unit in (("time", "ch1", "ms"), ("displacement", "ch2", "mm"), ("force", "ch3", "N")):
-        s.pick("col", role, col)
-        s.pick("unit", role, unit)
-    s.tick(["unnamed.csv"])
+    s.pick_all((("time", "ch1", "ms"), ("displacement", "ch2", "mm"), ("force", "ch3", "N")))
     assert s.fit_out[1] is False
     assert s.json["paper_method"]["inertance_kg"] == pytest.approx(core_fit("paper_eq9_eq12.csv").paper.inertance,
                                                                    rel=1e-12)
+
+
+def test_a_file_without_header_is_kept_and_fitted_once_its_columns_are_picked_by_number():
+    s = Session()
+    raw = (EXAMPLES / "paper_eq9_eq12.csv").read_bytes().split(b"\n", 1)[1]
+    s.upload([("raw.csv", data_url(raw))])
+    alert, is_open, color = s.alert
+    assert is_open and color == "warning"
+    assert "no header row" in text_of(alert) and "(the Time column picker)" in text_of(alert)
+    assert "--" not in text_of(alert)
+    p = s.p
+    out = run_with_trigger(f"{p.Ids.META}.data", p.sync_pickers, s.meta, None, [None] * 3, [None] * 3, [], {})
+    assert [o["label"] for o in out[4][0]] == ["column 0", "column 1", "column 2"]
+    assert "no header row: choose the columns by number" in text_of(out[8])
+    s.pick_all((("time", "0", "ms"), ("displacement", "1", "mm"), ("force", "2", "N")))
+    assert s.fit_out[1] is False and s.included == ["raw.csv"]
+    assert s.json["paper_method"]["inertance_kg"] == pytest.approx(core_fit("paper_eq9_eq12.csv").paper.inertance,
+                                                                   rel=1e-12)
+
+
+def test_a_data_acquisition_export_with_a_preamble_is_fitted_at_once():
+    s = Session()
+    raw = b"Rig export v2.1\nOperator: J. Smith\n\n" + (EXAMPLES / "rig_realistic.csv").read_bytes()
+    s.upload([("export.csv", data_url(raw))])
+    assert s.alert[1] is False and s.included == ["export.csv"]
+    assert s.json["inertance_kg"] == pytest.approx(core_fit("rig_realistic.csv").inertance, rel=1e-12)
+    assert "4 lines before the data skipped" in text_of(s.preview)
 
 
 def test_the_preview_marks_the_columns_in_use():
@@ -245,7 +277,7 @@ def test_a_broken_file_is_named_in_an_alert_and_the_previous_files_and_results_s
     s = Session()
     s.upload_examples("paper_eq9_eq12.csv")
     before_files, before_meta, before_result = dict(s.files), dict(s.meta), dict(s.result)
-    out = s.upload([("broken.csv", s.p.data_url(raw))])
+    out = s.upload([("broken.csv", data_url(raw))])
     files, meta, alert, is_open, color, _ = out
     assert is_open and color == "danger"
     assert "broken.csv" in text_of(alert) and words in text_of(alert)
@@ -256,11 +288,10 @@ def test_a_broken_file_is_named_in_an_alert_and_the_previous_files_and_results_s
 
 
 def test_an_oversized_upload_is_refused_by_name(monkeypatch):
-    p = page()
-    assert p.MAX_BYTES == 50_000_000
+    assert model.MAX_BYTES == 50_000_000
     s = Session()
     s.upload_examples("paper_eq9_eq12.csv")
-    monkeypatch.setattr(p, "MAX_BYTES", 10_000)  # the paper file is 39 kB; the check is the same
+    monkeypatch.setattr(model, "MAX_BYTES", 10_000)  # the paper file is 39 kB; the check is the same
     out = s.upload_examples("paper_eq9_eq12_noisy.csv")
     assert out[3] is True and "above the limit" in text_of(out[2]) and "paper_eq9_eq12_noisy.csv" in text_of(out[2])
     assert list(s.files) == ["paper_eq9_eq12.csv"]
@@ -272,6 +303,23 @@ def test_a_file_the_browser_refused_for_size_is_named_with_its_size():
     assert is_open is True
     assert "huge.csv is 61.2 MB, above the limit of 50.0 MB" in text_of(children)
     assert p.show_rejected(None) == (dash.no_update, dash.no_update)
+    assert p.show_rejected({"files": [], "together": [], "at": 2}) == (dash.no_update, dash.no_update)
+
+
+def test_files_too_large_together_for_one_request_are_named_with_their_sum():
+    """Each below 50 MB, together above what one request may carry (the server answers 413 to more)."""
+    from core.defaults import DEFAULTS
+
+    cap = DEFAULTS["server.max_request_bytes"]
+    assert model.MAX_BATCH_BYTES * 4 / 3 < cap < (model.MAX_BATCH_BYTES + 4e6) * 4 / 3  # base64 of the batch
+    assert model.MAX_BATCH_BYTES > model.MAX_BYTES  # one file alone always goes through
+    p = page()
+    children, is_open = p.show_rejected({"files": [], "together": [{"name": "a.csv", "size": 30_000_000},
+                                                                   {"name": "b.csv", "size": 29_500_000}], "at": 1})
+    shown = text_of(children)
+    assert is_open and "too large together" in shown
+    assert "a.csv, b.csv: together 59.5 MB, more than one upload carries (52.5 MB)" in shown
+    assert "smaller groups or one at a time" in shown
 
 
 def test_a_column_choice_that_cannot_be_fitted_keeps_the_last_good_results():
@@ -327,14 +375,45 @@ def test_layout_has_a_multiple_upload_limited_to_50_mb_and_loads_an_example_from
     p = page()
     upload = _find(p.layout(), p.Ids.UPLOAD)
     assert upload.multiple is True and upload.max_size == 50_000_000
+    limits = _find(p.layout(), p.Ids.LIMITS).data
+    assert limits == {"upload": "fitting-upload", "rejected": "fitting-rejected", "max_file": model.MAX_BYTES,
+                      "max_batch": model.MAX_BATCH_BYTES}
     files = _find(p.layout(example="stepped_sine.tsv"), p.Ids.FILES).data
     assert list(files) == ["stepped_sine.tsv"]
-    assert _find(p.layout(example="nonsense.csv"), p.Ids.FILES).data == {}
+    assert list(_find(p.layout(example="nonsense.csv"), p.Ids.FILES).data) == ["paper_eq9_eq12.csv"]
+
+
+def test_the_page_opens_on_the_paper_signals_already_fitted_never_on_empty_axes():
+    p = page()
+    root = p.layout()
+    expected = core_fit("paper_eq9_eq12.csv")
+    result = _find(root, p.Ids.RESULT).data
+    assert json.loads(result["json"])["paper_method"]["inertance_kg"] == pytest.approx(expected.paper.inertance,
+                                                                                       rel=1e-12)
+    assert "34.12 kg" in text_of(_find(root, p.Ids.PAPER_CARD)) and "8.357 kg" in text_of(_find(root, p.Ids.LSQ_CARD))
+    assert "counted damping as inertance" in text_of(_find(root, p.Ids.FINDING))
+    for graph_id, _, _ in p.GRAPHS.values():
+        if graph_id == p.Ids.GRAPH_FREQ:
+            continue  # one frequency: b(f), c(f) says what it needs instead
+        figure = _find(root, graph_id).figure
+        assert len(figure.data) >= 2 and all(len(trace.x) >= 1 for trace in figure.data), graph_id
+        assert max(len(trace.x) for trace in figure.data) >= 100, graph_id
+    assert "several frequencies" in _find(root, p.Ids.GRAPH_FREQ).figure.layout.annotations[0].text
+    assert _find(root, p.Ids.CSV).disabled is False
+    assert _find(root, p.Ids.INCLUDE).value == ["paper_eq9_eq12.csv"]
+    assert _find(root, {"type": p.Ids.COL, "role": "force"}).value == "F [N]"
+    assert "t [ms]" in text_of(_find(root, p.Ids.PREVIEW))
+    # The callbacks that would redo all this on load do not fire: the layout carries their outputs.
+    from dash._callback import GLOBAL_CALLBACK_LIST
+
+    outputs = {c["output"]: c.get("prevent_initial_call") for c in GLOBAL_CALLBACK_LIST}
+    for store in (p.Ids.SETTINGS, p.Ids.RESULT):
+        assert [prevent for output, prevent in outputs.items() if f"{store}.data" in output] == [True]
 
 
 def test_every_example_is_described_with_its_generating_parameters():
     p = page()
-    assert set(p.EXAMPLES) == {f.name for f in EXAMPLES.iterdir() if f.suffix in {".csv", ".tsv"}}
+    assert set(model.EXAMPLES) == {f.name for f in EXAMPLES.iterdir() if f.suffix in {".csv", ".tsv"}}
     assert "b = 28.5 kg" in p.describe_example("rig_realistic.csv")[1]
     assert "k = 20 kN/m" in p.describe_example("stepped_sine.tsv")[1]
 
