@@ -404,9 +404,10 @@ def test_the_page_opens_on_the_paper_signals_already_fitted_never_on_empty_axes(
     assert _find(root, {"type": p.Ids.COL, "role": "force"}).value == "F [N]"
     assert "t [ms]" in text_of(_find(root, p.Ids.PREVIEW))
     # The callbacks that would redo all this on load do not fire: the layout carries their outputs.
-    from dash._callback import GLOBAL_CALLBACK_LIST
+    from app import app
 
-    outputs = {c["output"]: c.get("prevent_initial_call") for c in GLOBAL_CALLBACK_LIST}
+    dependencies = app.server.test_client().get("/_dash-dependencies").get_json()
+    outputs = {c["output"]: c["prevent_initial_call"] for c in dependencies}
     for store in (p.Ids.SETTINGS, p.Ids.RESULT):
         assert [prevent for output, prevent in outputs.items() if f"{store}.data" in output] == [True]
 
