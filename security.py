@@ -8,10 +8,12 @@ Content-Security-Policy, a body cap, no tracebacks.
 from __future__ import annotations
 
 import os
+import secrets
 
-from flask import Flask, Response
+from flask import Flask, Response, request
 from werkzeug.exceptions import HTTPException, InternalServerError, RequestEntityTooLarge
 
+from background import SESSION_COOKIE
 from core.defaults import DEFAULTS
 
 #: Largest request body the server reads [bytes]. A 50 MB recording arrives base64-encoded in a
@@ -130,6 +132,10 @@ def harden(server: Flask, dash_app=None) -> Flask:
         for name, value in SECURITY_HEADERS.items():
             response.headers.setdefault(name, value)
         response.headers.setdefault("Content-Security-Policy", _policy())
+        if response.mimetype == "text/html" and SESSION_COOKIE not in request.cookies:
+            # Names the browser for the one-job-a-session rule (background.session_id); not a login.
+            response.set_cookie(SESSION_COOKIE, secrets.token_hex(16), httponly=True, samesite="Lax",
+                                secure=request.is_secure)
         return response
 
     @server.errorhandler(RequestEntityTooLarge)

@@ -4,6 +4,7 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import Input, Output, State, callback, dcc, html
 
+from background import job_failed
 from core import defaults
 from core.defaults import PAPER_IMPROVEMENT_PCT
 from core.errors import InerterLabError
@@ -183,6 +184,7 @@ def layout(**_query) -> html.Div:
     running=[(Output(Ids.RUN, "disabled"), True, False), (Output(Ids.CANCEL, "disabled"), False, True)],
     cancel=[Input(Ids.CANCEL, "n_clicks")],
     progress=[Output(Ids.PROGRESS, "value"), Output(Ids.PROGRESS, "label")],
+    on_error=job_failed(Ids.STATUS, Ids.PROGRESS),
     prevent_initial_call=True,
 )
 def run_table2(set_progress, _clicks):
@@ -244,6 +246,7 @@ def sweep_base(store: dict | None) -> tuple[dict, float, float]:
     running=[(Output(Ids.SWEEP_RUN, "disabled"), True, False), (Output(Ids.SWEEP_CANCEL, "disabled"), False, True)],
     cancel=[Input(Ids.SWEEP_CANCEL, "n_clicks")],
     progress=[Output(Ids.SWEEP_PROGRESS, "value"), Output(Ids.SWEEP_PROGRESS, "label")],
+    on_error=job_failed(Ids.SWEEP_STATUS, Ids.SWEEP_PROGRESS),
     prevent_initial_call=True,
 )
 def run_sweep(set_progress, _clicks, param, start, stop, n, store):

@@ -87,23 +87,77 @@ def require_redis_server() -> str:
     pytest.skip("redis-server not installed (apt-get install redis-server)")
 
 
-@pytest.fixture(scope="module")
-def redis_url(tmp_path_factory):
-    """A private redis-server (no persistence) on a free port; its URL."""
-    binary = require_redis_server()
-    port = free_port()
-    folder = tmp_path_factory.mktemp("redis")
-    proc = start([binary, "--port", str(port), "--bind", "127.0.0.1", "--save", "", "--appendonly", "no",
-                  "--dir", str(folder)], folder / "redis.log", {})
-    import redis
+class RedisServer:
+    """A private redis-server (no persistence) on a fixed free port, which a test may stop and start
+    again on the same port (a Redis restart, as the app sees it)."""
 
-    client = redis.Redis(host="127.0.0.1", port=port, socket_timeout=2)
+    def __init__(self, folder: Path):
+        self.binary = require_redis_server()
+        self.port = free_port()
+        self.folder = folder
+        self.url = f"redis://127.0.0.1:{self.port}/0"
+        self.proc: Process | None = None
+        self.starts = 0
+
+    def client(self):
+        import redis
+
+        return redis.Redis(host="127.0.0.1", port=self.port, socket_timeout=2)
+
+    def start(self) -> None:
+        self.starts += 1
+        self.proc = start([self.binary, "--port", str(self.port), "--bind", "127.0.0.1", "--save", "",
+                           "--appendonly", "no", "--dir", str(self.folder)],
+                          self.folder / f"redis-{self.starts}.log", {})
+        client = self.client()
+        try:
+            wait_until(client.ping, self.proc, "redis-server", timeout=20)
+        finally:
+            client.close()
+
+    def stop(self) -> None:
+        if self.proc is not None:
+            self.proc.stop()
+            self.proc = None
+
+
+@pytest.fixture(scope="module")
+def redis_server(tmp_path_factory):
+    """A running :class:`RedisServer`, stopped at the end of the module."""
+    server = RedisServer(tmp_path_factory.mktemp("redis"))
+    server.start()
     try:
-        wait_until(client.ping, proc, "redis-server", timeout=20)
-        yield f"redis://127.0.0.1:{port}/0"
+        yield server
     finally:
-        client.close()
-        proc.stop()
+        server.stop()
+
+
+@pytest.fixture(scope="module")
+def redis_url(redis_server):
+    """The URL of a private redis-server (no persistence) on a free port."""
+    return redis_server.url
+
+
+def start_worker(tmp: Path, env: dict[str, str | None], name: str = "worker", concurrency: int = 1) -> Process:
+    """A Celery worker (``celery -A worker worker``, prefork pool) named ``name``, once it is ready."""
+    proc = start([sys.executable, "-m", "celery", "-A", "worker", "worker", "--loglevel", "info",
+                  "--concurrency", str(concurrency), "--pool", "prefork", "--without-mingle",
+                  "--without-gossip", "--hostname", f"{name}@%h"], tmp / f"{name}.log", env)
+    try:
+        wait_until(lambda: " ready." in proc.log_text(), proc, f"celery {name}", timeout=90)
+    except BaseException:
+        proc.stop(timeout=20)
+        raise
+    return proc
+
+
+def kill_group(process: Process) -> None:
+    """``kill -9`` a process and every child it started (a host that dies)."""
+    try:
+        os.killpg(process.popen.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    process.popen.wait(timeout=10)
 
 
 def app_env(tmp: Path, **extra: str) -> dict[str, str | None]:
