@@ -84,8 +84,8 @@ def test_a_callback_that_raises_returns_500_without_a_traceback_and_the_server_k
     ({"k2": ""}, "k2 (the suspension stiffness, N/m) is empty"),
     ({"m2": "-350"}, "must be greater than 0"),
     ({"c1": "NaN"}, "must be a finite number"),
-    ({"k1": "1e308"}, "outside what the explorer computes reliably"),
-    ({"m1": "1e-300"}, "outside what the explorer computes reliably"),
+    ({"k1": "1e308"}, "must be > 100 and <= 1e+08 [N/m]"),  # the physical range of VEHICLE_PARAMS
+    ({"m1": "1e-300"}, "must be > 0.1 and <= 10000 [kg]"),
     ({"fmax": "abc"}, "must be a number"),
 ])
 def test_a_bad_typed_value_shows_a_message_and_keeps_the_last_figure(gunicorn_server, texts, words):
