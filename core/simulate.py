@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy.signal import lfilter
@@ -279,12 +280,12 @@ class Simulation:
     warnings: tuple[str, ...]
     test: RoadTest = field(default_factory=RoadTest)
 
-    @property
+    @cached_property
     def peak(self) -> dict[str, float]:
         """max |y| of body_acc [m/s^2], travel [m], tyre_force [N]."""
         return {name: float(np.max(np.abs(getattr(self, name)))) for name in MEASURED}
 
-    @property
+    @cached_property
     def rms(self) -> dict[str, float]:
         """RMS over the run, sqrt(mean(y^2)), of body_acc [m/s^2], travel [m], tyre_force [N]."""
         return {name: float(np.sqrt(np.mean(np.square(getattr(self, name))))) for name in MEASURED}

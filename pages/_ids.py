@@ -167,3 +167,30 @@ class FittingIds(StrEnum):
     JSON = "fitting-json-button"
     DOWNLOAD_CSV = "fitting-download-csv"
     DOWNLOAD_JSON = "fitting-download-json"
+
+
+class RoadIds(StrEnum):
+    # Pattern-matching types: {"type": CONTROL, "param": "height"} and {"type": ROW, "param": "height"}.
+    CONTROL = "road-control"
+    ROW = "road-row"
+    DESIGN = "road-design"
+    MODE = "road-mode"  # "lab" or "classroom"
+    RUN = "road-run"  # the animation's data (pages._road_model.RoadView.payload)
+    MOUNTED = "road-mounted"  # what assets/road.js last drew (its clientside callback's output)
+    STAGE = "road-stage"  # assets/road.js draws the two cars and the transport in here
+    GRAPH = "road-graph"
+    GRAPH_WRAP = "road-graph-wrap"  # holds the graph and the animation's cursor
+    NUMBERS = "road-numbers"
+    TITLE = "road-title"
+    WARNINGS = "road-warnings"
+    ALERT = "road-alert"
+    LINK_PROBLEMS = "road-link-problems"
+    CLASSROOM_LINK = "road-classroom-link"
+    LAB_LINK = "road-lab-link"
+    # Drawn by assets/road.js (not Dash components); the browser tests find them by these ids.
+    PLAY = "road-play"
+    REPLAY = "road-replay"
+    SCRUBBER = "road-scrubber"
+    SPEED = "road-speed"  # a group of buttons with data-speed="1", "0.5", ...
+    CLOCK = "road-clock"
+    CURSOR = "road-cursor"

@@ -1,0 +1,189 @@
+"""/road ("Road test"): S1 and a design drive over the same road, animated side by side.
+
+The server runs both designs (``pages._road_model`` -> ``core.simulate``) once per control change
+and sends the run to a store; assets/road.js draws every frame in the browser (play, pause, the
+scrubber and slow motion need no server). ``?classroom=1`` is the projector's view: large type, the
+two cars, one plot and one Replay button; its link carries the settings.
+"""
+
+from __future__ import annotations
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import ALL, ClientsideFunction, Input, Output, State, callback, clientside_callback, dcc, html
+
+from core.errors import InerterLabError
+from core.params import Param
+from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
+from pages import _format as fmt
+from pages import _road_model as model
+from pages._components import graph
+from pages._ids import RoadIds as Ids
+from pages._road_figures import classroom_figure, road_figure
+
+dash.register_page(__name__, path="/road", name="Road test", order=6,
+                   title="InerterLab · Road test", description="S1 and S2 over a bump, animated side by side")
+
+ROAD_LABELS = {"bump": "cosine bump", "kerb": "kerb (a step)", "sine": "sine road", "sweep": "frequency sweep",
+               "random": "ISO 8608 random road"}
+CLASS_LABELS = {"A": "A very good", "B": "B good", "C": "C average", "D": "D poor", "E": "E very poor",
+                "F": "F", "G": "G", "H": "H"}
+
+
+def _control(param: Param, value) -> html.Div:
+    """The control of one road-test parameter, from its row of ``ROAD_TEST_PARAMS``."""
+    cid = {"type": Ids.CONTROL, "param": param.name}
+    label = param.label if param.unit == "-" else f"{param.label} [{param.unit}]"
+    if param.is_choice:
+        names = ROAD_LABELS if param.name == "road" else CLASS_LABELS
+        widget = dcc.Dropdown(id=cid, value=value, clearable=False, searchable=False,
+                              options=[{"label": names.get(c, c), "value": c} for c in param.choices])
+    elif param.slider:
+        lo, hi, step = param.slider
+        widget = dcc.Slider(id=cid, min=lo, max=hi, step=step, value=min(max(value, lo), hi), updatemode="mouseup",
+                            marks={lo: f"{lo:g}", hi: f"{hi:g}"}, tooltip={"placement": "bottom"})
+    else:
+        widget = dbc.Input(id=cid, value=value, type="number", min=0, step=1, size="sm", debounce=True)
+    return html.Div([dbc.Label(label, class_name="small mb-0 fw-semibold"), widget],
+                    id={"type": Ids.ROW, "param": param.name}, className="mb-2", title=param.help)
+
+
+def _controls(design_id: str, values: dict) -> dbc.Card:
+    return dbc.Card(
+        dbc.CardBody([
+            dbc.Label("Beside S1 (spring + damper, Tab. 2 row 1)", class_name="small mb-0 fw-semibold"),
+            dcc.Dropdown(id=Ids.DESIGN, value=design_id, clearable=False, searchable=False, className="mb-2",
+                         options=[{"label": model.design(i)[1], "value": i} for i in model.design_ids()]),
+            *[_control(ROAD_TEST_PARAMS[name], values[name]) for name in model.PAGE_PARAMS],
+        ]),
+        class_name="mb-3",
+    )
+
+
+def _numbers(view: model.RoadView) -> html.Div:
+    """Peak and RMS of both designs, and how much the design lowers them."""
+    a, b = view.baseline.name, view.design.name
+    tables, measures = [], view.rows()
+    for what, key, pct in (("peak (largest |value|)", "peak", "peak_pct"), ("RMS over the run", "rms", "rms_pct")):
+        head = html.Tr([html.Th(what), html.Th(a), html.Th(b), html.Th(f"{b} lower by")])
+        rows = [html.Tr([html.Td(f"{r['label']} [{r['unit']}]"), html.Td(fmt.quantity(r[key][0])),
+                         html.Td(fmt.quantity(r[key][1])), html.Td(fmt.percent(r[pct], 1))])
+                for r in measures]
+        tables.append(dbc.Table([html.Thead(head), html.Tbody(rows)], size="sm", class_name="road-numbers mb-2"))
+    return html.Div(tables)
+
+
+def _headline(view: model.RoadView) -> html.Div:
+    """The classroom's numbers: peak body acceleration of both, in large type."""
+    row = next(r for r in view.rows() if r["measure"] == "body_acc")
+    return html.Div([
+        html.Span("peak body acceleration: "),
+        html.Strong(f"{view.baseline.name} {fmt.quantity(row['peak'][0], 'm/s²', 3)}"), " · ",
+        html.Strong(f"{view.design.name} {fmt.quantity(row['peak'][1], 'm/s²', 3)}"),
+    ], className="road-headline text-center my-2")
+
+
+def layout(**query) -> html.Div:
+    """The page; ``query`` is the URL's (``?design=s2&road=bump&height=0.05&...``, ``classroom=1``)."""
+    design_id, values, classroom, problems = model.from_query(query)
+    current = RoadTest.from_dict(values).params()
+    stores = [dcc.Store(id=Ids.RUN), dcc.Store(id=Ids.MOUNTED), dcc.Store(id=Ids.MODE, data="classroom" if classroom else "lab")]
+    link_problems = dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_PROBLEMS, color="warning",
+                              is_open=bool(problems), dismissable=True, class_name="py-2 small")
+    alert = dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small")
+    warnings = dbc.Alert(id=Ids.WARNINGS, color="warning", is_open=False, class_name="py-2 small")
+    stage = html.Div(id=Ids.STAGE, className="road-stage")
+    if classroom:
+        return html.Div([
+            *stores,
+            html.Div(_controls(design_id, current), style={"display": "none"}),
+            link_problems, alert,
+            html.H1(id=Ids.TITLE, className="text-center mb-2"),
+            stage,
+            html.Div(id=Ids.NUMBERS),
+            # No toolbar on a projector: the Replay button is the one control.
+            html.Div(dcc.Graph(id=Ids.GRAPH, config={"displayModeBar": False, "displaylogo": False},
+                               style={"height": "420px"}), id=Ids.GRAPH_WRAP, className="road-graph-wrap"),
+            warnings,
+            html.Div([html.A("← the controls", id=Ids.LAB_LINK, href="/road", className="small")],
+                     className="text-center"),
+            html.A(id=Ids.CLASSROOM_LINK, style={"display": "none"}),
+        ], className="road-classroom")
+    return html.Div([
+        *stores,
+        html.H2("Road test", className="h3"),
+        html.P("S1 and a suspension with a two-terminal mass drive over the same road. Press play, drag the "
+               "time, slow it down: the animation runs in your browser from one exact simulation of each "
+               "design (docs/road-test.md).", className="text-muted"),
+        dbc.Row([
+            dbc.Col([_controls(design_id, current),
+                     html.A("Open in classroom mode (large type, for a projector)", id=Ids.CLASSROOM_LINK,
+                            href="/road?classroom=1", className="small d-block mb-3")], lg=4),
+            dbc.Col([
+                link_problems, alert,
+                html.Div(id=Ids.TITLE, className="fw-semibold mb-1"),
+                stage,
+                warnings,
+                html.Div(id=Ids.NUMBERS),
+                html.Div(graph(Ids.GRAPH, "inerterlab-road-test", height="560px"), id=Ids.GRAPH_WRAP,
+                         className="road-graph-wrap"),
+                html.A(id=Ids.LAB_LINK, style={"display": "none"}),
+            ], lg=8),
+        ]),
+    ])
+
+
+def update(design_id: str, values: dict, mode: str) -> dict:
+    """Everything a control change shows, by output name; an ``"error"`` key instead on bad input.
+
+    ``values`` are the controls' values by parameter name (None for an empty box).
+    """
+    shown = {}
+    road = values.get("road") or ROAD_TEST_PARAMS["road"].default
+    for name in model.PAGE_PARAMS:
+        applies = ROAD_TEST_PARAMS[name].applies({"road": road})
+        shown[name] = {} if applies else {"display": "none"}
+    try:
+        view = model.road_view(design_id, model.page_values(values))
+    except InerterLabError as exc:
+        param = ROAD_TEST_PARAMS.get(exc.field) if exc.field else None
+        label = f"{param.label}: " if param else ""
+        return {"error": f"{label}{exc}", "styles": shown}
+    warnings = view.warnings()
+    classroom = mode == "classroom"
+    return {
+        "run": view.payload(mode),
+        "figure": classroom_figure(view) if classroom else road_figure(view),
+        "numbers": _headline(view) if classroom else _numbers(view),
+        "title": view.title(),
+        "warnings": [html.Div(w) for w in warnings],
+        "classroom_href": "/road" + model.to_query(design_id, view.test, classroom=True),
+        "lab_href": "/road" + model.to_query(design_id, view.test),
+        "styles": shown,
+    }
+
+
+@callback(
+    Output(Ids.RUN, "data"), Output(Ids.GRAPH, "figure"), Output(Ids.NUMBERS, "children"),
+    Output(Ids.TITLE, "children"), Output(Ids.WARNINGS, "children"), Output(Ids.WARNINGS, "is_open"),
+    Output(Ids.ALERT, "children"), Output(Ids.ALERT, "is_open"),
+    Output(Ids.CLASSROOM_LINK, "href"), Output(Ids.LAB_LINK, "href"),
+    Output({"type": Ids.ROW, "param": ALL}, "style"),
+    Input(Ids.DESIGN, "value"), Input({"type": Ids.CONTROL, "param": ALL}, "value"),
+    State({"type": Ids.CONTROL, "param": ALL}, "id"), State(Ids.MODE, "data"),
+)
+def recompute(design_id, control_values, control_ids, mode):
+    """Run both designs over the road of the controls; keep the last good run on bad input."""
+    values = {cid["param"]: value for cid, value in zip(control_ids, control_values)}
+    out = update(design_id, values, mode)
+    styles = [out["styles"][cid["param"]] for cid in control_ids]
+    if "error" in out:
+        keep = dash.no_update
+        return keep, keep, keep, keep, keep, keep, out["error"], True, keep, keep, styles
+    return (out["run"], out["figure"], out["numbers"], out["title"], out["warnings"], bool(out["warnings"]),
+            "", False, out["classroom_href"], out["lab_href"], styles)
+
+
+# Every frame is drawn in the browser: the store's new run is handed to assets/road.js once.
+clientside_callback(ClientsideFunction(namespace="road", function_name="mount"),
+                    Output(Ids.MOUNTED, "data"), Input(Ids.RUN, "data"))
