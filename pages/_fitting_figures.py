@@ -32,6 +32,12 @@ def _time_axis(t: np.ndarray) -> tuple[np.ndarray, str]:
 
 
 def _style(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
+    for trace in fig.data:
+        # Long signals travel as float32 (7 digits, more than a plot shows): half the page's bytes.
+        for axis in ("x", "y"):
+            values = getattr(trace, axis)
+            if isinstance(values, np.ndarray) and values.size > 100:
+                setattr(trace, axis, values.astype(np.float32))
     settings = {
         # The legend goes under the x axis: the toolbar keeps the top edge, and a phone's width too.
         "margin": {"l": 60, "r": 15, "t": 30, "b": 40},

@@ -10,6 +10,8 @@ The browser holds back files the server would refuse (assets/fitting.js) and the
 
 from __future__ import annotations
 
+import functools
+
 import dash
 import dash_bootstrap_components as dbc
 from dash import ALL, ClientsideFunction, Input, Output, State, callback, clientside_callback, ctx, dcc, html
@@ -72,8 +74,24 @@ def lsq_card(result) -> dbc.Card:
     return dbc.Card([header, dbc.CardBody([_table(model.least_squares_rows(result)), note])], class_name="h-100")
 
 
-def view(outcome: model.FitOutcome | None) -> dict:
-    """Every output of a fit by name: the finding, both cards, the notes, six figures, the result store."""
+@functools.lru_cache(maxsize=len(model.EXAMPLES))
+def opening_figures(example: str) -> dict:
+    """The six figures of a shipped example as the page opens on it, as plain dicts.
+
+    Drawn once a process: they depend on the shipped file alone, and building them is most of the
+    cost of opening the page (about 0.1 s of Plotly's validation).
+    """
+    state = model.initial_state(example)
+    meta = state["meta"]
+    outcome = model.fit_files(state["files"], state["settings"], meta["included"], meta["current"])
+    return {name: fig.to_plotly_json() for name, fig in figures.fit_figures(outcome).items()}
+
+
+def view(outcome: model.FitOutcome | None, drawn: dict | None = None) -> dict:
+    """Every output of a fit by name: the finding, both cards, the notes, six figures, the result store.
+
+    ``drawn`` are the figures when they are at hand already (:func:`opening_figures`).
+    """
     if outcome is None:
         hint = html.P("No recording fitted yet: upload one or load an example.", className="text-muted small mb-0")
         return {"finding": None, "paper": hint, "lsq": hint, "warnings": None, "result": {},
@@ -85,7 +103,7 @@ def view(outcome: model.FitOutcome | None) -> dict:
         "paper": paper_card(result),
         "lsq": lsq_card(result),
         "warnings": html.Ul([html.Li(w) for w in result.warnings], className="small text-muted mb-0"),
-        "figures": figures.fit_figures(outcome),
+        "figures": drawn or figures.fit_figures(outcome),
         "result": outcome.store(),
     }
 
@@ -191,7 +209,8 @@ def layout(example: str | None = None, **_query) -> html.Div:
     meta, settings = state["meta"], state["settings"]
     pickers = model.picker_state(meta, settings, meta["current"])
     try:
-        shown = view(model.fit_files(state["files"], settings, meta["included"], meta["current"]))
+        shown = view(model.fit_files(state["files"], settings, meta["included"], meta["current"]),
+                     opening_figures(example))
     except InerterLabError:  # a shipped example always fits; the page still opens if one does not
         shown = view(None)
     limits = {"upload": Ids.UPLOAD, "rejected": Ids.REJECTED, "max_file": model.MAX_BYTES,

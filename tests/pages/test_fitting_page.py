@@ -4,6 +4,7 @@ Numbers are checked against ``core.fitting`` run on the same file, and against t
 generated the files (scripts/make_examples.py, examples/README.md).
 """
 
+import base64
 import json
 import math
 from pathlib import Path
@@ -26,6 +27,13 @@ def page():
     from pages import fitting  # registered by app.py
 
     return fitting
+
+
+def values(array) -> np.ndarray:
+    """A figure dict's array: a list, or plotly's typed array ``{"dtype", "bdata"}``."""
+    if isinstance(array, dict):
+        return np.frombuffer(base64.b64decode(array["bdata"]), dtype=array["dtype"])
+    return np.asarray(array)
 
 
 def text_of(component) -> str:
@@ -395,10 +403,17 @@ def test_the_page_opens_on_the_paper_signals_already_fitted_never_on_empty_axes(
     for graph_id, _, _ in p.GRAPHS.values():
         if graph_id == p.Ids.GRAPH_FREQ:
             continue  # one frequency: b(f), c(f) says what it needs instead
-        figure = _find(root, graph_id).figure
-        assert len(figure.data) >= 2 and all(len(trace.x) >= 1 for trace in figure.data), graph_id
-        assert max(len(trace.x) for trace in figure.data) >= 100, graph_id
-    assert "several frequencies" in _find(root, p.Ids.GRAPH_FREQ).figure.layout.annotations[0].text
+        data = _find(root, graph_id).figure["data"]
+        assert len(data) >= 2 and all(len(values(trace["x"])) >= 1 for trace in data), graph_id
+        assert max(len(values(trace["x"])) for trace in data) >= 100, graph_id
+    assert "several frequencies" in _find(root, p.Ids.GRAPH_FREQ).figure["layout"]["annotations"][0]["text"]
+    # Drawn once a process (they depend on the shipped file alone), the same as a fit draws them.
+    rec = read_recording(EXAMPLES / "paper_eq9_eq12.csv")
+    fresh = figures.force_figure(fitted_curves(rec, expected), "paper_eq9_eq12.csv")
+    opened = _find(root, p.Ids.GRAPH_F).figure["data"]
+    assert [t["name"] for t in opened] == [t.name for t in fresh.data]
+    for cached, drawn in zip(opened, fresh.data):
+        np.testing.assert_array_equal(values(cached["y"]), drawn.y)
     assert _find(root, p.Ids.CSV).disabled is False
     assert _find(root, p.Ids.INCLUDE).value == ["paper_eq9_eq12.csv"]
     assert _find(root, {"type": p.Ids.COL, "role": "force"}).value == "F [N]"
