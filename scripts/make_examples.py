@@ -31,9 +31,13 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from core.fitting.model import device_force  # noqa: E402 - the model the fit identifies
 
 SEED = 5
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -74,7 +78,7 @@ def rig_recording(rng: np.random.Generator) -> str:
     x = amp * np.sin(w * t) + p["x0"]
     v = amp * w * np.cos(w * t)
     a = -amp * w * w * np.sin(w * t)
-    force = p["b"] * a + p["c"] * v + p["f_c"] * np.sign(v) + p["F0"]
+    force = device_force(x, v, a, b=p["b"], c=p["c"], f_c=p["f_c"], F0=p["F0"])
     x_meas = x + rng.normal(0.0, p["sigma_x"], t.size)
     f_meas = force + rng.normal(0.0, p["sigma_F"], t.size)
     temp = 23.0 + 0.5 * t + rng.normal(0.0, 0.05, t.size)
@@ -104,7 +108,7 @@ def stepped_sine(rng: np.random.Generator) -> str:
         pieces_a.append(-amp * w * w * np.sin(w * t))
         start += t[-1] + dt
     t, x, v, a = (np.concatenate(p_) for p_ in (pieces_t, pieces_x, pieces_v, pieces_a))
-    force = p["b"] * a + p["c"] * v + p["k"] * x + p["F0"]
+    force = device_force(x, v, a, b=p["b"], c=p["c"], k=p["k"], F0=p["F0"])
     x_meas = x + rng.normal(0.0, p["sigma_x"], t.size)
     f_meas = force + rng.normal(0.0, p["sigma_F"], t.size)
     return _table(["time [s]", "displacement [mm]", "force [N]"], [t, x_meas * 1e3, f_meas],
