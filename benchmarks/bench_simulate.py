@@ -20,16 +20,20 @@ from core.road_profiles import RoadTest  # noqa: E402
 from core.simulate import chain_form, chain_states, simulate  # noqa: E402
 
 
-def median_ms(fn, repeat: int = 200) -> float:
-    """Median wall time of one call [ms] over ``repeat`` calls, after a warm-up."""
+def median_ms(fn, repeat: int = 200) -> tuple[float, float]:
+    """Median wall time and mean CPU time of one call [ms] over ``repeat`` calls, after a warm-up.
+
+    On a shared machine the wall time includes the waits for a core; the process's CPU time does not.
+    """
     for _ in range(20):
         fn()
     times = []
+    cpu0 = time.process_time()
     for _ in range(repeat):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times) * 1e3
+    return statistics.median(times) * 1e3, (time.process_time() - cpu0) / repeat * 1e3
 
 
 def main() -> None:
@@ -52,10 +56,10 @@ def main() -> None:
     ]
     width = max(len(name) for name, _ in rows)
     print(f"load average (1 min): {os.getloadavg()[0]:.2f}")
-    print(f"{'what':<{width}}  median [ms]")
-    for name, ms in rows:
-        print(f"{name:<{width}}  {ms:10.2f}")
-    print(f"goal: 10 s at 1 kHz of S2 <= 10 ms -> {'met' if rows[0][1] <= 10 else 'NOT met'}")
+    print(f"{'what':<{width}}  wall median [ms]  CPU [ms]")
+    for name, (wall, cpu) in rows:
+        print(f"{name:<{width}}  {wall:16.2f}  {cpu:8.2f}")
+    print(f"goal: 10 s at 1 kHz of S2 <= 10 ms -> {'met' if rows[0][1][0] <= 10 else 'NOT met'}")
 
 
 if __name__ == "__main__":

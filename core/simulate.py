@@ -150,7 +150,7 @@ def _expm(a: np.ndarray) -> np.ndarray:
     """e^a of a small square matrix: scaling and squaring with an 18-term Taylor sum.
 
     ``scipy.linalg.expm`` would do, but on the tiny matrices here it spends its time in OpenBLAS's
-    thread start-up: 20 ms instead of 50 us on a busy two-core machine. With the 1-norm scaled to
+    thread start-up: 6-20 ms instead of 54 us on a busy two-core machine (benchmarks/README.md). With the 1-norm scaled to
     <= 1/2 the truncation error is below 0.5^19 / 19! ~ 1e-23.
     """
     norm = float(np.abs(a).sum(axis=0).max())
