@@ -147,8 +147,12 @@ class RoadTest:
         return int(math.floor(self.duration / self.dt + 0.5)) + 1
 
     def time(self) -> np.ndarray:
-        """The sample times [s]."""
-        return np.arange(self.samples) * self.dt
+        """The sample times [s]: k / rate for a whole sampling rate (0.009, not k dt = 0.009000000000000001)."""
+        k = np.arange(self.samples)
+        rate = 1.0 / self.dt
+        if abs(rate - round(rate)) <= 1e-9 * rate:
+            return k / round(rate)
+        return k * self.dt
 
     def params(self) -> dict:
         """The values by parameter name (``"class"`` for :attr:`road_class`), as in the table."""
