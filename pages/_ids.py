@@ -194,3 +194,27 @@ class RoadIds(StrEnum):
     SPEED = "road-speed"  # a group of buttons with data-speed="1", "0.5", ...
     CLOCK = "road-clock"
     CURSOR = "road-cursor"
+
+
+class CatalogueIds(StrEnum):
+    # Pattern-matching types: {"type": TEXT, "param": "k2"}; {"type": ROW, "strut": "s(b,c)"}.
+    TEXT = "catalogue-text"
+    ROAD = "catalogue-road"
+    MEASURE = "catalogue-measure"
+    N = "catalogue-n"
+    RUN = "catalogue-run"
+    CANCEL = "catalogue-cancel"
+    PROGRESS = "catalogue-progress"
+    STATUS = "catalogue-status"
+    LINK_PROBLEMS = "catalogue-link-problems"
+    RESULT = "catalogue-result"  # Catalogue.to_dict() with "s2"
+    SELECTED = "catalogue-selected"  # the picked strut's id
+    SORT = "catalogue-sort"
+    DESCENDING = "catalogue-descending"
+    HIDE = "catalogue-hide"
+    TABLE = "catalogue-table"
+    ROW = "catalogue-row"
+    DETAIL = "catalogue-detail"
+    GRAPH = "catalogue-graph"
+    DOWNLOAD_BUTTON = "catalogue-download-button"
+    DOWNLOAD = "catalogue-download"

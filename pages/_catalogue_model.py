@@ -1,0 +1,279 @@
+"""/catalogue without Dash: the page's settings, the ranked rows, the picked strut's curves and links.
+
+The settings are the question of :class:`core.catalogue.Question` -- the car (m1, m2, k1, k2), the
+road (an ISO 8608 class or kappa, and the speed), the measure -- and N, the most elements. A run's
+result is :meth:`core.catalogue.run.Catalogue.to_dict` (JSON-ready, kept in the page's store).
+
+Links to the other pages carry the picked network in the query parameter ``network``: its JSON
+(docs/networks.md) in URL-safe base64 without padding (:func:`encode_network`,
+:func:`decode_network`), beside the car, road and measure where the page takes them.
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import json
+from collections.abc import Mapping
+from urllib.parse import urlencode
+
+import numpy as np
+
+from core.catalogue.build import strut_network
+from core.catalogue.optimise import MEASURE_TEXT, MEASURES, Question, optimise_strut
+from core.catalogue.run import S1_ID
+from core.catalogue.structures import MAX_ELEMENTS, Strut, canonical_trees
+from core.errors import InerterLabError
+from core.network import Network
+from core.quarter_car import VEHICLE_PARAMS
+from core.response import frequency_response
+from core.ride import ride_response, wk_weighting
+from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
+from pages import _format as fmt
+from pages._typed import parse_typed
+
+CAR = ("m1", "m2", "k1", "k2")
+#: The typed numbers of the page, in display order (their names are the query's too).
+PARAMS = {**{name: VEHICLE_PARAMS[name] for name in CAR}, "kappa": ROAD_PARAMS["kappa"],
+          "speed": ROAD_PARAMS["speed"]}
+CUSTOM_ROAD = "kappa"
+ROAD_CHOICES = (CUSTOM_ROAD, *ROAD_CLASSES)
+S2_ID = "p(b,c)"
+DEFAULT_N = 3
+#: Networks of each N, for the N selector (2, 6, 20, 83, 388).
+COUNTS = {n: sum(len(canonical_trees(m)) for m in range(1, n + 1)) for n in range(1, MAX_ELEMENTS + 1)}
+SORTS = {"rank": "rank (best first)", "elements": "fewest elements", "expression": "expression"}
+#: Each measure's curve: the transfer function (from road displacement) whose RMS under the road it is.
+CURVE_OUTPUT = {"J": "body", "J1": "body_acc", "J1w": "body_acc", "J3": "tyre_load", "J5": "travel"}
+CURVE_TITLE = {"J": "DMF |x₂/x₀| [-]", "J1": "|s²x₂/x₀| [1/s²]", "J1w": "|Wk s²x₂/x₀| [1/s²]",
+               "J3": "|k₁(x₁−x₀)/x₀| [N/m]", "J5": "|(x₂−x₁)/x₀| [-]"}
+F_RIDE = np.geomspace(0.1, 100.0, 400)  # [Hz]
+N_BAND = 600
+
+
+def default_state() -> dict:
+    """The paper's vehicle (Tab. 2 row 1), Smith & Wang's road, J1, N = 3."""
+    return {**{name: float(p.default) for name, p in PARAMS.items()}, "road": CUSTOM_ROAD, "measure": "J1",
+            "n": DEFAULT_N}
+
+
+def parse_state(texts: Mapping[str, object], road: object, measure: object, n: object) -> tuple[dict, list[str]]:
+    """The settings from the page's boxes and selectors, and one message a bad value (a bad
+    value is left out of the settings).
+
+    Parameters
+    ----------
+    texts : mapping
+        ``{name: typed text}`` for m1, m2, k1, k2, kappa, speed (a missing one takes its default).
+    road : str
+        ``"kappa"`` or an ISO 8608 class ``"A"`` ... ``"H"``.
+    measure : str
+        ``J``, ``J1``, ``J1w``, ``J3`` or ``J5``.
+    n : int or str
+        The most elements, 1 to 5.
+    """
+    state: dict = {}
+    problems: list[str] = []
+    for name, param in PARAMS.items():
+        try:
+            value = parse_typed(texts.get(name, param.default), f"{param.label} [{param.unit}]", param.positive)
+            state[name] = param.check(value)
+        except InerterLabError as exc:
+            problems.append(str(exc))
+    if road in ROAD_CHOICES:
+        state["road"] = road
+    else:
+        problems.append(f"road must be one of {', '.join(ROAD_CHOICES)}, got {road!r}")
+    if measure in MEASURES:
+        state["measure"] = measure
+    else:
+        problems.append(f"measure must be one of {', '.join(MEASURES)}, got {measure!r}")
+    try:
+        count = int(n)
+        if isinstance(n, bool) or not 1 <= count <= MAX_ELEMENTS:
+            raise ValueError
+        state["n"] = count
+    except (TypeError, ValueError):
+        problems.append(f"the number of elements must be 1 to {MAX_ELEMENTS}, got {n!r}")
+    return state, problems
+
+
+def from_query(query: Mapping[str, object]) -> tuple[dict, list[str]]:
+    """Settings from a URL query (``layout(**query)``); bad values fall back to defaults, reported."""
+    base = default_state()
+    texts = {name: query.get(name, base[name]) for name in PARAMS}
+    state, problems = parse_state(texts, query.get("road", base["road"]),
+                                  query.get("objective", query.get("measure", base["measure"])),
+                                  query.get("n", base["n"]))
+    out = {key: state.get(key, base[key]) for key in base}
+    return out, [f"link: {p}; the default is used" for p in problems]
+
+
+def road_of(state: Mapping[str, object]) -> Road:
+    """The road of the settings: an ISO 8608 class at the speed, or kappa at the speed."""
+    if state["road"] in ROAD_CLASSES:
+        return Road.from_class(state["road"], state["speed"])
+    return Road(state["kappa"], state["speed"])
+
+
+def question_of(state: Mapping[str, object]) -> Question:
+    """The :class:`Question` the settings ask (default bounds, starts and seed)."""
+    return Question(measure=state["measure"], car={name: state[name] for name in CAR}, road=road_of(state))
+
+
+def with_s2(doc: dict) -> dict:
+    """A catalogue document with ``s2``: the optimised S2 (b || c) from it, or optimised now (N = 1)."""
+    for entry in doc["networks"]:
+        if entry["id"] == S2_ID:
+            return {**doc, "s2": {"params": entry["params"], "value": entry["value"]}}
+    question = Question.from_dict(doc["question"])
+    s2 = optimise_strut(Strut.parse(S2_ID), question)
+    return {**doc, "s2": {"params": s2.params, "value": s2.value}}
+
+
+def rows(doc: Mapping, sort: str = "rank", descending: bool = False, hide_unbounded: bool = False,
+         hide_on_bound: bool = False) -> list[dict]:
+    """The table's rows: rank (place in the ranking), id, expression, value, improvement, params.
+
+    Parameters
+    ----------
+    doc : mapping
+        A catalogue document.
+    sort : {"rank", "elements", "expression"}
+        Order; ``rank`` is best first (the catalogue's order), ties of the others by rank.
+    descending : bool
+        Reverse the order.
+    hide_unbounded, hide_on_bound : bool
+        Leave out undamped struts, and struts whose optimum sits on a bound of the search.
+    """
+    unit = MEASURE_TEXT[doc["objective"]][1]
+    out = []
+    for rank, entry in enumerate(doc["networks"], start=1):
+        if (hide_unbounded and entry["value"] is None) or (hide_on_bound and entry["on_bound"]):
+            continue
+        out.append({
+            "rank": rank, "id": entry["id"], "expression": entry["expression"], "elements": entry["elements"],
+            "value": "unbounded (no damper)" if entry["value"] is None else fmt.quantity(entry["value"], unit, 5),
+            "improvement": fmt.MISSING if entry["improvement_pct"] is None
+            else f"{round(entry['improvement_pct'], 2) + 0.0:+.2f} %",
+            "params": ", ".join(f"{k} = {fmt.quantity(v, unit_of(k), 4)}" + (" (on a bound)" if k in entry["on_bound"]
+                                                                            else "")
+                                for k, v in entry["params"].items()),
+            "same_as": entry.get("same_as", []),
+            "worker": entry["worker"],
+        })
+    keys = {"rank": lambda r: r["rank"], "elements": lambda r: (r["elements"], r["rank"]),
+            "expression": lambda r: (r["expression"], r["rank"])}
+    if sort not in keys:
+        raise InerterLabError(f"sort must be one of {', '.join(keys)}, got {sort!r}", field="sort")
+    return sorted(out, key=keys[sort], reverse=descending)
+
+
+def unit_of(symbol: str) -> str:
+    return {"c": "N·s/m", "b": "kg", "k": "N/m"}[symbol[0]]
+
+
+def entry_of(doc: Mapping, strut_id: str) -> dict:
+    """The entry of ``strut_id`` in a catalogue document."""
+    for entry in doc["networks"]:
+        if entry["id"] == strut_id:
+            return entry
+    raise InerterLabError(f"network {strut_id!r} is not in this catalogue; run it again", field="network")
+
+
+def _network(doc: Mapping, strut_id: str, params: Mapping[str, float]) -> Network:
+    return strut_network(Strut.parse(strut_id), params, doc["question"]["car"])
+
+
+def curves(doc: Mapping, strut_id: str) -> dict:
+    """The picked strut's curve of the measure against the optimised S1 and S2 (with ``with_s2``'s ``s2``).
+
+    Returns
+    -------
+    dict
+        ``f_hz``, ``lines`` (``role``: picked, S1, S2; ``label``; ``magnitude``), ``y_title``, ``log``.
+        For J: the DMF over the band (linear axes); for a ride measure: the magnitude of
+        the transfer function from road displacement whose RMS it is (log axes).
+    """
+    measure = doc["objective"]
+    question = doc["question"]
+    entry = entry_of(doc, strut_id)
+    designs = [("picked", entry["expression"], strut_id, entry["params"], entry["value"])]
+    s1 = doc["s1"]
+    designs.append(("S1", "S1 (k2 || c)", S1_ID, s1["params"], s1["value"]))
+    if doc.get("s2") and doc["s2"]["value"] is not None:
+        designs.append(("S2", "S2 (k2 || b || c)", S2_ID, doc["s2"]["params"], doc["s2"]["value"]))
+    unit = MEASURE_TEXT[measure][1]
+    if measure == "J":
+        f_hz = np.linspace(question["fmin"], question["fmax"], N_BAND)
+    else:
+        f_hz = F_RIDE
+    lines = []
+    for role, label, sid, params, value in designs:
+        if value is None:  # an undamped strut has no optimum to draw
+            continue
+        network = _network(doc, sid, params)
+        if measure == "J":
+            magnitude = frequency_response(*network.transfer_polynomials(), f_hz).dmf
+        else:
+            magnitude = ride_response(network, f_hz, (CURVE_OUTPUT[measure],)).magnitude(CURVE_OUTPUT[measure])
+            if measure == "J1w":
+                magnitude = magnitude * wk_weighting(f_hz)
+        lines.append({"role": role, "label": f"{label}: {measure} = {fmt.quantity(value, unit, 4)}",
+                      "magnitude": np.asarray(magnitude, float)})
+    return {"f_hz": f_hz, "lines": lines, "y_title": CURVE_TITLE[measure], "log": measure != "J"}
+
+
+def encode_network(network: Mapping) -> str:
+    """A network's JSON as the ``network`` query parameter: URL-safe base64, no padding."""
+    text = json.dumps(network, separators=(",", ":"), sort_keys=True)
+    return base64.urlsafe_b64encode(text.encode()).decode("ascii").rstrip("=")
+
+
+def decode_network(value: str) -> dict:
+    """The network JSON of a ``network`` query parameter (:func:`encode_network`'s inverse).
+
+    Raises
+    ------
+    InerterLabError
+        When the text is not URL-safe base64 of a JSON network.
+    """
+    try:
+        text = base64.urlsafe_b64decode(str(value) + "=" * (-len(str(value)) % 4)).decode("utf-8")
+        data = json.loads(text)
+    except (binascii.Error, UnicodeDecodeError, json.JSONDecodeError, ValueError):
+        raise InerterLabError("the link's network is not URL-safe base64 of a network's JSON", field="network") from None
+    Network.from_dict(data)  # refuse what the engine would
+    return data
+
+
+def links(doc: Mapping, strut_id: str) -> dict[str, str]:
+    """Links that open the picked network in the topology builder, the ride page and the road test."""
+    entry = entry_of(doc, strut_id)
+    if entry["network"] is None:
+        return {}
+    question = doc["question"]
+    road = question["road"]
+    network = encode_network(entry["network"])
+    ride = {**{k: fmt.typed(v) for k, v in question["car"].items()},
+            "road": road["road"] or CUSTOM_ROAD, "kappa": fmt.typed(road["kappa"]), "speed": fmt.typed(road["speed"])}
+    if doc["objective"] != "J":
+        ride["objective"] = doc["objective"]
+    return {"topology": "/topology?" + urlencode({"network": network}),
+            "ride": "/ride?" + urlencode({**ride, "network": network}),
+            "road": "/road?" + urlencode({"network": network})}
+
+
+def to_query(state: Mapping[str, object]) -> str:
+    """The query string (with ``?``) that reproduces the settings."""
+    items = {**{n: fmt.typed(state[n]) for n in PARAMS}, "road": state["road"], "objective": state["measure"],
+             "n": state["n"]}
+    return "?" + urlencode(items)
+
+
+def status(doc: Mapping) -> str:
+    """One line about a finished run."""
+    how = f"{doc['computed']} optimised, {doc['stored']} from the store" if doc["stored"] else f"{doc['computed']} optimised"
+    done = "Cancelled: " if doc["cancelled"] else "Done: "
+    return (f"{done}{doc['count']} networks ranked by {doc['objective']} ({doc['objective_text']}) in "
+            f"{doc['elapsed_s']:.1f} s; {how}; {doc['workers']}.")

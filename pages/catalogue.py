@@ -1,0 +1,250 @@
+"""/catalogue: every strut of up to N springs, dampers and inerters beside k2, optimised and ranked."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import ALL, Input, Output, State, callback, ctx, dcc, html
+
+from core.catalogue.optimise import MEASURE_TEXT, MEASURES
+from core.catalogue.run import run_catalogue
+from core.errors import InerterLabError
+from core.road import ROAD_CLASSES
+from pages import _catalogue_model as model
+from pages import _format as fmt
+from pages._catalogue_figures import curves_figure, strut_image
+from pages._components import dom_id, graph
+from pages._figures import empty_figure
+from pages._ids import CatalogueIds as Ids
+
+dash.register_page(__name__, path="/catalogue", name="Catalogue", order=6, title="InerterLab · Catalogue",
+                   description="every strut of up to five springs, dampers and inerters, optimised and ranked")
+
+
+def _text_box(name: str, value: float) -> dbc.Col:
+    param = model.PARAMS[name]
+    box_id = {"type": Ids.TEXT, "param": name}
+    return dbc.Col(html.Div([
+        dbc.Label(f"{param.label} [{param.unit}]", html_for=dom_id(box_id), class_name="small mb-0"),
+        dbc.Input(id=box_id, value=fmt.typed(value), type="text", inputmode="decimal", size="sm",
+                  autocomplete="off", name=f"catalogue-{param.name}"),
+    ], title=f"{param.help}: {param.range_text} {param.unit}"), xs=6, md=3, class_name="mb-2")
+
+
+def _select(component_id: str, label: str, options: list[dict], value) -> dbc.Col:
+    return dbc.Col([dbc.Label(label, html_for=component_id, class_name="small mb-0"),
+                    dbc.Select(id=component_id, options=options, value=value, size="sm")], xs=6, md=3,
+                   class_name="mb-2")
+
+
+def _controls(state: dict) -> list:
+    roads = [{"label": "κ typed below", "value": model.CUSTOM_ROAD}] + [
+        {"label": f"ISO 8608 class {c}", "value": c} for c in ROAD_CLASSES]
+    measures = [{"label": f"{m}: {MEASURE_TEXT[m][0]}", "value": m} for m in MEASURES]
+    sizes = [{"label": f"{n} ({model.COUNTS[n]} networks)", "value": str(n)} for n in model.COUNTS]
+    return [
+        dbc.Row([_text_box(name, state[name]) for name in model.CAR], class_name="g-2"),
+        dbc.Row([
+            _select(Ids.ROAD, "road", roads, state["road"]),
+            _text_box("kappa", state["kappa"]),
+            _text_box("speed", state["speed"]),
+        ], class_name="g-2"),
+        dbc.Row([
+            _select(Ids.MEASURE, "measure (minimised)", measures, state["measure"]),
+            _select(Ids.N, "most elements N", sizes, str(state["n"])),
+        ], class_name="g-2 mb-2"),
+        dbc.Row([
+            dbc.Col(dbc.Button("Run", id=Ids.RUN, color="primary"), width="auto"),
+            dbc.Col(dbc.Button("Cancel", id=Ids.CANCEL, color="secondary", outline=True, disabled=True), width="auto"),
+            dbc.Col(dbc.Progress(id=Ids.PROGRESS, value=0, label="", striped=True, animated=True,
+                                 style={"height": "1.25rem"}), class_name="align-self-center"),
+            dbc.Col(html.Div(id=Ids.STATUS, className="small text-muted"), width=12, class_name="mt-1"),
+        ], class_name="g-2 align-items-center"),
+    ]
+
+
+def _ranking_controls() -> dbc.Row:
+    return dbc.Row([
+        dbc.Col(dbc.Select(id=Ids.SORT, value="rank", size="sm",
+                           options=[{"label": f"sort: {v}", "value": k} for k, v in model.SORTS.items()]),
+                xs=12, md=4, class_name="mb-1"),
+        dbc.Col(dbc.Checklist(id=Ids.DESCENDING, options=[{"label": "reversed", "value": "yes"}], value=[],
+                              switch=True, inline=True, class_name="small"), xs="auto", class_name="mb-1"),
+        dbc.Col(dbc.Checklist(id=Ids.HIDE, value=[], inline=True, class_name="small",
+                              options=[{"label": "hide undamped", "value": "unbounded"},
+                                       {"label": "hide optima on a bound", "value": "on_bound"}]),
+                xs=12, md=True, class_name="mb-1"),
+    ], class_name="g-2 align-items-center mb-2")
+
+
+def layout(**query) -> html.Div:
+    """The page; ``query`` may preset the question (``?m1=35&m2=250&k2=120e3&road=C&objective=J1&n=4``)."""
+    state, problems = model.from_query(query)
+    return html.Div([
+        html.H2("Catalogue", className="h3"),
+        html.P("Which network is best for this car, this road and this measure? Every series–parallel "
+               "network of springs, dampers and inerters with up to N elements, placed beside the static "
+               "spring k₂ (none may change the static stiffness), each optimised for the measure from "
+               "several starts and ranked against the optimised conventional strut S1.", className="text-muted"),
+        dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_PROBLEMS, color="warning", is_open=bool(problems),
+                  dismissable=True, class_name="py-2 small"),
+        dcc.Store(id=Ids.RESULT, storage_type="session"),
+        dcc.Store(id=Ids.SELECTED, storage_type="session"),
+        dbc.Card([dbc.CardHeader("The question", class_name="fw-semibold"), dbc.CardBody(_controls(state))],
+                 class_name="mb-3"),
+        dbc.Row([
+            dbc.Col(dbc.Card([
+                dbc.CardHeader("Ranking (pick a network)", class_name="fw-semibold"),
+                dbc.CardBody([_ranking_controls(),
+                              html.Div(html.P("Run to rank the networks.", className="text-muted small"),
+                                       id=Ids.TABLE, className="catalogue-table")]),
+            ], class_name="mb-3"), lg=7),
+            dbc.Col(dbc.Card([
+                dbc.CardHeader("The picked network", class_name="fw-semibold"),
+                dbc.CardBody([
+                    html.Div(id=Ids.DETAIL, className="small"),
+                    graph(Ids.GRAPH, "inerterlab-catalogue", height="380px",
+                          figure=empty_figure("Run, then pick a network")),
+                    dbc.Button("Download the network's JSON", id=Ids.DOWNLOAD_BUTTON, size="sm", color="secondary",
+                               outline=True, disabled=True),
+                    dcc.Download(id=Ids.DOWNLOAD),
+                ]),
+            ], class_name="mb-3"), lg=5),
+        ]),
+    ])
+
+
+@callback(
+    Output(Ids.RESULT, "data"),
+    Output(Ids.STATUS, "children"),
+    Input(Ids.RUN, "n_clicks"),
+    State({"type": Ids.TEXT, "param": ALL}, "value"),
+    State({"type": Ids.TEXT, "param": ALL}, "id"),
+    State(Ids.ROAD, "value"),
+    State(Ids.MEASURE, "value"),
+    State(Ids.N, "value"),
+    background=True,
+    running=[(Output(Ids.RUN, "disabled"), True, False), (Output(Ids.CANCEL, "disabled"), False, True)],
+    cancel=[Input(Ids.CANCEL, "n_clicks")],
+    progress=[Output(Ids.PROGRESS, "value"), Output(Ids.PROGRESS, "label")],
+    prevent_initial_call=True,
+)
+def run(set_progress, _clicks, texts, text_ids, road, measure, n):
+    """The catalogue in the background: a local process pool, or Celery tasks when REDIS_URL is set."""
+    state, problems = model.parse_state({i["param"]: t for i, t in zip(text_ids, texts)}, road, measure, n)
+    if problems:
+        return dash.no_update, html.Span("; ".join(problems), className="text-danger")
+    set_progress((1, "starting"))
+    try:
+        result = run_catalogue(state["n"], model.question_of(state),
+                               workers="celery" if os.environ.get("REDIS_URL") else "local",
+                               progress=lambda done, total: set_progress((100 * done / total, f"{done}/{total}")))
+        doc = model.with_s2(result.to_dict())
+    except InerterLabError as exc:
+        set_progress((0, ""))
+        return dash.no_update, html.Span(str(exc), className="text-danger")
+    return doc, model.status(doc)
+
+
+def _row(row: dict, selected: str | None) -> html.Button:
+    same = f" · same optimum as {', '.join(row['same_as'])}" if row["same_as"] else ""
+    return html.Button([
+        html.Span(f"{row['rank']}", className="catalogue-rank"),
+        html.Img(src=strut_image(row["id"]), alt=row["expression"], className="catalogue-drawing"),
+        html.Span([html.Span(row["expression"], className="catalogue-expression"),
+                   html.Span(row["params"] + same, className="catalogue-params text-muted")],
+                  className="catalogue-text"),
+        html.Span([html.Span(row["value"], className="number"),
+                   html.Span(row["improvement"], className="number catalogue-improvement")],
+                  className="catalogue-value"),
+    ], id={"type": Ids.ROW, "strut": row["id"]}, n_clicks=0, type="button",
+        className="catalogue-row" + (" active" if row["id"] == selected else ""),
+        title=f"{row['expression']}: open its curves and links")
+
+
+@callback(
+    Output(Ids.TABLE, "children"),
+    Input(Ids.RESULT, "data"),
+    Input(Ids.SORT, "value"),
+    Input(Ids.DESCENDING, "value"),
+    Input(Ids.HIDE, "value"),
+    Input(Ids.SELECTED, "data"),
+)
+def show_table(doc, sort, descending, hide, selected):
+    """The ranked rows, each with its network drawn small, in the chosen order."""
+    if not doc:
+        return dash.no_update
+    rows = model.rows(doc, sort or "rank", bool(descending), "unbounded" in (hide or []), "on_bound" in (hide or []))
+    if not rows:
+        return html.P("Every network is hidden by the filters.", className="text-muted small")
+    return [html.Div(f"{doc['count']} networks; {doc['objective']} in {MEASURE_TEXT[doc['objective']][1]}, "
+                     f"improvement over S1's {fmt.quantity(doc['s1']['value'], MEASURE_TEXT[doc['objective']][1])}",
+                     className="small text-muted mb-1"),
+            *(_row(r, selected) for r in rows)]
+
+
+@callback(
+    Output(Ids.SELECTED, "data"),
+    Input(Ids.RESULT, "data"),
+    Input({"type": Ids.ROW, "strut": ALL}, "n_clicks"),
+    State(Ids.SELECTED, "data"),
+    prevent_initial_call=True,
+)
+def pick(doc, _clicks, selected):
+    """A new run picks its best network; a click on a row picks that one."""
+    if ctx.triggered_id == Ids.RESULT:
+        return doc["best"] if doc else None
+    if isinstance(ctx.triggered_id, dict) and ctx.triggered[0]["value"]:
+        return ctx.triggered_id["strut"]
+    return dash.no_update if selected else (doc or {}).get("best")
+
+
+@callback(
+    Output(Ids.DETAIL, "children"),
+    Output(Ids.GRAPH, "figure"),
+    Output(Ids.DOWNLOAD_BUTTON, "disabled"),
+    Input(Ids.SELECTED, "data"),
+    State(Ids.RESULT, "data"),
+)
+def show_picked(strut_id, doc):
+    """The picked network: drawing, values, links to the other pages, and its curves against S1 and S2."""
+    if not doc or not strut_id:
+        return dash.no_update, dash.no_update, dash.no_update
+    try:
+        entry = model.entry_of(doc, strut_id)
+    except InerterLabError:
+        return html.P("Pick a network of the ranking.", className="text-muted"), dash.no_update, True
+    unit = MEASURE_TEXT[doc["objective"]][1]
+    head = [html.Img(src=strut_image(strut_id), alt=entry["expression"], className="catalogue-drawing-large"),
+            html.H3(entry["expression"], className="h6 mt-2 mb-1")]
+    if entry["value"] is None:
+        return head + [html.P("Undamped: it has no damper, so a mode of the car is not damped and every "
+                              "ride measure is infinite. It has no optimum to draw.")], \
+            empty_figure("Undamped: nothing to draw"), True
+    links = model.links(doc, strut_id)
+    body = [
+        html.P([f"{doc['objective']} = {fmt.quantity(entry['value'], unit, 5)}, ",
+                html.Strong(f"{fmt.percent(entry['improvement_pct'])} better than S1" if entry["improvement_pct"] >= 0
+                            else f"{fmt.percent(-entry['improvement_pct'])} worse than S1")], className="mb-1"),
+        html.Ul([html.Li(f"{k} = {fmt.quantity(v, model.unit_of(k), 5)}"
+                         + (" — on a bound of the search: the network wants to become a simpler one"
+                            if k in entry["on_bound"] else "")) for k, v in entry["params"].items()],
+                className="mb-1"),
+        html.P(f"Same optimum and dynamic stiffness as {', '.join(entry['same_as'])}." if entry["same_as"] else "",
+               className="text-muted mb-1"),
+        html.Div([html.A("Open in the topology builder", href=links["topology"], className="me-3"),
+                  html.A("ride measures", href=links["ride"], className="me-3"),
+                  html.A("road test", href=links["road"], className="me-3")], className="mb-1"),
+    ]
+    return head + body, curves_figure(model.curves(doc, strut_id)), False
+
+
+@callback(Output(Ids.DOWNLOAD, "data"), Input(Ids.DOWNLOAD_BUTTON, "n_clicks"), State(Ids.SELECTED, "data"),
+          State(Ids.RESULT, "data"), prevent_initial_call=True)
+def download(_clicks, strut_id, doc):
+    """The picked network's JSON (docs/networks.md), to open in the topology builder or the CLI."""
+    entry = model.entry_of(doc, strut_id)
+    return {"content": json.dumps(entry["network"], indent=2), "filename": f"catalogue-{strut_id}.json"}
