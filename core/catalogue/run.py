@@ -27,8 +27,8 @@ Progress = Callable[[int, int], None]
 Cancelled = Callable[[], bool]
 #: The conventional strut S1 (Fig. 2): the damper alone. Every improvement is over its optimum.
 S1_ID = "c"
-#: Optima within this relative distance, whose struts' dynamic stiffnesses Z(j omega) also agree
-#: within ``SAME_Z_RTOL`` at ``SAME_Z_OMEGA``, are reported as the same admittance.
+#: Interior optima within this relative distance, whose struts' dynamic stiffnesses Z(j omega) also
+#: agree within ``SAME_Z_RTOL`` at ``SAME_Z_OMEGA``, are reported as the same admittance.
 SAME_VALUE_RTOL = 1e-6
 SAME_Z_RTOL = 1e-3
 SAME_Z_OMEGA = (3.0, 30.0, 300.0)  # [rad/s]
@@ -200,13 +200,14 @@ def _run_local(ids: Sequence[str], question: Question, jobs: int, on_done: Calla
 
 
 def _same_admittance(entries: list[CatalogueEntry]) -> list[CatalogueEntry]:
-    """``entries`` (ranked) with ``same_as`` filled in: equal optima with equal Z(j omega)."""
+    """``entries`` (ranked) with ``same_as`` filled in: equal interior optima with equal Z(j omega)."""
     def z_of(entry: CatalogueEntry) -> list[complex]:
         n, d = strut_stiffness(entry.strut.tree, [entry.optimum.params[s] for s in entry.strut.symbols])
         return [sum(c * (1j * w) ** k for k, c in enumerate(n)) / sum(c * (1j * w) ** k for k, c in enumerate(d))
                 for w in SAME_Z_OMEGA]
 
-    finite = [e for e in entries if not e.optimum.unbounded]
+    # Interior optima only: one on a bound has collapsed onto a simpler strut, which on_bound says.
+    finite = [e for e in entries if not e.optimum.unbounded and not e.optimum.on_bound]
     zs = {e.strut.id: z_of(e) for e in finite}
     same: dict[str, list[str]] = {e.strut.id: [] for e in entries}
     for i, a in enumerate(finite):
