@@ -4,12 +4,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from statistics import NormalDist
 
 import numpy as np
-
-#: Degrees of freedom from which the Cornish-Fisher series of Student's t is exact in double precision.
-_SERIES_DOF = 1000
 
 
 def wrap(angle: float, low: float = -math.pi) -> float:
@@ -52,22 +48,3 @@ def lstsq(columns: list[np.ndarray], force: np.ndarray) -> tuple[np.ndarray, np.
     r2 = 1.0 - rss / tss if tss > 0 else 0.0
     return coef, se, r2, math.sqrt(rss / force.size)
 
-
-
-def t_quantile(p: float, dof: int) -> float:
-    """The ``p`` quantile of Student's t with ``dof`` degrees of freedom (``scipy.stats.t.ppf``).
-
-    From 1000 degrees of freedom (every fit of a long recording) the Cornish-Fisher expansion about the
-    normal quantile (Abramowitz & Stegun 26.7.5) is exact to double precision; below, scipy.special is
-    imported (0.3 s of start-up that the command line spares a long recording).
-    """
-    if dof < _SERIES_DOF:
-        from scipy import special
-
-        return float(special.stdtrit(dof, p))
-    z = NormalDist().inv_cdf(p)
-    g1 = (z**3 + z) / 4
-    g2 = (5 * z**5 + 16 * z**3 + 3 * z) / 96
-    g3 = (3 * z**7 + 19 * z**5 + 17 * z**3 - 15 * z) / 384
-    g4 = (79 * z**9 + 776 * z**7 + 1482 * z**5 - 1920 * z**3 - 945 * z) / 92160
-    return z + g1 / dof + g2 / dof**2 + g3 / dof**3 + g4 / dof**4

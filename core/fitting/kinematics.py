@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import fft as sfft
 
 from core.defaults import DEFAULTS
 from core.fitting.results import SineFit
@@ -112,7 +113,7 @@ def _savgol_kinematics(recording: Recording, omega: float) -> Kinematics:
     uneven = np.ptp(np.diff(t)) > 0.01 * dt
     # A tenth of the period of the fastest tone that matters (99.5 % of the displacement power):
     # smooth enough to differentiate twice, short enough to follow that tone within about 1 %.
-    power = np.abs(np.fft.rfft(x - x.mean())) ** 2
+    power = np.abs(sfft.rfft(x - x.mean())) ** 2
     cumulative = np.cumsum(power) / max(float(power.sum()), 1e-300)
     f_high = max(float(np.searchsorted(cumulative, 0.995)) / (x.size * dt), omega / (2 * math.pi))
     window = int(round(0.1 / f_high / dt)) | 1

@@ -6,10 +6,11 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from scipy import special
 
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
-from core.fitting._linalg import lstsq, t_quantile
+from core.fitting._linalg import lstsq
 from core.fitting.kinematics import Kinematics, kinematics
 from core.fitting.model import regressors
 from core.fitting.paper import paper_from_sines
@@ -136,7 +137,7 @@ def fit_least_squares(recordings: Recording | Sequence[Recording]) -> FitResult:
         for sl, sine, basis in kin.segments
     ]
     names = [_NAMES[p] for p in params]
-    tq = t_quantile(0.975, max(force.size - len(columns), 1))  # 95 %, two-sided
+    tq = float(special.stdtrit(max(force.size - len(columns), 1), 0.975))  # Student's t, 95 % two-sided
     values = dict(zip(names, (float(c) for c in coef)))
     stderr = {name: float(s) for name, s in zip(names, se)}
     stderr.setdefault("stiffness", None)

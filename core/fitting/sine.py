@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import fft as sfft
 
 from core.fitting._linalg import solve_normal, wrap
 from core.fitting.results import SineFit
@@ -33,38 +34,12 @@ def _linear_sine(t: np.ndarray, y: np.ndarray, omega: float) -> tuple[np.ndarray
     return coef, float(resid @ resid)
 
 
-def next_fast_len(n: int) -> int:
-    """The smallest length >= ``n`` whose prime factors are 2, 3, 5, 7 and 11 (fast for pocketfft).
-
-    As ``scipy.fft.next_fast_len`` gives; numpy's FFT (the same pocketfft) spares scipy.fft's 0.4 s
-    of imports on every start of the command line.
-    """
-    best = 1 << max(int(n) - 1, 0).bit_length()  # a power of two is always fast
-    p11 = 1
-    while p11 < best:
-        p7 = p11
-        while p7 < best:
-            p5 = p7
-            while p5 < best:
-                p3 = p5
-                while p3 < best:
-                    m = p3
-                    while m < n:
-                        m *= 2
-                    best = min(best, m)
-                    p3 *= 3
-                p5 *= 5
-            p7 *= 7
-        p11 *= 11
-    return best
-
-
 def _initial_omega(t: np.ndarray, y: np.ndarray) -> float:
     """The spectral peak of y, as a first guess of the angular frequency [rad/s]."""
     dt = float(np.median(np.diff(t)))
     n = y.size
-    nfft = next_fast_len(4 * n if n < 65536 else n)  # zero padding: finer bins for short records
-    spectrum = np.abs(np.fft.rfft(y - y.mean(), nfft))
+    nfft = sfft.next_fast_len(4 * n if n < 65536 else n)  # zero padding: finer bins for short records
+    spectrum = np.abs(sfft.rfft(y - y.mean(), nfft))
     spectrum[0] = 0.0
     k = int(np.argmax(spectrum))
     if 0 < k < spectrum.size - 1:  # parabolic interpolation between bins

@@ -353,25 +353,6 @@ def test_to_dict_holds_every_attribute(paper_result):
     assert full["model"] == "F = b*xdd + c*xd + f_c*sgn(xd) + F0"
 
 
-@pytest.mark.parametrize("dof", [15, 999, 1000, 1001, 4321, 10**5, 10**7])
-@pytest.mark.parametrize("p", [0.5, 0.9, 0.975, 0.995])
-def test_t_quantile_is_students(dof, p):
-    from scipy import stats
-
-    from core.fitting._linalg import t_quantile
-
-    assert t_quantile(p, dof) == pytest.approx(float(stats.t.ppf(p, dof)), rel=1e-14, abs=1e-15)
-
-
-def test_next_fast_len_is_scipys():
-    from scipy import fft
-
-    from core.fitting.sine import next_fast_len
-
-    sizes = list(range(1, 2000)) + [65535, 65536, 262143, 999_983, 1_000_000, 4 * 65535]
-    assert [next_fast_len(n) for n in sizes] == [fft.next_fast_len(n) for n in sizes]
-
-
 def test_no_recordings():
     with pytest.raises(InerterLabError, match="no recording"):
         fit_least_squares([])
