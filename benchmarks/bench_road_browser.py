@@ -2,7 +2,8 @@
 
 1. Posts the request the browser sends when a /road control changes (``/_dash-update-component``
    through Flask's test client: routing, both simulations, the figure, JSON encoding) for a walk of
-   heights, speeds, roads and designs; prints median and p95 server time and the response size.
+   heights, speeds, roads, designs and both tunings (the first change of each design and tuning,
+   cold, with the comfort tuning's optimisation, is timed apart); prints median and p95 server time and the response size.
    Goal (issue 12): <= 50 ms.
 2. Serves the app on a free port, opens /road in headless Chromium, plays the animation at 1x and
    at 1/4x and reads assets/road.js's own counters: frames drawn over the wall time (fps), the median
@@ -42,7 +43,7 @@ def road_callback(dependencies: list[dict]) -> dict:
     raise SystemExit("no callback outputs the road run")
 
 
-def request_body(dep: dict, design: str, values: dict) -> dict:
+def request_body(dep: dict, design: str, values: dict, tuning: str = "paper") -> dict:
     """The JSON body the renderer posts when a control changes to ``values``."""
     control_ids = [{"type": RoadIds.CONTROL, "param": p} for p in model.PAGE_PARAMS]
     row_ids = [{"type": RoadIds.ROW, "param": p} for p in model.PAGE_PARAMS]
@@ -54,6 +55,7 @@ def request_body(dep: dict, design: str, values: dict) -> dict:
     return {
         "output": dep["output"], "outputs": outputs,
         "inputs": [{"id": RoadIds.DESIGN, "property": "value", "value": design},
+                   {"id": RoadIds.TUNING, "property": "value", "value": tuning},
                    [{"id": i, "property": "value", "value": values[i["param"]]} for i in control_ids]],
         "changedPropIds": [json.dumps(control_ids[1], sort_keys=True, separators=(",", ":")) + ".value"],
         "state": [[{"id": i, "property": "id", "value": i} for i in control_ids],
@@ -68,15 +70,29 @@ def server_time(n: int) -> None:
     client.get("/road")
     dep = road_callback(client.get("/_dash-dependencies").get_json())
     base = {name: ROAD_TEST_PARAMS[name].default for name in model.PAGE_PARAMS}
+    # Each design under each tuning once, cold: the comfort tuning's J1 optimisation runs here, once a
+    # process (pages._road_model caches it), and every later change reuses it.
+    first = {}
+    for tuning in model.TUNINGS:
+        for design in model.design_ids():
+            start = time.perf_counter()
+            response = client.post("/_dash-update-component", json=request_body(dep, design, base, tuning))
+            first[design, tuning] = (time.perf_counter() - start) * 1e3
+            if response.status_code != 200:
+                raise SystemExit(f"callback failed: {response.status_code} {response.data[:300]!r}")
+    print("first change for each design and tuning (cold caches: simulations, and for comfort the optimisation):")
+    for tuning in model.TUNINGS:
+        print(f"  {tuning:<8} " + "  ".join(f"{d} {first[d, tuning]:.0f} ms" for d in model.design_ids()))
     cases = []
     for i in range(n + 10):
         values = dict(base, height=0.01 + 0.005 * (i % 20), speed=5.0 + (i % 7) * 2.5)
         if i % 5 == 4:
             values["road"] = ("kerb", "sine", "sweep", "random")[i // 5 % 4]
-        cases.append((model.design_ids()[i % len(model.design_ids())] if i % 3 == 2 else "s2", values))
+        design = model.design_ids()[i % len(model.design_ids())] if i % 3 == 2 else "s2"
+        cases.append((design, values, model.TUNINGS[i // 2 % 2]))
     times, sizes = [], []
-    for i, (design, values) in enumerate(cases):
-        body = request_body(dep, design, values)
+    for i, (design, values, tuning) in enumerate(cases):
+        body = request_body(dep, design, values, tuning)
         start = time.perf_counter()
         response = client.post("/_dash-update-component", json=body)
         elapsed = (time.perf_counter() - start) * 1e3

@@ -187,6 +187,8 @@ class RoadIds(StrEnum):
     LINK_PROBLEMS = "road-link-problems"
     CLASSROOM_LINK = "road-classroom-link"
     LAB_LINK = "road-lab-link"
+    TUNING = "road-tuning"  # how S1 and the design are tuned (pages._road_model.TUNINGS)
+    TUNING_NOTE = "road-tuning-note"  # what that tuning optimises, and the values it gives
     # Drawn by assets/road.js (not Dash components); the browser tests find them by these ids.
     PLAY = "road-play"
     REPLAY = "road-replay"

@@ -1,20 +1,25 @@
-"""/road, the pure part: the two designs, their runs over one road, the numbers, the animation's data
-and the page's URL. Everything numeric is ``core.simulate``'s; nothing here imports dash."""
+"""/road, the pure part: the two designs and their tuning, their runs over one road, the numbers, the
+animation's data and the page's URL. Everything numeric is ``core.simulate``'s and the optimisers'
+(``core.optimize``, ``core.network_optimize``); nothing here imports dash."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import NamedTuple
 from urllib.parse import urlencode
 
 import numpy as np
 
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
+from core.network_optimize import optimize_network
+from core.optimize import OptimResult, optimize
 from core.presets import load_preset, preset_ids
 from core.ride import RidePolynomials, ride_polynomials
+from core.road import Road
 from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
 from core.simulate import MEASURED, Simulation, simulate
 from pages import _format as fmt
@@ -50,32 +55,124 @@ def design_ids() -> tuple[str, ...]:
     return tuple(i for i in preset_ids() if i != BASELINE)
 
 
-@lru_cache(maxsize=None)
-def design(preset_id: str) -> tuple[RidePolynomials, str, bool]:
-    """The preset's outputs over one denominator, its title and whether it has an inerter.
+#: How S1 and the design are tuned: as stored (the paper's Tab. 2 row 1, optimised for the DMF's band
+#: peak J of Eq. 21) or for ride comfort (least J1, the RMS body acceleration on a random road).
+TUNINGS = ("paper", "comfort")
+DEFAULT_TUNING = "paper"
+TUNING_LABELS = {
+    "paper": "paper, Tab. 2 (DMF band peak J)",
+    "comfort": "tuned for comfort on a random road (J1-optimal c for S1, c and m_i for S2)",
+}
+#: One sentence a tuning: what it optimises, and that which car wins depends on the measure.
+TUNING_NOTES = {
+    "paper": "Tab. 2 of the paper: c (and S2's m_i) chosen for the least band peak J of the body's displacement "
+             "magnification (DMF, Eq. 21) over 0–50 Hz, the paper's measure, not the shaking that comfort is "
+             "judged by (the RMS body acceleration), so which car wins depends on the measure.",
+    "comfort": "c (and S2's m_i) chosen for the least J1, the RMS body acceleration on an ISO 8608 random road "
+               "(the same optimum for every class and speed), the comfort measure, where the paper judges by the "
+               "DMF's band peak J, so which car wins depends on the measure.",
+}
+#: The road of the comfort tuning. On Psi(n) = kappa n^-2 every RMS is 2 pi sqrt(V kappa) ||H||_2
+#: (core.road), so the J1 optimum is the same on every class at every speed; class C stands for all.
+COMFORT_ROAD = Road.from_class("C")
+#: The branches a tuning sets (the paper's letters in every preset): the damper c, the inerter m_i.
+TUNED_BRANCHES = ("B", "G")
+TUNED_NAMES = {"damper": "c", "inerter": "b"}
 
-    Cached: presets are files, and their polynomials do not change while the road does.
+
+def check_tuning(tuning: object) -> str:
+    """``tuning`` if it is one of ``TUNINGS``, else InerterLabError (field ``tuning``)."""
+    if tuning not in TUNINGS:
+        raise InerterLabError(f"unknown tuning {tuning!r}; use one of {', '.join(TUNINGS)}", field="tuning")
+    return str(tuning)
+
+
+def vehicle_of(preset_id: str) -> tuple[float, float, float, float]:
+    """The preset's quarter-car vehicle ``(m1, m2, k1, k2)`` [kg, kg, N/m, N/m], from its symbols."""
+    values = {b.symbol: b.value for b in load_preset(preset_id).network.branches}
+    return values["m1"], values["m2"], values["k1"], values["k2"]
+
+
+@lru_cache(maxsize=None)
+def comfort_optima(m1: float, m2: float, k1: float, k2: float) -> tuple[OptimResult, OptimResult]:
+    """S1's J1-optimal c and S2's J1-optimal (c, b) for one vehicle, by ``core.optimize.optimize``.
+
+    Cached per vehicle (a few milliseconds each, and the page's vehicle does not change with the road).
+    """
+    return tuple(optimize(layout, m1, m2, k1, k2, objective="J1", road=COMFORT_ROAD) for layout in ("S1", "S2"))
+
+
+@lru_cache(maxsize=None)
+def tuned_values(preset_id: str, tuning: str) -> dict[str, float]:
+    """The branch values ``{"B": c, "G": b}`` a tuning gives a preset ({} for the paper's: as stored).
+
+    For comfort, S1 and S2 take ``core.optimize``'s J1 optima; any other strut its damper and inerter
+    J1-optimal within the preset's bounds (``core.network_optimize``), its springs as stored.
+    """
+    if check_tuning(tuning) == "paper":
+        return {}
+    if preset_id in ("s1", "s2"):
+        s1, s2 = comfort_optima(*vehicle_of(preset_id))
+        return {"B": s1.c} if preset_id == "s1" else {"B": s2.c, "G": s2.b}
+    preset = load_preset(preset_id)
+    free = [name for name in TUNED_BRANCHES if name in preset.free]
+    found = optimize_network(preset.network, free, known_bounds=preset.free, objective="J1", road=COMFORT_ROAD)
+    return dict(found.values)
+
+
+@dataclass(frozen=True)
+class Design:
+    """A preset under a tuning: its outputs over one denominator and what the page says of it.
+
+    Attributes
+    ----------
+    id, title : str
+        The preset's id and title.
+    polys : RidePolynomials
+        The outputs of ``core.ride`` at the tuned values.
+    has_inerter : bool
+        Whether the network has an inerter (the drawing's flywheel).
+    tuned : dict
+        The damper and inerter as run: ``{"c": [N*s/m], "b": [kg]}`` (no ``b`` without an inerter).
+    """
+
+    id: str
+    title: str
+    polys: RidePolynomials
+    has_inerter: bool
+    tuned: dict = field(default_factory=dict)
+
+
+@lru_cache(maxsize=None)
+def design(preset_id: str, tuning: str = DEFAULT_TUNING) -> Design:
+    """The preset ``preset_id`` under ``tuning``.
+
+    Cached: presets are files, and their polynomials and optima do not change while the road does.
     """
     if preset_id not in preset_ids():
         raise InerterLabError(f"unknown design {preset_id!r}; use one of {', '.join(design_ids())}", field="design")
     preset = load_preset(preset_id)
-    has_inerter = any(b.element == "inerter" for b in preset.network.branches)
-    return ride_polynomials(preset.network), preset.title, has_inerter
+    network = preset.network.with_values(tuned_values(preset_id, tuning))
+    has_inerter = any(b.element == "inerter" for b in network.branches)
+    tuned = {TUNED_NAMES[b.element]: b.value for b in network.branches if b.name in TUNED_BRANCHES}
+    return Design(preset_id, preset.title, ride_polynomials(network), has_inerter, tuned)
 
 
 def short_name(preset_id: str) -> str:
     """``"S1"``, ``"S2"`` or the preset's title before its colon."""
-    return preset_id.upper() if preset_id in ("s1", "s2") else design(preset_id)[1].split(":")[0]
+    return preset_id.upper() if preset_id in ("s1", "s2") else design(preset_id).title.split(":")[0]
 
 
 @dataclass(frozen=True)
 class CarRun:
-    """One design's run: its preset id, name, whether it has an inerter, the simulation."""
+    """One design's run: its preset id, name, whether it has an inerter, the simulation, and its
+    damper and inerter as run (``Design.tuned``)."""
 
     id: str
     name: str
     has_inerter: bool
     sim: Simulation
+    tuned: Mapping[str, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -85,6 +182,7 @@ class RoadView:
     test: RoadTest
     baseline: CarRun
     design: CarRun
+    tuning: str = DEFAULT_TUNING
 
     @property
     def cars(self) -> tuple[CarRun, CarRun]:
@@ -127,7 +225,18 @@ class RoadView:
             "sweep": f"a {t.height * 100:g} cm sweep from {t.freq:g} to {t.freq_end:g} Hz",
             "random": f"an ISO 8608 class {t.road_class} road at {t.speed:g} m/s",
         }[t.road]
-        return f"{self.baseline.name} and {self.design.name} over {road}"
+        tuned = " tuned for comfort" if self.tuning == "comfort" else ""
+        return f"{self.baseline.name} and {self.design.name}{tuned} over {road}"
+
+    def tuning_text(self) -> str:
+        """The damper and inerter of both as run (``"S1: c = 7 967 N·s/m · S2: c = 9 019 N·s/m, m_i = 214.2 kg"``)."""
+        def values(car: CarRun) -> str:
+            parts = [f"c = {fmt.fixed(car.tuned['c'], 0, 'N·s/m')}"] if "c" in car.tuned else []
+            if "b" in car.tuned:
+                parts.append(f"m_i = {fmt.quantity(car.tuned['b'], 'kg')}")
+            return f"{car.name}: {', '.join(parts)}"
+
+        return " · ".join(values(car) for car in self.cars)
 
     def payload(self, mode: str = "lab") -> dict:
         """The animation's data for assets/road.js: decimated series as float32 typed arrays.
@@ -154,20 +263,22 @@ class RoadView:
                 "scale": DRAWN_MOTION_PX / largest, "pitch": SCREW_PITCH, "cars": cars}
 
 
-def road_view(design_id: str, values: Mapping[str, object]) -> RoadView:
-    """S1 and ``design_id`` over the road test of ``values`` (by parameter name; missing: defaults).
+def road_view(design_id: str, values: Mapping[str, object], tuning: str = DEFAULT_TUNING) -> RoadView:
+    """S1 and ``design_id``, both under ``tuning``, over the road test of ``values`` (by parameter
+    name; missing: defaults).
 
     Raises
     ------
     InerterLabError
-        For a bad value (its ``field`` the parameter) or an unknown design.
+        For a bad value (its ``field`` the parameter), an unknown design or tuning.
     """
     test = RoadTest.from_dict(values)
     runs = []
     for preset_id in (BASELINE, design_id):
-        polys, _, inerter = design(preset_id)
-        runs.append(CarRun(preset_id, short_name(preset_id), inerter, simulate(polys, test)))
-    return RoadView(test, *runs)
+        shown = design(preset_id, check_tuning(tuning))
+        runs.append(CarRun(preset_id, short_name(preset_id), shown.has_inerter, simulate(shown.polys, test),
+                           shown.tuned))
+    return RoadView(test, *runs, tuning=tuning)
 
 
 def page_values(values: Mapping[str, object]) -> dict:
@@ -175,11 +286,12 @@ def page_values(values: Mapping[str, object]) -> dict:
     return {name: values.get(name) for name in PAGE_PARAMS if values.get(name) not in (None, "")}
 
 
-def to_query(design_id: str, test: RoadTest, classroom: bool = False) -> str:
-    """``?design=s2&road=bump&height=0.05...``: the parameters the road uses (``classroom=1`` first)."""
+def to_query(design_id: str, test: RoadTest, classroom: bool = False, tuning: str = DEFAULT_TUNING) -> str:
+    """``?design=s2&tuning=paper&road=bump&height=0.05...``: the parameters the road uses
+    (``classroom=1`` first)."""
     values = test.params()
     items = [("classroom", "1")] if classroom else []
-    items.append(("design", design_id))
+    items += [("design", design_id), ("tuning", tuning)]
     for name in PAGE_PARAMS:
         param = ROAD_TEST_PARAMS[name]
         if param.applies(values):
@@ -188,8 +300,18 @@ def to_query(design_id: str, test: RoadTest, classroom: bool = False) -> str:
     return "?" + urlencode(items)
 
 
-def from_query(query: Mapping[str, str]) -> tuple[str, dict, bool, list[str]]:
-    """The design, the road-test values, classroom mode and the problems of a URL's query.
+class PageQuery(NamedTuple):
+    """What a URL's query asks the page for (``from_query``)."""
+
+    design: str
+    tuning: str
+    values: dict
+    classroom: bool
+    problems: list
+
+
+def from_query(query: Mapping[str, str]) -> PageQuery:
+    """The design, the tuning, the road-test values, classroom mode and the problems of a URL's query.
 
     A value that does not parse or is out of range is left at its default, with a problem naming it.
     """
@@ -198,6 +320,10 @@ def from_query(query: Mapping[str, str]) -> tuple[str, dict, bool, list[str]]:
     if design_id not in design_ids():
         problems.append(f"design {design_id!r} is not one of {', '.join(design_ids())}; showing S2")
         design_id = DEFAULT_DESIGN
+    tuning = str(query.get("tuning", DEFAULT_TUNING))
+    if tuning not in TUNINGS:
+        problems.append(f"tuning {tuning!r} is not one of {', '.join(TUNINGS)}; using the paper's")
+        tuning = DEFAULT_TUNING
     values: dict = {}
     for name in PAGE_PARAMS:
         if name not in query:
@@ -217,4 +343,4 @@ def from_query(query: Mapping[str, str]) -> tuple[str, dict, bool, list[str]]:
             continue
         values[name] = value
     classroom = str(query.get("classroom", "")).lower() in ("1", "true", "yes")
-    return design_id, values, classroom, problems
+    return PageQuery(design_id, tuning, values, classroom, problems)

@@ -2,8 +2,10 @@
 
 The server runs both designs (``pages._road_model`` -> ``core.simulate``) once per control change
 and sends the run to a store; assets/road.js draws every frame in the browser (play, pause, the
-scrubber and slow motion need no server). ``?classroom=1`` is the projector's view: large type, the
-two cars, one plot and one Replay button; its link carries the settings.
+scrubber and slow motion need no server). Both cars are tuned as the tuning choice says: the
+paper's Tab. 2 (for the DMF's band peak) or for comfort (least RMS body acceleration, J1).
+``?classroom=1`` is the projector's view: large type, the two cars, one plot and one Replay
+button; its link carries the settings.
 """
 
 from __future__ import annotations
@@ -48,16 +50,25 @@ def _control(param: Param, value) -> html.Div:
                     id={"type": Ids.ROW, "param": param.name}, className="mb-2", title=param.help)
 
 
-def _controls(design_id: str, values: dict) -> dbc.Card:
+def _controls(design_id: str, tuning: str, values: dict) -> dbc.Card:
     return dbc.Card(
         dbc.CardBody([
-            dbc.Label("Beside S1 (spring + damper, Tab. 2 row 1)", class_name="small mb-0 fw-semibold"),
+            dbc.Label("Beside S1 (spring + damper)", class_name="small mb-0 fw-semibold"),
             dcc.Dropdown(id=Ids.DESIGN, value=design_id, clearable=False, searchable=False, className="mb-2",
-                         options=[{"label": model.design(i)[1], "value": i} for i in model.design_ids()]),
+                         options=[{"label": model.design(i).title, "value": i} for i in model.design_ids()]),
+            dbc.Label("How S1 and the design are tuned", class_name="small mb-0 fw-semibold"),
+            dbc.RadioItems(id=Ids.TUNING, value=tuning, class_name="small",
+                           options=[{"label": model.TUNING_LABELS[t], "value": t} for t in model.TUNINGS]),
+            html.Div(id=Ids.TUNING_NOTE, className="small text-muted mb-2"),
             *[_control(ROAD_TEST_PARAMS[name], values[name]) for name in model.PAGE_PARAMS],
         ]),
         class_name="mb-3",
     )
+
+
+def _tuning_note(view: model.RoadView) -> list:
+    """What the tuning optimises (one sentence) and the damper and inerter of both as run."""
+    return [html.Div(model.TUNING_NOTES[view.tuning]), html.Div(view.tuning_text(), className="number mt-1")]
 
 
 def _numbers(view: model.RoadView) -> html.Div:
@@ -80,12 +91,13 @@ def _headline(view: model.RoadView) -> html.Div:
         html.Span("peak body acceleration: "),
         html.Strong(f"{view.baseline.name} {fmt.quantity(row['peak'][0], 'm/s²', 3)}"), " · ",
         html.Strong(f"{view.design.name} {fmt.quantity(row['peak'][1], 'm/s²', 3)}"),
+        html.Div(f"tuning: {model.TUNING_LABELS[view.tuning]}", className="fs-5 fw-normal text-muted"),
     ], className="road-headline text-center my-2")
 
 
 def layout(**query) -> html.Div:
     """The page; ``query`` is the URL's (``?design=s2&road=bump&height=0.05&...``, ``classroom=1``)."""
-    design_id, values, classroom, problems = model.from_query(query)
+    design_id, tuning, values, classroom, problems = model.from_query(query)
     current = RoadTest.from_dict(values).params()
     stores = [dcc.Store(id=Ids.RUN), dcc.Store(id=Ids.MOUNTED), dcc.Store(id=Ids.MODE, data="classroom" if classroom else "lab")]
     link_problems = dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_PROBLEMS, color="warning",
@@ -96,7 +108,7 @@ def layout(**query) -> html.Div:
     if classroom:
         return html.Div([
             *stores,
-            html.Div(_controls(design_id, current), style={"display": "none"}),
+            html.Div(_controls(design_id, tuning, current), style={"display": "none"}),
             link_problems, alert,
             html.H1(id=Ids.TITLE, className="text-center mb-2"),
             stage,
@@ -116,7 +128,7 @@ def layout(**query) -> html.Div:
                "time, slow it down: the animation runs in your browser from one exact simulation of each "
                "design (docs/road-test.md).", className="text-muted"),
         dbc.Row([
-            dbc.Col([_controls(design_id, current),
+            dbc.Col([_controls(design_id, tuning, current),
                      html.A("Open in classroom mode (large type, for a projector)", id=Ids.CLASSROOM_LINK,
                             href="/road?classroom=1", className="small d-block mb-3")], lg=4),
             dbc.Col([
@@ -133,10 +145,11 @@ def layout(**query) -> html.Div:
     ])
 
 
-def update(design_id: str, values: dict, mode: str) -> dict:
+def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_TUNING) -> dict:
     """Everything a control change shows, by output name; an ``"error"`` key instead on bad input.
 
-    ``values`` are the controls' values by parameter name (None for an empty box).
+    ``values`` are the controls' values by parameter name (None for an empty box); ``tuning`` one of
+    ``model.TUNINGS``.
     """
     shown = {}
     road = values.get("road") or ROAD_TEST_PARAMS["road"].default
@@ -144,7 +157,7 @@ def update(design_id: str, values: dict, mode: str) -> dict:
         applies = ROAD_TEST_PARAMS[name].applies({"road": road})
         shown[name] = {} if applies else {"display": "none"}
     try:
-        view = model.road_view(design_id, model.page_values(values))
+        view = model.road_view(design_id, model.page_values(values), tuning)
     except InerterLabError as exc:
         param = ROAD_TEST_PARAMS.get(exc.field) if exc.field else None
         label = f"{param.label}: " if param else ""
@@ -157,8 +170,9 @@ def update(design_id: str, values: dict, mode: str) -> dict:
         "numbers": _headline(view) if classroom else _numbers(view),
         "title": view.title(),
         "warnings": [html.Div(w) for w in warnings],
-        "classroom_href": "/road" + model.to_query(design_id, view.test, classroom=True),
-        "lab_href": "/road" + model.to_query(design_id, view.test),
+        "tuning_note": _tuning_note(view),
+        "classroom_href": "/road" + model.to_query(design_id, view.test, classroom=True, tuning=tuning),
+        "lab_href": "/road" + model.to_query(design_id, view.test, tuning=tuning),
         "styles": shown,
     }
 
@@ -167,21 +181,21 @@ def update(design_id: str, values: dict, mode: str) -> dict:
     Output(Ids.RUN, "data"), Output(Ids.GRAPH, "figure"), Output(Ids.NUMBERS, "children"),
     Output(Ids.TITLE, "children"), Output(Ids.WARNINGS, "children"), Output(Ids.WARNINGS, "is_open"),
     Output(Ids.ALERT, "children"), Output(Ids.ALERT, "is_open"),
-    Output(Ids.CLASSROOM_LINK, "href"), Output(Ids.LAB_LINK, "href"),
+    Output(Ids.CLASSROOM_LINK, "href"), Output(Ids.LAB_LINK, "href"), Output(Ids.TUNING_NOTE, "children"),
     Output({"type": Ids.ROW, "param": ALL}, "style"),
-    Input(Ids.DESIGN, "value"), Input({"type": Ids.CONTROL, "param": ALL}, "value"),
+    Input(Ids.DESIGN, "value"), Input(Ids.TUNING, "value"), Input({"type": Ids.CONTROL, "param": ALL}, "value"),
     State({"type": Ids.CONTROL, "param": ALL}, "id"), State(Ids.MODE, "data"),
 )
-def recompute(design_id, control_values, control_ids, mode):
+def recompute(design_id, tuning, control_values, control_ids, mode):
     """Run both designs over the road of the controls; keep the last good run on bad input."""
     values = {cid["param"]: value for cid, value in zip(control_ids, control_values)}
-    out = update(design_id, values, mode)
+    out = update(design_id, values, mode, tuning)
     styles = [out["styles"][cid["param"]] for cid in control_ids]
     if "error" in out:
         keep = dash.no_update
-        return keep, keep, keep, keep, keep, keep, out["error"], True, keep, keep, styles
+        return keep, keep, keep, keep, keep, keep, out["error"], True, keep, keep, keep, styles
     return (out["run"], out["figure"], out["numbers"], out["title"], out["warnings"], bool(out["warnings"]),
-            "", False, out["classroom_href"], out["lab_href"], styles)
+            "", False, out["classroom_href"], out["lab_href"], out["tuning_note"], styles)
 
 
 # Every frame is drawn in the browser: the store's new run is handed to assets/road.js once.

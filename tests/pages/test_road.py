@@ -8,9 +8,14 @@ import numpy as np
 import pytest
 
 from app import app  # noqa: F401  (registers the pages)
+from core.network_optimize import optimize_network
+from core.optimize import optimize
 from core.presets import load_preset
+from core.ride import measures_of, ride_measures
+from core.road import Road
 from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
 from core.simulate import simulate
+from pages import _format as fmt
 from pages import _road_model as model
 from pages import road as page
 from pages._ids import RoadIds as Ids
@@ -29,14 +34,14 @@ def ids_of(name: str) -> list[dict]:
     return [{"type": Ids.CONTROL, "param": p} for p in model.PAGE_PARAMS]
 
 
-def call(design="s2", mode="lab", **values):
+def call(design="s2", mode="lab", tuning="paper", **values):
     controls = {**DEFAULTS, **values}
     ids = ids_of("control")
-    return page.recompute(design, [controls[i["param"]] for i in ids], ids, mode)
+    return page.recompute(design, tuning, [controls[i["param"]] for i in ids], ids, mode)
 
 
 def test_the_callback_runs_s1_and_the_design_as_the_engine_does():
-    run, figure, numbers, title, warnings, warnings_open, alert, alert_open, classroom, lab, styles = call()
+    run, figure, numbers, title, warnings, warnings_open, alert, alert_open, classroom, lab, note, styles = call()
     s1 = simulate(load_preset("s1").network, RoadTest())
     s2 = simulate(load_preset("s2").network, RoadTest())
     assert [car["id"] for car in run["cars"]] == ["s1", "s2"]
@@ -61,9 +66,60 @@ def test_the_callback_runs_s1_and_the_design_as_the_engine_does():
     shown = {i["param"] for i, style in zip(ids_of("row"), styles) if style == {}}
     assert shown == {"road", "height", "length", "speed", "duration"}
     assert dict(parse_qsl(urlparse(classroom).query)) == {
-        "classroom": "1", "design": "s2", "road": "bump", "height": "0.05", "length": "2", "speed": "10",
-        "duration": "3"}
-    assert lab == "/road?design=s2&road=bump&height=0.05&length=2&speed=10&duration=3"
+        "classroom": "1", "design": "s2", "tuning": "paper", "road": "bump", "height": "0.05", "length": "2",
+        "speed": "10", "duration": "3"}
+    assert lab == "/road?design=s2&tuning=paper&road=bump&height=0.05&length=2&speed=10&duration=3"
+    # The paper's tuning is the presets' own values, and the page says what it optimised.
+    assert note[0].children == model.TUNING_NOTES["paper"]
+    assert note[1].children == "S1: c = 7 967 N·s/m · S2: c = 9 019 N·s/m, m_i = 214.2 kg"
+
+
+def test_the_comfort_tuning_is_the_optimisers_and_s2_then_rides_better_on_a_random_road():
+    out = call(tuning="comfort")
+    s1, s2 = (optimize(layout, objective="J1", road=model.COMFORT_ROAD) for layout in ("S1", "S2"))
+    view = model.road_view("s2", {}, "comfort")
+    assert view.baseline.tuned == {"c": s1.c} and view.design.tuned == {"c": s2.c, "b": s2.b}
+    # The J1 optimum does not depend on the road's class or speed (they scale every RMS alike).
+    for road in (Road.from_class("A", 5.0), Road.from_class("E", 40.0)):
+        other = optimize("S2", objective="J1", road=road)
+        assert (other.c, other.b) == pytest.approx((s2.c, s2.b), rel=1e-5)
+    assert 0 < s2.b and s2.c != s1.c
+    assert out[3] == "S1 and S2 tuned for comfort over a 5 cm × 2 m bump at 10 m/s"
+    assert out[10][0].children == model.TUNING_NOTES["comfort"]
+    assert out[10][1].children == (f"S1: c = {fmt.fixed(s1.c, 0, 'N·s/m')} · "
+                                   f"S2: c = {fmt.fixed(s2.c, 0, 'N·s/m')}, m_i = {fmt.quantity(s2.b, 'kg')}")
+    assert "tuning=comfort" in out[8] and "tuning=comfort" in out[9]
+    # The exact RMS body acceleration J1 (core.ride, H2 norms) of the networks with the optimiser's values,
+    # on class C at several speeds: the inerter helps; the paper's tuning (for the DMF's band peak) does not.
+    paper = [load_preset(p).network for p in ("s1", "s2")]
+    comfort = [paper[0].with_values({"B": s1.c}), paper[1].with_values({"B": s2.c, "G": s2.b})]
+    for speed in (5.0, 10.0, 25.0):
+        road = Road.from_class("C", speed)
+        j1_s1, j1_s2 = (ride_measures(net, road).J1 for net in comfort)
+        assert j1_s2 < j1_s1
+        paper_s1, paper_s2 = (ride_measures(net, road).J1 for net in paper)
+        assert paper_s2 > paper_s1 and j1_s1 < paper_s1
+        # The page runs exactly these designs.
+        assert measures_of(model.design("s1", "comfort").polys, road).J1 == pytest.approx(j1_s1, rel=1e-12)
+        assert measures_of(model.design("s2", "comfort").polys, road).J1 == pytest.approx(j1_s2, rel=1e-12)
+    # The paper's tuning is the stored presets'.
+    assert model.design("s2", "paper").tuned == {"c": 9019.0, "b": 214.2}
+
+
+def test_a_preset_strut_is_tuned_for_comfort_by_the_network_optimiser():
+    preset = load_preset("series_inerter_damper")
+    found = optimize_network(preset.network, ["B", "G"], known_bounds=preset.free, objective="J1",
+                             road=Road.from_class("C"))
+    shown = model.design(preset.id, "comfort")
+    assert shown.tuned == {"c": found.values["B"], "b": found.values["G"]}
+    road = Road.from_class("C", 20.0)
+    assert measures_of(shown.polys, road).J1 < measures_of(model.design(preset.id, "paper").polys, road).J1
+
+
+def test_an_unknown_tuning_is_named_and_the_last_run_stays():
+    out = call(tuning="best")
+    assert out[:6] == (dash.no_update,) * 6 and out[7] is True
+    assert out[6] == "unknown tuning 'best'; use one of paper, comfort"
 
 
 def test_the_numbers_are_the_runs_peaks_and_rms():
@@ -81,7 +137,7 @@ def test_the_numbers_are_the_runs_peaks_and_rms():
 
 def test_a_bad_seed_is_named_and_the_last_run_stays():
     out = call(road="random", seed=2.5)
-    assert out[:6] == (dash.no_update,) * 6
+    assert out[:6] == (dash.no_update,) * 6 and out[8:11] == (dash.no_update,) * 3
     assert out[6] == "random seed: seed must be a whole number, got 2.5" and out[7] is True
     assert call(road="random", seed=None)[7] is False  # an empty box: the default seed
 
@@ -109,17 +165,18 @@ def test_the_figure_marks_the_static_load_and_each_lift_off():
 
 def test_the_query_round_trips_and_bad_values_are_named():
     test = RoadTest(road="random", road_class="D", speed=20.0, seed=3, duration=5.0)
-    query = model.to_query("series_inerter_damper", test, classroom=True)
-    design, values, classroom, problems = model.from_query(dict(parse_qsl(query[1:])))
-    assert (design, classroom, problems) == ("series_inerter_damper", True, [])
+    query = model.to_query("series_inerter_damper", test, classroom=True, tuning="comfort")
+    design, tuning, values, classroom, problems = model.from_query(dict(parse_qsl(query[1:])))
+    assert (design, tuning, classroom, problems) == ("series_inerter_damper", "comfort", True, [])
     assert RoadTest.from_dict(values) == test
-    design, values, classroom, problems = model.from_query({"design": "nope", "height": "tall", "length": "-1"})
-    assert design == "s2" and not classroom and values == {}
-    assert len(problems) == 3 and "L bump length" in problems[2]
+    asked = model.from_query({"design": "nope", "tuning": "best", "height": "tall", "length": "-1"})
+    assert asked.design == "s2" and asked.tuning == "paper" and not asked.classroom and asked.values == {}
+    assert len(asked.problems) == 4 and "tuning 'best'" in asked.problems[1] and "L bump length" in asked.problems[3]
+    assert model.from_query({}).tuning == "paper"  # a link from before the choice existed
 
 
 def test_classroom_layout_has_one_plot_one_stage_and_hidden_controls():
-    tree = page.layout(classroom="1", road="kerb", height="0.03")
+    tree = page.layout(classroom="1", road="kerb", height="0.03", tuning="comfort")
     found = {}
 
     def walk(component):
@@ -134,5 +191,8 @@ def test_classroom_layout_has_one_plot_one_stage_and_hidden_controls():
     walk(tree)
     assert tree.className == "road-classroom"
     assert found[Ids.MODE].data == "classroom" and Ids.STAGE in found and Ids.GRAPH in found
-    out = call(mode="classroom", road="kerb", height=0.03)
+    assert found[Ids.TUNING].value == "comfort"  # the link's tuning, in the hidden controls
+    out = call(mode="classroom", road="kerb", height=0.03, tuning="comfort")
     assert len(out[1]["data"]) == 2 and out[1]["layout"]["yaxis"]["title"]["text"].startswith("body acceleration")
+    # The headline says which tuning the class is looking at.
+    assert out[2].children[-1].children == f"tuning: {model.TUNING_LABELS['comfort']}"
