@@ -144,3 +144,20 @@ def test_no_sideways_scroll_on_a_phone(duo):
         open_road(duo, query)
         assert duo.driver.execute_script("return document.documentElement.scrollWidth") <= 390
     assert duo.get_logs() == []
+
+
+def test_the_tuning_choice_recomputes_and_travels_with_the_classroom_link(duo):
+    open_road(duo)
+    note = duo.find_element("#road-tuning-note").text
+    assert "band peak J" in note and "S2: c = 9 019 N·s/m, m_i = 214.2 kg" in note
+    duo.driver.find_element("css selector", '#road-tuning input[value="comfort"]').click()
+    wait_until(lambda: "tuned for comfort" in duo.find_element("#road-title").text, timeout=15)
+    assert "RMS body acceleration" in duo.find_element("#road-tuning-note").text
+    href = duo.find_element("#road-classroom-link").get_attribute("href")
+    assert parse_qs(urlparse(href).query)["tuning"] == ["comfort"]
+    duo.driver.get(href)
+    wait_until(lambda: duo.driver.execute_script(
+        "return document.querySelector('.road-classroom #road-stage .road-car') !== null"), timeout=20)
+    wait_until(lambda: "tuned for comfort" in duo.find_element("h1#road-title").text, timeout=15)
+    assert "tuning: tuned for comfort" in duo.find_element("#road-numbers").text
+    assert duo.get_logs() == []
