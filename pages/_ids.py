@@ -220,3 +220,28 @@ class CatalogueIds(StrEnum):
     GRAPH = "catalogue-graph"
     DOWNLOAD_BUTTON = "catalogue-download-button"
     DOWNLOAD = "catalogue-download"
+
+
+class RideIds(StrEnum):
+    # Pattern-matching types: {"type": SLIDER, "param": "k2"} and {"type": TEXT, "param": "k2"}.
+    SLIDER = "ride-slider"
+    TEXT = "ride-text"
+    ROAD = "ride-road"
+    KAPPA = "ride-kappa"  # typed only: a slider would span decades
+    PRESET = "ride-preset"
+    OBJECTIVE = "ride-objective"
+    OPTIMISE = "ride-optimise"
+    OPTIMISE_STATUS = "ride-optimise-status"
+    UPDATE = "ride-update"
+    UPDATE_STATUS = "ride-update-status"
+    STUDY = "ride-study"  # pages._ride_model.studies(): fronts, layout table, preset optimum
+    MEASURES = "ride-measures"
+    TRANSFER = "ride-transfer"
+    PARETO = "ride-pareto"
+    COMPARISON = "ride-comparison"
+    STALE = "ride-stale"
+    ALERT = "ride-alert"
+    LINK_ALERT = "ride-link-alert"
+    QUERY = "ride-query"  # the canonical query string of the last good state
+    URL_SINK = "ride-url-sink"
+    COPY = "ride-copy"

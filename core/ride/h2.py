@@ -84,7 +84,8 @@ def h2_norm_squared(num: Sequence[float], den: Sequence[float]) -> float:
 
     Åström, *Introduction to Stochastic Control Theory* (1970), Ch. 5 Thm 2.2: the Routh table of D
     gives alpha_k, the same reduction of N gives beta_k, and the integral is sum beta_k^2 / (2 alpha_k).
-    Frequencies are first scaled by w = (d_n / d_0)^(1/n) so the coefficients are of comparable size.
+    Where the coefficients span more than doubles' exponent range allows, frequencies are first
+    scaled by w = (d_n / d_0)^(1/n) (the steps are homogeneous in s, so nothing else changes).
 
     Parameters
     ----------
@@ -109,34 +110,49 @@ def h2_norm_squared(num: Sequence[float], den: Sequence[float]) -> float:
     if n < 1 or len(num) > n:
         return math.inf
     lead = den[0]
-    if den[-1] / lead <= 0.0:
+    ratio = den[-1] / lead
+    if ratio <= 0.0:
         return math.inf
-    w = (den[-1] / lead) ** (1.0 / n)
-    inv = 1.0 / w
-    # s = w sigma: the coefficient of s^(n-i) in D gains w^(n-i); of s^(n-1-j) in N, w^(n-1-j); / (lead w^n).
-    a, f = [], 1.0 / lead
-    for d in den:
-        a.append(d * f)
-        f *= inv
-    off = n - len(num)  # N padded to n coefficients b_1 .. b_n
-    b, f = [0.0] * off, inv ** (off + 1) / lead
-    for c in num:
-        b.append(c * f)
-        f *= inv
-    # The Routh table in two rows (even- and odd-indexed coefficients of D) and N split alike:
-    # A_{k-1} = A_odd + (A_even - alpha s A_odd), B_{k-1} = B_k - beta A_odd.
-    r0, r1, be, bo = a[0::2], a[1::2], b[0::2], b[1::2]
+    if 1e-60 < ratio < 1e60 and 1e-100 < abs(lead) < 1e100:
+        # The Routh steps are homogeneous in s: scaling changes nothing but the exponent range.
+        w = 1.0
+        a = [*den, 0.0, 0.0]
+        b = [0.0] * (n - len(num)) + num
+        b.append(0.0)
+        if lead < 0.0:
+            a = [-x for x in a]
+    else:
+        # s = w sigma: the coefficient of s^(n-i) in D gains w^(n-i), of s^(n-1-j) in N w^(n-1-j),
+        # all / (lead w^n), so that no power overflows.
+        w = ratio ** (1.0 / n)
+        inv = 1.0 / w
+        a, f = [], 1.0 / lead
+        for d in den:
+            a.append(d * f)
+            f *= inv
+        a += (0.0, 0.0)
+        off = n - len(num)  # N padded to n coefficients b_1 .. b_n
+        b, f = [0.0] * off, inv ** (off + 1) / lead
+        for c in num:
+            b.append(c * f)
+            f *= inv
+        b.append(0.0)
+    # The Routh table in place: A_{k-1} = A_odd + (A_even - alpha s A_odd) and B_{k-1} = B_k - beta A_odd,
+    # i.e. a_i <- a_{i+1} (- alpha a_{i+2} for odd i) and b_i <- b_{i+1} (- beta a_{i+2} for odd i).
     total = 0.0
-    for _ in range(n):
-        a1 = r1[0]
+    for k in range(n, 0, -1):
+        a0, a1 = a[0], a[1]
         if not a1 > 0.0:  # Routh: D is not Hurwitz (an undamped or unstable mode)
             return math.inf
-        alpha, beta = r0[0] / a1, be[0] / a1
-        total += beta * be[0] / (2.0 * r0[0])
-        tail = r1[1:]
-        be, bo = bo, [x - beta * y for x, y in zip(be[1:], tail)]
-        tail.append(0.0)
-        r0, r1 = r1, [x - alpha * y for x, y in zip(r0[1:], tail)]
+        alpha = a0 / a1
+        b0 = b[0]
+        beta = b0 / a1
+        total += beta * b0 / (2.0 * a0)
+        for i in range(k - 1):
+            b[i] = b[i + 1] - beta * a[i + 2] if i & 1 else b[i + 1]
+        for i in range(k):
+            a[i] = a[i + 1] - alpha * a[i + 2] if i & 1 else a[i + 1]
+        a[k] = 0.0
     return total * w
 
 

@@ -174,7 +174,8 @@ def smooth_minimum(values: Values, grid: np.ndarray, limits: Sequence[float] = (
         scored.append((bad > 0, bad if bad > 0 else v[0], u))
     seeds = [np.asarray(u, dtype=float) for u in starts]
     for _, _, u in sorted(scored, key=lambda t: (t[0], t[1])):
-        if len(seeds) >= _SEEDS + len(starts):
+        # A given start (the previous point of a front) is near its optimum: one grid seed backs it up.
+        if len(seeds) >= (1 if starts else _SEEDS) + len(starts):
             break
         if all(np.max(np.abs(u - other)) > _SEED_SPREAD for other in seeds):  # distinct basins
             seeds.append(u)

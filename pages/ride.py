@@ -1,0 +1,264 @@
+"""/ride: S1, S2 and a preset on an ISO 8608 random road, in Smith & Wang's four measures.
+
+Callbacks only read inputs, call ``pages._ride_model`` (which calls ``core``) and
+``pages._ride_figures``, and return. The fast callback (:func:`update`) redraws everything from
+the settings and the last study; the slow one (:func:`run_studies`, in the background) computes the
+Pareto fronts, the layout table and the preset's optimum. The URL carries the settings.
+"""
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback, clientside_callback, dcc, html
+
+from core.errors import InerterLabError
+from core.ride import MEASURE_LABELS, MEASURES
+from core.road import ISO8608_GD
+from pages import _format as fmt
+from pages import _ride_model as model
+from pages._components import dom_id, graph
+from pages._ride_figures import comparison_rows, measure_rows, pareto_figure, transfer_figure
+from pages._ids import RideIds as Ids
+
+dash.register_page(__name__, path="/ride", name="Ride", order=7, title="InerterLab · Ride on a random road",
+                   description="Ride comfort, road holding and travel of S1, S2 and any preset on ISO 8608 roads")
+
+GROUPS = (
+    ("Road", ("kappa", "speed")),
+    ("Car", ("m1", "m2", "k1", "k2")),
+    ("Designs", ("c1", "c2", "b")),
+)
+
+
+def _param_row(name: str, value: float) -> html.Div:
+    """A parameter's label, its slider (unless typed only) and a text box taking any value in range."""
+    param = model.PARAMS[name]
+    text_id = Ids.KAPPA.value if name in model.TYPED_ONLY else {"type": Ids.TEXT, "param": name}
+    box = dbc.InputGroup(
+        [dbc.Input(id=text_id, value=fmt.typed(value), type="text", inputmode="decimal", size="sm",
+                   autocomplete="off", name=f"ride-text-{name}"),
+         dbc.InputGroupText(param.unit, class_name="small")],
+        size="sm",
+    )
+    if name in model.TYPED_ONLY:
+        row = box
+    else:
+        lo, hi, step = param.slider
+        row = dbc.Row(
+            [dbc.Col(dcc.Slider(id={"type": Ids.SLIDER, "param": name}, min=lo, max=hi, step=step,
+                                value=min(max(value, lo), hi), updatemode="drag", allow_direct_input=False,
+                                marks={lo: fmt.slider_mark(lo, param.unit), hi: fmt.slider_mark(hi, param.unit)}),
+                     xs=7, class_name="pt-2"),
+             dbc.Col(box, xs=5)],
+            class_name="g-2 align-items-center",
+        )
+    return html.Div([dbc.Label(f"{param.label} [{param.unit}]",
+                               html_for=text_id if isinstance(text_id, str) else dom_id(text_id),
+                               class_name="small mb-0 fw-semibold"), row],
+                    className="mb-2 param-row", title=f"{param.help}: any value {param.range_text} {param.unit}",
+                    **{"data-param": name})
+
+
+def _road_options() -> list[dict]:
+    custom = [{"label": "κ typed below (Smith & Wang: 5e-7 m³/cycle)", "value": model.CUSTOM_ROAD}]
+    return custom + [{"label": f"ISO 8608 class {c} (Gd(n₀) = {gd * 1e6:g}·10⁻⁶ m³)", "value": c}
+                     for c, gd in ISO8608_GD.items()]
+
+
+def _controls(state: dict) -> list:
+    road = dbc.Card([
+        dbc.CardHeader("Road", class_name="small fw-semibold"),
+        dbc.CardBody([
+            dbc.Label("Road roughness", html_for=Ids.ROAD, class_name="small mb-0 fw-semibold"),
+            dcc.Dropdown(id=Ids.ROAD, options=_road_options(), value=state["road"], clearable=False,
+                         className="mb-2"),
+            *(_param_row(n, state[n]) for n in ("kappa", "speed")),
+            html.Small("Classes are ISO 8608 class means; κ = Gd(n₀) n₀²/2 (docs/road.md).",
+                       className="text-muted"),
+        ]),
+    ], class_name="mb-3")
+    car = dbc.Card([dbc.CardHeader("Car", class_name="small fw-semibold"),
+                    dbc.CardBody([_param_row(n, state[n]) for n in ("m1", "m2", "k1", "k2")])], class_name="mb-3")
+    designs = dbc.Card([
+        dbc.CardHeader("Designs", class_name="small fw-semibold"),
+        dbc.CardBody([
+            *(_param_row(n, state[n]) for n in ("c1", "c2", "b")),
+            dbc.Label("Compare with a preset strut", html_for=Ids.PRESET, class_name="small mb-0 fw-semibold"),
+            dcc.Dropdown(id=Ids.PRESET, value=state["preset"] or None, placeholder="none", clearable=True,
+                         options=[{"label": t, "value": i} for i, t in model.preset_choices().items()],
+                         className="mb-2"),
+            dbc.Label("Measure to optimise", html_for=Ids.OBJECTIVE, class_name="small mb-0 fw-semibold"),
+            dcc.Dropdown(id=Ids.OBJECTIVE, value=state["objective"], clearable=False,
+                         options=[{"label": f"{m}: {MEASURE_LABELS[m]}", "value": m} for m in MEASURES]),
+            dbc.Button("Optimise S1 and S2 for this measure", id=Ids.OPTIMISE, color="primary", size="sm",
+                       class_name="mt-2 w-100"),
+            html.Div(id=Ids.OPTIMISE_STATUS, className="small text-muted mt-1"),
+        ]),
+    ], class_name="mb-3")
+    return [road, car, designs]
+
+
+def _table(header: list[str], rows: list[list[str]]) -> html.Div:
+    return html.Div(dbc.Table([html.Thead(html.Tr([html.Th(h) for h in header])),
+                               html.Tbody([html.Tr([html.Td(c) for c in r]) for r in rows])],
+                              size="sm", striped=True, class_name="small mb-0"),
+                    className="table-responsive")
+
+
+def layout(**query) -> html.Div:
+    """The page; ``query`` is the URL's query string (``?road=C&speed=20&k2=60000&...``)."""
+    state, problems = model.from_query(query)
+    return html.Div([
+        dcc.Store(id=Ids.QUERY),
+        dcc.Store(id=Ids.STUDY),
+        html.H2("Ride on a random road", className="h3"),
+        html.P("Smith & Wang's measures under an ISO 8608 random road: ride comfort J1 (RMS body "
+               "acceleration; J1w through ISO 2631-1's Wk filter), road holding J3 (RMS dynamic tyre load) and "
+               "suspension travel J5, exact (H2 norms, not sampled). Designs tuned for the paper's band peak J are "
+               "not the best here: press Optimise.", className="text-muted"),
+        dbc.Row([
+            dbc.Col(_controls(state), lg=4),
+            dbc.Col([
+                dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_ALERT, color="warning",
+                          is_open=bool(problems), class_name="py-2 small", dismissable=True),
+                dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small"),
+                html.Div(id=Ids.MEASURES, className="mb-3"),
+                graph(Ids.TRANSFER, "inerterlab-ride-transfer", height="520px"),
+                html.H3("Comfort against road holding", className="h5 mt-3"),
+                dbc.Row([
+                    dbc.Col(dbc.Button("Update fronts and layout table", id=Ids.UPDATE, color="secondary",
+                                       size="sm"), width="auto"),
+                    dbc.Col(html.Div(id=Ids.UPDATE_STATUS, className="small text-muted"), width=True),
+                ], class_name="g-2 align-items-center mb-1"),
+                html.Div(id=Ids.STALE, className="small text-warning mb-1"),
+                graph(Ids.PARETO, "inerterlab-ride-pareto", height="420px"),
+                html.H3("Layouts compared per k₂", className="h5 mt-3"),
+                html.Div(id=Ids.COMPARISON, className="mb-3"),
+                dbc.InputGroup([
+                    dbc.InputGroupText("Link to this view", class_name="small"),
+                    dbc.Input(id=Ids.URL_SINK, readonly=True, size="sm"),
+                    dbc.InputGroupText(dcc.Clipboard(id=Ids.COPY, target_id=Ids.URL_SINK, title="copy the link")),
+                ], size="sm", class_name="mb-3"),
+            ], lg=8),
+        ]),
+    ])
+
+
+clientside_callback(
+    ClientsideFunction(namespace="ride", function_name="syncSliderText"),
+    Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
+    Output({"type": Ids.TEXT, "param": MATCH}, "value"),
+    Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
+    Input({"type": Ids.TEXT, "param": MATCH}, "value"),
+    prevent_initial_call=True,
+)
+
+clientside_callback(
+    ClientsideFunction(namespace="inerterlab", function_name="writeQuery"),
+    Output(Ids.URL_SINK, "value"),
+    Input(Ids.QUERY, "data"),
+)
+
+
+#: The parameters with a slider and a text box, in layout order (the ALL pattern's order).
+SLIDERS = tuple(n for g in GROUPS for n in g[1] if n not in model.TYPED_ONLY)
+
+
+def settings(texts: list, kappa, road, preset, objective) -> tuple[dict, list[str]]:
+    """The page's settings from the slider boxes (in :data:`SLIDERS` order), κ and the dropdowns."""
+    return model.parse_state({**dict(zip(SLIDERS, texts)), "kappa": kappa}, road, preset, objective)
+
+
+@callback(
+    Output(Ids.MEASURES, "children"),
+    Output(Ids.TRANSFER, "figure"),
+    Output(Ids.PARETO, "figure"),
+    Output(Ids.COMPARISON, "children"),
+    Output(Ids.STALE, "children"),
+    Output(Ids.QUERY, "data"),
+    Output(Ids.ALERT, "children"),
+    Output(Ids.ALERT, "is_open"),
+    Output({"type": Ids.TEXT, "param": ALL}, "invalid"),
+    Output(Ids.KAPPA, "invalid"),
+    Output(Ids.KAPPA, "disabled"),
+    Input({"type": Ids.TEXT, "param": ALL}, "value"),
+    Input(Ids.KAPPA, "value"),
+    Input(Ids.ROAD, "value"),
+    Input(Ids.PRESET, "value"),
+    Input(Ids.OBJECTIVE, "value"),
+    Input(Ids.STUDY, "data"),
+)
+def update(texts, kappa, road, preset, objective, study):
+    """Settings to measures, figures and tables: the hot path (benchmarks/bench_ride.py times it)."""
+    state, problems = settings(texts, kappa, road, preset, objective)
+    invalid = [name not in state for name in SLIDERS]
+    bad_kappa = "kappa" not in state
+    custom = road == model.CUSTOM_ROAD
+    if not problems:
+        try:
+            view = model.compute(state, study)
+        except InerterLabError as exc:
+            problems = [str(exc)]
+    if problems:
+        # The last good figures and numbers stay; the message names what to fix.
+        nothing = dash.no_update
+        return (nothing,) * 6 + ([html.Div(p) for p in problems], True, invalid, bad_kappa, not custom)
+    scale = model.rescale(study, view.road) if study else 1.0
+    x = "J1w" if state["objective"] == "J1w" else "J1"
+    header, rows = measure_rows(view)
+    measures = [_table(header, rows)]
+    if view.preset_note:
+        measures.append(html.Small(f"The preset is {view.preset_note}.", className="text-muted"))
+    comparison = _table(*comparison_rows(study, scale)) if study else html.Small(
+        "Computing the layout table…", className="text-muted")
+    return (measures, transfer_figure(view), pareto_figure(study, scale, view, x), comparison,
+            model.stale(study, state), model.to_query(state), None, False, invalid, bad_kappa, not custom)
+
+
+@callback(
+    Output({"type": Ids.TEXT, "param": ALL}, "value", allow_duplicate=True),
+    Output(Ids.OPTIMISE_STATUS, "children"),
+    Input(Ids.OPTIMISE, "n_clicks"),
+    State({"type": Ids.TEXT, "param": ALL}, "value"),
+    State(Ids.KAPPA, "value"),
+    State(Ids.ROAD, "value"),
+    State(Ids.PRESET, "value"),
+    State(Ids.OBJECTIVE, "value"),
+    prevent_initial_call=True,
+)
+def optimise(_clicks, texts, kappa, road, preset, objective):
+    """The Optimise button: c of S1, c and m_i of S2 at their optimum for the chosen measure."""
+    state, problems = settings(texts, kappa, road, preset, objective)
+    if problems:
+        return dash.no_update, "Fix the values marked red first."
+    try:
+        best = model.optimised_state(state)
+    except InerterLabError as exc:
+        return dash.no_update, f"Cannot optimise: {exc}"
+    status = (f"Optimised for {state['objective']}: S1 c = {fmt.fixed(best['c1'], 0, 'N·s/m')}; "
+              f"S2 c = {fmt.fixed(best['c2'], 0, 'N·s/m')}, m_i = {fmt.fixed(best['b'], 1, 'kg')}.")
+    return [fmt.typed(best[n]) for n in SLIDERS], status
+
+
+@callback(
+    Output(Ids.STUDY, "data"),
+    Output(Ids.UPDATE_STATUS, "children"),
+    Input(Ids.UPDATE, "n_clicks"),
+    State({"type": Ids.TEXT, "param": ALL}, "value"),
+    State(Ids.KAPPA, "value"),
+    State(Ids.ROAD, "value"),
+    State(Ids.PRESET, "value"),
+    State(Ids.OBJECTIVE, "value"),
+    background=True,
+    running=[(Output(Ids.UPDATE, "disabled"), True, False),
+             (Output(Ids.UPDATE, "children"), "Computing…", "Update fronts and layout table")],
+)
+def run_studies(_clicks, texts, kappa, road, preset, objective):
+    """Pareto fronts of S1 and S2, the layout table and the preset's optimum, in the background."""
+    state, problems = settings(texts, kappa, road, preset, objective)
+    if problems:
+        return dash.no_update, "Fix the values marked red first."
+    try:
+        study = model.studies(state)
+    except InerterLabError as exc:
+        return dash.no_update, f"Cannot compute: {exc}"
+    return study, f"Fronts and table computed for {state['objective']} on this car."
