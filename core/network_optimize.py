@@ -121,7 +121,8 @@ def default_bounds(element: str) -> tuple[float, float]:
     """
     key = f"bounds.{element}"
     if key not in _D:
-        raise InerterLabError(f"a {element} has no value to optimise; mark a spring, damper, inerter or mass free")
+        raise InerterLabError(f"a {element} has no value to optimise; mark a spring, damper, inerter or mass free",
+                              field="free")
     low, high = _D[key]
     return float(low), float(high)
 
@@ -249,8 +250,7 @@ def optimize_network(
     if peak.unbounded and objective == "J":
         raise InerterLabError(
             "every candidate within the bounds leaves an undamped resonance in the band; widen the "
-            "bounds or free a damper"
-        )
+            "bounds or free a damper", field="bounds")
     ride: dict = {}
     if objective != "J":
         measures = ride_measures(optimum, road)

@@ -226,8 +226,8 @@ def optimize(
     J, c, b = best
     if not math.isfinite(J):
         raise InerterLabError(
-            "no damping in the allowed range keeps the band peak finite; raise c_max or narrow the band"
-        )
+            "no damping in the allowed range keeps the band peak finite; raise c_max or narrow the band",
+            field="c_max")
     num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
     J = band_peak(num, den, fmin, fmax).J
     tied = tuple(f for f, g in local_maxima(num, den, fmin, fmax) if g >= J * (1 - EQUAL_PEAK_RTOL))
@@ -437,10 +437,10 @@ def sweep(
         Bounds of the search [N*s/m], [kg].
     """
     if param not in SWEEP_PARAMS:
-        raise InerterLabError(f"cannot sweep {param!r}; choose one of {', '.join(SWEEP_PARAMS)}")
+        raise InerterLabError(f"cannot sweep {param!r}; choose one of {', '.join(SWEEP_PARAMS)}", field="param")
     values = [float(v) for v in values]
     if not values:
-        raise InerterLabError("a sweep needs at least one value")
+        raise InerterLabError("a sweep needs at least one value", field="values")
     car = {**defaults.vehicle(), **(base or {})}
     car = {k: car[k] for k in ("m1", "m2", "k1", "k2")}
     s1: list[OptimResult] = []

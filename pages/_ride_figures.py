@@ -143,7 +143,8 @@ def comparison_rows(study: Mapping, scale: float) -> tuple[list[str], list[list[
         cells = [fmt.fixed(row["k2"] / 1e3, 0)]
         for i in ids:
             cell = row[i]
-            value = fmt.quantity(cell["value"] * scale, unit)
+            # An unbounded optimum arrives as null (JSON has no infinity).
+            value = fmt.quantity(None if cell["value"] is None else cell["value"] * scale, unit)
             cells.append(value if i == "S1" else f"{value} ({_percent(cell['improvement_pct'])})")
         rows.append(cells)
     return header, rows

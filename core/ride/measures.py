@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 from core.errors import InerterLabError
 from core.network import Network
-from core.quarter_car import validate
+from core.quarter_car import quarter_car_coefficients, validate
 from core.ride.h2 import WK_DEN, WK_NUM, h2_norm_squared, h2_quartic, pmul
 from core.ride.polynomials import RidePolynomials, polynomials_of
 from core.road import Road
@@ -141,7 +141,7 @@ def quarter_car_measure(measure: str, m1: float, m2: float, k1: float, k2: float
         The measure [m/s^2, N or m]; ``inf`` for an undamped design.
     """
     mm = m1 + m2
-    d4, d3, d2, d1, d0 = m1 * m2 + b * mm, c * mm, k1 * m2 + k2 * mm + b * k1, c * k1, k1 * k2
+    d4, d3, d2, d1, d0 = quarter_car_coefficients(m1, m2, k1, k2, c, b)[1]
     # Over road velocity: s N2 / D, k1 (N1 - D) / (s D) = -k1 s (d4 s^2 + d3 s + k2 mm) / D, and
     # (N2 - N1) / (s D) = -k1 m2 s / D (the constant terms cancel exactly, Eq. 20's N and D).
     if measure == "J1":

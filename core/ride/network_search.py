@@ -22,6 +22,8 @@ from core.ride.polynomials import ride_polynomials
 from core.ride.search import SmoothMinimum, check_constraints, infeasible_error, smooth_minimum
 
 _DAMPER_RANGE = 1e-5  # a damper free from 0 is searched log-spaced from high * this
+_ZERO_RANGE = 1e-7  # any other value free from 0, from high * this
+_AGREE_RTOL = 1e-6  # the model's optimum and the network's own measure must agree this well
 _SAMPLES_PER_PARAM = 32
 
 
@@ -41,14 +43,13 @@ class UnitBox:
         self.lo = []
         self.hi = []
         for element, (low, high) in zip(elements, bounds):
-            if low > 0 or element == "damper":
-                self.log.append(True)
-                self.lo.append(math.log(low if low > 0 else high * _DAMPER_RANGE))
-                self.hi.append(math.log(high))
-            else:
-                self.log.append(False)
-                self.lo.append(low)
-                self.hi.append(high)
+            # Log-spaced throughout. A zero lower bound becomes a small positive one: a damper at 0
+            # is undamped, and an inerter or spring at 0 can leave a joint floating (a singular
+            # network) or a mode so fast that no double-precision norm resolves it.
+            floor = _DAMPER_RANGE if element == "damper" else _ZERO_RANGE
+            self.log.append(True)
+            self.lo.append(math.log(low if low > 0 else high * floor))
+            self.hi.append(math.log(high))
 
     def values(self, u: Sequence[float]) -> list[float]:
         """The branch values at ``u``."""
@@ -101,6 +102,17 @@ class NetworkRideProblem:
         self.grid = qmc.Sobol(len(self.names), scramble=True, seed=seed).random_base2(
             max(1, math.ceil(math.log2(_SAMPLES_PER_PARAM * len(self.names)))))
 
+    def _exact(self, vals: Sequence[float]):
+        return ride_polynomials(self.network.with_values(dict(zip(self.names + self.held, vals))))
+
+    def _agrees(self, vals: Sequence[float], objective: str, rms_factor: float, minimum: SmoothMinimum) -> bool:
+        """Whether the network's own ``objective`` at ``vals`` is the search's (model) value."""
+        try:
+            exact = polynomial_measure(self._exact(vals), objective, rms_factor)
+        except (InerterLabError, np.linalg.LinAlgError):
+            return False
+        return math.isclose(exact, minimum.values[0], rel_tol=_AGREE_RTOL)
+
     def polynomials(self, values: Mapping[str, float]):
         """The ride polynomials with the searched and held branches at ``values``."""
         return self._evaluate([values[n] for n in self.names + self.held])
@@ -133,16 +145,21 @@ class NetworkRideProblem:
         measures = (objective, *limits)
         held_values = [float((held or {})[n]) for n in self.held]
 
-        def values(u: np.ndarray) -> list[float]:
-            try:
-                polys = self._evaluate(self.box.values(u) + held_values)
-            except (InerterLabError, np.linalg.LinAlgError):
-                return [math.inf] * len(measures)
-            return [polynomial_measure(polys, m, rms_factor) for m in measures]
+        def measured(evaluate: Callable) -> Callable[[np.ndarray], list[float]]:
+            def values(u: np.ndarray) -> list[float]:
+                try:
+                    polys = evaluate(self.box.values(u) + held_values)
+                except (InerterLabError, np.linalg.LinAlgError):
+                    return [math.inf] * len(measures)
+                return [polynomial_measure(polys, m, rms_factor) for m in measures]
+            return values
 
         first = start or {n: self.network.branch(n).value for n in self.names}
-        minimum = smooth_minimum(values, self.grid, tuple(limits.values()),
-                                 [self.box.point([first[n] for n in self.names])])
+        seeds = [self.box.point([first[n] for n in self.names])]
+        minimum = smooth_minimum(measured(self._evaluate), self.grid, tuple(limits.values()), seeds)
+        if not self._agrees(self.box.values(minimum.u) + held_values, objective, rms_factor, minimum):
+            # The model hid something the network has (a near-undamped fast mode): search on the network.
+            minimum = smooth_minimum(measured(self._exact), self.grid, tuple(limits.values()), seeds + [minimum.u])
         if not minimum.feasible:
             raise infeasible_error(minimum, tuple(limits), tuple(limits.values()))
         if not math.isfinite(minimum.values[0]):

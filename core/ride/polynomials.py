@@ -12,6 +12,7 @@ import numpy as np
 
 from core.errors import InerterLabError
 from core.network import Network
+from core.quarter_car import quarter_car_coefficients
 from core.ride.h2 import divide_by_s, psub
 
 OUTPUTS = ("body", "wheel", "body_acc", "travel", "tyre_load")
@@ -92,9 +93,8 @@ def quarter_car_ride_polynomials(m1: float, m2: float, k1: float, k2: float, c: 
     b : float
         Inertance [kg].
     """
-    mm = m1 + m2
-    den = (m1 * m2 + b * mm, c * mm, k1 * m2 + k2 * mm + b * k1, c * k1, k1 * k2)
-    return RidePolynomials(den, (k1 * b, k1 * c, k1 * k2), (k1 * (m2 + b), k1 * c, k1 * k2), float(k1), float(mm))
+    body, den = quarter_car_coefficients(m1, m2, k1, k2, c, b)
+    return RidePolynomials(den, body, (k1 * (m2 + b), k1 * c, k1 * k2), float(k1), float(m1 + m2))
 
 
 def wheel_node(network: Network) -> tuple[int, float]:

@@ -151,3 +151,16 @@ def test_multi_affine_model_matches_the_network_everywhere():
             assert len(p) == len(q)
             assert np.max(np.abs(p - q)) <= 1e-9 * np.max(np.abs(p))
         assert math.isclose(ride_measures(fast, ROAD).J1, ride_measures(exact, ROAD).J1, rel_tol=1e-9)
+
+
+def test_a_strut_whose_optimum_is_a_vanishing_inerter_stays_finite():
+    # On the paper's car the parallel inerter-spring strut wants G -> 0, where its joint's mode runs off
+    # to frequencies no double-precision norm resolves; the search keeps G > 0 and checks the model's
+    # value against the network's own, so every reported optimum is a finite, achieved number.
+    table = compare_layouts([80e3], "J1", m1=30.0, m2=350.0, k1=230e3, road=ROAD,
+                            layouts=["damper_parallel_inerter_spring"])
+    s1, strut = table.rows[0]
+    assert math.isfinite(strut.value) and strut.value <= s1.value * (1 + 1e-4)
+    net = load_preset("damper_parallel_inerter_spring").network.with_values(
+        {"A": 80e3, "C": 350.0, "D": 30.0, "E": 230e3, **strut.params})
+    assert ride_measures(net, ROAD).J1 == strut.value

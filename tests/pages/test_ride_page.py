@@ -147,3 +147,14 @@ def test_run_studies_returns_a_study_or_says_what_to_fix():
     bad[0] = ""
     result = fn(1, bad, "5e-07", "kappa", None, "J1")
     assert result[0] is dash.no_update and "red" in result[1]
+
+
+def test_comparison_rows_write_a_missing_optimum_as_a_dash():
+    from pages._ride_figures import comparison_rows
+
+    study = {"objective": "J1", "comparison": {"layouts": ["S1", "x"], "titles": {"S1": "S1", "x": "x"},
+                                               "rows": [{"k2": 5e4, "S1": {"value": 1.0, "improvement_pct": 0.0},
+                                                         "x": {"value": None, "improvement_pct": None}}]}}
+    header, rows = comparison_rows(study, 2.0)
+    assert header == ["k2 [kN/m]", "S1", "x"]
+    assert rows == [["50", "2 m/s²", f"{fmt.MISSING} ({fmt.MISSING})"]]
