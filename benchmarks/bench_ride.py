@@ -92,6 +92,7 @@ def request_body(dep: dict, state: dict, sliders: tuple[str, ...], study) -> dic
         {"id": RideIds.STUDY, "property": "data", "value": study},
     ]
     return {"output": dep["output"], "outputs": outputs, "inputs": inputs,
+            "state": [{"id": RideIds.NETWORK, "property": "data", "value": ""}],
             "changedPropIds": [f'{json.dumps(text_ids[0], sort_keys=True, separators=(",", ":"))}.value']}
 
 

@@ -229,6 +229,7 @@ class RideIds(StrEnum):
     ROAD = "ride-road"
     KAPPA = "ride-kappa"  # typed only: a slider would span decades
     PRESET = "ride-preset"
+    NETWORK = "ride-network"  # a network linked from the catalogue (URL-safe base64 of its JSON), or ""
     OBJECTIVE = "ride-objective"
     OPTIMISE = "ride-optimise"
     OPTIMISE_STATUS = "ride-optimise-status"

@@ -17,13 +17,14 @@ from pages._ride_model import DRAWN, RideView
 #: Each design's colour and line: S1 dashed dark, S2 the inerter's green, a preset blue.
 STYLE = {"S1": (theme.COLOR_S1, "dash"), "S2": (theme.COLOR_S2, "solid")}
 PRESET_STYLE = ("#3498db", "dot")
+NETWORK_STYLE = ("#e67e22", "dashdot")
 TITLES = {"body_acc": ("body acceleration |s²x₂/x₀|", "1/s²"),
           "tyre_load": ("dynamic tyre load |k₁(x₁ − x₀)/x₀|", "N/m"),
           "travel": ("suspension travel |(x₂ − x₁)/x₀|", "-")}
 
 
 def _style(key: str) -> tuple[str, str]:
-    return STYLE.get(key, PRESET_STYLE)
+    return STYLE.get(key, NETWORK_STYLE if key == "network" else PRESET_STYLE)
 
 
 def transfer_figure(view: RideView) -> dict:
@@ -119,8 +120,11 @@ def _measure_text(value: float, measure: str) -> str:
 def measure_rows(view: RideView) -> tuple[list[str], list[list[str]]]:
     """The measures table: a header and one row a measure (each design's value, then % over S1)."""
     others = view.designs[1:]
+    def short(d):
+        return d.key if d.key in STYLE or d.key == "network" else "preset"
+
     header = ["measure", *(d.key if d.key in STYLE else d.label for d in view.designs),
-              *(f"{d.key if d.key in STYLE else 'preset'} vs S1" for d in others)]
+              *(f"{short(d)} vs S1" for d in others)]
     rows = []
     for m in MEASURES:
         cells = [f"{m} {MEASURE_LABELS[m]}"]

@@ -32,6 +32,7 @@ from core.ride import (MEASURES, RideMeasures, RideResponse, quarter_car_measure
                        ride_measures, ride_polynomials, ride_response)
 from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
 from pages import _format as fmt
+from pages._catalogue_model import decode_network
 from pages._typed import parse_typed
 
 #: The road dropdown: an ISO 8608 class, or "kappa" to type the roughness directly.
@@ -78,11 +79,12 @@ def preset_ids_compared() -> tuple[str, ...]:
 
 def default_state() -> dict:
     """Every setting at its default: the paper's vehicle at Tab. 2 row 1, Smith & Wang's road."""
-    return {"road": CUSTOM_ROAD, "preset": "", "objective": "J1",
+    return {"road": CUSTOM_ROAD, "preset": "", "objective": "J1", "network": "",
             **{name: float(p.default) for name, p in PARAMS.items()}}
 
 
-def parse_state(texts: Mapping[str, object], road: object, preset: object, objective: object) -> tuple[dict, list[str]]:
+def parse_state(texts: Mapping[str, object], road: object, preset: object, objective: object,
+                network: object = "") -> tuple[dict, list[str]]:
     """The settings from the page's boxes and dropdowns, and one message per bad value.
 
     Parameters
@@ -95,6 +97,8 @@ def parse_state(texts: Mapping[str, object], road: object, preset: object, objec
         A preset id of :func:`preset_choices`, or empty for none.
     objective : str
         ``"J1"``, ``"J1w"``, ``"J3"`` or ``"J5"``.
+    network : str
+        A network linked from another page (the catalogue): its JSON as URL-safe base64, or empty.
     """
     state: dict = {}
     problems: list[str] = []
@@ -114,6 +118,13 @@ def parse_state(texts: Mapping[str, object], road: object, preset: object, objec
     state["objective"] = objective if objective in MEASURES else None
     if state["objective"] is None:
         problems.append(f"measure must be one of {', '.join(MEASURES)}, got {objective!r}")
+    state["network"] = str(network or "")
+    if state["network"]:
+        try:
+            ride_polynomials(Network.from_dict(decode_network(state["network"])))
+        except InerterLabError as exc:
+            problems.append(f"the linked network: {exc}")
+            state["network"] = None
     return state, problems
 
 
@@ -122,7 +133,7 @@ def from_query(query: Mapping[str, object]) -> tuple[dict, list[str]]:
     base = default_state()
     texts = {name: query.get(name, base[name]) for name in NAMES}
     state, problems = parse_state(texts, query.get("road", base["road"]), query.get("preset", base["preset"]),
-                                  query.get("objective", base["objective"]))
+                                  query.get("objective", base["objective"]), query.get("network", ""))
     out = {key: (state.get(key) if state.get(key) is not None else base[key]) for key in base}
     for name in NAMES:
         out[name] = state.get(name, base[name])
@@ -134,6 +145,8 @@ def to_query(state: Mapping[str, object]) -> str:
     items = {"road": state["road"], **{n: fmt.typed(state[n]) for n in NAMES}, "objective": state["objective"]}
     if state.get("preset"):
         items["preset"] = state["preset"]
+    if state.get("network"):
+        items["network"] = state["network"]
     return "?" + urlencode(items)
 
 
@@ -229,6 +242,10 @@ def compute(state: Mapping[str, object], study: Mapping | None = None) -> RideVi
         document = preset_document(pid)
         polys = ride_polynomials(preset_network(pid, state, values, document))
         designs.append(Design(pid, str(document.get("title", pid)), ride_measures(polys, road),
+                              ride_response(polys, f_hz, DRAWN)))
+    if state.get("network"):
+        polys = ride_polynomials(Network.from_dict(decode_network(str(state["network"]))))
+        designs.append(Design("network", "linked network (its own car)", ride_measures(polys, road),
                               ride_response(polys, f_hz, DRAWN)))
     s1 = designs[0].measures
     improvements = {d.key: {m: improvement_pct(s1.value(m), d.measures.value(m)) for m in MEASURES}

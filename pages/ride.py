@@ -110,6 +110,7 @@ def layout(**query) -> html.Div:
     return html.Div([
         dcc.Store(id=Ids.QUERY),
         dcc.Store(id=Ids.STUDY),
+        dcc.Store(id=Ids.NETWORK, data=state["network"]),
         html.H2("Ride on a random road", className="h3"),
         html.P("Smith & Wang's measures under an ISO 8608 random road: ride comfort J1 (RMS body "
                "acceleration; J1w through ISO 2631-1's Wk filter), road holding J3 (RMS dynamic tyre load) and "
@@ -163,9 +164,10 @@ clientside_callback(
 SLIDERS = tuple(n for g in GROUPS for n in g[1] if n not in model.TYPED_ONLY)
 
 
-def settings(texts: list, kappa, road, preset, objective) -> tuple[dict, list[str]]:
-    """The page's settings from the slider boxes (in :data:`SLIDERS` order), κ and the dropdowns."""
-    return model.parse_state({**dict(zip(SLIDERS, texts)), "kappa": kappa}, road, preset, objective)
+def settings(texts: list, kappa, road, preset, objective, network="") -> tuple[dict, list[str]]:
+    """The page's settings from the slider boxes (in :data:`SLIDERS` order), κ, the dropdowns and a
+    network linked from the catalogue."""
+    return model.parse_state({**dict(zip(SLIDERS, texts)), "kappa": kappa}, road, preset, objective, network)
 
 
 @callback(
@@ -186,10 +188,11 @@ def settings(texts: list, kappa, road, preset, objective) -> tuple[dict, list[st
     Input(Ids.PRESET, "value"),
     Input(Ids.OBJECTIVE, "value"),
     Input(Ids.STUDY, "data"),
+    State(Ids.NETWORK, "data"),
 )
-def update(texts, kappa, road, preset, objective, study):
+def update(texts, kappa, road, preset, objective, study, network=""):
     """Settings to measures, figures and tables: the hot path (benchmarks/bench_ride.py times it)."""
-    state, problems = settings(texts, kappa, road, preset, objective)
+    state, problems = settings(texts, kappa, road, preset, objective, network)
     invalid = [name not in state for name in SLIDERS]
     bad_kappa = "kappa" not in state
     custom = road == model.CUSTOM_ROAD

@@ -8,6 +8,7 @@ import pytest
 
 from core.optimize import optimize
 from core.ride import quarter_car_measures, ride_measures
+from core.presets import load_preset
 from core.road import Road
 from pages import _format as fmt
 from pages import _ride_model as model
@@ -158,3 +159,21 @@ def test_comparison_rows_write_a_missing_optimum_as_a_dash():
     header, rows = comparison_rows(study, 2.0)
     assert header == ["k2 [kN/m]", "S1", "x"]
     assert rows == [["50", "2 m/s²", f"{fmt.MISSING} ({fmt.MISSING})"]]
+
+
+def test_a_network_linked_from_the_catalogue_is_a_design_of_its_own():
+    from pages._catalogue_model import encode_network
+
+    net = load_preset("series_inerter_damper").network.with_values({"B": 3000.0, "G": 250.0})
+    link = encode_network(net.to_dict())
+    state, problems = model.from_query({"network": link, "road": "B"})
+    assert problems == [] and state["network"] == link
+    assert "network=" in model.to_query(state)
+    out = page().update(texts(state), "5e-07", "B", None, "J1", None, link)
+    table = _text(out[0][0])
+    assert fmt.quantity(ride_measures(net, Road.from_class("B")).J1, "m/s²") in table
+    assert "network vs S1" in table
+    assert [t["name"] for t in out[1]["data"][:3]] == ["S1: damper", "S2: damper + inerter",
+                                                      "linked network (its own car)"]
+    bad = page().update(texts(state), "5e-07", "B", None, "J1", None, "not-a-network")
+    assert bad[7] is True and "linked network" in _text(bad[6][0])
