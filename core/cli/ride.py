@@ -47,11 +47,12 @@ def limits_from_args(args: argparse.Namespace) -> dict[str, float]:
             if getattr(args, constraint_field(name), None) is not None}
 
 
-def _unbounded(measures) -> None:
+def _unbounded(measures, layout: bool) -> None:
     if measures.unbounded:
         raise InerterLabError(
-            f"{', '.join(measures.unbounded_measures)} are unbounded: the design has an undamped mode "
-            "(an RMS response to a random road is infinite); add damping (c > 0)", field="c")
+            f"{', '.join(measures.unbounded_measures)} unbounded: the design has an undamped mode (an RMS "
+            "response to a random road is infinite); add damping" + (" (c > 0)" if layout else " to the network"),
+            field="c" if layout else "network")
 
 
 def _ride(args: argparse.Namespace) -> dict:
@@ -64,7 +65,7 @@ def _ride(args: argparse.Namespace) -> dict:
         if given:
             raise InerterLabError(f"{', '.join(given)} apply to --layout only; with --network edit the file")
         measures = ride_measures(load_network(args.network), road)
-    _unbounded(measures)
+    _unbounded(measures, args.network is None)
     m = measures.to_dict()
     return {"J1": m["J1"], "J1w": m["J1w"], "J3": m["J3"], "J3_rel": m["J3_rel"], "J5": m["J5"],
             "kappa": m["kappa"], "speed": m["speed"], "road": m["road"]}

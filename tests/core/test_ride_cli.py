@@ -122,3 +122,23 @@ def test_compare_layouts_contract(cli):
     assert set(doc["layouts"]) >= {"S1", "S2", "series_inerter_damper"}
     text = cli("compare-layouts", "--n", "1")
     assert text.code == 0 and "S2" in text.out
+
+
+def test_an_undamped_network_is_unbounded_not_a_number(cli, tmp_path):
+    import json
+
+    net = {"input": 1, "output": 3, "branches": [
+        {"name": "A", "element": "spring", "value": 20000.0, "nodes": [2, 3]},
+        {"name": "C", "element": "mass", "value": 250.0, "nodes": [0, 3]},
+        {"name": "D", "element": "mass", "value": 35.0, "nodes": [0, 2]},
+        {"name": "E", "element": "spring", "value": 150000.0, "nodes": [1, 2]},
+        {"name": "F", "element": "source", "nodes": [0, 1]}]}
+    path = tmp_path / "undamped.json"
+    path.write_text(json.dumps(net))
+    run = cli("ride", "--network", path, "--json")
+    assert run.code == 2 and run.out == "" and "unbounded" in run.err and "(--network)" in run.err
+    no_tyre = {**net, "branches": [b for b in net["branches"] if b["name"] != "E"]
+               + [{"name": "E", "element": "damper", "value": 1e3, "nodes": [1, 2]}]}
+    path.write_text(json.dumps(no_tyre))
+    run = cli("ride", "--network", path, "--json")
+    assert run.code == 2 and "tyre spring" in run.err
