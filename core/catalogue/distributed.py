@@ -66,7 +66,7 @@ def run_on_celery(ids: Sequence[str], question: Question, on_done: Callable[[dic
     from celery import group
 
     app = client(url)
-    if not app.control.ping(timeout=PING_TIMEOUT_S):
+    if not app.control.ping(timeout=PING_TIMEOUT_S, limit=1):  # the first reply will do
         raise InerterLabError(f"no Celery worker answers at {url}; start one with 'celery -A worker worker' "
                               "(with REDIS_URL set) or use the local workers", field="workers")
     doc = question.to_dict()

@@ -26,8 +26,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import optimize
-from scipy.stats import qmc
 
 from core.catalogue.build import CAR_KEYS
 from core.catalogue.measures import quarter_car_polys, ride_value
@@ -243,6 +241,10 @@ def optimise_strut(strut: Strut, question: Question, worker: str | None = None) 
     -------
     StrutOptimum
     """
+    # Imported here: a question answered from the store needs neither (0.6 s of a CLI start-up).
+    from scipy import optimize
+    from scipy.stats import qmc
+
     start_time = time.perf_counter()
     bounds = {leaf.symbol: question.bounds[ELEMENT_OF[leaf.letter]] for leaf in strut.leaves}
     if not strut.damped:
