@@ -176,6 +176,8 @@ class StrutOptimum:
         Local searches made.
     elapsed_s : float
         Wall time of the search [s].
+    cpu_s : float
+        CPU time of the search [s] (on a shared machine the honest measure of its work).
     worker : str or None
         Host name of the Celery worker that computed it (None when computed locally).
     """
@@ -190,6 +192,7 @@ class StrutOptimum:
     starts: int
     elapsed_s: float
     worker: str | None = None
+    cpu_s: float = 0.0
 
     def to_dict(self) -> dict:
         """JSON-ready and lossless (:meth:`from_dict` inverts it); ``value`` None when unbounded."""
@@ -197,7 +200,7 @@ class StrutOptimum:
                 "value": None if self.unbounded else self.value, "unbounded": self.unbounded,
                 "on_bound": list(self.on_bound), "bounds": {k: list(v) for k, v in self.bounds.items()},
                 "evaluations": self.evaluations, "starts": self.starts, "elapsed_s": self.elapsed_s,
-                "worker": self.worker}
+                "worker": self.worker, "cpu_s": self.cpu_s}
 
     @classmethod
     def from_dict(cls, data: Mapping) -> StrutOptimum:
@@ -206,7 +209,7 @@ class StrutOptimum:
                    value=math.inf if data["unbounded"] else float(data["value"]), unbounded=data["unbounded"],
                    on_bound=tuple(data["on_bound"]), bounds={k: tuple(v) for k, v in data["bounds"].items()},
                    evaluations=int(data["evaluations"]), starts=int(data["starts"]),
-                   elapsed_s=float(data["elapsed_s"]), worker=data.get("worker"))
+                   elapsed_s=float(data["elapsed_s"]), worker=data.get("worker"), cpu_s=float(data.get("cpu_s", 0.0)))
 
 
 def measure_value(strut: Strut, values, question: Question) -> float:
@@ -245,11 +248,11 @@ def optimise_strut(strut: Strut, question: Question, worker: str | None = None) 
     from scipy import optimize
     from scipy.stats import qmc
 
-    start_time = time.perf_counter()
+    start_time, start_cpu = time.perf_counter(), time.process_time()
     bounds = {leaf.symbol: question.bounds[ELEMENT_OF[leaf.letter]] for leaf in strut.leaves}
     if not strut.damped:
         return StrutOptimum(strut.id, {}, math.inf, True, (), bounds, 0, 0,
-                            time.perf_counter() - start_time, worker)
+                            time.perf_counter() - start_time, worker, time.process_time() - start_cpu)
     symbols = strut.symbols
     log_lo = np.log([bounds[s][0] for s in symbols])
     log_span = np.log([bounds[s][1] for s in symbols]) - log_lo
@@ -298,4 +301,5 @@ def optimise_strut(strut: Strut, question: Question, worker: str | None = None) 
         starts=starts,
         elapsed_s=time.perf_counter() - start_time,
         worker=worker,
+        cpu_s=time.process_time() - start_cpu,
     )

@@ -1,0 +1,156 @@
+"""The catalogue of issue 14: N = 4 for J1 (83 networks) on one core, on two, on Celery workers, and
+a repeated question answered from the store.
+
+Goals: <= 60 s on one core; about half with two workers on two cores; <= 1 s from the store.
+Run: ``python benchmarks/bench_catalogue.py [--celery] [--repeat 3] [--n 4] [--objective J1]``. ``--celery``
+starts a private redis-server and one, then two Celery workers (worker.py, one process each).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from core.catalogue.optimise import Question  # noqa: E402
+from core.catalogue.run import run_catalogue  # noqa: E402
+from core.catalogue.store import DiskStore, RedisStore  # noqa: E402
+
+
+def load() -> str:
+    return f"load {os.getloadavg()[0]:.1f}"
+
+
+RESULTS: list = []  # every catalogue timed, for the per-worker split
+
+
+def per_worker_cpu(result) -> str:
+    """CPU seconds of the searches each worker ran: the wall time dedicated cores would need."""
+    by: dict = {}
+    for entry in result.entries:
+        if not entry.from_store and entry.strut.id != "c":  # S1 is solved by the caller
+            by[entry.optimum.worker] = by.get(entry.optimum.worker, 0.0) + entry.optimum.cpu_s
+    return ", ".join(f"{w}: {t:.2f} s ({sum(1 for e in result.entries if e.optimum.worker == w)} tasks)"
+                     for w, t in sorted(by.items(), key=lambda kv: str(kv[0])))
+
+
+def cpu_s() -> float:
+    """CPU time of this process and its finished children (the local pool's processes) [s]."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def timed(label: str, n: int, question: Question, **kw) -> float:
+    start, cpu = time.perf_counter(), cpu_s()
+    result = run_catalogue(n, question, **kw)
+    RESULTS.append(result)
+    elapsed, cpu = time.perf_counter() - start, cpu_s() - cpu
+    best = result.best
+    print(f"{label:<34} {elapsed:7.2f} s wall {cpu:7.2f} s CPU here  {result.computed:3d} computed, "
+          f"{result.stored:3d} stored; best {best.strut.expression} {best.optimum.value:.5g} "
+          f"({best.improvement_pct:+.2f} %)   {load()}", flush=True)
+    return elapsed
+
+
+def start(args: list[str], log: Path, env: dict) -> subprocess.Popen:
+    with open(log, "wb") as out:
+        return subprocess.Popen(args, cwd=ROOT, env={**os.environ, **env}, stdout=out, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+
+
+def stop(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+
+
+def wait_for(text: str, log: Path, timeout: float = 120.0) -> None:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if log.exists() and text in log.read_text(errors="replace"):
+            return
+        time.sleep(0.2)
+    raise SystemExit(f"timed out waiting for {text!r} in {log}")
+
+
+def celery_runs(n: int, question: Question, tmp: Path, repeat: int) -> None:
+    """One, then two Celery workers (one process each) on a private redis-server."""
+    binary = shutil.which("redis-server")
+    if not binary:
+        print("celery: redis-server not installed, skipped")
+        return
+    port = 6391
+    url = f"redis://127.0.0.1:{port}/0"
+    redis = start([binary, "--port", str(port), "--bind", "127.0.0.1", "--save", "", "--appendonly", "no",
+                   "--dir", str(tmp)], tmp / "redis.log", {})
+    workers = []
+    try:
+        wait_for("Ready to accept connections", tmp / "redis.log", 20)
+        env = {"REDIS_URL": url, "INERTERLAB_CACHE_DIR": str(tmp / "cache"), "DASH_SECRET_KEY": "bench"}
+        times: dict[int, list[float]] = {1: [], 2: []}
+        for count in (1, 2):
+            name = f"w{count}"
+            log = tmp / f"{name}.log"
+            workers.append(start([sys.executable, "-m", "celery", "-A", "worker", "worker", "-n", f"{name}@%h",
+                                  "--concurrency", "1", "--pool", "prefork", "--without-mingle", "--without-gossip",
+                                  "--loglevel", "info"], log, env))
+            wait_for(" ready.", log)
+            for _ in range(repeat):
+                RedisStore(url).clear()
+                times[count].append(timed(f"celery, {count} worker{'s' if count > 1 else ''} x 1 process", n,
+                                          question, workers="celery", redis_url=url, store=RedisStore(url)))
+                print(f"    CPU of the searches by worker: {per_worker_cpu(RESULTS[-1])}")
+        print(f"celery: best of {repeat}: one worker {min(times[1]):.2f} s, two {min(times[2]):.2f} s: two take "
+              f"{min(times[2]) / min(times[1]):.2f} of one's time")
+        timed("celery, repeated (Redis store)", n, question, workers="celery", redis_url=url, store=RedisStore(url))
+    finally:
+        for proc in workers:
+            stop(proc)
+        stop(redis)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, default=4)
+    parser.add_argument("--objective", default="J1")
+    parser.add_argument("--celery", action="store_true")
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each timing; the best is compared")
+    args = parser.parse_args()
+    question = Question(measure=args.objective)  # the paper's vehicle, Smith & Wang's road
+    print(f"N = {args.n}, {args.objective}, {os.cpu_count()} cores, {load()}")
+    with tempfile.TemporaryDirectory() as folder:
+        tmp = Path(folder)
+        disk = tmp / "catalogue"  # where the CLI's default store is under INERTERLAB_CACHE_DIR = tmp
+        ones, twos = [], []
+        for _ in range(args.repeat):  # interleaved: both see the same load on a shared machine
+            ones.append(timed("local, 1 process (in process)", args.n, question, jobs=1, store=False))
+            twos.append(timed("local, pool of 2 processes", args.n, question, jobs=2, store=False))
+        print(f"local: best of {args.repeat}: one process {min(ones):.2f} s, two {min(twos):.2f} s: two take "
+              f"{min(twos) / min(ones):.2f} of one's time")
+        timed("local, pool of 2, into the store", args.n, question, jobs=2, store=DiskStore(disk))
+        timed("local, repeated (disk store)", args.n, question, jobs=2, store=DiskStore(disk))
+        env = {**os.environ, "INERTERLAB_CACHE_DIR": str(tmp)}
+        env.pop("REDIS_URL", None)
+        start_cli = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "core", "catalogue", "--max-elements", str(args.n), "--objective",
+                        args.objective, "--json"], cwd=ROOT, env=env, check=True, stdout=subprocess.DEVNULL)
+        print(f"{'CLI, repeated (new interpreter)':<34} {time.perf_counter() - start_cli:7.2f} s   {load()}")
+        if args.celery:
+            celery_runs(args.n, question, tmp, args.repeat)
+
+
+if __name__ == "__main__":
+    main()
