@@ -43,6 +43,8 @@ DEFAULTS = MappingProxyType(
         "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real
         "peak.undamped_rtol": 1e-11,  # |D(j omega)| this small is a pole on the axis
         "peak.uncancelled_rtol": 1e-9,  # |N(j omega)| larger than this does not cancel that pole
+        "peak.reported_rtol": 1e-6,  # a reported J is refused when rounding could move it by more
+        "peak.check_points": 96,  # frequencies (beside the resonances) a reported J is checked at
         # Search bounds of a free value the user gives none for, by element [N/m], [N*s/m], [kg], [kg]:
         # the S1/S2 optimiser (c, b) and the network optimiser read the same ones.
         "bounds.spring": (1e3, 1e6),

@@ -22,6 +22,7 @@ from scipy import optimize
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Network
+from core.network.polynomials import transfer_error_bounds
 from core.response import band_peak, check_band, local_maxima
 from core.ride import RideMeasures, ride_measures
 from core.ride.network_search import network_ride_search
@@ -173,10 +174,14 @@ def resolve_bounds(
     return out
 
 
-def band_peak_of(network: Network, fmin: float, fmax: float) -> float:
-    """J = max DMF over [fmin, fmax] of ``network`` [-] (Eq. 21); ``inf`` when unbounded."""
+def band_peak_of(network: Network, fmin: float, fmax: float, verify: bool = True) -> float:
+    """J = max DMF over [fmin, fmax] of ``network`` [-] (Eq. 21); ``inf`` when unbounded.
+
+    ``verify``: see :func:`core.response.band_peak` (the search compares unverified peaks and
+    verifies the optimum it reports)."""
     num, den = network.transfer_polynomials()
-    return band_peak(num, den, fmin, fmax).J
+    errors = transfer_error_bounds(network) if verify else None
+    return band_peak(num, den, fmin, fmax, verify=verify, coef_error=errors).J
 
 
 def optimize_network(
@@ -246,7 +251,7 @@ def optimize_network(
     values = {**fixed, **found}
     optimum = network.with_values(values)
     num, den = optimum.transfer_polynomials()
-    peak = band_peak(num, den, fmin, fmax)
+    peak = band_peak(num, den, fmin, fmax, coef_error=transfer_error_bounds(optimum))
     if peak.unbounded and objective == "J":
         raise InerterLabError(
             "every candidate within the bounds leaves an undamped resonance in the band; widen the "
@@ -299,7 +304,7 @@ def _band_peak_search(network: Network, fixed: Mapping[str, float], search: Mapp
         nonlocal count
         count += 1
         try:
-            j = band_peak_of(network.with_values(values_of(x)), fmin, fmax)
+            j = band_peak_of(network.with_values(values_of(x)), fmin, fmax, verify=False)
         except (InerterLabError, np.linalg.LinAlgError):
             return penalty
         return j if math.isfinite(j) else penalty

@@ -255,7 +255,7 @@ def quarter_car_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, 
     """
     if c == 0:
         num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
-        peak = band_peak(num, den, fmin, fmax)
+        peak = band_peak(num, den, fmin, fmax, verify=False)  # the optimiser verifies what it reports
         return peak.J, peak.f_peak_hz
     _, (d4, d3, d2, d1, d0) = quarter_car_coefficients(m1, m2, k1, k2, c, b)
     big_w = math.sqrt(d0 / d4)  # omega_ref^2 [rad^2/s^2]

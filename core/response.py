@@ -28,6 +28,10 @@ LEADING_RTOL = DEFAULTS["peak.leading_rtol"]
 _ROOT_IMAG_RTOL = DEFAULTS["peak.root_imag_rtol"]
 _UNDAMPED_RTOL = DEFAULTS["peak.undamped_rtol"]
 _UNCANCELLED_RTOL = DEFAULTS["peak.uncancelled_rtol"]
+#: Relative error a reported band peak may carry; beyond it the peak is refused (ill-conditioned).
+REPORTED_RTOL = DEFAULTS["peak.reported_rtol"]
+_CHECK_POINTS = int(DEFAULTS["peak.check_points"])
+_EPS = float(np.finfo(float).eps)
 
 
 @dataclass(frozen=True)
@@ -235,7 +239,8 @@ def _scale(num: np.ndarray, den: np.ndarray, fmax: float) -> tuple[np.ndarray, n
     return num_s / np.abs(num_s).max(), den_s / np.abs(den_s).max(), omega_ref
 
 
-def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Peak:
+def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float, verify: bool = True,
+              coef_error: tuple[np.ndarray, np.ndarray] | None = None) -> Peak:
     """The exact maximum of |H(j 2 pi f)| over f in [fmin, fmax].
 
     Parameters
@@ -244,12 +249,105 @@ def band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Pea
         Polynomial coefficients of H(s) in descending powers of s.
     fmin, fmax : float
         The band [Hz] (the paper's is 0-50 Hz, Eq. 21).
+    verify : bool
+        Check the answer before returning it (:func:`verify_peak`): a reported J is either right to
+        ``REPORTED_RTOL`` or refused. Search loops that only compare peaks pass False and verify
+        the optimum they report.
+    coef_error : (ndarray, ndarray), optional
+        Bounds of the coefficients' own errors (descending, like ``num`` and ``den``), when they
+        come from sums that cancel (``core.network.polynomials.transfer_error_bounds``); default:
+        the coefficients are products of the parameters, correct to a few units of rounding.
 
     Returns
     -------
     Peak
         ``J = inf`` and ``unbounded = True`` when an undamped resonance lies in the band.
+
+    Raises
+    ------
+    InerterLabError
+        The polynomials are too ill-conditioned for double precision to give the peak (with
+        ``verify``), or |H| overflows.
     """
+    peak = _band_peak(num, den, fmin, fmax)
+    if verify and not peak.unbounded:
+        verify_peak(num, den, fmin, fmax, peak, coef_error)
+    return peak
+
+
+def _evaluation_error(coef_desc: np.ndarray, s: np.ndarray, coef_err: np.ndarray | None = None) -> np.ndarray:
+    """Relative error bound of p(s) as computed: (sum of (e_i + (2 d + 2) eps |a_i|) |s|^i) / |p(s)|.
+
+    ``e_i`` bounds the coefficients' own errors (default ``2 eps |a_i|``: a product of parameters);
+    the second term is the rounding of Horner's rule of degree d. Near a root of p the bound grows
+    as 1/|p|: that is where J stops being computable.
+    """
+    coef_desc = np.asarray(coef_desc, dtype=float)
+    degree = max(len(coef_desc) - 1, 0)
+    own = 2.0 * _EPS * np.abs(coef_desc) if coef_err is None else np.asarray(coef_err, dtype=float)
+    size = np.polyval(own + (2 * degree + 2) * _EPS * np.abs(coef_desc), np.abs(s))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(size > 0, size / np.abs(np.polyval(coef_desc, s)), 0.0)
+
+
+def verify_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float, peak: Peak,
+                coef_error: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+    """Raise InerterLabError unless ``peak`` is the band maximum to within ``REPORTED_RTOL``.
+
+    Two checks of the stationary-point method, each cheap next to it:
+
+    - the DMF at the peak is computable: the rounding error bound of N and D at j omega_peak
+      (their condition numbers times eps) is below ``REPORTED_RTOL``. Near a resonance that no
+      damper reaches, |D| is a cancellation of much larger terms and J would be rounding noise.
+    - no frequency beats it: the DMF at every resonance of D in the band (|pole| and its damped
+      frequency) and on a grid (linear and geometric), where computable, is not above J. When the
+      polynomials' coefficients span too many decades, the stationary polynomial's roots lose a
+      peak; this finds it.
+
+    Parameters
+    ----------
+    num, den : array_like
+        Coefficients of H(s), descending powers of s.
+    fmin, fmax : float
+        The band [Hz].
+    peak : Peak
+        What :func:`band_peak` found (finite).
+    coef_error : (ndarray, ndarray), optional
+        Bounds of the coefficients' own errors, see :func:`band_peak`.
+    """
+    num = np.asarray(num, dtype=float)
+    den = np.asarray(den, dtype=float)
+    num_err, den_err = coef_error if coef_error is not None else (None, None)
+    s_peak = np.array([1j * TWO_PI * peak.f_peak_hz])
+    error = float(_evaluation_error(num, s_peak, num_err)[0] + _evaluation_error(den, s_peak, den_err)[0])
+    if not error <= REPORTED_RTOL:
+        raise InerterLabError(
+            f"the band peak near {peak.f_peak_hz:.4g} Hz cannot be computed reliably in double precision for "
+            f"these values (a resonance is so lightly damped, or the parameters so far apart, that rounding "
+            f"could change J by {min(error, 1.0):.0%}); bring the values nearer each other or add damping")
+    poles = companion_roots(den[::-1]) if den.size > 1 and den[0] != 0 else np.zeros(0, complex)
+    f_res = np.concatenate((np.abs(poles), np.abs(poles.imag))) / TWO_PI
+    f_lin = np.linspace(fmin, fmax, _CHECK_POINTS // 2)
+    f_geo = np.geomspace(max(fmin, fmax * 1e-6), fmax, _CHECK_POINTS // 2)
+    f = np.concatenate((f_lin, f_geo, f_res[(f_res >= fmin) & (f_res <= fmax)]))
+    s = 1j * TWO_PI * f
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        gain = np.abs(np.polyval(num, s) / np.polyval(den, s))
+        err_n, err_d = _evaluation_error(num, s, num_err), _evaluation_error(den, s, den_err)
+        # The largest the true DMF can be there, given the rounding of N and D (inf: D may vanish).
+        most = np.where(err_d < 1.0, gain * (1.0 + err_n) / (1.0 - err_d), np.inf)
+    beaten = most > peak.J * (1.0 + REPORTED_RTOL)
+    if np.any(beaten):
+        at = float(f[beaten][np.argmax(most[beaten])])
+        raise InerterLabError(
+            f"the band peak cannot be found reliably for these values: the DMF near {at:.4g} Hz may exceed the "
+            f"{peak.J:.6g} found at {peak.f_peak_hz:.4g} Hz (a resonance there is too lightly damped, or the "
+            "transfer function's coefficients span too many decades, for double precision); bring the values "
+            "nearer each other or add damping")
+
+
+def _band_peak(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> Peak:
+    """:func:`band_peak` without its check."""
     check_band(fmin, fmax)
     if not np.any(num):
         return Peak(J=0.0, f_peak_hz=float(fmin))
@@ -427,7 +525,7 @@ def band_peak_batch(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) 
         value = np.abs(_horner(num_asc, s[:, None])[:, 0] / _horner(den_asc, s[:, None])[:, 0])
     lossless = ~np.any(den_s[:, 1::2], axis=1)
     for i in np.flatnonzero(~regular | lossless):
-        peak = band_peak(num[i], den[i], fmin, fmax)
+        peak = band_peak(num[i], den[i], fmin, fmax, verify=False)
         value[i], f_peak[i] = peak.J, peak.f_peak_hz
     return value, f_peak
 

@@ -18,6 +18,7 @@ import numpy as np
 
 from core import defaults
 from core.errors import InerterLabError
+from core.network.polynomials import transfer_error_bounds
 from core.network import ELEMENT_UNITS, Network, branch_field, network_from_json
 from core.presets import load_preset
 from core.response import Peak, band_peak, frequency_response
@@ -150,7 +151,8 @@ class Curve:
 def curve(label: str, network: Network) -> Curve:
     """The DMF of ``network`` on :data:`F_HZ` and its exact band peak over :data:`BAND`."""
     num, den = network.transfer_polynomials()
-    return Curve(label, F_HZ, frequency_response(num, den, F_HZ).dmf, band_peak(num, den, *BAND))
+    peak = band_peak(num, den, *BAND, coef_error=transfer_error_bounds(network))
+    return Curve(label, F_HZ, frequency_response(num, den, F_HZ).dmf, peak)
 
 
 @lru_cache(maxsize=1)

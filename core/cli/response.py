@@ -7,6 +7,7 @@ import argparse
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Network, load_network
+from core.network.polynomials import transfer_error_bounds
 from core.quarter_car import VEHICLE_PARAMS, QuarterCar, check_layout, network
 from core.cli._output import add_param_args
 from core.response import Peak, band_peak, frequency_grid, frequency_response
@@ -76,8 +77,9 @@ def _render_dmf(payload: dict) -> str:
 
 
 def _peak(args: argparse.Namespace) -> dict:
-    num, den = network_from_args(args).transfer_polynomials()
-    peak = band_peak(num, den, args.fmin, args.fmax)
+    net = network_from_args(args)
+    num, den = net.transfer_polynomials()
+    peak = band_peak(num, den, args.fmin, args.fmax, coef_error=transfer_error_bounds(net))
     if peak.unbounded:
         import sys
 

@@ -106,6 +106,11 @@ class DeviceType:
         }
 
 
+#: Decades beyond a device slider's ends that its physical range reaches: no device of the kind is
+#: three decades off a real one, and products of values further out leave double precision.
+PHYSICAL_DECADES = 3
+
+
 def _number(key: str, name: str, label: str, unit: str, help: str, **when: tuple[str, ...]) -> Param:
     """A numeric parameter whose default and slider range live in ``DEVICE_PARAMS[key]``."""
     default, lo, hi, step = DEVICE_PARAMS[key]
@@ -115,7 +120,8 @@ def _number(key: str, name: str, label: str, unit: str, help: str, **when: tuple
         label=label,
         unit=unit,
         default=default,
-        minimum=0.0,
+        minimum=lo * 10.0**-PHYSICAL_DECADES if positive else 0.0,
+        maximum=hi * 10.0**PHYSICAL_DECADES,
         positive=positive,
         slider=(lo, hi, step),
         active_when=tuple(when.items()),

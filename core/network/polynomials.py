@@ -11,6 +11,8 @@ other way round).
 
 from __future__ import annotations
 
+import math
+
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -217,8 +219,49 @@ def node_transfers(network: Network, cancel: bool = True) -> NodeTransfers:
     return NodeTransfers((network.input, *network.free_nodes), tuple(padded), den_desc, common)
 
 
-def _poly_det(matrix: Sequence[Sequence[np.ndarray]]) -> np.ndarray:
-    """Determinant of a matrix of polynomials (ascending coefficients), Laplace expansion with memo."""
+def transfer_error_bounds(network: Network, node: int | None = None,
+                          cancel: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds of the rounding errors of :func:`transfer_polynomials`' coefficients (same order, lengths).
+
+    Cramer's determinants add products of K(s) entries with both signs; where they cancel (the
+    quarter car's Z^2 terms, a large damper beside small masses) a coefficient keeps the rounding
+    error of the terms, not its own size. The bound is the determinant's expansion with every term
+    counted positive (a permanent of |K|), times the unit roundoff and the number of operations a
+    term takes; ``core.response.band_peak`` turns it into the error of J.
+
+    Returns
+    -------
+    num_err, den_err : ndarray
+        Non-negative, descending powers of s, aligned with ``transfer_polynomials(network, node, cancel)``.
+    """
+    node = check_node(network, node)
+    k_ff, rhs = nodal_polynomials(network)
+    size = len(k_ff)
+    gamma = (math.factorial(size) + 2 * size + 2) * np.finfo(float).eps
+    den = _poly_det(k_ff)
+    absolute = [[np.abs(e) for e in row] for row in k_ff]
+    den_b = _poly_det(absolute, positive=True)
+    if node == network.input:
+        num, num_b = den.copy(), den_b.copy()
+    else:
+        column = network.free_nodes.index(node)
+        num = _numerator(k_ff, rhs, column)
+        num_b = _poly_det([row[:column] + [np.abs(rhs[i])] + row[column + 1:] for i, row in enumerate(absolute)],
+                          positive=True)
+    common = min(_lowest_power(num), _lowest_power(den)) if cancel and np.any(num) else 0
+
+    def like(poly: np.ndarray, bound: np.ndarray) -> np.ndarray:
+        # The same powers as transfer_polynomials keeps: the cancelled low ones out, the exactly-zero
+        # high ones trimmed.
+        bound = np.concatenate((bound, np.zeros(max(0, len(poly) - len(bound)))))[: len(poly)][common:]
+        return gamma * bound[::-1][len(poly) - common - len(_trim(poly[common:][::-1])):]
+
+    return like(num, num_b), like(den, den_b)
+
+
+def _poly_det(matrix: Sequence[Sequence[np.ndarray]], positive: bool = False) -> np.ndarray:
+    """Determinant of a matrix of polynomials (ascending coefficients), Laplace expansion with memo;
+    ``positive``: every term added (the permanent), for error bounds."""
     n = len(matrix)
     if n == 0:
         return np.ones(1)
@@ -237,7 +280,7 @@ def _poly_det(matrix: Sequence[Sequence[np.ndarray]]) -> np.ndarray:
                 entry = matrix[row][col]
                 if np.any(entry):
                     term = P.polymul(entry, minor(row + 1, cols & ~(1 << col)))
-                    total = P.polyadd(total, sign * term)
+                    total = P.polyadd(total, term if positive else sign * term)
                 sign = -sign
         memo[cols] = total
         return total

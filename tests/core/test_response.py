@@ -7,7 +7,7 @@ import pytest
 
 from core.cli.response import peak_document
 from core.serialize import json_ready
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from core.errors import InerterLabError
@@ -24,11 +24,15 @@ from tests.core.conftest import brute_force_peak
     m1=st.floats(10, 100), m2=st.floats(100, 1000), k1=st.floats(5e4, 5e5), k2=st.floats(1e4, 2e5),
     c=st.floats(300, 3e4), b=st.floats(0, 1500), fmin=st.floats(0, 3), width=st.floats(1, 50),
 )
+@example(m1=10.0, m2=100.0, k1=410667.0, k2=15062.0, c=431.0, b=1339.0, fmin=3.0, width=8.0)
 def test_peak_equals_dense_brute_force(m1, m2, k1, k2, c, b, fmin, width):
     num, den = quarter_car_polynomials(m1, m2, k1, k2, c, b)
     peak = band_peak(num, den, fmin, fmin + width)
     ref, f_ref = brute_force_peak(num, den, fmin, fmin + width)
-    assert peak.J == pytest.approx(ref, rel=1e-9)
+    # J is attained at its frequency and no lower than the brute force, whose bounded refinement can
+    # stop a hair below a flat maximum (1.2e-9 below in the example; 50-digit arithmetic agrees with J).
+    assert abs(evaluate(num, den, np.array([peak.f_peak_hz]))[0]) == pytest.approx(peak.J, rel=1e-12)
+    assert ref * (1 - 1e-12) <= peak.J <= ref * (1 + 1e-8)
     assert not peak.unbounded
     assert fmin <= peak.f_peak_hz <= fmin + width
 
