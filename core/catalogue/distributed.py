@@ -3,19 +3,26 @@
 The workers are the app's (``celery -A worker worker``; worker.py calls :func:`register_tasks`).
 Each task optimises one strut, keeps the answer in the shared store (Redis: the workers have
 ``REDIS_URL``) and returns it with the worker's host name. The caller -- the CLI, or the catalogue
-page's background callback, itself a Celery task -- sends the group by task name, so it needs no
-task code, and polls the group's completed count for progress (no blocking ``get`` inside a task
-until every result is ready; give the workers two or more processes in all, or the page's own task
-would wait for a slot it holds).
+page's background callback -- sends the group by task name, so it needs no task code, and polls
+the group's results for progress.
+
+The page's callback is itself a Celery task: waiting for tasks that need the worker slot it holds
+would deadlock (one worker process: always; several: whenever every process waits so). So a
+caller that runs inside a worker also works on its own catalogue: every strut is claimed in Redis
+(SET NX) by whoever starts it first, the caller solving unclaimed ones from the end of the list
+while the workers take them from the front; a task that finds its strut claimed returns at once.
+The CLI only waits (so that one and two workers can be compared).
 """
 
 from __future__ import annotations
 
 import os
 import time
+import uuid
 from collections.abc import Callable, Sequence
 
 from core.catalogue.optimise import Question
+from core.catalogue.run import solve
 from core.errors import InerterLabError
 
 #: The Celery task that optimises one strut: (strut id, question dict) -> StrutOptimum dict.
@@ -23,17 +30,49 @@ TASK_NAME = "inerterlab.catalogue.solve"
 #: Seconds to wait for any worker to answer a ping before giving up.
 PING_TIMEOUT_S = 2.0
 POLL_S = 0.1
+#: Claims of a run's struts live this long in Redis [s].
+CLAIM_TTL_S = 3600
+CLAIM_PREFIX = "inerterlab:catalogue-claim:"
+
+
+def _claims(url: str):
+    """A Redis client for the claims of struts."""
+    import redis
+
+    return redis.Redis.from_url(url, socket_timeout=10)
+
+
+def _claim(claims, run: str, strut_id: str, owner: str) -> bool:
+    """Whether ``owner`` is the first to start ``strut_id`` of the run ``run`` (SET NX in Redis)."""
+    return bool(claims.set(f"{CLAIM_PREFIX}{run}:{strut_id}", owner, nx=True, ex=CLAIM_TTL_S))
+
+
+def _current_worker() -> str | None:
+    """The host name of the Celery worker this code runs in as a task, or None."""
+    try:
+        from celery import current_task
+    except ImportError:
+        return None
+    task = current_task
+    return getattr(task.request, "hostname", None) if task and task.request.id else None
 
 
 def register_tasks(celery_app) -> None:
     """Define the catalogue's task on ``celery_app`` (the app's Celery application, worker.py)."""
 
     @celery_app.task(name=TASK_NAME, bind=True)
-    def solve_task(self, strut_id: str, question: dict) -> dict:
+    def solve_task(self, strut_id: str, question: dict, run: str | None = None) -> dict:
         from core.catalogue.optimise import Question as Q, optimise_strut
         from core.catalogue.store import default_store
         from core.catalogue.structures import Strut
 
+        if run:
+            claims = _claims(os.environ["REDIS_URL"])
+            try:
+                if not _claim(claims, run, strut_id, self.request.hostname):
+                    return {"strut_id": strut_id, "claimed": True}  # its caller has solved it
+            finally:
+                claims.close()
         q = Q.from_dict(question)
         strut = Strut.parse(strut_id)
         doc = optimise_strut(strut, q, worker=self.request.hostname).to_dict()
@@ -70,19 +109,34 @@ def run_on_celery(ids: Sequence[str], question: Question, on_done: Callable[[dic
         raise InerterLabError(f"no Celery worker answers at {url}; start one with 'celery -A worker worker' "
                               "(with REDIS_URL set) or use the local workers", field="workers")
     doc = question.to_dict()
-    result = group(app.signature(TASK_NAME, args=(strut_id, doc)) for strut_id in ids).apply_async()
-    seen: set[int] = set()
+    run = uuid.uuid4().hex
+    result = group(app.signature(TASK_NAME, args=(strut_id, doc, run)) for strut_id in ids).apply_async()
+    helper = _current_worker()
+    claims = _claims(url) if helper is not None else None
+    done: set[str] = set()
     try:
-        while len(seen) < len(ids):
-            for i, child in enumerate(result.results):
-                if i not in seen and child.ready():
-                    seen.add(i)
-                    on_done(child.get(disable_sync_subtasks=False, propagate=True))
-            if len(seen) < len(ids):
-                if cancelled is not None and cancelled():
-                    result.revoke(terminate=True)
-                    return False
+        while len(done) < len(ids):
+            for strut_id, child in zip(ids, result.results):
+                if strut_id not in done and child.ready():
+                    answer = child.get(disable_sync_subtasks=False, propagate=True)
+                    if not answer.get("claimed"):
+                        done.add(strut_id)
+                        on_done(answer)
+            if cancelled is not None and cancelled():
+                result.revoke(terminate=True)
+                return False
+            if helper is not None:
+                mine = next((sid for sid in reversed(ids) if sid not in done and _claim(claims, run, sid, helper)),
+                            None)
+                if mine is not None:
+                    done.add(mine)
+                    on_done(solve(mine, doc, worker=helper))
+                    continue
+            if len(done) < len(ids):
                 time.sleep(POLL_S)
     finally:
+        if claims is not None:
+            result.revoke()  # tasks not started yet would only find their strut claimed
+            claims.close()
         result.forget()
     return True

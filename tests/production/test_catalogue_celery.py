@@ -56,3 +56,44 @@ def test_both_workers_take_tasks_and_the_store_answers_the_second_time(cli, monk
     again = cli(*ARGS).json()
     assert (again["computed"], again["stored"]) == (0, 20)
     assert [e["value"] for e in again["networks"]] == [e["value"] for e in doc["networks"]]
+
+
+@pytest.fixture(scope="module")
+def page_on_one_worker(redis_url, tmp_path_factory):
+    """gunicorn and a single Celery worker of one process on Redis database 1 (apart from the others).
+
+    The page's background callback is then the worker's only task while it runs the catalogue:
+    it must solve its own struts instead of waiting for a slot it holds.
+    """
+    from tests.production.conftest import start_gunicorn
+
+    tmp = tmp_path_factory.mktemp("catalogue-page")
+    env = app_env(tmp, REDIS_URL=redis_url.rsplit("/", 1)[0] + "/1", DASH_SECRET_KEY=SECRET)
+    worker = start([sys.executable, "-m", "celery", "-A", "worker", "worker", "-n", "solo@%h", "--loglevel", "info",
+                    "--concurrency", "1", "--pool", "prefork", "--without-mingle", "--without-gossip"],
+                   tmp / "solo.log", env)
+    web = None
+    try:
+        wait_until(lambda: " ready." in worker.log_text(), worker, "celery worker", timeout=120)
+        web = start_gunicorn(tmp, env)
+        yield web, worker
+    finally:
+        if web is not None:
+            web.stop()
+        worker.stop(timeout=20)
+
+
+@pytest.mark.browser
+def test_the_page_runs_a_catalogue_on_a_single_one_process_worker(dash_duo, page_on_one_worker):
+    from selenium.webdriver.support.ui import Select
+
+    web, worker = page_on_one_worker
+    dash_duo.driver.set_window_size(1400, 2600)
+    dash_duo.wait_for_page(f"{web.url}/catalogue", timeout=20)
+    dash_duo.wait_for_element("#catalogue-run", timeout=20)
+    Select(dash_duo.find_element("#catalogue-n")).select_by_value("3")
+    dash_duo.find_element("#catalogue-run").click()
+    dash_duo.wait_for_contains_text("#catalogue-status", "Done: 20 networks", timeout=180)
+    assert "celery" in dash_duo.find_element("#catalogue-status").text
+    assert len(dash_duo.find_elements(".catalogue-row")) == 20
+    assert "background_callback" in worker.log_text()  # the page's callback ran on the worker
