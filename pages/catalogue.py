@@ -235,6 +235,8 @@ def show_picked(strut_id, doc):
                 className="mb-1"),
         html.P(f"Same optimum and dynamic stiffness as {', '.join(entry['same_as'])}." if entry["same_as"] else "",
                className="text-muted mb-1"),
+        html.P(f"Optimised on the Celery worker {entry['worker']}." if entry["worker"] else "",
+               className="text-muted mb-1"),
         html.Div([html.A("Open in the topology builder", href=links["topology"], className="me-3"),
                   html.A("ride measures", href=links["ride"], className="me-3"),
                   html.A("road test", href=links["road"], className="me-3")], className="mb-1"),
