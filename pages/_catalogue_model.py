@@ -153,7 +153,8 @@ def rows(doc: Mapping, sort: str = "rank", descending: bool = False, hide_unboun
             continue
         out.append({
             "rank": rank, "id": entry["id"], "expression": entry["expression"], "elements": entry["elements"],
-            "value": "unbounded (no damper)" if entry["value"] is None else fmt.quantity(entry["value"], unit, 5),
+            "value": fmt.quantity(entry["value"], unit, 5) if entry["value"] is not None
+            else "no verified value" if entry.get("note") else "unbounded (no damper)",
             "improvement": fmt.MISSING if entry["improvement_pct"] is None
             else f"{round(entry['improvement_pct'], 2) + 0.0:+.2f} %",
             "params": ", ".join(f"{k} = {fmt.quantity(v, unit_of(k), 4)}" + (" (on a bound)" if k in entry["on_bound"]

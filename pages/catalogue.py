@@ -221,9 +221,9 @@ def show_picked(strut_id, doc):
     head = [html.Img(src=strut_image(strut_id), alt=entry["expression"], className="catalogue-drawing-large"),
             html.H3(entry["expression"], className="h6 mt-2 mb-1")]
     if entry["value"] is None:
-        return head + [html.P("Undamped: it has no damper, so a mode of the car is not damped and every "
-                              "ride measure is infinite. It has no optimum to draw.")], \
-            empty_figure("Undamped: nothing to draw"), True
+        why = (entry["note"] if entry.get("note") else "Undamped: it has no damper, so a mode of the car is not "
+               "damped and every ride measure is infinite. It has no optimum to draw.")
+        return head + [html.P(why)], empty_figure("No value: nothing to draw"), True
     links = model.links(doc, strut_id)
     body = [
         html.P([f"{doc['objective']} = {fmt.quantity(entry['value'], unit, 5)}, ",

@@ -165,7 +165,8 @@ class StrutOptimum:
     value : float
         The measure there (unit of the measure); ``inf`` when unbounded.
     unbounded : bool
-        True for a strut without a damper: undamped, the measure is infinite.
+        True when no finite value is reported: a strut without a damper (undamped, the measure is
+        infinite), or one whose band peak at the optimum cannot be verified (``note``).
     on_bound : tuple of str
         Symbols whose optimum is on a bound of the search.
     bounds : dict
@@ -178,6 +179,8 @@ class StrutOptimum:
         Wall time of the search [s].
     cpu_s : float
         CPU time of the search [s] (on a shared machine the honest measure of its work).
+    note : str
+        Why an optimum with a damper has no number (its band peak could not be verified); else "".
     worker : str or None
         Host name of the Celery worker that computed it (None when computed locally).
     """
@@ -193,6 +196,7 @@ class StrutOptimum:
     elapsed_s: float
     worker: str | None = None
     cpu_s: float = 0.0
+    note: str = ""
 
     def to_dict(self) -> dict:
         """JSON-ready and lossless (:meth:`from_dict` inverts it); ``value`` None when unbounded."""
@@ -200,7 +204,7 @@ class StrutOptimum:
                 "value": None if self.unbounded else self.value, "unbounded": self.unbounded,
                 "on_bound": list(self.on_bound), "bounds": {k: list(v) for k, v in self.bounds.items()},
                 "evaluations": self.evaluations, "starts": self.starts, "elapsed_s": self.elapsed_s,
-                "worker": self.worker, "cpu_s": self.cpu_s}
+                "worker": self.worker, "cpu_s": self.cpu_s, "note": self.note}
 
     @classmethod
     def from_dict(cls, data: Mapping) -> StrutOptimum:
@@ -209,11 +213,15 @@ class StrutOptimum:
                    value=math.inf if data["unbounded"] else float(data["value"]), unbounded=data["unbounded"],
                    on_bound=tuple(data["on_bound"]), bounds={k: tuple(v) for k, v in data["bounds"].items()},
                    evaluations=int(data["evaluations"]), starts=int(data["starts"]),
-                   elapsed_s=float(data["elapsed_s"]), worker=data.get("worker"), cpu_s=float(data.get("cpu_s", 0.0)))
+                   elapsed_s=float(data["elapsed_s"]), worker=data.get("worker"), cpu_s=float(data.get("cpu_s", 0.0)),
+                   note=str(data.get("note", "")))
 
 
-def measure_value(strut: Strut, values, question: Question) -> float:
+def measure_value(strut: Strut, values, question: Question, verify: bool = True) -> float:
     """The question's measure of the quarter car with ``strut`` at ``values`` (tree order).
+
+    ``verify`` (J only): check the band peak before returning it (:func:`core.response.verify_peak`);
+    the search compares unverified peaks and verifies the one it reports.
 
     Returns
     -------
@@ -224,7 +232,7 @@ def measure_value(strut: Strut, values, question: Question) -> float:
     polys = quarter_car_polys(strut, values, **question.car)
     if question.measure == "J":
         return band_peak(np.array(polys["x2"][::-1]), np.array(polys["den"][::-1]),
-                         question.fmin, question.fmax).J
+                         question.fmin, question.fmax, verify=verify).J
     return ride_value(polys, question.measure, question.road)
 
 
@@ -265,7 +273,7 @@ def optimise_strut(strut: Strut, question: Question, worker: str | None = None) 
         nonlocal evaluations
         evaluations += 1
         try:
-            value = measure_value(strut, values_of(u), question)
+            value = measure_value(strut, values_of(u), question, verify=False)
         except (InerterLabError, np.linalg.LinAlgError, ZeroDivisionError, OverflowError):
             return PENALTY
         return value if math.isfinite(value) else PENALTY
@@ -286,7 +294,11 @@ def optimise_strut(strut: Strut, question: Question, worker: str | None = None) 
         if res.fun < best_f:
             best_u, best_f = np.clip(res.x, 0.0, 1.0), float(res.fun)
     values = values_of(best_u)
-    value = measure_value(strut, values, question)
+    note = ""
+    try:
+        value = measure_value(strut, values, question)
+    except InerterLabError as exc:  # the band peak there cannot be verified: report no number
+        value, note = math.inf, str(exc)
     unbounded = not math.isfinite(value) or value >= PENALTY
     on_bound = tuple(s for s, u in zip(symbols, best_u) if log_span[symbols.index(s)] > 0
                      and (u <= ON_BOUND_U or u >= 1.0 - ON_BOUND_U))
@@ -302,4 +314,5 @@ def optimise_strut(strut: Strut, question: Question, worker: str | None = None) 
         elapsed_s=time.perf_counter() - start_time,
         worker=worker,
         cpu_s=time.process_time() - start_cpu,
+        note=note,
     )

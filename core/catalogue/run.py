@@ -81,6 +81,7 @@ class CatalogueEntry:
             "unbounded": self.optimum.unbounded,
             "from_store": self.from_store,
             "same_as": list(self.same_as),
+            "note": self.optimum.note,
             "bounds": {k: list(v) for k, v in self.optimum.bounds.items()},
         }
 
