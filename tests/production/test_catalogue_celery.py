@@ -97,3 +97,9 @@ def test_the_page_runs_a_catalogue_on_a_single_one_process_worker(dash_duo, page
     assert "celery" in dash_duo.find_element("#catalogue-status").text
     assert len(dash_duo.find_elements(".catalogue-row")) == 20
     assert "background_callback" in worker.log_text()  # the page's callback ran on the worker
+
+
+def test_no_worker_is_a_clear_error(cli, monkeypatch, redis_url):
+    monkeypatch.setenv("REDIS_URL", redis_url.rsplit("/", 1)[0] + "/2")  # no worker listens on database 2
+    run = cli("catalogue", "--max-elements", "2", "--workers", "celery", "--no-store", "--json")
+    assert run.code == 2 and "no Celery worker answers" in run.err and "(--workers)" in run.err
