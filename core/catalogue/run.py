@@ -278,11 +278,12 @@ def run_catalogue(
     from_store = set(found)
     total = len(every)
 
-    def on_done(doc: dict, keep: bool = True) -> None:
+    def on_done(doc: dict) -> None:
         optimum = StrutOptimum.from_dict(doc)
         found[optimum.strut_id] = optimum
-        if keep:
-            store.put(keys[optimum.strut_id], doc)
+        # A worker has stored its own answers already; once more costs a SET and keeps the ones
+        # a caller solved itself (distributed.py) and the caller's own store, if it is another.
+        store.put(keys[optimum.strut_id], doc)
         if progress is not None:
             progress(len(found), total)
 
@@ -295,7 +296,7 @@ def run_catalogue(
     if workers == "celery":
         from core.catalogue.distributed import run_on_celery
 
-        finished = run_on_celery(missing, question, lambda doc: on_done(doc, keep=False), cancelled, redis_url)
+        finished = run_on_celery(missing, question, on_done, cancelled, redis_url)
         label = "celery"
     else:
         jobs = local_jobs() if jobs is None else int(jobs)
