@@ -1,42 +1,10 @@
-// Callbacks that run in the browser: no server round trip for slider/text sync or the URL.
+// Callbacks of the shell and of every page that run in the browser (the explorer's are in explorer.js).
 window.dash_clientside = Object.assign({}, window.dash_clientside, {
     inerterlab: {
         // The navbar's menu on a narrow screen: its button toggles it, following a link closes it.
         toggleMenu: function (nClicks, pathname, isOpen) {
             const trigger = window.dash_clientside.callback_context.triggered_id;
             return trigger === "app-navbar-toggler" ? !isOpen : false;
-        },
-        // One parameter's slider and text box follow each other. A text that does not parse
-        // leaves the slider where it is; the server names the problem.
-        syncSliderText: function (sliderValue, textValue) {
-            const noUpdate = window.dash_clientside.no_update;
-            const ctx = window.dash_clientside.callback_context;
-            const trigger = ctx.triggered_id;
-            if (trigger && trigger.type === "explorer-slider") {
-                if (sliderValue === null || sliderValue === undefined) {
-                    return [noUpdate, noUpdate];
-                }
-                return [noUpdate, String(Number(sliderValue.toPrecision(6)))];
-            }
-            if (textValue === null || textValue === undefined) {
-                return [noUpdate, noUpdate];
-            }
-            const number = Number(String(textValue).trim().replace(",", "."));
-            if (String(textValue).trim() === "" || !Number.isFinite(number)) {
-                return [noUpdate, noUpdate];
-            }
-            return [number, noUpdate];
-        },
-        // The address bar carries the last good parameters without a page reload: replaceState
-        // does not notify Dash's router, so the page is not rebuilt on every slider move.
-        writeQuery: function (query) {
-            if (!query) {
-                return window.dash_clientside.no_update;
-            }
-            if (window.location.search !== query) {
-                window.history.replaceState(window.history.state, "", window.location.pathname + query);
-            }
-            return window.location.origin + window.location.pathname + query;
         },
         // The SVG download beside a figure (the toolbar's camera saves PNG).
         downloadSvg: function (nClicks, graphId, filename) {

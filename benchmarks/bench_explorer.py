@@ -1,9 +1,11 @@
-"""Speed of the explorer's slider-to-figure callback, as the browser sees it from the server.
+"""Speed of the explorer's slider callback on the server: the exact J1, J2, improvements and markers.
 
 Posts the same request the browser sends when a slider moves (``/_dash-update-component``, through
 Flask's test client, so routing, the callback, JSON encoding and the response are all timed) for a
 walk of k2 values, and prints the median and 95th-percentile server time and the response size.
-Goal (issue 6): median <= 15 ms for 2 x 2,000 points and a response <= 120 kB.
+Goal (issue 6): median <= 15 ms and a response <= 120 kB. Since issue 12 the curves (2 x 2,000
+points) are drawn in the browser (assets/explorer.js; benchmarks/bench_explorer_browser.py times
+the whole key press), so the server sends numbers only.
 
     python benchmarks/bench_explorer.py [--n 200]
 """
@@ -27,12 +29,12 @@ GOAL_MS = 15.0
 GOAL_KB = 120.0
 
 
-def figure_callback(dependencies: list[dict]) -> dict:
-    """The registered callback that outputs the explorer's figure."""
+def slider_callback(dependencies: list[dict]) -> dict:
+    """The registered server callback that answers a slider move (it outputs J1 and the peaks)."""
     for dep in dependencies:
-        if f"{ExplorerIds.GRAPH}.figure" in dep["output"]:
+        if f"{ExplorerIds.J1}.children" in dep["output"] and not dep.get("clientside_function"):
             return dep
-    raise SystemExit("no callback outputs the explorer figure")
+    raise SystemExit("no callback outputs the explorer's J1")
 
 
 def request_body(dep: dict, values: dict) -> dict:
@@ -49,8 +51,7 @@ def request_body(dep: dict, values: dict) -> dict:
     return {
         "output": dep["output"],
         "outputs": outputs,
-        "inputs": [texts, {"id": ExplorerIds.XSCALE, "property": "value", "value": "linear"},
-                   {"id": ExplorerIds.YSCALE, "property": "value", "value": "linear"}],
+        "inputs": [texts],
         "changedPropIds": [f'{json.dumps(text_ids[0], sort_keys=True, separators=(",", ":"))}.value'],
         "state": [{"id": AppIds.STORE, "property": "data", "value": {}}],
     }
@@ -65,7 +66,7 @@ def main() -> None:
 
     client = app.server.test_client()
     client.get("/explorer")
-    dep = figure_callback(client.get("/_dash-dependencies").get_json())
+    dep = slider_callback(client.get("/_dash-dependencies").get_json())
     base = model.default_values()
     lo, hi, step = model.PARAMS["k2"].slider
     k2_walk = [lo + ((i * 7) % int((hi - lo) / step)) * step for i in range(args.n + 10)]
@@ -80,12 +81,13 @@ def main() -> None:
         if i >= 10:  # the first calls warm caches and imports
             times_ms.append(elapsed)
             sizes.append(len(response.data))
-    figure = json.loads(response.data)["response"][ExplorerIds.GRAPH]["figure"]
-    points = sum(1 for t in figure["data"] if t.get("mode") == "lines")
+    answer = json.loads(response.data)["response"]
+    markers = len(answer[ExplorerIds.PEAKS]["data"]["x"])
     median = statistics.median(times_ms)
     p95 = statistics.quantiles(times_ms, n=20)[-1]
     kb = max(sizes) / 1e3
-    print(f"explorer slider -> figure callback, {points} curves x {model.N_POINTS} points, {len(times_ms)} moves")
+    print(f"explorer slider -> numbers callback (J1 {answer[ExplorerIds.J1]['children']}, {markers} peak markers), "
+          f"{len(times_ms)} moves")
     print(f"  server time   median {median:.2f} ms   p95 {p95:.2f} ms   (goal median <= {GOAL_MS:g} ms)")
     print(f"  response size {kb:.1f} kB (goal <= {GOAL_KB:g} kB)")
     print(f"  goals met: time {'yes' if median <= GOAL_MS else 'NO'}, size {'yes' if kb <= GOAL_KB else 'NO'}")

@@ -2,8 +2,8 @@
 
 Starts ``python app.py`` (from ``--repo``, default this checkout) on a free port, opens /explorer in
 headless Chromium, and presses ArrowRight / ArrowLeft on a slider ``--n`` times. The page records
-``performance.now()`` at each keydown (a capturing listener on the document) and at each
-``plotly_afterplot`` of the explorer's graph; one sample is the time from a keydown to the first
+the time of each keydown (a capturing listener on the document) and of each ``plotly_afterplot``
+of the explorer's graph; one sample is the time from a keydown (its event timeStamp) to the first
 afterplot after it. Between presses the script waits until the page is quiet (the numbers' server
 callback answered, no redraw for ``--settle-ms``), so presses do not overlap. Prints median and p90.
 
@@ -35,10 +35,12 @@ FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage
          "--window-size=1400,1000")
 GOAL_MS = 25.0
 
-# Recorded in the page: keydown times and afterplot times (performance.now(), ms).
+# Recorded in the page: keydown times (the event's own timeStamp: when the browser took the key, so
+# neither the listeners' order nor work done before this listener runs can hide time) and afterplot
+# times (performance.now(); the same clock), in ms.
 PROBE = """
 window.__bench = {keys: [], plots: []};
-document.addEventListener('keydown', () => window.__bench.keys.push(performance.now()), true);
+document.addEventListener('keydown', (e) => window.__bench.keys.push(e.timeStamp), true);
 const gd = document.querySelector('#explorer-graph .js-plotly-plot');
 gd.on('plotly_afterplot', () => window.__bench.plots.push(performance.now()));
 """

@@ -1,4 +1,4 @@
-"""Load test: the explorer's slider -> figure callback against gunicorn, many clients at once.
+"""Load test: the explorer's slider callback (exact peaks and numbers) against gunicorn, many clients at once.
 
 Starts gunicorn with the project's gunicorn.conf.py on 127.0.0.1 (a free port), then N clients
 (threads, one requests.Session each) post the browser's own ``/_dash-update-component`` request
@@ -35,7 +35,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
-from bench_explorer import figure_callback, request_body  # noqa: E402
+from bench_explorer import slider_callback, request_body  # noqa: E402
 from pages import _explorer_model as model  # noqa: E402
 
 HOST = "127.0.0.1"  # never anything else: this script loads only its own server
@@ -105,7 +105,7 @@ class Gunicorn:
 
 def explorer_bodies(url: str, n: int = 240) -> list[bytes]:
     """``n`` slider moves of k2 (and c1, so no two neighbours are equal) as request bodies."""
-    dep = figure_callback(requests.get(url + "/_dash-dependencies", timeout=10).json())
+    dep = slider_callback(requests.get(url + "/_dash-dependencies", timeout=10).json())
     base = model.default_values()
     lo, hi, step = model.PARAMS["k2"].slider
     steps = int((hi - lo) / step)
@@ -156,7 +156,7 @@ def client(url: str, bodies: list[bytes], offset: int, start_at: float, warm_unt
         t0 = time.perf_counter()
         try:
             response = session.post(url + "/_dash-update-component", data=body, headers=headers, timeout=10)
-            if response.status_code != 200 or b'"explorer-graph"' not in response.content:
+            if response.status_code != 200 or b'"explorer-peaks"' not in response.content:
                 failure = f"HTTP {response.status_code}"
         except requests.RequestException as exc:
             failure = type(exc).__name__
@@ -215,7 +215,7 @@ def main() -> None:
         result = run_load(server.url, bodies, args.clients, args.seconds, think_ms=args.think_ms)
     print(f"gunicorn {args.workers} workers x {args.threads} threads (gthread) on {os.cpu_count()} cores; "
           f"load average before {load_before[0]:.2f}, after {os.getloadavg()[0]:.2f}")
-    print_result(f"explorer slider -> figure, {args.clients} clients, {args.seconds:g} s, think {args.think_ms:g} ms, "
+    print_result(f"explorer slider -> numbers, {args.clients} clients, {args.seconds:g} s, think {args.think_ms:g} ms, "
                  f"{len(bodies[0]) / 1e3:.1f} kB request", result)
 
 

@@ -87,14 +87,23 @@ def svg_button(graph_id: str, filename: str) -> dbc.Button:
                       title="download this figure as SVG (the camera in the toolbar saves PNG)")
 
 
-def graph(graph_id: str, filename: str, figure=None, height: str = "460px") -> html.Div:
-    """A dcc.Graph with the PNG toolbar button and an SVG button under it."""
+def graph(graph_id: str, filename: str, figure=None, height: str | None = "460px") -> html.Div:
+    """A dcc.Graph with the PNG toolbar button and an SVG button under it.
+
+    ``height=None`` leaves the height to the stylesheet (``assets/style.css``: a ``.graph-box`` rule),
+    which can change it with the screen; the graph then fills its box and follows it.
+    """
+    figure = figure or {"data": [], "layout": {}}
+    if height:
+        plot = dcc.Graph(id=graph_id, figure=figure, config=graph_config(filename), style={"height": height})
+    else:
+        plot = html.Div(dcc.Graph(id=graph_id, figure=figure, config=graph_config(filename), responsive=True,
+                                  style={"height": "100%"}), className="graph-box")
     return html.Div(
         [
-            dcc.Graph(id=graph_id, figure=figure or {"data": [], "layout": {}}, config=graph_config(filename),
-                      style={"height": height}),
+            plot,
             html.Div([html.Small("Save: camera icon = PNG,", className="text-muted"), svg_button(graph_id, filename)],
-                     className="text-end"),
+                     className="text-end graph-save"),
         ]
     )
 

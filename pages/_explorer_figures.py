@@ -1,25 +1,120 @@
 """The explorer's figure: DMF of S1 and S2 with their band peaks (Eq. 17, 20, 21).
 
-Redrawn on every slider move, so it is a plain dict with float32 typed arrays
-(``{"dtype": "f4", "bdata": ...}``, which plotly.js decodes): building a ``go.Figure`` would
-validate every property on each call and cost more than the maths.
+The explorer draws it in the browser: ``assets/explorer.js`` evaluates the two curves from the
+parameters on every slider move and fills :func:`explorer_frame` (the look, decided here in the one
+template) with them and with :func:`peak_markers` (the exact peaks, from the server). The home page
+draws the same figure on the server with :func:`explorer_figure`, which fills the same frame in
+Python, so both pages look alike.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from pages import _format as fmt
 from pages import _theme as theme
-from pages._explorer_model import ExplorerView
+from pages._explorer_model import N_POINTS, PARAMS, ExplorerPeaks, ExplorerView
 from pages._figures import typed_array
 from pages._theme import COLOR_S1, COLOR_S2
 
+#: The curves' traces, S1 then S2 (``x`` and ``y`` are filled in).
+CURVES = (
+    {"type": "scatter", "mode": "lines", "name": "S1: spring + damper",
+     "line": {"color": COLOR_S1, "width": 2, "dash": "dash"},
+     "hovertemplate": "S1<br>%{x:.3f} Hz<br>DMF %{y:.4f}<extra></extra>"},
+    {"type": "scatter", "mode": "lines", "name": "S2: + two-terminal mass",
+     "line": {"color": COLOR_S2, "width": 2.5},
+     "hovertemplate": "S2<br>%{x:.3f} Hz<br>DMF %{y:.4f}<extra></extra>"},
+)
 
-def _peak_label(name: str, peak) -> str:
-    return f"{name} = {fmt.peak_of(peak, f_peak=True)}"
+
+#: The band peaks J1 and J2 as one trace (positions, colours and hover text from :func:`peak_markers`).
+#: Not in the legend: the numbers beside the figure say what they are, and a legend entry a peak
+#: costs a fifth of each redraw.
+MARKERS = {"type": "scatter", "mode": "markers", "showlegend": False,
+           "marker": {"size": 11, "symbol": "diamond", "line": {"color": "white", "width": 1.5}},
+           "hovertemplate": "%{text}<br>%{x:.3f} Hz<extra></extra>"}
+
+_LAYOUT = {
+    "template": theme.TEMPLATE_JSON,
+    "margin": {"l": 60, "r": 20, "t": 30, "b": 55},
+    "xaxis": theme.axis("frequency f [Hz]"),
+    "yaxis": theme.axis("DMF |x₂/x₀| [-]"),
+    # Inside, top right: the curves fall off there, and the toolbar keeps the top edge.
+    "legend": {"x": 0.99, "xanchor": "right", "y": 0.98, "yanchor": "top", "borderwidth": 1},
+    "hovermode": "closest",
+}
+
+#: On a phone the legend and margins shrink so the curves keep most of the width.
+_NARROW = {"margin": {"l": 45, "r": 8, "t": 8, "b": 40}, "legend": {"font": {"size": 10}}}
+
+#: Below this width [CSS px] the figure takes :data:`_NARROW`.
+NARROW_PX = 576
+
+
+def explorer_frame() -> dict:
+    """Everything of the explorer's figure but the numbers, for ``assets/explorer.js``.
+
+    Returns
+    -------
+    dict
+        ``names`` (parameter order of the text boxes), ``params`` (``{name: [minimum, maximum,
+        positive]}``, the physical ranges a typed value must meet), ``sliders`` (``{name: [min,
+        max, step]}``), ``n`` (points a curve),
+        ``curves`` (two trace styles) and ``markers`` (one), ``layout``, ``narrow`` (layout
+        overrides for a screen narrower than ``narrow_px``).
+    """
+    return {
+        "names": list(PARAMS),
+        "params": {name: [p.minimum, p.maximum, p.positive] for name, p in PARAMS.items()},
+        "sliders": {name: list(p.slider) for name, p in PARAMS.items()},
+        "n": N_POINTS,
+        "curves": list(CURVES),
+        "markers": MARKERS,
+        "layout": _LAYOUT,
+        "narrow": _NARROW,
+        "narrow_px": NARROW_PX,
+    }
+
+
+def peak_markers(peaks: ExplorerPeaks) -> dict:
+    """The band peaks J1 and J2 as marker positions, colours and hover text; an unbounded one has none.
+
+    Full precision: a marker sits exactly on the peak the numbers report.
+    """
+    out = {"x": [], "y": [], "text": [], "color": []}
+    for name, peak, color in (("J1", peaks.peak1, COLOR_S1), ("J2", peaks.peak2, COLOR_S2)):
+        if not peak.unbounded:
+            out["x"].append(peak.f_peak_hz)
+            out["y"].append(peak.J)
+            out["text"].append(f"band peak {name} = {fmt.peak_of(peak, f_peak=True)}")
+            out["color"].append(color)
+    return out
+
+
+def marker_trace(frame: Mapping, markers: Mapping) -> dict:
+    """The peaks' trace from the frame's style and :func:`peak_markers` (as ``explorer.js`` builds it)."""
+    style = frame["markers"]
+    return {**style, "x": markers["x"], "y": markers["y"], "text": markers["text"],
+            "marker": {**style["marker"], "color": markers["color"]}}
+
+
+def fill(frame: Mapping, f_hz, dmf1, dmf2, markers: Mapping, log_x: bool, log_y: bool,
+         as_array=typed_array) -> dict:
+    """The figure: ``frame`` with the curves and markers put in (what ``explorer.js`` does in the browser)."""
+    data = [{**frame["curves"][0], "x": as_array(f_hz), "y": as_array(dmf1)},
+            {**frame["curves"][1], "x": as_array(f_hz), "y": as_array(dmf2)},
+            marker_trace(frame, markers)]
+    layout = dict(frame["layout"])
+    layout["xaxis"] = {**layout["xaxis"], "type": "log" if log_x else "linear"}
+    layout["yaxis"] = {**layout["yaxis"], "type": "log" if log_y else "linear"}
+    # Keeps a user's zoom while sliders move; a change of axis type resets it.
+    layout["uirevision"] = f"{'log' if log_x else 'linear'}-{'log' if log_y else 'linear'}"
+    return {"data": data, "layout": layout}
 
 
 def explorer_figure(view: ExplorerView, log_x: bool = False, log_y: bool = False) -> dict:
-    """DMF of S1 and S2 on one figure, the band peaks marked (Eq. 17, Eq. 20, Eq. 21).
+    """DMF of S1 and S2 on one figure, the band peaks marked (Eq. 17, Eq. 20, Eq. 21), drawn on the server.
 
     Parameters
     ----------
@@ -31,34 +126,6 @@ def explorer_figure(view: ExplorerView, log_x: bool = False, log_y: bool = False
     Returns
     -------
     dict
-        A plotly figure as a dict (``data``, ``layout``).
+        A plotly figure as a dict (``data``, ``layout``), curves as float32 typed arrays.
     """
-    data = [
-        {"type": "scatter", "mode": "lines", "name": "S1: spring + damper", "x": typed_array(view.f_hz),
-         "y": typed_array(view.dmf1), "line": {"color": COLOR_S1, "width": 2, "dash": "dash"},
-         "hovertemplate": "S1<br>%{x:.3f} Hz<br>DMF %{y:.4f}<extra></extra>"},
-        {"type": "scatter", "mode": "lines", "name": "S2: + two-terminal mass", "x": typed_array(view.f_hz),
-         "y": typed_array(view.dmf2), "line": {"color": COLOR_S2, "width": 2.5},
-         "hovertemplate": "S2<br>%{x:.3f} Hz<br>DMF %{y:.4f}<extra></extra>"},
-    ]
-    for name, peak, color in (("J1", view.peak1, COLOR_S1), ("J2", view.peak2, COLOR_S2)):
-        if peak.unbounded:
-            continue
-        data.append({
-            "type": "scatter", "mode": "markers", "name": _peak_label(name, peak),
-            "x": [round(peak.f_peak_hz, 5)], "y": [round(peak.J, 6)],
-            "marker": {"color": color, "size": 11, "symbol": "diamond", "line": {"color": "white", "width": 1.5}},
-            "hovertemplate": f"band peak {name}<br>%{{x:.3f}} Hz<br>DMF %{{y:.4f}}<extra></extra>",
-        })
-    layout = {
-        "template": theme.TEMPLATE_JSON,
-        "margin": {"l": 60, "r": 20, "t": 30, "b": 55},
-        "xaxis": theme.axis("frequency f [Hz]", log_x),
-        "yaxis": theme.axis("DMF |x₂/x₀| [-]", log_y),
-        # Inside, top right: the curves fall off there, and the toolbar keeps the top edge.
-        "legend": {"x": 0.99, "xanchor": "right", "y": 0.98, "yanchor": "top", "borderwidth": 1},
-        "hovermode": "closest",
-        # Keeps a user's zoom while sliders move; a change of axis type resets it.
-        "uirevision": f"{log_x}-{log_y}",
-    }
-    return {"data": data, "layout": layout}
+    return fill(explorer_frame(), view.f_hz, view.dmf1, view.dmf2, peak_markers(view), log_x, log_y)

@@ -137,28 +137,17 @@ def to_query(values: Mapping[str, float]) -> str:
 
 
 @dataclass(frozen=True)
-class ExplorerView:
-    """Both suspensions' DMF on one grid and their band peaks.
+class ExplorerPeaks:
+    """The band peaks of S1 and S2 and how much S2 lowers the worst case.
 
     Attributes
     ----------
-    f_hz : ndarray
-        Frequencies [Hz].
-    dmf1, dmf2 : ndarray
-        DMF of S1 and S2 [-] (Eq. 17, Eq. 20).
     peak1, peak2 : Peak
         Band maxima of S1 and S2 (Eq. 21 before the minimisation over c, m_i).
-    fmin, fmax : float
-        The band [Hz].
     """
 
-    f_hz: np.ndarray
-    dmf1: np.ndarray
-    dmf2: np.ndarray
     peak1: Peak
     peak2: Peak
-    fmin: float
-    fmax: float
 
     @property
     def improvement_pct(self) -> float | None:
@@ -171,6 +160,27 @@ class ExplorerView:
         return improvement(self.peak1.J, self.peak2.J, self.peak2.J)
 
 
+@dataclass(frozen=True)
+class ExplorerView(ExplorerPeaks):
+    """Both suspensions' DMF on one grid and their band peaks.
+
+    Attributes
+    ----------
+    f_hz : ndarray
+        Frequencies [Hz].
+    dmf1, dmf2 : ndarray
+        DMF of S1 and S2 [-] (Eq. 17, Eq. 20).
+    fmin, fmax : float
+        The band [Hz].
+    """
+
+    f_hz: np.ndarray
+    dmf1: np.ndarray
+    dmf2: np.ndarray
+    fmin: float
+    fmax: float
+
+
 def improvement(j1: float, j2: float, reference: float) -> float | None:
     """``100 (j1 - j2) / reference`` [%] (:func:`core.improvement.improvement_pct`)."""
     return improvement_pct(j1, j2, reference)
@@ -181,6 +191,22 @@ def frequency_axis(fmin: float, fmax: float, log_x: bool, n: int = N_POINTS) -> 
     if log_x:
         return np.geomspace(max(fmin, fmax * 1e-3), fmax, n)
     return np.linspace(fmin, fmax, n)
+
+
+def _polynomials(v: Mapping[str, float]):
+    """(num, den) of S1 and of S2 for explorer parameters ``v`` (Eq. 17, Eq. 20)."""
+    return (quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c1"], 0.0),
+            quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c2"], v["b"]))
+
+
+def peaks(values: Mapping[str, float]) -> ExplorerPeaks:
+    """The exact band peaks of S1 and S2 for explorer parameters ``values`` (no curves).
+
+    What the explorer's server callback computes on a slider move; the browser draws the curves.
+    """
+    (num1, den1), (num2, den2) = _polynomials(values)
+    return ExplorerPeaks(peak1=band_peak(num1, den1, values["fmin"], values["fmax"]),
+                         peak2=band_peak(num2, den2, values["fmin"], values["fmax"]))
 
 
 def explore(values: Mapping[str, float], log_x: bool = False, n: int = N_POINTS) -> ExplorerView:
@@ -197,15 +223,15 @@ def explore(values: Mapping[str, float], log_x: bool = False, n: int = N_POINTS)
         Points of each curve.
     """
     v = values
-    num1, den1 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c1"], 0.0)
-    num2, den2 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c2"], v["b"])
+    (num1, den1), (num2, den2) = _polynomials(v)
     f_hz = frequency_axis(v["fmin"], v["fmax"], log_x, n)
+    both = peaks(v)
     return ExplorerView(
         f_hz=f_hz,
         dmf1=frequency_response(num1, den1, f_hz).dmf,
         dmf2=frequency_response(num2, den2, f_hz).dmf,
-        peak1=band_peak(num1, den1, v["fmin"], v["fmax"]),
-        peak2=band_peak(num2, den2, v["fmin"], v["fmax"]),
+        peak1=both.peak1,
+        peak2=both.peak2,
         fmin=v["fmin"],
         fmax=v["fmax"],
     )

@@ -1,7 +1,9 @@
 """/explorer: live S1 and S2 DMF curves from sliders, presets of Tab. 2, the optimiser, a device panel.
 
 Callbacks only read inputs, call ``pages._explorer_model`` (which calls ``core``) and
-``pages._explorer_figures``, and return. The URL query string carries the parameters (SI units).
+``pages._explorer_figures``, and return. The curves are drawn in the browser (``assets/explorer.js``)
+so the figure follows a slider without a round trip; the server computes the exact band peaks. The
+URL query string carries the parameters (SI units).
 """
 
 from dataclasses import dataclass
@@ -15,7 +17,7 @@ from core.errors import InerterLabError
 from pages import _explorer_model as model
 from pages import _format as fmt
 from pages._components import graph, number_card, param_row
-from pages._explorer_figures import explorer_figure
+from pages._explorer_figures import explorer_frame, peak_markers
 from pages._ids import AppIds, ExplorerIds as Ids
 
 dash.register_page(__name__, path="/explorer", name="Explorer", order=1,
@@ -30,26 +32,25 @@ GROUPS = (
 
 @dataclass(frozen=True)
 class Readout:
-    """Everything the figure callback shows for one good set of parameters."""
+    """What the server shows for one good set of parameters: the numbers, the peak markers, the link."""
 
-    figure: dict
     j1: str
     j2: str
     improvement: str
     improvement_j2: str
+    markers: dict
     query: str
 
 
-def readout(values: dict, xscale: str, yscale: str) -> Readout:
-    """The figure, the numbers and the query string for parsed ``values``."""
-    log_x, log_y = xscale == "log", yscale == "log"
-    view = model.explore(values, log_x=log_x)
+def readout(values: dict) -> Readout:
+    """The exact peaks, the improvements, the markers and the query string for parsed ``values``."""
+    peaks = model.peaks(values)
     return Readout(
-        figure=explorer_figure(view, log_x, log_y),
-        j1=fmt.peak_of(view.peak1),
-        j2=fmt.peak_of(view.peak2),
-        improvement=fmt.percent(view.improvement_pct),
-        improvement_j2=fmt.percent(view.improvement_vs_j2_pct),
+        j1=fmt.peak_of(peaks.peak1),
+        j2=fmt.peak_of(peaks.peak2),
+        improvement=fmt.percent(peaks.improvement_pct),
+        improvement_j2=fmt.percent(peaks.improvement_vs_j2_pct),
+        markers=peak_markers(peaks),
         query=model.to_query(values),
     )
 
@@ -121,14 +122,50 @@ def _controls(values: dict) -> list:
     return cards
 
 
+def _numbers() -> dbc.Row:
+    cards = (
+        ("J1: band peak of S1", Ids.J1, "max DMF of S1 in the band"),
+        ("J2: band peak of S2", Ids.J2, "max DMF of S2 in the band"),
+        ("S2 lowers the peak by", Ids.IMPROVEMENT, "(J1 − J2) / J1"),
+        ("S1's peak is higher by", Ids.IMPROVEMENT_J2, "(J1 − J2) / J2"),
+    )
+    return dbc.Row([dbc.Col(number_card(title, value_id, "", hint), xs=6, md=3) for title, value_id, hint in cards],
+                   class_name="g-2 mb-2")
+
+
+def _scales_and_link() -> html.Div:
+    def scale(label: str, radio_id: str) -> dbc.Col:
+        return dbc.Col([html.Small(label, className="text-muted"),
+                        dbc.RadioItems(id=radio_id, value="linear", inline=True, options=["linear", "log"],
+                                       class_name="d-inline small")], xs="auto")
+
+    return html.Div([
+        dbc.Row([scale("frequency axis ", Ids.XSCALE), scale("DMF axis ", Ids.YSCALE)], class_name="g-3 mb-2"),
+        dbc.InputGroup(
+            [
+                dbc.InputGroupText("Link to this view", class_name="small"),
+                dbc.Input(id=Ids.URL_SINK, readonly=True, size="sm"),
+                dbc.InputGroupText(dcc.Clipboard(id=Ids.COPY, target_id=Ids.URL_SINK, title="copy the link")),
+            ],
+            size="sm", class_name="mb-3",
+        ),
+    ])
+
+
 def layout(**query) -> html.Div:
-    """The explorer; ``query`` is the URL's query string (``?k2=60000&c1=...`` or ``?preset=2``)."""
+    """The explorer; ``query`` is the URL's query string (``?k2=60000&c1=...`` or ``?preset=2``).
+
+    The figure is drawn in the browser (``assets/explorer.js``) from the text boxes and the frame in
+    the store; the numbers and the exact peak markers arrive with the first server callback.
+    On a wide screen the controls sit left of a figure that stays in view while the page scrolls; on
+    a narrow one the figure comes first and sticks to the top above the sliders (``style.css``).
+    """
     values, problems = model.from_query(query)
     return html.Div(
         [
-            # The figure and numbers arrive with the first callback: Dash inlines every page's layout
-            # into each page load for validation, and a figure here would weigh it down.
             dcc.Store(id=Ids.QUERY),
+            dcc.Store(id=Ids.FRAME, data=explorer_frame()),
+            dcc.Store(id=Ids.PEAKS),
             html.H2("Explorer", className="h3"),
             html.P(
                 "Move a slider or type a value: the body's displacement magnification factor "
@@ -136,64 +173,38 @@ def layout(**query) -> html.Div:
                 "in parallel, Eq. 20) follows at once. J is the largest DMF in the band (Eq. 21).",
                 className="text-muted",
             ),
-            dbc.Row(
+            html.Div(
                 [
-                    dbc.Col(_controls(values), lg=4),
-                    dbc.Col(
+                    html.Div(
                         [
-                            dbc.Alert([html.Div(p) for p in problems], id=f"{Ids.ALERT}-link", color="warning",
-                                      is_open=bool(problems), class_name="py-2 small", dismissable=True),
-                            dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small"),
-                            dbc.Row(
+                            html.Div(
                                 [
-                                    dbc.Col(number_card("J1: band peak of S1", Ids.J1, "",
-                                                        "max DMF of S1 in the band"), md=3),
-                                    dbc.Col(number_card("J2: band peak of S2", Ids.J2, "",
-                                                        "max DMF of S2 in the band"), md=3),
-                                    dbc.Col(number_card("S2 lowers the peak by", Ids.IMPROVEMENT, "",
-                                                        "(J1 − J2) / J1"), md=3),
-                                    dbc.Col(number_card("S1's peak is higher by", Ids.IMPROVEMENT_J2,
-                                                        "", "(J1 − J2) / J2"), md=3),
+                                    dbc.Alert([html.Div(p) for p in problems], id=f"{Ids.ALERT}-link",
+                                              color="warning", is_open=bool(problems), class_name="py-2 small mb-1",
+                                              dismissable=True),
+                                    dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small mb-1"),
+                                    graph(Ids.GRAPH, "inerterlab-dmf", height=None),
                                 ],
-                                class_name="g-2 mb-2",
+                                className="explorer-figure",
                             ),
-                            graph(Ids.GRAPH, "inerterlab-dmf"),
-                            dbc.Row(
-                                [
-                                    dbc.Col([html.Small("frequency axis ", className="text-muted"),
-                                             dbc.RadioItems(id=Ids.XSCALE, value="linear", inline=True,
-                                                            options=["linear", "log"], class_name="d-inline small")],
-                                            md="auto"),
-                                    dbc.Col([html.Small("DMF axis ", className="text-muted"),
-                                             dbc.RadioItems(id=Ids.YSCALE, value="linear", inline=True,
-                                                            options=["linear", "log"], class_name="d-inline small")],
-                                            md="auto"),
-                                ],
-                                class_name="g-3 mb-2",
-                            ),
-                            dbc.InputGroup(
-                                [
-                                    dbc.InputGroupText("Link to this view", class_name="small"),
-                                    dbc.Input(id=Ids.URL_SINK, readonly=True, size="sm"),
-                                    dbc.InputGroupText(dcc.Clipboard(id=Ids.COPY, target_id=Ids.URL_SINK,
-                                                                     title="copy the link")),
-                                ],
-                                size="sm", class_name="mb-3",
-                            ),
-                            dbc.Alert(
-                                [
-                                    html.Strong("A note on the paper. "),
-                                    "Eq. (15) prints the tyre force as k₁(ẋ₁ − ẋ₀), a stiffness times a "
-                                    "velocity, which is not a force. Eq. (17) and Eq. (20) follow only from the "
-                                    "spring force k₁(x₁ − x₀), and that is what InerterLab computes. The peaks "
-                                    "here are exact (roots of the stationary polynomial), not read off the grid.",
-                                ],
-                                color="light", class_name="small", id=Ids.PAPER_NOTE,
-                            ),
+                            html.Div(_numbers(), className="explorer-numbers"),
+                            html.Div(_scales_and_link(), className="explorer-extra"),
                         ],
-                        lg=8,
+                        className="explorer-side",
                     ),
-                ]
+                    html.Div(_controls(values), className="explorer-controls"),
+                ],
+                className="explorer-layout",
+            ),
+            dbc.Alert(
+                [
+                    html.Strong("A note on the paper. "),
+                    "Eq. (15) prints the tyre force as k₁(ẋ₁ − ẋ₀), a stiffness times a "
+                    "velocity, which is not a force. Eq. (17) and Eq. (20) follow only from the "
+                    "spring force k₁(x₁ − x₀), and that is what InerterLab computes. The peaks "
+                    "here are exact (roots of the stationary polynomial), not read off the grid.",
+                ],
+                color="light", class_name="small mt-3", id=Ids.PAPER_NOTE,
             ),
         ]
     )
@@ -201,7 +212,7 @@ def layout(**query) -> html.Div:
 
 # Slider and text box of one parameter follow each other, in the browser.
 clientside_callback(
-    ClientsideFunction(namespace="inerterlab", function_name="syncSliderText"),
+    ClientsideFunction(namespace="explorer", function_name="syncSliderText"),
     Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
     Output({"type": Ids.TEXT, "param": MATCH}, "value"),
     Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
@@ -210,9 +221,32 @@ clientside_callback(
 )
 
 clientside_callback(
-    ClientsideFunction(namespace="inerterlab", function_name="writeQuery"),
+    ClientsideFunction(namespace="explorer", function_name="writeQuery"),
     Output(Ids.URL_SINK, "value"),
     Input(Ids.QUERY, "data"),
+)
+
+# The curves follow every text box in the browser (a slider's move redraws them from the sync
+# callback above): no round trip between a key press and the redrawn curves. The peaks are a State
+# here, not an Input: an input written by the server callback would make the renderer hold the
+# redraw until the server answers.
+clientside_callback(
+    ClientsideFunction(namespace="explorer", function_name="figure"),
+    Output(Ids.GRAPH, "figure"),
+    Input({"type": Ids.TEXT, "param": ALL}, "value"),
+    Input(Ids.XSCALE, "value"),
+    Input(Ids.YSCALE, "value"),
+    State(Ids.PEAKS, "data"),
+    State(Ids.FRAME, "data"),
+)
+
+# The server's exact peaks move the markers when they arrive.
+clientside_callback(
+    ClientsideFunction(namespace="explorer", function_name="markers"),
+    Output(Ids.GRAPH, "figure", allow_duplicate=True),
+    Input(Ids.PEAKS, "data"),
+    State(Ids.FRAME, "data"),
+    prevent_initial_call=True,
 )
 
 
@@ -222,33 +256,31 @@ def texts_by_name(texts: list) -> dict:
 
 
 @callback(
-    Output(Ids.GRAPH, "figure"),
     Output(Ids.J1, "children"),
     Output(Ids.J2, "children"),
     Output(Ids.IMPROVEMENT, "children"),
     Output(Ids.IMPROVEMENT_J2, "children"),
+    Output(Ids.PEAKS, "data"),
     Output(Ids.QUERY, "data"),
     Output(Ids.ALERT, "children"),
     Output(Ids.ALERT, "is_open"),
     Output({"type": Ids.TEXT, "param": ALL}, "invalid"),
     Output(AppIds.STORE, "data"),
     Input({"type": Ids.TEXT, "param": ALL}, "value"),
-    Input(Ids.XSCALE, "value"),
-    Input(Ids.YSCALE, "value"),
     State(AppIds.STORE, "data"),
 )
-def update_figure(texts, xscale, yscale, store):
-    """Slider or text to figure: the hot path (benchmarks/bench_explorer.py times it)."""
-    by_name = texts_by_name(texts)
-    values, problems = model.parse_values(by_name)
+def update_numbers(texts, store):
+    """Slider or text to the exact J1, J2 and improvements: the hot path's server part
+    (benchmarks/bench_explorer.py times it); the browser redraws the curves meanwhile."""
+    values, problems = model.parse_values(texts_by_name(texts))
     invalid = [name not in values for name in model.NAMES]
     if problems:
         # The last good figure and numbers stay; the message names what to fix.
         nothing = dash.no_update
         return (nothing,) * 6 + ([html.Div(p) for p in problems], True, invalid, nothing)
-    out = readout(values, xscale, yscale)
+    out = readout(values)
     store = {**(store or {}), "explorer": values}
-    return (out.figure, out.j1, out.j2, out.improvement, out.improvement_j2, out.query,
+    return (out.j1, out.j2, out.improvement, out.improvement_j2, out.markers, out.query,
             None, False, invalid, store)
 
 

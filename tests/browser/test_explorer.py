@@ -131,3 +131,135 @@ def test_device_panel_sets_m_i(duo):
     duo.driver.execute_script("arguments[0].click();", duo.find_element("input[value=disc]"))
     wait_until(lambda: duo.find_element(TEXT.format("b")).get_attribute("value") == fmt.typed(round(expected / 2, 3)))
     assert duo.get_logs() == []
+
+
+def curves_in_browser(duo) -> list:
+    """x and y of the S1 and S2 curves as plotly.js holds them (full precision), and the markers."""
+    return duo.driver.execute_script(
+        "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
+        "if (!gd || !gd.data || gd.data.length < 2) return null;"
+        "return gd.data.map(t => ({name: t.name, x: Array.from(t.x), y: Array.from(t.y)}));"
+    )
+
+
+def engine_dmf(values, f_hz):
+    from core.quarter_car import quarter_car_polynomials
+    from core.response import frequency_response
+
+    v = values
+    s1 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c1"], 0.0)
+    s2 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c2"], v["b"])
+    return frequency_response(*s1, f_hz).dmf, frequency_response(*s2, f_hz).dmf
+
+
+def assert_browser_equals_engine(duo, values, log_x=False):
+    import numpy as np
+
+    traces = wait_until(lambda: curves_in_browser(duo))
+    f_hz = np.array(traces[0]["x"])
+    assert len(f_hz) == model.N_POINTS and f_hz[-1] == values["fmax"]
+    assert f_hz == pytest.approx(model.frequency_axis(values["fmin"], values["fmax"], log_x), rel=1e-12)
+    dmf1, dmf2 = engine_dmf(values, f_hz)
+    assert np.array(traces[0]["y"]) == pytest.approx(dmf1, rel=1e-9, abs=0)
+    assert np.array(traces[1]["y"]) == pytest.approx(dmf2, rel=1e-9, abs=0)
+    return traces
+
+
+def test_the_curves_drawn_in_the_browser_are_the_engines_dmf(duo):
+    values = {**model.preset(4), "m1": 41.5, "k1": 180e3, "fmin": 0.5, "fmax": 30.0}
+    open_explorer(duo, model.to_query(values))
+    traces = assert_browser_equals_engine(duo, values)
+    # The markers are the exact band peaks, as the numbers say.
+    peaks = model.peaks(values)
+    wait_until(lambda: len(curves_in_browser(duo)[2]["x"]) == 2)
+    marked = curves_in_browser(duo)[2]
+    assert marked["x"] == [peaks.peak1.f_peak_hz, peaks.peak2.f_peak_hz] and marked["y"] == [peaks.peak1.J, peaks.peak2.J]
+    assert duo.find_element("#explorer-j1").text == fmt.peak_of(peaks.peak1)
+    # A log frequency axis spaces the grid in log f, still the engine's numbers.
+    duo.driver.execute_script("arguments[0].click();", duo.find_element("#explorer-xscale input[value=log]"))
+    wait_until(lambda: curves_in_browser(duo)[0]["x"][1] / curves_in_browser(duo)[0]["x"][0] > 1.001)
+    assert_browser_equals_engine(duo, values, log_x=True)
+    assert duo.get_logs() == []
+
+
+def test_keys_on_a_slider_redraw_in_the_browser_and_the_numbers_follow_exactly(duo):
+    open_explorer(duo)
+    thumb = duo.find_element(SLIDER.format("c2"))
+    thumb.click()
+    for _ in range(25):
+        thumb.send_keys(Keys.ARROW_LEFT)
+    c2 = wait_until(lambda: (t := duo.find_element(TEXT.format("c2")).get_attribute("value")) != "9019" and float(t))
+    values = {**model.default_values(), "c2": c2}
+    wait_until(lambda: curves_in_browser(duo)[1]["y"][400] == pytest.approx(engine_dmf(values, [curves_in_browser(duo)[1]["x"][400]])[1][0], rel=1e-9))
+    assert_browser_equals_engine(duo, values)
+    peaks = model.peaks(values)
+    duo.wait_for_text_to_equal("#explorer-j2", fmt.peak_of(peaks.peak2), timeout=10)
+    duo.wait_for_text_to_equal("#explorer-improvement", fmt.percent(peaks.improvement_pct), timeout=10)
+    wait_until(lambda: curves_in_browser(duo)[2]["y"] == [peaks.peak1.J, peaks.peak2.J])
+    assert duo.get_logs() == []
+
+
+def test_a_value_typed_beyond_the_slider_is_drawn_as_typed(duo):
+    open_explorer(duo)
+    box = duo.find_element(TEXT.format("k2"))
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys("300000")  # the slider ends at 200 kN/m; its thumb stops there, the curves do not
+    values = {**model.default_values(), "k2": 300e3}
+    peaks = model.peaks(values)
+    duo.wait_for_text_to_equal("#explorer-j1", fmt.peak_of(peaks.peak1), timeout=10)
+    wait_until(lambda: curves_in_browser(duo)[2]["y"] == [peaks.peak1.J, peaks.peak2.J])
+    assert_browser_equals_engine(duo, values)
+    # Then keys on the same slider bring it back into its range, and the curves follow the box.
+    thumb = duo.find_element(SLIDER.format("k2"))
+    thumb.click()
+    for _ in range(3):
+        thumb.send_keys(Keys.ARROW_LEFT)
+    wait_until(lambda: float(duo.find_element(TEXT.format("k2")).get_attribute("value")) < 200e3)
+    moved = float(duo.find_element(TEXT.format("k2")).get_attribute("value"))
+    wait_until(lambda: curves_in_browser(duo)[0]["y"][400] == pytest.approx(
+        engine_dmf({**values, "k2": moved}, [curves_in_browser(duo)[0]["x"][400]])[0][0], rel=1e-9))
+    assert_browser_equals_engine(duo, {**values, "k2": moved})
+    assert duo.get_logs() == []
+
+
+@pytest.mark.parametrize("keys", [(Keys.PAGE_UP,), (Keys.SHIFT, Keys.ARROW_LEFT), (Keys.END,), (Keys.ARROW_UP,)])
+def test_every_key_the_slider_takes_ends_on_the_engines_curve(duo, keys):
+    # Arrows and Page keys are drawn before the slider moves (the slider's own rule, predicted);
+    # whatever the key, the figure shows the value the slider and its box end on.
+    open_explorer(duo)
+    thumb = duo.find_element(SLIDER.format("m2"))
+    thumb.click()
+    thumb.send_keys(*keys)
+    m2 = wait_until(lambda: (t := duo.find_element(TEXT.format("m2")).get_attribute("value")) != "350" and float(t))
+    assert m2 == float(thumb.get_attribute("aria-valuenow"))
+    values = {**model.default_values(), "m2": m2}
+    wait_until(lambda: curves_in_browser(duo)[0]["y"][300] == pytest.approx(
+        engine_dmf(values, [curves_in_browser(duo)[0]["x"][300]])[0][0], rel=1e-9))
+    assert_browser_equals_engine(duo, values)
+    assert duo.get_logs() == []
+
+
+@pytest.mark.parametrize("width, height, mobile", [(390, 844, True), (1400, 900, False)])
+def test_the_figure_stays_in_view_while_a_slider_moves(duo, width, height, mobile):
+    if mobile:
+        duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                                   {"width": width, "height": height, "deviceScaleFactor": 1, "mobile": True})
+    else:
+        duo.driver.set_window_size(width, height)
+    open_explorer(duo)
+    for name in model.NAMES:
+        thumb = duo.find_element(SLIDER.format(name))
+        duo.driver.execute_script("arguments[0].scrollIntoView({block: 'nearest', behavior: 'instant'});", thumb)
+        graph, slider, view_height = duo.driver.execute_script(
+            "const r = e => { const b = e.getBoundingClientRect(); return [b.top, b.bottom, b.left, b.right]; };"
+            "return [r(document.querySelector('#explorer-graph')), r(arguments[0]), window.innerHeight];", thumb)
+        assert 0 <= graph[0] and graph[1] <= view_height, (name, graph, view_height)
+        assert 0 <= slider[0] and slider[1] <= view_height + 1, (name, slider, view_height)
+        # The slider itself is not under the figure: the two boxes do not overlap.
+        apart = slider[0] >= graph[1] or slider[1] <= graph[0] or slider[2] >= graph[3] or slider[3] <= graph[2]
+        assert apart, (name, graph, slider)
+    before = first_trace_y(duo)
+    thumb = duo.find_element(SLIDER.format("fmax"))
+    thumb.send_keys(Keys.ARROW_LEFT)
+    wait_until(lambda: first_trace_y(duo) != before)
+    assert duo.get_logs() == []

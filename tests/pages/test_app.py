@@ -122,7 +122,7 @@ def test_home_sentence_states_the_benefit_of_each_row():
         view = model.explore(model.preset(row))
         assert f"J1 = {view.peak1.J:.3f}" in sentence and f"J2 = {view.peak2.J:.3f}" in sentence
         assert f"{view.improvement_pct:.1f} % lower" in sentence
-        assert len(figure["data"]) == 4
+        assert len(figure["data"]) == 3 and figure["data"][2]["y"] == [view.peak1.J, view.peak2.J]
 
 
 def test_python_app_py_serves_on_port_from_the_environment(tmp_path):

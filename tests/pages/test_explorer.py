@@ -141,26 +141,31 @@ def test_layout_takes_the_query_string():
     assert '"value":"9388"' in tree  # row 2's S2 damping
 
 
-def test_update_figure_returns_figure_numbers_query_and_store():
+def test_update_numbers_returns_exact_peaks_markers_query_and_store():
     page = explorer()
     values = model.preset(3)
-    out = page.update_figure(texts(values), "linear", "linear", {"other": 1})
-    figure, j1, j2, imp, imp_j2, query, alert, alert_open, invalid, store = out
-    view = model.explore(values)
-    assert j1 == f"{view.peak1.J:.4f}" and j2 == f"{view.peak2.J:.4f}"
-    assert imp == f"{view.improvement_pct:.2f} %"
+    out = page.update_numbers(texts(values), {"other": 1})
+    j1, j2, imp, imp_j2, peaks, query, alert, alert_open, invalid, store = out
+    (num1, den1), (num2, den2) = (quarter_car_polynomials(30, 350, 230e3, 70e3, 8731.0, 0.0),
+                                  quarter_car_polynomials(30, 350, 230e3, 70e3, 9585.0, 249.2))
+    exact1, exact2 = band_peak(num1, den1, 0, 50), band_peak(num2, den2, 0, 50)
+    assert j1 == f"{exact1.J:.4f}" and j2 == f"{exact2.J:.4f}"
+    assert imp == f"{100 * (exact1.J - exact2.J) / exact1.J:.2f} %"
+    assert imp_j2 == f"{100 * (exact1.J - exact2.J) / exact2.J:.2f} %"
+    # The markers sit exactly on the peaks the numbers report, and say where.
+    assert peaks["x"] == [exact1.f_peak_hz, exact2.f_peak_hz] and peaks["y"] == [exact1.J, exact2.J]
+    assert peaks["text"][0] == f"band peak J1 = {exact1.J:.4f} at {exact1.f_peak_hz:.3g} Hz"
     assert query == model.to_query(values)
     assert alert_open is False and not any(invalid)
     assert store == {"other": 1, "explorer": values}
-    assert figure["layout"]["xaxis"]["type"] == "linear"
 
 
-def test_update_figure_keeps_the_last_figure_on_a_bad_value():
+def test_update_numbers_keeps_the_last_figure_and_numbers_on_a_bad_value():
     page = explorer()
     bad = texts(model.default_values())
     bad[model.NAMES.index("m2")] = "-350"
     bad[model.NAMES.index("k1")] = ""
-    out = page.update_figure(bad, "linear", "log", None)
+    out = page.update_numbers(bad, None)
     assert all(o is dash.no_update for o in out[:6])
     messages = [div.children for div in out[6]]
     assert any("m2" in m and "greater than 0" in m for m in messages)
@@ -168,6 +173,14 @@ def test_update_figure_keeps_the_last_figure_on_a_bad_value():
     assert out[7] is True
     assert [n for n, bad_one in zip(model.NAMES, out[8]) if bad_one] == ["m2", "k1"]
     assert out[9] is dash.no_update
+
+
+def test_the_frame_carries_the_physical_ranges_the_browser_checks():
+    frame = explorer().explorer_frame()
+    assert frame["names"] == list(model.NAMES) and frame["n"] == model.N_POINTS
+    assert frame["params"]["k1"] == [model.PARAMS["k1"].minimum, model.PARAMS["k1"].maximum, True]
+    assert frame["params"]["c1"][2] is False  # c may be 0
+    assert len(json.dumps(frame)) < 5000  # sent once with the layout
 
 
 def test_preset_callback_writes_the_printed_row():

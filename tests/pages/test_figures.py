@@ -39,13 +39,26 @@ def test_explorer_figure_carries_eq17_and_eq20_curves_and_the_exact_peaks():
     expected2 = dmf_closed_form("S2", QuarterCar(**car, c=values["c2"], b=values["b"]), f_hz)
     assert decode(lines[0]["y"]) == pytest.approx(expected1, rel=1e-6)
     assert decode(lines[1]["y"]) == pytest.approx(expected2, rel=1e-6)
-    markers = [t for t in figure["data"] if t["mode"] == "markers"]
-    assert len(markers) == 2
+    (markers,) = [t for t in figure["data"] if t["mode"] == "markers"]
+    assert len(markers["y"]) == 2 and markers["y"] == [view.peak1.J, view.peak2.J]
     # The marked peak is the band maximum: no grid point lies above it, and it is on the curve.
-    for marker, curve in zip(markers, (expected1, expected2)):
-        assert marker["y"][0] >= curve.max() * (1 - 1e-6)
-        assert marker["y"][0] == pytest.approx(curve.max(), rel=1e-3)
+    for peak_y, curve in zip(markers["y"], (expected1, expected2)):
+        assert peak_y >= curve.max() * (1 - 1e-6)
+        assert peak_y == pytest.approx(curve.max(), rel=1e-3)
     assert figure["layout"]["xaxis"]["type"] == "linear"
+
+
+def test_explorer_figure_fills_the_frame_the_browser_fills():
+    # The server's figure and explorer.js start from the same frame: same traces, same layout.
+    from pages._explorer_figures import explorer_frame
+
+    frame = explorer_frame()
+    figure = explorer_figure(model.explore(model.default_values()))
+    for trace, style in zip(figure["data"], frame["curves"] + [frame["markers"]]):
+        assert {k: v for k, v in trace.items() if k not in ("x", "y", "text", "marker")} == {
+            k: v for k, v in style.items() if k != "marker"}
+    assert {k: v for k, v in figure["layout"].items() if k not in ("xaxis", "yaxis", "uirevision")} == {
+        k: v for k, v in frame["layout"].items() if k not in ("xaxis", "yaxis")}
 
 
 def test_explorer_figure_is_small_json():
@@ -68,8 +81,8 @@ def test_an_undamped_s1_has_no_peak_marker():
     view = model.explore(values)
     assert view.peak1.unbounded
     figure = explorer_figure(view)
-    markers = [t for t in figure["data"] if t["mode"] == "markers"]
-    assert [m["name"][:2] for m in markers] == ["J2"]
+    (markers,) = [t for t in figure["data"] if t["mode"] == "markers"]
+    assert markers["y"] == [view.peak2.J] and markers["text"][0].startswith("band peak J2")
 
 
 TABLE = {

@@ -21,8 +21,9 @@ TEXT_IDS = [{"type": "explorer-text", "param": name} for name in model.NAMES]
 
 
 def explorer_body(url: str, texts: dict[str, object], store: object = None) -> dict:
-    """The explorer figure callback's request, with the text boxes holding ``texts``."""
-    dep = dash_http.find(dash_http.dependencies(url), "explorer-graph.figure")
+    """The explorer's slider callback request (the numbers; the browser draws the curves), with the
+    text boxes holding ``texts``."""
+    dep = dash_http.find(dash_http.dependencies(url), "explorer-j1.children")
     values = {f"{json.dumps(i, sort_keys=True, separators=(',', ':'))}.value": texts[i["param"]] for i in TEXT_IDS}
     values.update({"explorer-xscale.value": "linear", "explorer-yscale.value": "linear", "app-store.data": store})
     changed = f"{json.dumps(TEXT_IDS[0], sort_keys=True, separators=(',', ':'))}.value"
@@ -52,7 +53,7 @@ def test_every_response_carries_the_security_headers(gunicorn_server, path):
     assert len(script_src) > 1  # the hashes of Dash's inline scripts, computed by each gunicorn worker
 
 
-def test_the_explorer_callback_answers_with_the_figure(gunicorn_server):
+def test_the_explorer_callback_answers_with_the_numbers(gunicorn_server):
     response = post(gunicorn_server.url, explorer_body(gunicorn_server.url, default_texts()))
     assert response.status_code == 200
     out = response.json()["response"]
@@ -92,7 +93,7 @@ def test_a_bad_typed_value_shows_a_message_and_keeps_the_last_figure(gunicorn_se
     response = post(gunicorn_server.url, explorer_body(gunicorn_server.url, {**default_texts(), **texts}))
     assert response.status_code == 200
     out = response.json()["response"]
-    assert "explorer-graph" not in out  # no_update: the last good figure stays
+    assert "explorer-peaks" not in out and "explorer-j1" not in out  # no_update: the last good ones stay
     assert out["explorer-alert"]["is_open"] is True
     assert words in json.dumps(out["explorer-alert"]["children"], ensure_ascii=False)
 

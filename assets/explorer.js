@@ -1,0 +1,242 @@
+// The explorer in the browser (pages/explorer.py): slider/text sync, the address bar, and the DMF
+// curves of S1 and S2 evaluated from the parameters on every move, so the figure follows the hand
+// without a server round trip. The exact band peaks J1, J2 come from the server and are drawn as
+// markers; the look (traces, axes, template) comes from pages/_explorer_figures.explorer_frame().
+(function () {
+    "use strict";
+
+    // A decimal number as Python's float() reads it (a decimal comma is a common slip).
+    const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
+
+    function parseNumber(text) {
+        if (text === null || text === undefined) {
+            return NaN;
+        }
+        const trimmed = String(text).trim().replace(",", ".");
+        return NUMBER.test(trimmed) ? Number(trimmed) : NaN;
+    }
+
+    // The rule of pages/_explorer_model.parse_values: each value finite and in its physical range
+    // ([minimum, maximum], minimum excluded when positive), and fmin < fmax. null when one fails:
+    // the server then names the problem and the last good figure stays.
+    function parseValues(texts, frame) {
+        const values = {};
+        for (let i = 0; i < frame.names.length; i++) {
+            const name = frame.names[i];
+            const [lo, hi, positive] = frame.params[name];
+            const x = parseNumber(texts[i]);
+            if (!Number.isFinite(x) || (positive ? x <= lo : x < lo) || x > hi) {
+                return null;
+            }
+            values[name] = x;
+        }
+        return values.fmin < values.fmax ? values : null;
+    }
+
+    // pages/_explorer_model.frequency_axis: even in f, or even in log f from fmax/1000 when fmin = 0.
+    function frequencyAxis(fmin, fmax, logX, n) {
+        const f = new Float64Array(n);
+        const lo = logX ? Math.log10(Math.max(fmin, fmax * 1e-3)) : fmin;
+        const hi = logX ? Math.log10(fmax) : fmax;
+        const step = (hi - lo) / (n - 1);
+        for (let i = 0; i < n; i++) {
+            f[i] = logX ? Math.pow(10, i * step + lo) : i * step + lo;
+        }
+        f[0] = logX ? Math.max(fmin, fmax * 1e-3) : fmin;
+        f[n - 1] = fmax;
+        return f;
+    }
+
+    // DMF = |x2/x0| of S2 (S1 when b = 0), Eq. (20): with P = b s^2 + c s + k2 the numerator is k1 P
+    // and the denominator d4 s^4 + d3 s^3 + d2 s^2 + d1 s + d0, the coefficients of
+    // core.quarter_car.quarter_car_coefficients (tests/browser/test_explorer.py holds the two equal).
+    function dmf(m1, m2, k1, k2, c, b, f) {
+        const mm = m1 + m2;
+        const d4 = m1 * m2 + b * mm, d3 = c * mm, d2 = k1 * m2 + k2 * mm + b * k1, d1 = c * k1, d0 = k1 * k2;
+        const out = new Float64Array(f.length);
+        for (let i = 0; i < f.length; i++) {
+            const w = 2 * Math.PI * f[i];
+            const w2 = w * w;
+            const numRe = k1 * (k2 - b * w2), numIm = k1 * c * w;
+            const denRe = d0 - d2 * w2 + d4 * w2 * w2, denIm = w * (d1 - d3 * w2);
+            out[i] = Math.hypot(numRe, numIm) / Math.hypot(denRe, denIm);
+        }
+        return out;
+    }
+
+    // The band peaks' trace from the server's markers (pages/_explorer_figures.marker_trace).
+    function markerTrace(peaks, frame) {
+        const m = peaks || {x: [], y: [], text: [], color: []};
+        return Object.assign({}, frame.markers, {
+            x: m.x, y: m.y, text: m.text, marker: Object.assign({}, frame.markers.marker, {color: m.color}),
+        });
+    }
+
+    function build(v, xscale, yscale, peaks, frame) {
+        const logX = xscale === "log", logY = yscale === "log";
+        const f = frequencyAxis(v.fmin, v.fmax, logX, frame.n);
+        const data = [
+            Object.assign({}, frame.curves[0], {x: f, y: dmf(v.m1, v.m2, v.k1, v.k2, v.c1, 0, f)}),
+            Object.assign({}, frame.curves[1], {x: f, y: dmf(v.m1, v.m2, v.k1, v.k2, v.c2, v.b, f)}),
+            markerTrace(peaks, frame),
+        ];
+        const layout = Object.assign({}, frame.layout, {
+            xaxis: Object.assign({}, frame.layout.xaxis, {type: logX ? "log" : "linear"}),
+            yaxis: Object.assign({}, frame.layout.yaxis, {type: logY ? "log" : "linear"}),
+            // Keeps a user's zoom while sliders move; a change of axis type resets it.
+            uirevision: xscale + "-" + yscale,
+        });
+        if (document.documentElement.clientWidth < frame.narrow_px) {
+            layout.margin = frame.narrow.margin;
+            layout.legend = Object.assign({}, layout.legend, frame.narrow.legend);
+        }
+        return {data: data, layout: layout};
+    }
+
+    function graphDiv() {
+        const gd = document.querySelector("#explorer-graph .js-plotly-plot");
+        return gd && gd._fullLayout && window.Plotly ? gd : null;
+    }
+
+    // What the figure shows: the parameters, scales, peaks and frame it was drawn from.
+    const shown = {key: null, values: null, xscale: "linear", yscale: "linear", peaks: null, frame: null};
+
+    // Draw unless the figure shows exactly this already. Once the graph is on the page plotly.js
+    // redraws it directly (handing a figure to Dash would go through a React render of the
+    // dcc.Graph first); before that the figure goes to Dash as the graph's prop.
+    function show(values, xscale, yscale, peaks, frame) {
+        const key = JSON.stringify([values, xscale, yscale, peaks]);
+        if (key === shown.key) {
+            return window.dash_clientside.no_update;
+        }
+        Object.assign(shown, {key: key, values: values, xscale: xscale, yscale: yscale, peaks: peaks, frame: frame});
+        const fig = build(values, xscale, yscale, peaks, frame);
+        const gd = graphDiv();
+        if (gd) {
+            window.Plotly.react(gd, fig.data, fig.layout, gd._context);
+            return window.dash_clientside.no_update;
+        }
+        return fig;
+    }
+
+    // The text boxes (typing, presets, the optimiser) or an axis scale changed.
+    function figure(texts, xscale, yscale, peaks, frame) {
+        watchSliders();
+        const values = frame && texts ? parseValues(texts, frame) : null;
+        if (!values) {
+            return window.dash_clientside.no_update;  // the server names the problem
+        }
+        return show(values, xscale, yscale, shown.peaks || peaks, frame);
+    }
+
+    // The server's exact peaks arrived: the same curves, the markers where the peaks are.
+    function markers(peaks, frame) {
+        if (!shown.values) {
+            return window.dash_clientside.no_update;
+        }
+        return show(shown.values, shown.xscale, shown.yscale, peaks, frame);
+    }
+
+    // A slider moved: the curves are redrawn at once from its value and the other parameters shown.
+    // Called when the slider's thumb changes on the page (watchSliders), before Dash's renderer
+    // has passed the value through the slider/text callback and the text box's own callback, which
+    // would add two passes through the renderer to every key press; and from that callback itself.
+    function slid(name, value) {
+        const text = String(Number(value.toPrecision(6)));
+        if (shown.values && graphDiv()) {
+            const values = Object.assign({}, shown.values);
+            values[name] = Number(text);
+            const [lo, hi, positive] = shown.frame.params[name];
+            const ok = (positive ? values[name] > lo : values[name] >= lo) && values[name] <= hi;
+            if (ok && values.fmin < values.fmax) {
+                show(values, shown.xscale, shown.yscale, shown.peaks, shown.frame);
+            }
+        }
+        return text;
+    }
+
+    // Watch the thumbs' aria-valuenow: the slider writes it when React renders the new value, in the
+    // same task as the key press or pointer move; the observer runs right after (a microtask). Only
+    // a thumb in the hand (focused: keys, or a drag, which focuses it) counts: a thumb moved because
+    // a value was typed may be clamped to the slider's range, and the text box is right then.
+    function watchSliders() {
+        const controls = document.querySelector(".explorer-controls");
+        if (!controls || controls.__explorerWatched) {
+            return;
+        }
+        controls.__explorerWatched = true;
+        new MutationObserver(function (mutations) {
+            mutations.forEach(function (mutation) {
+                const thumb = mutation.target;
+                const row = thumb.closest(".param-row");
+                const value = Number(thumb.getAttribute("aria-valuenow"));
+                if (row && thumb === document.activeElement && Number.isFinite(value)) {
+                    slid(row.dataset.param, value);
+                }
+            });
+        }).observe(controls, {subtree: true, attributes: true, attributeFilter: ["aria-valuenow"]});
+    }
+
+    // A key on a thumb: draw the value the slider is about to take before it takes it (the slider
+    // and Dash then spend a few milliseconds getting there; the observer above finds the figure
+    // already showing it). The slider's rule (Radix's: a step, ten with Shift or Page keys, snapped
+    // to the step from the minimum, clamped); any other key just waits for the observer.
+    const BACK = ["ArrowLeft", "ArrowDown", "PageDown"];
+    const STEP = ["ArrowLeft", "ArrowRight", "ArrowUp", "ArrowDown", "PageUp", "PageDown"];
+
+    function decimals(x) {
+        const text = String(x);
+        return text.includes(".") ? text.split(".")[1].length : 0;
+    }
+
+    document.addEventListener("keydown", function (event) {
+        const thumb = event.target;
+        if (!STEP.includes(event.key) || event.altKey || event.ctrlKey || event.metaKey
+            || !thumb.matches || !thumb.matches(".explorer-controls .param-row [role=slider]")
+            || thumb.hasAttribute("data-disabled") || !shown.values || !graphDiv()) {
+            return;
+        }
+        const name = thumb.closest(".param-row").dataset.param;
+        const range = shown.frame.sliders[name];
+        const value = Number(thumb.getAttribute("aria-valuenow"));
+        if (!range || !Number.isFinite(value)) {
+            return;
+        }
+        const [lo, hi, step] = range;
+        const size = step * (event.shiftKey || event.key.startsWith("Page") ? 10 : 1);
+        const moved = value + (BACK.includes(event.key) ? -size : size);
+        const snapped = Number((Math.round((moved - lo) / step) * step + lo).toFixed(decimals(step)));
+        slid(name, Math.min(hi, Math.max(lo, snapped)));
+    }, true);
+
+    window.dash_clientside = Object.assign({}, window.dash_clientside);
+    window.dash_clientside.explorer = {
+        figure: figure,
+        markers: markers,
+        // One parameter's slider and text box follow each other. A text that does not parse leaves
+        // the slider where it is; the server names the problem.
+        syncSliderText: function (sliderValue, textValue) {
+            const noUpdate = window.dash_clientside.no_update;
+            const trigger = window.dash_clientside.callback_context.triggered_id;
+            if (trigger && trigger.type === "explorer-slider") {
+                if (sliderValue === null || sliderValue === undefined) {
+                    return [noUpdate, noUpdate];
+                }
+                return [noUpdate, slid(trigger.param, sliderValue)];
+            }
+            const number = parseNumber(textValue);
+            return Number.isFinite(number) ? [number, noUpdate] : [noUpdate, noUpdate];
+        },
+        // The address bar carries the last good parameters without a page reload: replaceState
+        // does not notify Dash's router, so the page is not rebuilt on every slider move.
+        writeQuery: function (query) {
+            if (!query) {
+                return window.dash_clientside.no_update;
+            }
+            if (window.location.search !== query) {
+                window.history.replaceState(window.history.state, "", window.location.pathname + query);
+            }
+            return window.location.origin + window.location.pathname + query;
+        },
+    };
+}());
