@@ -6,6 +6,17 @@ window.dash_clientside = Object.assign({}, window.dash_clientside, {
             const trigger = window.dash_clientside.callback_context.triggered_id;
             return trigger === "app-navbar-toggler" ? !isOpen : false;
         },
+        // The address bar carries the last good parameters without a page reload: replaceState
+        // does not notify Dash's router, so the page is not rebuilt on every slider move.
+        writeQuery: function (query) {
+            if (!query) {
+                return window.dash_clientside.no_update;
+            }
+            if (window.location.search !== query) {
+                window.history.replaceState(window.history.state, "", window.location.pathname + query);
+            }
+            return window.location.origin + window.location.pathname + query;
+        },
         // The SVG download beside a figure (the toolbar's camera saves PNG).
         downloadSvg: function (nClicks, graphId, filename) {
             if (!nClicks) {

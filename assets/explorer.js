@@ -227,16 +227,5 @@
             const number = parseNumber(textValue);
             return Number.isFinite(number) ? [number, noUpdate] : [noUpdate, noUpdate];
         },
-        // The address bar carries the last good parameters without a page reload: replaceState
-        // does not notify Dash's router, so the page is not rebuilt on every slider move.
-        writeQuery: function (query) {
-            if (!query) {
-                return window.dash_clientside.no_update;
-            }
-            if (window.location.search !== query) {
-                window.history.replaceState(window.history.state, "", window.location.pathname + query);
-            }
-            return window.location.origin + window.location.pathname + query;
-        },
     };
 }());

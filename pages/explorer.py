@@ -221,7 +221,7 @@ clientside_callback(
 )
 
 clientside_callback(
-    ClientsideFunction(namespace="explorer", function_name="writeQuery"),
+    ClientsideFunction(namespace="inerterlab", function_name="writeQuery"),
     Output(Ids.URL_SINK, "value"),
     Input(Ids.QUERY, "data"),
 )
