@@ -9,6 +9,7 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html
 
+from background import job_failed
 from core.catalogue.optimise import MEASURE_TEXT, MEASURES
 from core.catalogue.run import run_catalogue
 from core.errors import InerterLabError
@@ -131,6 +132,7 @@ def layout(**query) -> html.Div:
     cancel=[Input(Ids.CANCEL, "n_clicks")],
     progress=[Output(Ids.PROGRESS, "value"), Output(Ids.PROGRESS, "label")],
     prevent_initial_call=True,
+    on_error=job_failed(Ids.STATUS, Ids.PROGRESS),
 )
 def run(set_progress, _clicks, texts, text_ids, road, measure, n):
     """The catalogue in the background: a local process pool, or Celery tasks when REDIS_URL is set."""

@@ -10,6 +10,7 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback, clientside_callback, dcc, html
 
+from background import job_failed
 from core.errors import InerterLabError
 from core.ride import MEASURE_LABELS, MEASURES
 from core.road import ISO8608_GD
@@ -254,6 +255,7 @@ def optimise(_clicks, texts, kappa, road, preset, objective):
     background=True,
     running=[(Output(Ids.UPDATE, "disabled"), True, False),
              (Output(Ids.UPDATE, "children"), "Computing…", "Update fronts and layout table")],
+    on_error=job_failed(Ids.UPDATE_STATUS),
 )
 def run_studies(_clicks, texts, kappa, road, preset, objective):
     """Pareto fronts of S1 and S2, the layout table and the preset's optimum, in the background."""
