@@ -51,7 +51,9 @@ def request_body(dep: dict, values: dict) -> dict:
     return {
         "output": dep["output"],
         "outputs": outputs,
-        "inputs": [texts],
+        "inputs": [texts, {"id": ExplorerIds.MEASURE, "property": "value", "value": "J"},
+                   {"id": ExplorerIds.ROAD, "property": "value", "value": ""},
+                   {"id": ExplorerIds.SPEED, "property": "value", "value": "25"}],
         "changedPropIds": [f'{json.dumps(text_ids[0], sort_keys=True, separators=(",", ":"))}.value'],
         "state": [{"id": AppIds.STORE, "property": "data", "value": {}}],
     }

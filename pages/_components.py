@@ -108,14 +108,18 @@ def graph(graph_id: str, filename: str, figure=None, height: str | None = "460px
     )
 
 
-def number_card(title: str, value_id: str, value: str, hint: str) -> dbc.Card:
-    """One headline number with its meaning under it."""
+def _with_id(component_id) -> dict:
+    return {} if component_id is None else {"id": component_id}
+
+
+def number_card(title: str, value_id: str, value: str, hint: str, title_id=None, hint_id=None) -> dbc.Card:
+    """One headline number with its meaning under it (``title_id``/``hint_id`` let a callback reword them)."""
     return dbc.Card(
         dbc.CardBody(
             [
-                html.Div(title, className="small text-muted"),
+                html.Div(title, className="small text-muted", **_with_id(title_id)),
                 html.Div(value, id=value_id, className="fs-4 fw-bold number"),
-                html.Div(hint, className="small text-muted"),
+                html.Div(hint, className="small text-muted", **_with_id(hint_id)),
             ],
             class_name="py-2",
         ),

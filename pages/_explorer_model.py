@@ -21,6 +21,8 @@ from core.optimize import optimize
 from core.params import Param, table
 from core.quarter_car import VEHICLE_PARAMS, quarter_car_polynomials
 from core.response import BAND_PARAMS, Peak, band_peak, check_band, frequency_response
+from core.ride import MEASURE_LABELS, MEASURE_UNITS, MEASURES, quarter_car_measures
+from core.road import ROAD_PARAMS, Road, road_from
 from pages import _format as fmt
 from pages._typed import parse_typed
 
@@ -131,9 +133,123 @@ def from_query(query: Mapping[str, object]) -> tuple[dict[str, float], list[str]
     return values, errors
 
 
-def to_query(values: Mapping[str, float]) -> str:
-    """The query string (with ``?``) that reproduces ``values``."""
-    return "?" + urlencode({name: fmt.typed(values[name]) for name in NAMES})
+def to_query(values: Mapping[str, float], ride: Mapping[str, object] | None = None) -> str:
+    """The query string (with ``?``) that reproduces ``values`` (and ``ride``, unless it is J's)."""
+    query = {name: fmt.typed(values[name]) for name in NAMES}
+    if ride and ride["measure"] != "J":
+        query.update(measure=ride["measure"], speed=fmt.typed(ride["speed"]))
+        if ride["road"]:
+            query["road"] = ride["road"]
+    return "?" + urlencode(query)
+
+
+# --------------------------------------------------------------------------- the measure J
+
+
+#: What the explorer shows and optimises: the paper's band peak J (Eq. 21, the default) or one of
+#: the ride measures of ``core.ride`` under a random road (Smith & Wang's names).
+MEASURE_CHOICES: tuple[str, ...] = ("J", *MEASURES)
+
+#: The ride settings a page starts from: J, and for a ride measure Smith & Wang's road (no class:
+#: kappa 5e-7 m^3/cycle) at their 25 m/s, as the CLI's ``ride`` defaults.
+RIDE_DEFAULTS: Mapping[str, object] = {"measure": "J", "road": "", "speed": float(ROAD_PARAMS["speed"].default)}
+
+
+def measure_label(measure: str) -> str:
+    """``"band peak of the DMF"`` or the ride measure's name (``"RMS body acceleration"``)."""
+    return "band peak of the DMF" if measure == "J" else MEASURE_LABELS[measure]
+
+
+def measure_unit(measure: str) -> str:
+    """``"-"`` for J, else the ride measure's unit (``"m/s²"``, ``"N"``, ``"m"``)."""
+    return "-" if measure == "J" else MEASURE_UNITS[measure]
+
+
+def parse_ride(measure: object, road: object, speed: object) -> tuple[dict, list[str]]:
+    """The measure, road class (``""`` for Smith & Wang's kappa) and speed [m/s], and what is wrong.
+
+    A bad entry falls back to :data:`RIDE_DEFAULTS` and is reported (each message names the field);
+    None (a control without a value) is the default.
+    """
+    problems = []
+    ride = dict(RIDE_DEFAULTS)
+    measure = RIDE_DEFAULTS["measure"] if measure is None else measure
+    speed = RIDE_DEFAULTS["speed"] if speed is None else speed
+    if measure in MEASURE_CHOICES:
+        ride["measure"] = measure
+    else:
+        problems.append(f"measure must be one of {', '.join(MEASURE_CHOICES)}, got {measure!r}")
+    if road not in (None, ""):
+        try:
+            ride["road"] = str(ROAD_PARAMS["road"].check(str(road).strip().upper()))
+        except InerterLabError as exc:
+            problems.append(str(exc))
+    param = ROAD_PARAMS["speed"]
+    try:
+        ride["speed"] = param.check(parse_typed(speed, f"speed ({param.help}, {param.unit})", param.positive))
+    except InerterLabError as exc:
+        problems.append(str(exc))
+    return ride, problems
+
+
+def ride_from_query(query: Mapping[str, object]) -> tuple[dict, list[str]]:
+    """The ride settings of a URL query (``measure``, ``road``, ``speed``); bad ones say so."""
+    ride, problems = parse_ride(query.get("measure", "J"), query.get("road", ""),
+                                query.get("speed", RIDE_DEFAULTS["speed"]))
+    return ride, [f"link: {p}; the default is used" for p in problems]
+
+
+def road_of(ride: Mapping[str, object]) -> Road:
+    """The random road of ride settings: an ISO 8608 class's mean, or Smith & Wang's kappa."""
+    return road_from(ride["road"] or None, None, ride["speed"])
+
+
+def road_text(ride: Mapping[str, object]) -> str:
+    """The road in words: ``"ISO 8608 class C at 25 m/s"``."""
+    road = road_of(ride)
+    where = (f"ISO 8608 class {road.road_class}" if road.road_class
+             else f"κ = {fmt.quantity(road.kappa, 'm³/cycle', 2)} (Smith & Wang)")
+    return f"{where} at {fmt.quantity(road.speed, 'm/s', 3)}"
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One measure of S1 and S2 on the explorer's vehicle, and how much S2 lowers it.
+
+    Attributes
+    ----------
+    measure : str
+        ``"J"`` (band peak of the DMF [-], Eq. 21) or ``"J1"``, ``"J1w"`` [m/s^2], ``"J3"`` [N], ``"J5"`` [m].
+    s1, s2 : float
+        The measure of S1 and of S2; inf when undamped.
+    """
+
+    measure: str
+    s1: float
+    s2: float
+
+    @property
+    def improvement_pct(self) -> float | None:
+        """(S1 - S2) / S1 [%]; None when either is infinite."""
+        return improvement(self.s1, self.s2, self.s1)
+
+    @property
+    def improvement_vs_s2_pct(self) -> float | None:
+        """(S1 - S2) / S2 [%]."""
+        return improvement(self.s1, self.s2, self.s2)
+
+
+def compare(values: Mapping[str, float], ride: Mapping[str, object], band: ExplorerPeaks | None = None) -> Comparison:
+    """S1 against S2 in the chosen measure: the band peaks (``band``, computed when not given) or the
+    exact ride measure under the ride's road (``core.ride.quarter_car_measures``, H2 norms)."""
+    measure = ride["measure"]
+    if measure == "J":
+        band = peaks(values) if band is None else band
+        return Comparison("J", band.peak1.J, band.peak2.J)
+    v, road = values, road_of(ride)
+    s1 = quarter_car_measures(v["m1"], v["m2"], v["k1"], v["k2"], v["c1"], 0.0, road).value(measure)
+    s2 = quarter_car_measures(v["m1"], v["m2"], v["k1"], v["k2"], v["c2"], v["b"], road).value(measure)
+    return Comparison(measure, s1, s2)
 
 
 @dataclass(frozen=True)
@@ -237,12 +353,14 @@ def explore(values: Mapping[str, float], log_x: bool = False, n: int = N_POINTS)
     )
 
 
-def optimised_values(values: Mapping[str, float]) -> dict[str, float]:
-    """``values`` with c1 from optimising S1, and c2, b from optimising S2, on the same vehicle and band."""
+def optimised_values(values: Mapping[str, float], ride: Mapping[str, object] = RIDE_DEFAULTS) -> dict[str, float]:
+    """``values`` with c1 from optimising S1, and c2, b from optimising S2, on the same vehicle and band,
+    for the ride's measure (J, or a ride measure under its road)."""
     car = {k: values[k] for k in ("m1", "m2", "k1", "k2")}
     band = {"fmin": values["fmin"], "fmax": values["fmax"]}
-    s1 = optimize("S1", **car, **band)
-    s2 = optimize("S2", **car, **band)
+    goal = {"objective": ride["measure"], "road": None if ride["measure"] == "J" else road_of(ride)}
+    s1 = optimize("S1", **car, **band, **goal)
+    s2 = optimize("S2", **car, **band, **goal)
     return {**values, "c1": s1.c, "c2": s2.c, "b": s2.b}
 
 

@@ -46,6 +46,13 @@ class ExplorerIds(StrEnum):
     DEVICE_VALUE = "explorer-device-value"
     DEVICE_READOUT = "explorer-device-readout"
     PAPER_NOTE = "explorer-paper-note"
+    MEASURE = "explorer-measure"  # which J the numbers show and the optimiser minimises
+    ROAD = "explorer-road"  # ISO 8608 class, or "" for Smith & Wang's kappa
+    SPEED = "explorer-speed"  # [m/s]
+    ROAD_BOX = "explorer-road-box"  # the road's controls, shown for a ride measure
+    # Pattern-matching types {"type": CARD_TITLE, "card": 0..3}: the number cards' words.
+    CARD_TITLE = "explorer-card-title"
+    CARD_HINT = "explorer-card-hint"
 
 
 class OptimizerIds(StrEnum):

@@ -14,6 +14,8 @@ from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback,
 
 from core.defaults import DEVICE_PARAMS, PAPER_TABLE2
 from core.errors import InerterLabError
+from core.ride import MEASURES
+from core.road import ROAD_CLASSES, ROAD_PARAMS
 from pages import _explorer_model as model
 from pages import _format as fmt
 from pages._components import graph, number_card, param_row
@@ -34,25 +36,49 @@ GROUPS = (
 class Readout:
     """What the server shows for one good set of parameters: the numbers, the peak markers, the link."""
 
-    j1: str
-    j2: str
+    s1: str
+    s2: str
     improvement: str
-    improvement_j2: str
+    improvement_s2: str
     markers: dict
     query: str
 
 
-def readout(values: dict) -> Readout:
-    """The exact peaks, the improvements, the markers and the query string for parsed ``values``."""
-    peaks = model.peaks(values)
+def _value(comparison: model.Comparison, value: float) -> str:
+    if comparison.measure == "J":
+        return fmt.peak(value)
+    if value == float("inf"):
+        return "∞ (undamped)"
+    return fmt.quantity(value, model.measure_unit(comparison.measure))
+
+
+def readout(values: dict, ride: dict = model.RIDE_DEFAULTS) -> Readout:
+    """The chosen measure of S1 and S2, the improvements, the exact band peaks as markers and the
+    query string for parsed ``values`` and ride settings ``ride``."""
+    band = model.peaks(values)
+    comparison = model.compare(values, ride, band)
     return Readout(
-        j1=fmt.peak_of(peaks.peak1),
-        j2=fmt.peak_of(peaks.peak2),
-        improvement=fmt.percent(peaks.improvement_pct),
-        improvement_j2=fmt.percent(peaks.improvement_vs_j2_pct),
-        markers=peak_markers(peaks),
-        query=model.to_query(values),
+        s1=_value(comparison, comparison.s1),
+        s2=_value(comparison, comparison.s2),
+        improvement=fmt.percent(comparison.improvement_pct),
+        improvement_s2=fmt.percent(comparison.improvement_vs_s2_pct),
+        markers=peak_markers(band),
+        query=model.to_query(values, ride),
     )
+
+
+def card_words(ride: dict) -> list[tuple[str, str]]:
+    """Title and hint of the four number cards for the ride settings' measure."""
+    measure = ride["measure"]
+    if measure == "J":
+        return [("J1: band peak of S1", "max DMF of S1 in the band"),
+                ("J2: band peak of S2", "max DMF of S2 in the band"),
+                ("S2 lowers the peak by", "(J1 − J2) / J1"),
+                ("S1's peak is higher by", "(J1 − J2) / J2")]
+    name = f"{measure}, {model.measure_label(measure)}"
+    road = model.road_text(ride)
+    return [(f"S1: {name}", road), (f"S2: {name}", road),
+            (f"S2 lowers {measure} by", "(S1 − S2) / S1"), (f"S1's {measure} is higher by", "(S1 − S2) / S2")]
 
 
 _DEVICE_KEYS = ("flywheel.mass", "flywheel.radius", "ballscrew.pitch")  # in model.DEVICE_FIELDS order
@@ -93,8 +119,9 @@ def _device_panel(on: bool) -> dbc.Card:
     )
 
 
-def _controls(values: dict) -> list:
+def _controls(values: dict, ride: dict) -> list:
     cards = [
+        _measure_card(ride),
         dbc.Card(
             dbc.CardBody(
                 [
@@ -104,7 +131,7 @@ def _controls(values: dict) -> list:
                         options=[{"label": f"Tab. 2 row {n}: k₂ = {row['k2'] / 1e3:.0f} kN/m", "value": n}
                                  for n, row in enumerate(PAPER_TABLE2, start=1)],
                     ),
-                    dbc.Button("Optimise c and m_i for this vehicle", id=Ids.OPTIMISE, color="primary",
+                    dbc.Button("Optimise c and m_i for this vehicle and J", id=Ids.OPTIMISE, color="primary",
                                size="sm", class_name="mt-2 w-100"),
                     html.Div(id=Ids.OPTIMISE_STATUS, className="small text-muted mt-1"),
                 ]
@@ -122,15 +149,50 @@ def _controls(values: dict) -> list:
     return cards
 
 
-def _numbers() -> dbc.Row:
-    cards = (
-        ("J1: band peak of S1", Ids.J1, "max DMF of S1 in the band"),
-        ("J2: band peak of S2", Ids.J2, "max DMF of S2 in the band"),
-        ("S2 lowers the peak by", Ids.IMPROVEMENT, "(J1 − J2) / J1"),
-        ("S1's peak is higher by", Ids.IMPROVEMENT_J2, "(J1 − J2) / J2"),
+def _numbers(ride: dict) -> dbc.Row:
+    value_ids = (Ids.J1, Ids.J2, Ids.IMPROVEMENT, Ids.IMPROVEMENT_J2)
+    return dbc.Row(
+        [dbc.Col(number_card(title, value_id, "", hint, title_id={"type": Ids.CARD_TITLE, "card": n},
+                             hint_id={"type": Ids.CARD_HINT, "card": n}), xs=6, md=3)
+         for n, (value_id, (title, hint)) in enumerate(zip(value_ids, card_words(ride)))],
+        class_name="g-2 mb-2")
+
+
+def _measure_card(ride: dict) -> dbc.Card:
+    """Which J the numbers show and the optimiser minimises, and the road of a ride measure."""
+    speed = ROAD_PARAMS["speed"]
+    return dbc.Card(
+        dbc.CardBody(
+            [
+                dbc.Label("Measure J (shown and optimised)", html_for=Ids.MEASURE, class_name="small fw-semibold mb-0"),
+                dbc.Select(id=Ids.MEASURE, value=ride["measure"], size="sm",
+                           options=[{"label": "J: band peak of the DMF (Eq. 21)", "value": "J"}]
+                           + [{"label": f"{m}: {model.measure_label(m)} [{model.measure_unit(m)}]", "value": m}
+                              for m in MEASURES]),
+                html.Div(
+                    dbc.Row(
+                        [
+                            dbc.Col([dbc.Label("road", html_for=Ids.ROAD, class_name="small mb-0"),
+                                     dbc.Select(id=Ids.ROAD, value=ride["road"], size="sm",
+                                                options=[{"label": "Smith & Wang (κ = 5·10⁻⁷ m³/cycle)", "value": ""}]
+                                                + [{"label": f"ISO 8608 class {c}", "value": c} for c in ROAD_CLASSES])],
+                                    xs=7),
+                            dbc.Col([dbc.Label(f"{speed.label} [{speed.unit}]", html_for=Ids.SPEED, class_name="small mb-0"),
+                                     dbc.Input(id=Ids.SPEED, value=fmt.typed(ride["speed"]), type="text",
+                                               inputmode="decimal", size="sm", autocomplete="off")], xs=5),
+                        ],
+                        class_name="g-2 mt-1",
+                    ),
+                    id=Ids.ROAD_BOX, style=_road_box_style(ride),
+                ),
+            ]
+        ),
+        class_name="mb-3",
     )
-    return dbc.Row([dbc.Col(number_card(title, value_id, "", hint), xs=6, md=3) for title, value_id, hint in cards],
-                   class_name="g-2 mb-2")
+
+
+def _road_box_style(ride: dict) -> dict:
+    return {} if ride["measure"] != "J" else {"display": "none"}
 
 
 def _scales_and_link() -> html.Div:
@@ -153,7 +215,8 @@ def _scales_and_link() -> html.Div:
 
 
 def layout(**query) -> html.Div:
-    """The explorer; ``query`` is the URL's query string (``?k2=60000&c1=...`` or ``?preset=2``).
+    """The explorer; ``query`` is the URL's query string (``?k2=60000&c1=...`` or ``?preset=2``, and
+    ``measure=J1&road=C&speed=20`` for a ride measure).
 
     The figure is drawn in the browser (``assets/explorer.js``) from the text boxes and the frame in
     the store; the numbers and the exact peak markers arrive with the first server callback.
@@ -161,6 +224,8 @@ def layout(**query) -> html.Div:
     a narrow one the figure comes first and sticks to the top above the sliders (``style.css``).
     """
     values, problems = model.from_query(query)
+    ride, ride_problems = model.ride_from_query(query)
+    problems = problems + ride_problems
     return html.Div(
         [
             dcc.Store(id=Ids.QUERY),
@@ -187,12 +252,12 @@ def layout(**query) -> html.Div:
                                 ],
                                 className="explorer-figure",
                             ),
-                            html.Div(_numbers(), className="explorer-numbers"),
+                            html.Div(_numbers(ride), className="explorer-numbers"),
                             html.Div(_scales_and_link(), className="explorer-extra"),
                         ],
                         className="explorer-side",
                     ),
-                    html.Div(_controls(values), className="explorer-controls"),
+                    html.Div(_controls(values, ride), className="explorer-controls"),
                 ],
                 className="explorer-layout",
             ),
@@ -265,23 +330,47 @@ def texts_by_name(texts: list) -> dict:
     Output(Ids.ALERT, "children"),
     Output(Ids.ALERT, "is_open"),
     Output({"type": Ids.TEXT, "param": ALL}, "invalid"),
+    Output(Ids.SPEED, "invalid"),
     Output(AppIds.STORE, "data"),
     Input({"type": Ids.TEXT, "param": ALL}, "value"),
+    Input(Ids.MEASURE, "value"),
+    Input(Ids.ROAD, "value"),
+    Input(Ids.SPEED, "value"),
     State(AppIds.STORE, "data"),
 )
-def update_numbers(texts, store):
-    """Slider or text to the exact J1, J2 and improvements: the hot path's server part
-    (benchmarks/bench_explorer.py times it); the browser redraws the curves meanwhile."""
+def update_numbers(texts, measure, road, speed, store):
+    """Slider or text to the exact numbers of the chosen J and the band peaks: the hot path's server
+    part (benchmarks/bench_explorer.py times it); the browser redraws the curves meanwhile."""
     values, problems = model.parse_values(texts_by_name(texts))
+    ride, ride_problems = model.parse_ride(measure, road, speed)
     invalid = [name not in values for name in model.NAMES]
-    if problems:
+    if problems or ride_problems:
         # The last good figure and numbers stay; the message names what to fix.
         nothing = dash.no_update
-        return (nothing,) * 6 + ([html.Div(p) for p in problems], True, invalid, nothing)
-    out = readout(values)
+        return ((nothing,) * 6 + ([html.Div(p) for p in problems + ride_problems], True, invalid,
+                                  bool(ride_problems), nothing))
+    out = readout(values, ride)
     store = {**(store or {}), "explorer": values}
-    return (out.j1, out.j2, out.improvement, out.improvement_j2, out.markers, out.query,
-            None, False, invalid, store)
+    return (out.s1, out.s2, out.improvement, out.improvement_s2, out.markers, out.query,
+            None, False, invalid, False, store)
+
+
+@callback(
+    Output({"type": Ids.CARD_TITLE, "card": ALL}, "children"),
+    Output({"type": Ids.CARD_HINT, "card": ALL}, "children"),
+    Output(Ids.ROAD_BOX, "style"),
+    Input(Ids.MEASURE, "value"),
+    Input(Ids.ROAD, "value"),
+    Input(Ids.SPEED, "value"),
+    prevent_initial_call=True,
+)
+def reword_cards(measure, road, speed):
+    """The number cards say which measure and road they show; the road's controls show for a ride J."""
+    ride, problems = model.parse_ride(measure, road, speed)
+    if problems:
+        return dash.no_update, dash.no_update, dash.no_update
+    words = card_words(ride)
+    return [title for title, _ in words], [hint for _, hint in words], _road_box_style(ride)
 
 
 @callback(
@@ -297,9 +386,13 @@ def update_numbers(texts, store):
     Input(Ids.DEVICE_SHAPE, "value"),
     Input({"type": Ids.DEVICE_VALUE, "param": ALL}, "value"),
     State({"type": Ids.TEXT, "param": ALL}, "value"),
+    State(Ids.MEASURE, "value"),
+    State(Ids.ROAD, "value"),
+    State(Ids.SPEED, "value"),
     prevent_initial_call=True,
 )
-def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts):
+def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts, measure="J", road="",
+                   speed=model.RIDE_DEFAULTS["speed"]):
     """Presets, the optimise button and the device panel move the parameters."""
     nothing = dash.no_update
     trigger = ctx.triggered_id
@@ -312,13 +405,16 @@ def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts):
         return [fmt.typed(values[n]) for n in model.NAMES], status, device_text, False, None
     if trigger == Ids.OPTIMISE:
         values, problems = model.parse_values(texts_by_name(texts))
-        if problems:
+        ride, ride_problems = model.parse_ride(measure, road, speed)
+        if problems or ride_problems:
             return nothing, "Fix the values marked red first.", device_text, nothing, nothing
         try:
-            best = model.optimised_values(values)
+            best = model.optimised_values(values, ride)
         except InerterLabError as exc:
             return nothing, f"Cannot optimise: {exc}", device_text, nothing, nothing
-        status = (f"Optimised (Eq. 21): S1 c = {fmt.fixed(best['c1'], 0, 'N·s/m')}; "
+        goal = ("J (Eq. 21)" if ride["measure"] == "J"
+                else f"{ride['measure']} ({model.measure_label(ride['measure'])}, {model.road_text(ride)})")
+        status = (f"Optimised for {goal}: S1 c = {fmt.fixed(best['c1'], 0, 'N·s/m')}; "
                   f"S2 c = {fmt.fixed(best['c2'], 0, 'N·s/m')}, m_i = {fmt.fixed(best['b'], 1, 'kg')}.")
         if device_on:
             status += " m_i is now the optimiser's, so 'm_i from device' is off."

@@ -263,3 +263,37 @@ def test_the_figure_stays_in_view_while_a_slider_moves(duo, width, height, mobil
     thumb.send_keys(Keys.ARROW_LEFT)
     wait_until(lambda: first_trace_y(duo) != before)
     assert duo.get_logs() == []
+
+
+def test_the_measure_selector_shows_and_optimises_a_ride_measure(duo):
+    from selenium.webdriver.support.select import Select
+
+    from core.optimize import optimize
+    from core.ride import quarter_car_measures
+    from core.road import Road
+
+    open_explorer(duo)
+    assert not duo.find_element("#explorer-road-box").is_displayed()  # J needs no road
+    Select(duo.find_element("#explorer-measure")).select_by_value("J3")
+    wait_until(lambda: duo.find_element("#explorer-road-box").is_displayed())
+    Select(duo.find_element("#explorer-road")).select_by_value("D")
+    speed = duo.find_element("#explorer-speed")
+    speed.send_keys(Keys.CONTROL, "a")
+    speed.send_keys("20")
+    road = Road.from_class("D", 20.0)
+    values = model.default_values()
+    s1 = quarter_car_measures(30, 350, 230e3, 50e3, values["c1"], 0.0, road).J3
+    duo.wait_for_text_to_equal("#explorer-j1", fmt.quantity(s1, "N"), timeout=10)
+    assert "J3, RMS dynamic tyre load" in duo.find_element("#explorer-numbers, .explorer-numbers").text
+    assert "class D at 20 m/s" in duo.find_element(".explorer-numbers").text
+    wait_until(lambda: "measure=J3" in duo.driver.current_url and "road=D" in duo.driver.current_url)
+    duo.find_element("#explorer-optimise").click()
+    duo.wait_for_contains_text("#explorer-optimise-status", "Optimised for J3", timeout=20)
+    best = optimize("S2", 30, 350, 230e3, 50e3, objective="J3", road=road)
+    duo.wait_for_text_to_equal("#explorer-j2", fmt.quantity(best.value, "N"), timeout=10)
+    # The curves still are the DMF of what the boxes hold.
+    b = float(duo.find_element(TEXT.format("b")).get_attribute("value"))
+    c2 = float(duo.find_element(TEXT.format("c2")).get_attribute("value"))
+    wait_until(lambda: curves_in_browser(duo)[1]["y"][200] == pytest.approx(
+        engine_dmf({**values, "c2": c2, "b": b}, [curves_in_browser(duo)[1]["x"][200]])[1][0], rel=1e-9))
+    assert duo.get_logs() == []

@@ -12,6 +12,8 @@ from core.errors import InerterLabError
 from core.optimize import optimize
 from core.quarter_car import VEHICLE_PARAMS, quarter_car_polynomials
 from core.response import BAND_PARAMS, band_peak
+from core.ride import quarter_car_measures
+from core.road import Road
 from pages import _explorer_model as model
 from pages import _format as fmt
 from tests.pages.conftest import run_with_trigger
@@ -144,8 +146,8 @@ def test_layout_takes_the_query_string():
 def test_update_numbers_returns_exact_peaks_markers_query_and_store():
     page = explorer()
     values = model.preset(3)
-    out = page.update_numbers(texts(values), {"other": 1})
-    j1, j2, imp, imp_j2, peaks, query, alert, alert_open, invalid, store = out
+    out = page.update_numbers(texts(values), "J", "", "25", {"other": 1})
+    j1, j2, imp, imp_j2, peaks, query, alert, alert_open, invalid, speed_invalid, store = out
     (num1, den1), (num2, den2) = (quarter_car_polynomials(30, 350, 230e3, 70e3, 8731.0, 0.0),
                                   quarter_car_polynomials(30, 350, 230e3, 70e3, 9585.0, 249.2))
     exact1, exact2 = band_peak(num1, den1, 0, 50), band_peak(num2, den2, 0, 50)
@@ -156,7 +158,7 @@ def test_update_numbers_returns_exact_peaks_markers_query_and_store():
     assert peaks["x"] == [exact1.f_peak_hz, exact2.f_peak_hz] and peaks["y"] == [exact1.J, exact2.J]
     assert peaks["text"][0] == f"band peak J1 = {exact1.J:.4f} at {exact1.f_peak_hz:.3g} Hz"
     assert query == model.to_query(values)
-    assert alert_open is False and not any(invalid)
+    assert alert_open is False and not any(invalid) and speed_invalid is False
     assert store == {"other": 1, "explorer": values}
 
 
@@ -165,14 +167,84 @@ def test_update_numbers_keeps_the_last_figure_and_numbers_on_a_bad_value():
     bad = texts(model.default_values())
     bad[model.NAMES.index("m2")] = "-350"
     bad[model.NAMES.index("k1")] = ""
-    out = page.update_numbers(bad, None)
+    out = page.update_numbers(bad, "J", "", "25", None)
     assert all(o is dash.no_update for o in out[:6])
     messages = [div.children for div in out[6]]
     assert any("m2" in m and "greater than 0" in m for m in messages)
     assert any("k1" in m and "empty" in m for m in messages)
     assert out[7] is True
     assert [n for n, bad_one in zip(model.NAMES, out[8]) if bad_one] == ["m2", "k1"]
-    assert out[9] is dash.no_update
+    assert out[9] is False and out[10] is dash.no_update
+
+
+# --------------------------------------------------------------------------- the measure J
+
+
+@pytest.mark.parametrize("measure", ["J1", "J1w", "J3", "J5"])
+def test_a_ride_measure_shows_the_exact_h2_measures_of_both_layouts(measure):
+    page = explorer()
+    values = model.preset(2)
+    out = page.update_numbers(texts(values), measure, "c", "20", None)
+    road = Road.from_class("C", 20.0)
+    s1 = quarter_car_measures(30, 350, 230e3, 60e3, 8366.0, 0.0, road).value(measure)
+    s2 = quarter_car_measures(30, 350, 230e3, 60e3, 9388.0, 229.6, road).value(measure)
+    unit = {"J1": "m/s²", "J1w": "m/s²", "J3": "N", "J5": "m"}[measure]
+    assert out[0] == fmt.quantity(s1, unit) and out[1] == fmt.quantity(s2, unit)
+    assert out[2] == fmt.percent(100 * (s1 - s2) / s1) and out[3] == fmt.percent(100 * (s1 - s2) / s2)
+    # The markers stay the band peaks of the DMF the figure shows; the link carries the measure.
+    assert out[4]["y"] == [model.peaks(values).peak1.J, model.peaks(values).peak2.J]
+    assert out[5].endswith(f"&measure={measure}&speed=20&road=C")
+
+
+def test_s1_closed_form_j5_under_smith_and_wangs_road():
+    # J5^2 = (m1 + m2) / (2 c) (2 pi)^2 V kappa for S1 (issue 11), independent of core.ride's algorithm.
+    values = model.default_values()
+    comparison = model.compare(values, {"measure": "J5", "road": "", "speed": 25.0})
+    expected = math.sqrt((30 + 350) / (2 * 7967.0) * (2 * math.pi) ** 2 * 25.0 * 5e-7)
+    assert comparison.s1 == pytest.approx(expected, rel=1e-12)
+
+
+def test_cards_say_the_measure_and_the_road_and_the_road_shows_for_a_ride_measure():
+    page = explorer()
+    titles, hints, style = page.reword_cards("J3", "", "25")
+    assert titles[0] == "S1: J3, RMS dynamic tyre load" and titles[2] == "S2 lowers J3 by"
+    assert hints[0] == "κ = 5.0 × 10⁻⁷ m³/cycle (Smith & Wang) at 25 m/s" and style == {}
+    titles, hints, style = page.reword_cards("J", "", "25")
+    assert titles[0] == "J1: band peak of S1" and style == {"display": "none"}
+    assert page.reword_cards("J1", "C", "-3") == (dash.no_update,) * 3
+
+
+def test_a_bad_speed_or_road_is_named_and_the_numbers_stay():
+    page = explorer()
+    out = page.update_numbers(texts(model.default_values()), "J1", "Q", "fast", None)
+    assert all(o is dash.no_update for o in out[:6]) and out[7] is True and out[9] is True
+    messages = " ".join(div.children for div in out[6])
+    assert "ISO 8608 road class" in messages and "speed" in messages and "must be a number" in messages
+
+
+def test_optimise_for_a_ride_measure_uses_the_optimisers_objective():
+    page = explorer()
+    values = {**model.default_values(), "k2": 40e3}
+    out = run_with_trigger("explorer-optimise.n_clicks", page.set_parameters, None, 1, False, "ring",
+                           [0.219, 0.029, 0.016], texts(values), "J1", "B", "30")
+    written = {n: float(t) for n, t in zip(model.NAMES, out[0])}
+    road = Road.from_class("B", 30.0)
+    s1 = optimize("S1", 30, 350, 230e3, 40e3, objective="J1", road=road)
+    s2 = optimize("S2", 30, 350, 230e3, 40e3, objective="J1", road=road)
+    assert written["c1"] == pytest.approx(s1.c, rel=1e-5) and written["c2"] == pytest.approx(s2.c, rel=1e-5)
+    assert written["b"] == pytest.approx(s2.b, rel=1e-5, abs=1e-3)
+    assert "Optimised for J1 (RMS body acceleration, ISO 8608 class B at 30 m/s)" in out[1]
+    # S2 (c and m_i free) is never worse than S1 (m_i = 0 is one of its designs).
+    assert s2.value <= s1.value * (1 + 1e-9)
+
+
+def test_a_link_carries_the_measure_and_a_bad_one_falls_back():
+    ride, errors = model.ride_from_query({"measure": "J5", "road": "d", "speed": "12.5"})
+    assert ride == {"measure": "J5", "road": "D", "speed": 12.5} and errors == []
+    ride, errors = model.ride_from_query({"measure": "J9"})
+    assert ride == dict(model.RIDE_DEFAULTS) and "measure must be one of J, J1, J1w, J3, J5" in errors[0]
+    tree = to_json_plotly(explorer().layout(measure="J3", road="E", speed="30"))
+    assert '"value":"J3"' in tree and '"value":"E"' in tree and "S1: J3, RMS dynamic tyre load" in tree
 
 
 def test_the_frame_carries_the_physical_ranges_the_browser_checks():
