@@ -45,9 +45,6 @@ def _explorer_params() -> Mapping[str, Param]:
 PARAMS: Mapping[str, Param] = _explorer_params()
 NAMES: tuple[str, ...] = tuple(PARAMS)
 
-#: The text-box format; pages/_devices_view.py still reads it here (its owner moves it to pages._format).
-format_value = fmt.typed
-
 #: Points of each curve (the issue's 2 x 2,000).
 N_POINTS: int = int(DEFAULTS["response.n"])
 

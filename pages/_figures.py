@@ -11,8 +11,6 @@ import numpy as np
 import plotly.graph_objects as go
 
 from pages import _theme as theme
-# Kept for the figure modules that still import the style from here (fitting, topology, devices).
-from pages._theme import COLOR_S1, COLOR_S2, FONT, GRID  # noqa: F401
 
 
 def graph_config(filename: str) -> dict:
