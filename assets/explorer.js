@@ -99,19 +99,21 @@
     }
 
     // What the figure shows: the parameters, scales, peaks and frame it was drawn from.
-    const shown = {key: null, values: null, xscale: "linear", yscale: "linear", peaks: null, frame: null};
+    const shown = {key: null, values: null, xscale: "linear", yscale: "linear", peaks: null, frame: null, gd: null};
 
     // Draw unless the figure shows exactly this already. Once the graph is on the page plotly.js
     // redraws it directly (handing a figure to Dash would go through a React render of the
     // dcc.Graph first); before that the figure goes to Dash as the graph's prop.
     function show(values, xscale, yscale, peaks, frame) {
         const key = JSON.stringify([values, xscale, yscale, peaks]);
-        if (key === shown.key) {
+        const gd = graphDiv();
+        // The same picture on the same plot: nothing to do. A page visited again has a new plot.
+        if (key === shown.key && gd && gd === shown.gd) {
             return window.dash_clientside.no_update;
         }
-        Object.assign(shown, {key: key, values: values, xscale: xscale, yscale: yscale, peaks: peaks, frame: frame});
+        Object.assign(shown, {key: key, values: values, xscale: xscale, yscale: yscale, peaks: peaks, frame: frame,
+                              gd: gd});
         const fig = build(values, xscale, yscale, peaks, frame);
-        const gd = graphDiv();
         if (gd) {
             window.Plotly.react(gd, fig.data, fig.layout, gd._context);
             return window.dash_clientside.no_update;

@@ -297,3 +297,21 @@ def test_the_measure_selector_shows_and_optimises_a_ride_measure(duo):
     wait_until(lambda: curves_in_browser(duo)[1]["y"][200] == pytest.approx(
         engine_dmf({**values, "c2": c2, "b": b}, [curves_in_browser(duo)[1]["x"][200]])[1][0], rel=1e-9))
     assert duo.get_logs() == []
+
+
+def test_the_figure_is_drawn_again_after_a_visit_to_another_page(duo):
+    values = model.preset(2)
+    open_explorer(duo, model.to_query(values))
+    assert_browser_equals_engine(duo, values)
+    duo.find_element("#app-navbar a.nav-link[href='/optimizer']").click()
+    duo.wait_for_element("#optimizer-table", timeout=10)
+    duo.driver.back()  # the same parameters: the browser must not take the new plot for the old one
+    duo.wait_for_element(SLIDER.format("k2"), timeout=10)
+    wait_until(lambda: curves_in_browser(duo))
+    assert_browser_equals_engine(duo, values)
+    duo.find_element("#app-navbar a.nav-link[href='/']").click()
+    duo.wait_for_element("#home-readout", timeout=10)
+    duo.find_element("#app-navbar a.nav-link[href='/explorer']").click()
+    duo.wait_for_element(SLIDER.format("k2"), timeout=10)
+    wait_until(lambda: curves_in_browser(duo))
+    assert duo.get_logs() == []
