@@ -130,7 +130,8 @@ class DevicesIds(StrEnum):
     ANGULAR_VELOCITY = "devices-angular-velocity"
     CONVERSION = "devices-conversion-pitch"
     ALERT = "devices-alert"
-    RESULTS = "devices-results"
+    RESULTS = "devices-results"  # the headline numbers, kept in view while a slider moves
+    DETAILS = "devices-details"  # the rest of the results, under the schematic
     INERTANCE = "devices-inertance"
     PAPER = "devices-paper"
     USE = "devices-use"

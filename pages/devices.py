@@ -148,25 +148,38 @@ def _caption(kind: DeviceType) -> list:
     ]
 
 
-def _result(title: str, value: str, hint: str, value_id: str | None = None) -> dbc.Col:
+def _result(title: str, value: str, hint: str, value_id: str | None = None, headline: bool = False) -> dbc.Col:
+    """One number on a card. A headline number (three a row) stays in view on a phone, so it is
+    short there: its hint shows on a wide screen only."""
     extra = {"id": value_id} if value_id else {}
     return dbc.Col(dbc.Card(dbc.CardBody(
-        [html.Div(title, className="small text-muted"),
-         html.Div(value, className="fs-5 fw-bold number", **extra),
-         html.Div(hint, className="small text-muted")],
-        class_name="py-2 px-3"), class_name="h-100"), xs=6, xl=4, class_name="mb-2")
+        [html.Div(title, className="small text-muted lh-sm"),
+         html.Div(value, className="fs-5 fw-bold number text-nowrap", **extra),
+         html.Div(hint, className="small text-muted lh-sm" + (" d-none d-lg-block" if headline else ""))],
+        class_name="py-1 px-2 py-lg-2 px-lg-3" if headline else "py-2 px-3"), class_name="h-100"),
+        xs=4 if headline else 6, class_name="mb-2")
+
+
+def headline(shown: model.DesignView) -> dbc.Row:
+    """The three numbers that follow the hand: inertance, gravitational mass, b/m (or the radius)."""
+    return dbc.Row(
+        [
+            _result("Inertance", shown.inertance, shown.inertance_hint, Ids.INERTANCE, headline=True),
+            _result("Gravitational mass", shown.gravitational_mass, "of the moving parts", headline=True),
+            _result("Amplification b/m" if shown.s2_usable else "Equivalent radius",
+                    shown.amplification, shown.amplification_hint, headline=True),
+        ],
+        class_name="g-2",
+    )
 
 
 def results_panel(shown: model.DesignView) -> list:
-    """The numbers of one design, its S2 verdict and note, the lever's Eq. (3), the explorer button."""
+    """The rest of one design: speed and energy, its S2 verdict and note, the lever's Eq. (3), the
+    explorer button."""
     link = shown.explorer
     parts = [
         dbc.Row(
             [
-                _result("Inertance", shown.inertance, shown.inertance_hint, Ids.INERTANCE),
-                _result("Gravitational mass", shown.gravitational_mass, "of the moving parts"),
-                _result("Amplification b/m" if shown.s2_usable else "Equivalent radius",
-                        shown.amplification, shown.amplification_hint),
                 _result("Speed", shown.speed, shown.speed_hint),
                 _result("Kinetic energy", shown.kinetic_energy, shown.kinetic_energy_hint),
             ],
@@ -191,13 +204,76 @@ def results_panel(shown: model.DesignView) -> list:
     return parts
 
 
+def _prototype_card() -> dbc.Card:
+    return dbc.Card(
+        [
+            dbc.CardHeader("The prototype of Fig. 5b: which r and p?", class_name="small fw-semibold"),
+            dbc.CardBody(
+                [
+                    html.P(
+                        "The paper gives m_i = 28.5 kg from a 0.219 kg flywheel but neither "
+                        "radius nor pitch. Eq. (6) fixes only their ratio: "
+                        f"2πr/p = {prototype_ratio('ring'):.2f} for a thin ring, "
+                        f"{prototype_ratio('disc'):.2f} for a solid disc. Every "
+                        "point of a curve fits the prototype; the ball screw is marked.",
+                        className="small mb-1",
+                    ),
+                    graph(Ids.PROTOTYPE, "inerterlab-prototype-r-p", height="300px"),
+                ]
+            ),
+        ]
+    )
+
+
 def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
-    """The device designer; ``?device=<id>`` (an id of ``core.devices.DEVICES``) opens that device."""
+    """The device designer; ``?device=<id>`` (an id of ``core.devices.DEVICES``) opens that device.
+
+    The results follow the hand as the explorer's figure does, with the same classes of
+    ``assets/style.css`` (``explorer-layout``: controls and a side; ``explorer-figure``: what stays in
+    view): on a wide screen the controls sit left of the results; on a narrow one the three headline
+    numbers come first and stick to the top above the sliders, the rest follows the controls.
+    """
     problem = None
     if device not in DEVICES:
         problem = f"link: unknown device {device!r}; choose one of {', '.join(DEVICES)}. Showing the ball screw."
         device = DEFAULT_DEVICE
     kind = DEVICES[device]
+    controls = [
+        dbc.Card(
+            [
+                dbc.CardHeader(
+                    [html.Span("Geometry (SI units)", className="small fw-semibold"),
+                     dbc.Button("defaults", id=Ids.RESET, color="link", size="sm",
+                                class_name="p-0 float-end small",
+                                title="every value of this device back to its default")]),
+                dbc.CardBody(geometry(kind), id=Ids.GEOMETRY),
+            ],
+            class_name="mb-3",
+        ),
+        dbc.Card(
+            [dbc.CardHeader("Operating point", class_name="small fw-semibold"),
+             dbc.CardBody(operating_point(kind.rotary))],
+            class_name="mb-3",
+        ),
+    ]
+    followed = [
+        dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small mb-2"),
+        html.Div(id=Ids.RESULTS, className="pt-2 pt-lg-0"),
+    ]
+    rest = [
+        dbc.Row(
+            [
+                dbc.Col(html.Figure(
+                    [html.Img(id=Ids.SCHEMATIC, src=dash.get_asset_url(f"devices/{kind.id}.svg"),
+                              className="device-schematic", alt="schematic of the device"),
+                     html.Figcaption(_caption(kind), id=Ids.CAPTION, className="small")],
+                    className="mb-2"), md=5),
+                dbc.Col(html.Div(id=Ids.DETAILS), md=7),
+            ],
+            class_name="g-3 mb-3",
+        ),
+        _prototype_card(),
+    ]
     return html.Div(
         [
             dcc.Store(id=Ids.TYPED, data={}),
@@ -211,67 +287,16 @@ def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
             dbc.Alert(problem, color="warning", is_open=problem is not None, dismissable=True,
                       class_name="py-2 small"),
             picker(device),
-            dbc.Row(
+            html.Div(
                 [
-                    dbc.Col(
-                        [
-                            dbc.Card(
-                                [
-                                    dbc.CardHeader(
-                                        [html.Span("Geometry (SI units)", className="small fw-semibold"),
-                                         dbc.Button("defaults", id=Ids.RESET, color="link", size="sm",
-                                                    class_name="p-0 float-end small",
-                                                    title="every value of this device back to its default")]),
-                                    dbc.CardBody(geometry(kind), id=Ids.GEOMETRY),
-                                ],
-                                class_name="mb-3",
-                            ),
-                            dbc.Card(
-                                [dbc.CardHeader("Operating point", class_name="small fw-semibold"),
-                                 dbc.CardBody(operating_point(kind.rotary))],
-                                class_name="mb-3",
-                            ),
-                        ],
-                        lg=4,
+                    html.Div(
+                        [html.Div(followed, className="explorer-figure"),
+                         html.Div(rest, className="explorer-extra")],
+                        className="explorer-side",
                     ),
-                    dbc.Col(
-                        [
-                            dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small"),
-                            dbc.Row(
-                                [
-                                    dbc.Col(html.Figure(
-                                        [html.Img(id=Ids.SCHEMATIC, src=dash.get_asset_url(f"devices/{kind.id}.svg"),
-                                                  className="device-schematic", alt="schematic of the device"),
-                                         html.Figcaption(_caption(kind), id=Ids.CAPTION, className="small")],
-                                        className="mb-2"), md=5),
-                                    dbc.Col(html.Div(id=Ids.RESULTS), md=7),
-                                ],
-                                class_name="g-3 mb-3",
-                            ),
-                            dbc.Card(
-                                [
-                                    dbc.CardHeader("The prototype of Fig. 5b: which r and p?",
-                                                   class_name="small fw-semibold"),
-                                    dbc.CardBody(
-                                        [
-                                            html.P(
-                                                "The paper gives m_i = 28.5 kg from a 0.219 kg flywheel but neither "
-                                                "radius nor pitch. Eq. (6) fixes only their ratio: "
-                                                f"2πr/p = {prototype_ratio('ring'):.2f} for a thin ring, "
-                                                f"{prototype_ratio('disc'):.2f} for a solid disc. Every "
-                                                "point of a curve fits the prototype; the ball screw is marked.",
-                                                className="small mb-1",
-                                            ),
-                                            graph(Ids.PROTOTYPE, "inerterlab-prototype-r-p", height="300px"),
-                                        ]
-                                    ),
-                                ]
-                            ),
-                        ],
-                        lg=8,
-                    ),
+                    html.Div(controls, className="explorer-controls"),
                 ],
-                class_name="mt-3",
+                className="explorer-layout mt-3",
             ),
         ]
     )
@@ -324,6 +349,7 @@ def show_applying(choices, device):
 
 @callback(
     Output(Ids.RESULTS, "children"),
+    Output(Ids.DETAILS, "children"),
     Output(Ids.PROTOTYPE, "figure"),
     Output(Ids.ALERT, "children"),
     Output(Ids.ALERT, "is_open"),
@@ -367,8 +393,8 @@ def update_design(texts, choices, velocity, angular_velocity, conversion, device
     flags = (velocity_bad and not kind.rotary, velocity_bad and kind.rotary)
     if result is None:
         nothing = dash.no_update
-        return (nothing, nothing, [html.Div(m) for m in messages], True, invalid, *flags, nothing, typed)
+        return (nothing, nothing, nothing, [html.Div(m) for m in messages], True, invalid, *flags, nothing, typed)
     shown = model.design_view(result, conversion, (store or {}).get("explorer"))
     conversion_bad = kind.rotary and shown.explorer.href is None
-    return (results_panel(shown), prototype_figure(result), None, False, invalid, *flags, conversion_bad,
-            typed)
+    return (headline(shown), results_panel(shown), prototype_figure(result), None, False, invalid, *flags,
+            conversion_bad, typed)

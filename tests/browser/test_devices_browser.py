@@ -101,3 +101,39 @@ def test_a_phone_does_not_scroll_sideways(duo):
     widths = duo.driver.execute_script("return [window.innerWidth, document.documentElement.scrollWidth]")
     assert widths[0] == 390 and widths[1] <= 390, widths
     assert duo.get_logs() == []
+
+
+def test_on_a_phone_the_inertance_stays_in_view_while_a_slider_moves(duo):
+    duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                               {"width": 390, "height": 844, "deviceScaleFactor": 1, "mobile": True})
+    open_devices(duo, "?device=ballscrew")
+    duo.wait_for_text_to_equal(INERTANCE, fmt.quantity(design("ballscrew").inertance, "kg"), timeout=10)
+    # Where the number sits in the page before any scrolling: scrolled past it, it would be off screen.
+    resting = duo.driver.execute_script("return document.getElementById('devices-inertance').getBoundingClientRect()"
+                                        ".bottom + window.scrollY")
+    thumb = duo.find_element('.param-row[data-param="radius"] [role=slider]')
+    # Scroll the slider up to the top of what the screen leaves it (as a thumb would), then move it by keys.
+    duo.driver.execute_script("arguments[0].scrollIntoView({block: 'start', behavior: 'instant'}); "
+                              "arguments[0].focus({preventScroll: true});", thumb)
+    for _ in range(5):
+        thumb.send_keys(Keys.ARROW_RIGHT)
+    wait_until(lambda: duo.find_element('.param-row[data-param="radius"] [role=slider]')
+               .get_attribute("aria-valuenow") == "0.034", timeout=10)  # 5 steps of 1 mm
+    radius = float(duo.find_element(TEXT.format("radius")).get_attribute("value"))
+    assert radius == 0.034
+    duo.wait_for_text_to_equal(INERTANCE, fmt.quantity(design("ballscrew", {"radius": radius}).inertance, "kg"),
+                               timeout=10)
+    view = duo.driver.execute_script("""
+        const rect = (el) => el.getBoundingClientRect();
+        const number = rect(document.getElementById('devices-inertance'));
+        const slider = rect(arguments[0]);
+        return {height: window.innerHeight, scrollY: window.scrollY, scrollWidth: document.documentElement.scrollWidth,
+                number: [number.top, number.bottom], slider: [slider.top, slider.bottom]};
+    """, thumb)
+    # The page scrolled past the number's own place, yet the number is on screen, and the slider is not
+    # under it.
+    assert view["scrollY"] > resting, (resting, view)
+    assert 0 <= view["number"][0] < view["number"][1] <= view["height"], view
+    assert view["number"][1] <= view["slider"][0] and view["slider"][1] <= view["height"], view
+    assert view["scrollWidth"] <= 390, view
+    assert duo.get_logs() == []

@@ -38,9 +38,13 @@ def run(device: str, changes: dict | None = None, choices: dict | None = None, v
     texts = [(changes or {}).get(p.name, fmt.typed(p.default)) for p in view.number_params(kind)]
     chosen = [(choices or {}).get(p.name, p.default) for p in view.choice_params(kind)]
     out = page.update_design(texts, chosen, velocity, angular, conversion, device, typed or {}, store or {})
-    names = ("results", "figure", "alert", "alert_open", "invalid", "velocity_invalid", "angular_invalid",
-             "conversion_invalid", "typed")
-    return dict(zip(names, out))
+    names = ("headline", "details", "figure", "alert", "alert_open", "invalid", "velocity_invalid",
+             "angular_invalid", "conversion_invalid", "typed")
+    out = dict(zip(names, out))
+    # The results are shown in two places (the headline numbers stay in view on a phone): both or neither.
+    assert (out["headline"] is dash.no_update) == (out["details"] is dash.no_update)
+    out["results"] = dash.no_update if out["details"] is dash.no_update else [out["headline"], out["details"]]
+    return out
 
 
 def find(component, component_id):
