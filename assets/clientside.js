@@ -6,6 +6,26 @@ window.dash_clientside = Object.assign({}, window.dash_clientside, {
             const trigger = window.dash_clientside.callback_context.triggered_id;
             return trigger === "app-navbar-toggler" ? !isOpen : false;
         },
+        // One parameter's slider and text box follow each other, on any page: the callback's first
+        // input is the slider, its second the text box (pattern-matching ids, MATCH on the parameter).
+        // A text that does not parse leaves the slider where it is; the server names the problem.
+        syncSliderText: function (sliderValue, textValue) {
+            const noUpdate = window.dash_clientside.no_update;
+            const ctx = window.dash_clientside.callback_context;
+            const trigger = ctx.triggered_id;
+            if (trigger && trigger.type === ctx.inputs_list[0].id.type) {
+                if (sliderValue === null || sliderValue === undefined) {
+                    return [noUpdate, noUpdate];
+                }
+                return [noUpdate, String(Number(sliderValue.toPrecision(6)))];
+            }
+            const text = textValue === null || textValue === undefined ? "" : String(textValue).trim();
+            const number = Number(text.replace(",", "."));
+            if (text === "" || !Number.isFinite(number)) {
+                return [noUpdate, noUpdate];
+            }
+            return [number, noUpdate];
+        },
         // The address bar carries the last good parameters without a page reload: replaceState
         // does not notify Dash's router, so the page is not rebuilt on every slider move.
         writeQuery: function (query) {

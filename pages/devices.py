@@ -3,7 +3,7 @@
 The inputs are built from the registry's parameter records (``core.devices.DEVICES``), so the page
 knows no device. Callbacks read their inputs, call ``core.devices.design`` and the helpers of
 ``pages._devices_model`` and ``pages._devices_figures``, and return. ``?device=lever`` opens a device.
-The slider/text sync runs in the browser (``assets/devices/devices.js``).
+The slider/text sync runs in the browser (``assets/clientside.js: inerterlab.syncSliderText``).
 """
 
 from __future__ import annotations
@@ -304,9 +304,9 @@ def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
 
 # --- callbacks ----------------------------------------------------------------------------------
 
-# A parameter's slider and text box follow each other in the browser (assets/devices/devices.js).
+# A parameter's slider and text box follow each other in the browser (the shared one in assets/clientside.js).
 clientside_callback(
-    ClientsideFunction(namespace="devices", function_name="syncSliderText"),
+    ClientsideFunction(namespace="inerterlab", function_name="syncSliderText"),
     Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
     Output({"type": Ids.TEXT, "param": MATCH}, "value"),
     Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
