@@ -16,7 +16,7 @@ from core.cli._output import emit
 from core.errors import InerterLabError
 
 #: Each command and the module of ``core.cli`` that registers it, in the order ``--help`` lists them.
-#: Only the module of the command asked for is imported: the fitting stack (pandas, scipy.signal)
+#: Only the module of the command asked for is imported: the fitting stack (pandas, scipy)
 #: costs a second of start-up that ``dmf`` does not need.
 COMMANDS = {
     "dmf": "core.cli.response",
