@@ -146,7 +146,7 @@ def layout(**query) -> html.Div:
 
 
 clientside_callback(
-    ClientsideFunction(namespace="ride", function_name="syncSliderText"),
+    ClientsideFunction(namespace="inerterlab", function_name="syncSliderText"),
     Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
     Output({"type": Ids.TEXT, "param": MATCH}, "value"),
     Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
