@@ -22,6 +22,7 @@ from scipy import optimize
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Network
+from core.params import check_seed
 from core.network.polynomials import transfer_error_bounds
 from core.response import band_peak, check_band, local_maxima
 from core.ride import RideMeasures, ride_measures
@@ -231,6 +232,7 @@ def optimize_network(
         ``value`` is the objective at ``values``, recomputed from the optimised network.
     """
     check_band(fmin, fmax)
+    seed = check_seed(seed)
     objective = check_objective(objective)
     limits = check_constraints(constraints)
     if objective == "J" and limits:

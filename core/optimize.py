@@ -24,7 +24,7 @@ from scipy.optimize import minimize, minimize_scalar
 from core import defaults
 from core.errors import InerterLabError
 from core.improvement import mean_improvement_pct
-from core.quarter_car import check_layout, quarter_car_band_peak, quarter_car_polynomials, validate
+from core.quarter_car import VEHICLE_PARAMS, check_layout, quarter_car_band_peak, quarter_car_polynomials, validate
 from core.response import band_peak, band_peak_batch, check_band, local_maxima
 from core.ride import RideMeasures, quarter_car_measures
 from core.ride.search import check_constraints, check_objective, quarter_car_search
@@ -133,13 +133,14 @@ class _Objective:
         return band_peak_batch(num, den, *self.band)[0].reshape(cc.shape)
 
 
-def _check_bound(name: str, value: float | None, default: float, unit: str) -> float:
+def _check_bound(name: str, value: float | None, default: float, unit: str, maximum: float = math.inf) -> float:
     if value is None:
         return default
     if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) or not math.isfinite(value):
         raise InerterLabError(f"{name} must be a finite number [{unit}], got {value!r}", field=name)
-    if value <= 0:
-        raise InerterLabError(f"{name} must be > 0 [{unit}], got {value:g}", field=name)
+    if not 0 < value <= maximum:
+        raise InerterLabError(f"{name} must be > 0 and <= {maximum:g} (the physical range) [{unit}], got {value:g}",
+                              field=name)
     return float(value)
 
 
@@ -192,8 +193,9 @@ def optimize(
     validate(m1, m2, k1, k2, 0.0, 0.0)
     check_band(fmin, fmax)
     objective = check_objective(objective)
-    c_max = _check_bound("c_max", c_max, defaults.DEFAULTS["bounds.damper"][1], "N*s/m")
-    b_max = _check_bound("b_max", b_max, defaults.DEFAULTS["bounds.inerter"][1], "kg") if layout == "S2" else 0.0
+    c_max = _check_bound("c_max", c_max, defaults.DEFAULTS["bounds.damper"][1], "N*s/m", VEHICLE_PARAMS["c"].maximum)
+    b_max = _check_bound("b_max", b_max, defaults.DEFAULTS["bounds.inerter"][1], "kg",
+                         VEHICLE_PARAMS["b"].maximum) if layout == "S2" else 0.0
     limits = check_constraints(constraints)
     if objective == "J" and limits:
         raise InerterLabError("limits on ride measures need a ride objective (J1, J1w, J3 or J5)", field="objective")

@@ -139,3 +139,14 @@ def defaults_of(params: Mapping[str, Param] | Iterable[Param]) -> dict[str, floa
     """Every parameter at its default value."""
     items = params.values() if isinstance(params, Mapping) else params
     return {p.name: p.default for p in items}
+
+
+#: Seeds of the random samples (numpy, scipy's Sobol and differential evolution take 32 bits).
+SEED_MAX = 2**32 - 1
+
+
+def check_seed(seed: object, field: str = "seed") -> int:
+    """``seed`` as an int if it is one from 0 to :data:`SEED_MAX`, else InerterLabError naming ``field``."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed <= SEED_MAX:
+        raise InerterLabError(f"{field} must be an integer from 0 to {SEED_MAX}, got {seed!r}", field=field)
+    return int(seed)

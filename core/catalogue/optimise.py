@@ -32,6 +32,7 @@ from core.catalogue.measures import quarter_car_polys, ride_value
 from core.catalogue.structures import ELEMENT_OF, Strut
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
+from core.params import check_seed
 from core.quarter_car import VEHICLE_PARAMS
 from core.response import band_peak, check_band
 from core.ride import MEASURE_LABELS, MEASURE_UNITS, MEASURES as RIDE_MEASURES
@@ -51,6 +52,13 @@ ON_BOUND_U = 1e-3
 PENALTY = 1e12
 #: Bumped whenever the search changes, so that stored results of an older search are not reused.
 SEARCH_VERSION = 1
+
+
+#: Most local searches a strut may get: more is refused rather than run for hours.
+MAX_STARTS = 64
+#: Most a value of each element may be searched up to: the quarter car's physical range (k2, c, b).
+ELEMENT_MAXIMUM = {"spring": VEHICLE_PARAMS["k2"].maximum, "damper": VEHICLE_PARAMS["c"].maximum,
+                   "inerter": VEHICLE_PARAMS["b"].maximum}
 
 
 def default_starts(free: int) -> int:
@@ -112,12 +120,17 @@ class Question:
             if not (math.isfinite(low) and math.isfinite(high) and 0 < low <= high):
                 raise InerterLabError(f"bounds of the {element} must satisfy 0 < low <= high, finite (the "
                                       f"search is on a log scale); got [{low:g}, {high:g}]", field="bounds")
+            if high > ELEMENT_MAXIMUM[element]:
+                raise InerterLabError(f"bounds of the {element} must stay within its physical range, <= "
+                                      f"{ELEMENT_MAXIMUM[element]:g}; got [{low:g}, {high:g}]", field="bounds")
         object.__setattr__(self, "bounds", bounds)
         if self.measure == "J":
             check_band(self.fmin, self.fmax)
         if self.starts is not None and (isinstance(self.starts, bool) or not isinstance(self.starts, int)
-                                        or self.starts < 1):
-            raise InerterLabError(f"starts must be a positive integer, got {self.starts!r}", field="starts")
+                                        or not 1 <= self.starts <= MAX_STARTS):
+            raise InerterLabError(f"starts must be an integer from 1 to {MAX_STARTS}, got {self.starts!r}",
+                                  field="starts")
+        check_seed(self.seed)
 
     def to_dict(self) -> dict:
         """JSON-ready and lossless (:meth:`from_dict` inverts it)."""

@@ -16,6 +16,7 @@ from scipy.stats import qmc
 
 from core.errors import InerterLabError
 from core.network import Network
+from core.params import check_seed
 from core.ride.measures import polynomial_measure
 from core.ride.model import NetworkRideModel
 from core.ride.polynomials import ride_polynomials
@@ -88,6 +89,7 @@ class NetworkRideProblem:
 
     def __init__(self, network: Network, bounds: Mapping[str, tuple[float, float]], held: Sequence[str] = (),
                  held_bounds: Mapping[str, tuple[float, float]] | None = None, seed: int = 0) -> None:
+        seed = check_seed(seed)
         self.network = network
         self.names = list(bounds)
         self.held = list(held)
