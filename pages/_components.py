@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 import dash_bootstrap_components as dbc
-from dash import MATCH, Input, Output, clientside_callback, dcc, html
+from dash import MATCH, ClientsideFunction, Input, Output, clientside_callback, dcc, html
 
 from core.params import Param
 from pages import _format as fmt
@@ -78,6 +78,23 @@ clientside_callback(
     Input({"type": SVG_BUTTON, "graph": MATCH, "filename": MATCH}, "n_clicks"),
     prevent_initial_call=True,
 )
+
+
+def sync_slider_and_text(slider_type: str, text_type: str, namespace: str = "inerterlab") -> None:
+    """Register the browser-side callback that keeps each parameter's slider and text box together.
+
+    ``{"type": slider_type, "param": p}`` and ``{"type": text_type, "param": p}`` follow each other
+    with no server round trip (``assets/clientside.js: inerterlab.syncSliderText``; the explorer's
+    own version also redraws its curves). Called once, at a page module's import.
+    """
+    clientside_callback(
+        ClientsideFunction(namespace=namespace, function_name="syncSliderText"),
+        Output({"type": slider_type, "param": MATCH}, "value"),
+        Output({"type": text_type, "param": MATCH}, "value"),
+        Input({"type": slider_type, "param": MATCH}, "value"),
+        Input({"type": text_type, "param": MATCH}, "value"),
+        prevent_initial_call=True,
+    )
 
 
 def svg_button(graph_id: str, filename: str) -> dbc.Button:

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback, clientside_callback, ctx, dcc, html
+from dash import ALL, Input, Output, State, callback, ctx, dcc, html
 
 from core.devices import DEVICES, DeviceType, Param, design, device_type, prototype_ratio
 from core.errors import InerterLabError
 from pages import _devices_model as model
 from pages import _format as fmt
-from pages._components import graph
+from pages._components import graph, sync_slider_and_text
 from pages._devices_figures import prototype_figure
 from pages._ids import AppIds
 from pages._ids import DevicesIds as Ids
@@ -304,15 +304,8 @@ def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
 
 # --- callbacks ----------------------------------------------------------------------------------
 
-# A parameter's slider and text box follow each other in the browser (the shared one in assets/clientside.js).
-clientside_callback(
-    ClientsideFunction(namespace="inerterlab", function_name="syncSliderText"),
-    Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
-    Output({"type": Ids.TEXT, "param": MATCH}, "value"),
-    Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
-    Input({"type": Ids.TEXT, "param": MATCH}, "value"),
-    prevent_initial_call=True,
-)
+# A parameter's slider and text box follow each other in the browser.
+sync_slider_and_text(Ids.SLIDER, Ids.TEXT)
 
 
 @callback(

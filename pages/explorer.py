@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback, clientside_callback, ctx, dcc, html
+from dash import ALL, ClientsideFunction, Input, Output, State, callback, clientside_callback, ctx, dcc, html
 
 from core.defaults import DEVICE_PARAMS, PAPER_TABLE2
 from core.errors import InerterLabError
@@ -18,7 +18,7 @@ from core.ride import MEASURES
 from core.road import ROAD_CLASSES, ROAD_PARAMS
 from pages import _explorer_model as model
 from pages import _format as fmt
-from pages._components import graph, number_card, param_row
+from pages._components import graph, number_card, param_row, sync_slider_and_text
 from pages._explorer_figures import explorer_frame, peak_markers
 from pages._ids import AppIds, ExplorerIds as Ids
 
@@ -276,14 +276,7 @@ def layout(**query) -> html.Div:
 
 
 # Slider and text box of one parameter follow each other, in the browser.
-clientside_callback(
-    ClientsideFunction(namespace="explorer", function_name="syncSliderText"),
-    Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
-    Output({"type": Ids.TEXT, "param": MATCH}, "value"),
-    Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
-    Input({"type": Ids.TEXT, "param": MATCH}, "value"),
-    prevent_initial_call=True,
-)
+sync_slider_and_text(Ids.SLIDER, Ids.TEXT, namespace="explorer")
 
 clientside_callback(
     ClientsideFunction(namespace="inerterlab", function_name="writeQuery"),

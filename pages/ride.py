@@ -8,7 +8,7 @@ Pareto fronts, the layout table and the preset's optimum. The URL carries the se
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import ALL, MATCH, ClientsideFunction, Input, Output, State, callback, clientside_callback, dcc, html
+from dash import ALL, ClientsideFunction, Input, Output, State, callback, clientside_callback, dcc, html
 
 from background import job_failed
 from core.errors import InerterLabError
@@ -16,7 +16,7 @@ from core.ride import MEASURE_LABELS, MEASURES
 from core.road import ISO8608_GD
 from pages import _format as fmt
 from pages import _ride_model as model
-from pages._components import dom_id, graph
+from pages._components import dom_id, graph, sync_slider_and_text
 from pages._ride_figures import comparison_rows, measure_rows, pareto_figure, transfer_figure
 from pages._ids import RideIds as Ids
 
@@ -145,14 +145,7 @@ def layout(**query) -> html.Div:
     ])
 
 
-clientside_callback(
-    ClientsideFunction(namespace="inerterlab", function_name="syncSliderText"),
-    Output({"type": Ids.SLIDER, "param": MATCH}, "value"),
-    Output({"type": Ids.TEXT, "param": MATCH}, "value"),
-    Input({"type": Ids.SLIDER, "param": MATCH}, "value"),
-    Input({"type": Ids.TEXT, "param": MATCH}, "value"),
-    prevent_initial_call=True,
-)
+sync_slider_and_text(Ids.SLIDER, Ids.TEXT)
 
 clientside_callback(
     ClientsideFunction(namespace="inerterlab", function_name="writeQuery"),
