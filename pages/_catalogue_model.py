@@ -5,15 +5,12 @@ road (an ISO 8608 class or kappa, and the speed), the measure -- and N, the most
 result is :meth:`core.catalogue.run.Catalogue.to_dict` (JSON-ready, kept in the page's store).
 
 Links to the other pages carry the picked network in the query parameter ``network``: its JSON
-(docs/networks.md) in URL-safe base64 without padding (:func:`encode_network`,
-:func:`decode_network`), beside the car, road and measure where the page takes them.
+(docs/networks.md) in URL-safe base64 without padding (``pages._links``:
+:func:`encode_network`, :func:`decode_network`), beside the car, road and measure where the page takes them.
 """
 
 from __future__ import annotations
 
-import base64
-import binascii
-import json
 from collections.abc import Mapping
 from urllib.parse import urlencode
 
@@ -28,6 +25,7 @@ from core.network import Network
 from core.quarter_car import VEHICLE_PARAMS
 from core.response import frequency_response
 from core.ride import ride_response, wk_weighting
+from pages._links import decode_network, encode_network  # noqa: F401  (pages import them from here too)
 from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
 from pages import _format as fmt
 from pages._typed import parse_typed
@@ -223,29 +221,6 @@ def curves(doc: Mapping, strut_id: str) -> dict:
         lines.append({"role": role, "label": f"{label}: {measure} = {fmt.quantity(value, unit, 4)}",
                       "magnitude": np.asarray(magnitude, float)})
     return {"f_hz": f_hz, "lines": lines, "y_title": CURVE_TITLE[measure], "log": measure != "J"}
-
-
-def encode_network(network: Mapping) -> str:
-    """A network's JSON as the ``network`` query parameter: URL-safe base64, no padding."""
-    text = json.dumps(network, separators=(",", ":"), sort_keys=True)
-    return base64.urlsafe_b64encode(text.encode()).decode("ascii").rstrip("=")
-
-
-def decode_network(value: str) -> dict:
-    """The network JSON of a ``network`` query parameter (:func:`encode_network`'s inverse).
-
-    Raises
-    ------
-    InerterLabError
-        When the text is not URL-safe base64 of a JSON network.
-    """
-    try:
-        text = base64.urlsafe_b64decode(str(value) + "=" * (-len(str(value)) % 4)).decode("utf-8")
-        data = json.loads(text)
-    except (binascii.Error, UnicodeDecodeError, json.JSONDecodeError, ValueError):
-        raise InerterLabError("the link's network is not URL-safe base64 of a network's JSON", field="network") from None
-    Network.from_dict(data)  # refuse what the engine would
-    return data
 
 
 def links(doc: Mapping, strut_id: str) -> dict[str, str]:

@@ -20,10 +20,11 @@ from core import defaults
 from core.errors import InerterLabError
 from core.network.polynomials import transfer_error_bounds
 from core.network import ELEMENT_UNITS, Network, branch_field, network_from_json
-from core.presets import load_preset
+from core.presets import load_preset, preset_ids
 from core.response import Peak, band_peak, frequency_response
 from core.topology import Topology, incidence
 from pages import _format as fmt
+from pages._links import linked_network
 
 #: The keys of a builder row, in the order of the form's boxes.
 KEYS = ("name", "element", "value", "node_a", "node_b", "symbol")
@@ -33,6 +34,22 @@ F_HZ = np.geomspace(0.1, BAND[1], 600)
 DEFAULT_PRESET = "s2"
 #: The layouts every built network is drawn against (Tab. 2 row 1).
 REFERENCES = ("s1", "s2")
+
+
+def start_network(preset: str, network: str = "") -> tuple[Network, str | None]:
+    """The builder's first network and the alert to show, if any.
+
+    ``network`` (a link's ``network`` query parameter, pages._links) wins over ``preset``; a link
+    that does not decode or holds an invalid network gives the preset's network (the default's
+    when ``preset`` is unknown) and a message naming the problem.
+    """
+    start = load_preset(preset if preset in preset_ids() else DEFAULT_PRESET).network
+    if not network:
+        return start, None
+    try:
+        return linked_network(network), None
+    except InerterLabError as exc:
+        return start, f"The linked network was not loaded, showing {start.name.upper()}: {exc}"
 
 
 def rows_from_network(network: Network) -> list[dict]:

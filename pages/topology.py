@@ -111,10 +111,11 @@ def paper_panel(preset_id: str, figure_label: str, equation: str, printed, graph
     )
 
 
-def layout(preset: str = model.DEFAULT_PRESET, **_query) -> html.Div:
-    """The page; ``?preset=<id>`` starts the builder from that preset."""
+def layout(preset: str = model.DEFAULT_PRESET, network: str = "", **_query) -> html.Div:
+    """The page; ``?preset=<id>`` starts the builder from that preset, ``?network=<base64 JSON>``
+    (a catalogue link, pages._links) from that network; a bad link alerts and keeps the preset."""
     start = preset if preset in preset_ids() else model.DEFAULT_PRESET
-    network = load_preset(start).network
+    network, link_problem = model.start_network(start, network)
     return html.Div(
         [
             html.H2("Topology", className="h3"),
@@ -153,8 +154,8 @@ def layout(preset: str = model.DEFAULT_PRESET, **_query) -> html.Div:
                                 children=html.Div(["Load a network JSON: drop it here or ", html.A("choose a file")]),
                                 className="border border-2 rounded text-center small py-2 mb-2 topology-upload",
                             ),
-                            dbc.Alert(id=Ids.UPLOAD_ALERT, is_open=False, color="danger", dismissable=True,
-                                      class_name="small py-2"),
+                            dbc.Alert(link_problem, id=Ids.UPLOAD_ALERT, is_open=link_problem is not None,
+                                      color="danger", dismissable=True, class_name="small py-2"),
                             html.Div(render_rows(model.rows_from_network(network)), id=Ids.ROWS),
                             dbc.InputGroup(
                                 [dbc.InputGroupText("output node (the response)", class_name="small"),

@@ -283,3 +283,70 @@ def test_graph_draws_masses_to_ground_and_the_inerter_between_free_nodes():
     assert pos[0] in {(round(x, 9), round(y, 9)) for x, y in ends}
     inerter = [(x, y) for x, y in zip(traces["inerter"].x, traces["inerter"].y) if x is not None]
     assert {inerter[0], inerter[-1]} == {pos[2], pos[3]}
+
+
+# ------------------------------------------------------------------ a network linked from /catalogue
+
+
+def catalogue_network() -> Network:
+    """A network the catalogue builds and links (its strut s(b,p(c,k)) in a quarter car)."""
+    from core.catalogue.build import strut_network
+    from core.catalogue.structures import Strut
+
+    car = {"m1": 30.0, "m2": 350.0, "k1": 230e3, "k2": 50e3}
+    return strut_network(Strut.parse("s(b,p(c,k))"), {"b": 900.0, "c": 8000.0, "kb": 3e4}, car)
+
+
+def form_columns(layout) -> list[list]:
+    """The builder's per-box lists as the page lays them out (the callbacks' inputs)."""
+    boxes = [c for c in walk(layout) if isinstance(getattr(c, "id", None), dict)]
+    return [[c.value for c in sorted((b for b in boxes if b.id["type"] == kind), key=lambda b: b.id["row"])]
+            for kind in page.FIELDS]
+
+
+def test_a_linked_network_opens_the_builder_on_it():
+    from pages._links import encode_network
+
+    network = catalogue_network()
+    layout = page.layout(network=encode_network(network.to_dict()))
+    cols = form_columns(layout)
+    # The rows are the network's branches, the store the network, the alert closed.
+    assert [dict(zip(model.KEYS, cells)) for cells in zip(*cols)] == model.rows_from_network(network)
+    assert [b.name for b in network.branches] == cols[0]
+    assert [b.value for b in network.branches if b.element != "source"] == [v for v in cols[2] if v is not None]
+    assert Network.from_dict(by_id(layout, Ids.NETWORK).data) == network
+    assert by_id(layout, Ids.OUTPUT_NODE).value == network.output
+    assert by_id(layout, Ids.UPLOAD_ALERT).is_open is False
+    # The first rebuild (from those boxes) shows that network's DMF and band peak.
+    data, _, _, dmf, readout, _, is_open, *_ = page.rebuild(network.output, *cols)
+    assert Network.from_dict(data) == network and not is_open
+    num, den = network.transfer_polynomials()
+    curve = dmf.data[-1]
+    np.testing.assert_allclose(curve.y, np.abs(evaluate(num, den, np.asarray(curve.x))), rtol=1e-12)
+    assert by_id(readout, Ids.READOUT_J).children == model.peak_text(band_peak(num, den, 0, 50))
+
+
+@pytest.mark.parametrize(
+    "link, message",
+    [
+        ("%%%not-base64", "not URL-safe base64 of a network's JSON"),
+        ("eyJpbnB1dCI6IDF9", "branches"),  # {"input": 1}
+    ],
+)
+def test_a_bad_link_alerts_naming_the_problem_and_keeps_the_default(link, message):
+    layout = page.layout(network=link)
+    alert = by_id(layout, Ids.UPLOAD_ALERT)
+    assert alert.is_open is True and "The linked network was not loaded" in alert.children
+    assert message in alert.children
+    default = load_preset(model.DEFAULT_PRESET).network
+    assert Network.from_dict(by_id(layout, Ids.NETWORK).data) == default
+    assert form_columns(layout)[0] == [b.name for b in default.branches]
+
+
+def test_an_invalid_linked_network_names_its_fault():
+    from pages._links import encode_network
+
+    bad = load_preset("s2").network.to_dict()
+    bad = {**bad, "branches": [dict(b, element="dashpot") if b["name"] == "F" else b for b in bad["branches"]]}
+    alert = by_id(page.layout(network=encode_network(bad)), Ids.UPLOAD_ALERT)
+    assert alert.is_open is True and "unknown element 'dashpot'" in alert.children
