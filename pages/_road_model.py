@@ -24,6 +24,7 @@ from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
 from core.simulate import MEASURED, Simulation, simulate
 from pages import _format as fmt
 from pages._figures import typed_array
+from pages._links import linked_network
 from pages._theme import COLOR_S1, COLOR_S2
 
 #: The conventional suspension every design is compared with (Tab. 2 row 1).
@@ -158,8 +159,46 @@ def design(preset_id: str, tuning: str = DEFAULT_TUNING) -> Design:
     return Design(preset_id, preset.title, ride_polynomials(network), has_inerter, tuned)
 
 
+#: A design id that is a linked network (``?network=``, pages._links): this prefix, then the link's text.
+LINKED = "network:"
+LINKED_NAME = "linked network"
+#: Said beside the tuning when a linked network is shown under the comfort tuning.
+LINKED_TUNING_NOTE = ("The tuning applies to the presets only: the linked network runs with its values "
+                      "as linked, on its own car.")
+
+
+def is_linked(design_id: str) -> bool:
+    """Whether ``design_id`` is a network linked from another page rather than a preset."""
+    return str(design_id).startswith(LINKED)
+
+
+@lru_cache(maxsize=16)
+def linked_design(text: str) -> Design:
+    """The network of a link's ``network`` text as a design: its values as linked (no tuning).
+
+    Cached by the link's text (a few links at a time), apart from the presets' cache.
+
+    Raises
+    ------
+    InerterLabError
+        When the text does not decode or the network is invalid (pages._links.linked_network).
+    """
+    network = linked_network(text)
+    has_inerter = any(b.element == "inerter" for b in network.branches)
+    return Design(LINKED + text, "Linked network (from the catalogue, its own car)", ride_polynomials(network),
+                  has_inerter, {})
+
+
+def any_design(design_id: str, tuning: str = DEFAULT_TUNING) -> Design:
+    """A preset under ``tuning`` (:func:`design`) or a linked network as linked (:func:`linked_design`)."""
+    check_tuning(tuning)
+    return linked_design(design_id[len(LINKED):]) if is_linked(design_id) else design(design_id, tuning)
+
+
 def short_name(preset_id: str) -> str:
-    """``"S1"``, ``"S2"`` or the preset's title before its colon."""
+    """``"S1"``, ``"S2"``, ``"linked network"`` or the preset's title before its colon."""
+    if is_linked(preset_id):
+        return LINKED_NAME
     return preset_id.upper() if preset_id in ("s1", "s2") else design(preset_id).title.split(":")[0]
 
 
@@ -225,12 +264,14 @@ class RoadView:
             "sweep": f"a {t.height * 100:g} cm sweep from {t.freq:g} to {t.freq_end:g} Hz",
             "random": f"an ISO 8608 class {t.road_class} road at {t.speed:g} m/s",
         }[t.road]
-        tuned = " tuned for comfort" if self.tuning == "comfort" else ""
+        tuned = " tuned for comfort" if self.tuning == "comfort" and not is_linked(self.design.id) else ""
         return f"{self.baseline.name} and {self.design.name}{tuned} over {road}"
 
     def tuning_text(self) -> str:
         """The damper and inerter of both as run (``"S1: c = 7 967 N·s/m · S2: c = 9 019 N·s/m, m_i = 214.2 kg"``)."""
         def values(car: CarRun) -> str:
+            if is_linked(car.id):
+                return f"{car.name}: as linked"
             parts = [f"c = {fmt.fixed(car.tuned['c'], 0, 'N·s/m')}"] if "c" in car.tuned else []
             if "b" in car.tuned:
                 parts.append(f"m_i = {fmt.quantity(car.tuned['b'], 'kg')}")
@@ -264,7 +305,8 @@ class RoadView:
 
 
 def road_view(design_id: str, values: Mapping[str, object], tuning: str = DEFAULT_TUNING) -> RoadView:
-    """S1 and ``design_id``, both under ``tuning``, over the road test of ``values`` (by parameter
+    """S1 and ``design_id`` (a preset, or a linked network: :data:`LINKED`), both under ``tuning``
+    (the presets; a linked network runs as linked), over the road test of ``values`` (by parameter
     name; missing: defaults).
 
     Raises
@@ -275,7 +317,7 @@ def road_view(design_id: str, values: Mapping[str, object], tuning: str = DEFAUL
     test = RoadTest.from_dict(values)
     runs = []
     for preset_id in (BASELINE, design_id):
-        shown = design(preset_id, check_tuning(tuning))
+        shown = any_design(preset_id, tuning)
         runs.append(CarRun(preset_id, short_name(preset_id), shown.has_inerter, simulate(shown.polys, test),
                            shown.tuned))
     return RoadView(test, *runs, tuning=tuning)
@@ -291,7 +333,8 @@ def to_query(design_id: str, test: RoadTest, classroom: bool = False, tuning: st
     (``classroom=1`` first)."""
     values = test.params()
     items = [("classroom", "1")] if classroom else []
-    items += [("design", design_id), ("tuning", tuning)]
+    items += [("network", design_id[len(LINKED):]) if is_linked(design_id) else ("design", design_id),
+              ("tuning", tuning)]
     for name in PAGE_PARAMS:
         param = ROAD_TEST_PARAMS[name]
         if param.applies(values):
@@ -320,6 +363,13 @@ def from_query(query: Mapping[str, str]) -> PageQuery:
     if design_id not in design_ids():
         problems.append(f"design {design_id!r} is not one of {', '.join(design_ids())}; showing S2")
         design_id = DEFAULT_DESIGN
+    if query.get("network"):
+        try:
+            linked_design(str(query["network"]))
+        except InerterLabError as exc:
+            problems.append(f"the linked network was not loaded, showing {short_name(design_id)}: {exc}")
+        else:
+            design_id = LINKED + str(query["network"])
     tuning = str(query.get("tuning", DEFAULT_TUNING))
     if tuning not in TUNINGS:
         problems.append(f"tuning {tuning!r} is not one of {', '.join(TUNINGS)}; using the paper's")

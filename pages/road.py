@@ -55,7 +55,9 @@ def _controls(design_id: str, tuning: str, values: dict) -> dbc.Card:
         dbc.CardBody([
             dbc.Label("Beside S1 (spring + damper)", class_name="small mb-0 fw-semibold"),
             dcc.Dropdown(id=Ids.DESIGN, value=design_id, clearable=False, searchable=False, className="mb-2",
-                         options=[{"label": model.design(i).title, "value": i} for i in model.design_ids()]),
+                         options=[{"label": model.design(i).title, "value": i} for i in model.design_ids()]
+                         + ([{"label": model.any_design(design_id).title, "value": design_id}]
+                            if model.is_linked(design_id) else [])),
             dbc.Label("How S1 and the design are tuned", class_name="small mb-0 fw-semibold"),
             dbc.RadioItems(id=Ids.TUNING, value=tuning, class_name="small",
                            options=[{"label": model.TUNING_LABELS[t], "value": t} for t in model.TUNINGS]),
@@ -68,7 +70,10 @@ def _controls(design_id: str, tuning: str, values: dict) -> dbc.Card:
 
 def _tuning_note(view: model.RoadView) -> list:
     """What the tuning optimises (one sentence) and the damper and inerter of both as run."""
-    return [html.Div(model.TUNING_NOTES[view.tuning]), html.Div(view.tuning_text(), className="number mt-1")]
+    linked = [html.Div(model.LINKED_TUNING_NOTE, className="mt-1 road-linked-note")] \
+        if view.tuning == "comfort" and model.is_linked(view.design.id) else []
+    return [html.Div(model.TUNING_NOTES[view.tuning]), *linked,
+            html.Div(view.tuning_text(), className="number mt-1")]
 
 
 def _numbers(view: model.RoadView) -> html.Div:
@@ -96,7 +101,8 @@ def _headline(view: model.RoadView) -> html.Div:
 
 
 def layout(**query) -> html.Div:
-    """The page; ``query`` is the URL's (``?design=s2&road=bump&height=0.05&...``, ``classroom=1``)."""
+    """The page; ``query`` is the URL's (``?design=s2&road=bump&height=0.05&...``, ``classroom=1``);
+    ``network=<base64 JSON>`` (a catalogue link, pages._links) puts that network beside S1 instead."""
     design_id, tuning, values, classroom, problems = model.from_query(query)
     current = RoadTest.from_dict(values).params()
     stores = [dcc.Store(id=Ids.RUN), dcc.Store(id=Ids.MOUNTED), dcc.Store(id=Ids.MODE, data="classroom" if classroom else "lab")]
