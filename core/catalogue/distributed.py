@@ -11,7 +11,9 @@ would deadlock (one worker process: always; several: whenever every process wait
 caller that runs inside a worker also works on its own catalogue: every strut is claimed in Redis
 (SET NX) by whoever starts it first, the caller solving unclaimed ones from the end of the list
 while the workers take them from the front; a task that finds its strut claimed returns at once.
-The CLI only waits (so that one and two workers can be compared).
+The CLI only waits (so that one and two workers can be compared), except for a strut whose solver
+died: claims lapse unless their owner renews them while it solves, a task retried after its worker
+process died takes its own claim back, and a strut whose claim lapsed is solved by the caller.
 """
 
 from __future__ import annotations
@@ -30,8 +32,11 @@ TASK_NAME = "inerterlab.catalogue.solve"
 #: Seconds to wait for any worker to answer a ping before giving up.
 PING_TIMEOUT_S = 2.0
 POLL_S = 0.1
-#: Claims of a run's struts live this long in Redis [s].
-CLAIM_TTL_S = 3600
+#: A claim lives this long in Redis unless its owner, still solving, renews it [s]: a strut whose
+#: solver died (its worker host gone) is free again after this and its caller solves it.
+CLAIM_TTL_S = 30
+#: How often an owner renews its claim while it solves [s].
+CLAIM_RENEW_S = 5
 CLAIM_PREFIX = "inerterlab:catalogue-claim:"
 
 
@@ -43,8 +48,38 @@ def _claims(url: str):
 
 
 def _claim(claims, run: str, strut_id: str, owner: str) -> bool:
-    """Whether ``owner`` is the first to start ``strut_id`` of the run ``run`` (SET NX in Redis)."""
-    return bool(claims.set(f"{CLAIM_PREFIX}{run}:{strut_id}", owner, nx=True, ex=CLAIM_TTL_S))
+    """Whether ``owner`` may solve ``strut_id`` of the run ``run``: the first to claim it (SET NX in
+    Redis), or its owner again (a task retried after its worker process died has the same id)."""
+    key = f"{CLAIM_PREFIX}{run}:{strut_id}"
+    if claims.set(key, owner, nx=True, ex=CLAIM_TTL_S):
+        return True
+    held = claims.get(key)
+    return (held.decode() if isinstance(held, bytes) else held) == owner
+
+
+class _Renewing:
+    """``with _Renewing(claims, run, strut_id):`` renews the claim every CLAIM_RENEW_S while solving."""
+
+    def __init__(self, claims, run: str, strut_id: str):
+        import threading
+
+        self.key, self.claims, self.stop = f"{CLAIM_PREFIX}{run}:{strut_id}", claims, threading.Event()
+        self.thread = threading.Thread(target=self._renew, daemon=True)
+
+    def _renew(self) -> None:
+        while not self.stop.wait(CLAIM_RENEW_S):
+            try:
+                self.claims.expire(self.key, CLAIM_TTL_S)
+            except Exception:  # noqa: BLE001 - Redis restarting: the next renewal tells
+                pass
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop.set()
+        self.thread.join(timeout=2 * CLAIM_RENEW_S)
 
 
 def _current_worker() -> str | None:
@@ -66,16 +101,19 @@ def register_tasks(celery_app) -> None:
         from core.catalogue.store import default_store
         from core.catalogue.structures import Strut
 
-        if run:
-            claims = _claims(os.environ["REDIS_URL"])
-            try:
-                if not _claim(claims, run, strut_id, self.request.hostname):
-                    return {"strut_id": strut_id, "claimed": True}  # its caller has solved it
-            finally:
-                claims.close()
         q = Q.from_dict(question)
         strut = Strut.parse(strut_id)
-        doc = optimise_strut(strut, q, worker=self.request.hostname).to_dict()
+        if not run:
+            doc = optimise_strut(strut, q, worker=self.request.hostname).to_dict()
+        else:
+            claims = _claims(os.environ["REDIS_URL"])
+            try:
+                if not _claim(claims, run, strut_id, self.request.id):
+                    return {"strut_id": strut_id, "claimed": True}  # another has solved it, or is solving
+                with _Renewing(claims, run, strut_id):
+                    doc = optimise_strut(strut, q, worker=self.request.hostname).to_dict()
+            finally:
+                claims.close()
         default_store().put(q.key(strut), doc)
         return doc
 
@@ -112,8 +150,11 @@ def run_on_celery(ids: Sequence[str], question: Question, on_done: Callable[[dic
     run = uuid.uuid4().hex
     result = group(app.signature(TASK_NAME, args=(strut_id, doc, run)) for strut_id in ids).apply_async()
     helper = _current_worker()
-    claims = _claims(url) if helper is not None else None
+    me = helper or f"caller-{run}"
+    claims = _claims(url)
     done: set[str] = set()
+    seen_claimed: set[str] = set()
+    next_look = 0.0
     try:
         while len(done) < len(ids):
             for strut_id, child in zip(ids, result.results):
@@ -125,18 +166,25 @@ def run_on_celery(ids: Sequence[str], question: Question, on_done: Callable[[dic
             if cancelled is not None and cancelled():
                 result.revoke(terminate=True)
                 return False
-            if helper is not None:
-                mine = next((sid for sid in reversed(ids) if sid not in done and _claim(claims, run, sid, helper)),
-                            None)
-                if mine is not None:
-                    done.add(mine)
+            if time.monotonic() >= next_look:  # a strut whose claim lapsed lost its solver: take it
+                next_look = time.monotonic() + 1.0
+                pending = [sid for sid in ids if sid not in done]
+                held = claims.mget([f"{CLAIM_PREFIX}{run}:{sid}" for sid in pending]) if pending else []
+                seen_claimed.update(sid for sid, h in zip(pending, held) if h is not None)
+                orphans = [sid for sid, h in zip(pending, held) if h is None and sid in seen_claimed]
+            else:
+                orphans = []
+            candidates = orphans + (list(reversed(ids)) if helper is not None else [])
+            mine = next((sid for sid in candidates if sid not in done and _claim(claims, run, sid, me)), None)
+            if mine is not None:
+                done.add(mine)
+                with _Renewing(claims, run, mine):
                     on_done(solve(mine, doc, worker=helper))
-                    continue
+                continue
             if len(done) < len(ids):
                 time.sleep(POLL_S)
     finally:
-        if claims is not None:
-            result.revoke()  # tasks not started yet would only find their strut claimed
-            claims.close()
+        result.revoke()  # tasks not started yet would only find their strut claimed
+        claims.close()
         result.forget()
     return True

@@ -16,6 +16,7 @@ and 30 s), so the test is quick; the mechanism is the same.
 from __future__ import annotations
 
 import json
+import os
 import re
 import time
 
@@ -165,3 +166,45 @@ def test_a_killed_local_job_process_is_reported_and_can_be_run_again(dash_duo, l
     dash_duo.wait_for_contains_text("#optimizer-sweep-status", f"Done: {POINTS} points", timeout=90)
     assert sweep_rows(dash_duo) == POINTS
     assert dash_duo.get_logs() == []
+
+
+CATALOGUE = ["catalogue", "--max-elements", "3", "--objective", "J1", "--starts", "3", "--workers", "celery",
+             "--no-store", "--json"]
+
+
+def test_a_catalogue_whose_worker_process_is_killed_still_finishes_with_every_network(stack, tmp_path):
+    import subprocess
+    import sys
+
+    from tests.production.conftest import ROOT
+
+    web, workers, redis_server = stack
+    alive = [w for w in workers if w.popen.poll() is None]
+    env = {**os.environ, "REDIS_URL": redis_server.url, "INERTERLAB_CACHE_DIR": str(tmp_path)}
+    before = [w.log_text().count("inerterlab.catalogue.solve") for w in alive]
+    with open(tmp_path / "cli.out", "wb") as out:
+        run = subprocess.Popen([sys.executable, "-m", "core", *CATALOGUE], cwd=ROOT, env=env, stdout=out,
+                               stderr=subprocess.PIPE)
+        try:
+            # Once a worker has started a strut, kill -9 the process solving it.
+            end = time.monotonic() + 60
+            while time.monotonic() < end and all(w.log_text().count("inerterlab.catalogue.solve") == n
+                                                  for w, n in zip(alive, before)):
+                time.sleep(0.05)
+            busy = next(w for w, n in zip(alive, before) if w.log_text().count("inerterlab.catalogue.solve") > n)
+            for child in psutil.Process(busy.popen.pid).children():
+                child.kill()
+            _, err = run.communicate(timeout=180)
+        finally:
+            if run.poll() is None:
+                run.kill()
+    assert run.returncode == 0, err.decode()[-2000:]
+    doc = json.loads((tmp_path / "cli.out").read_text())
+    assert doc["count"] == 20
+    # Every network, with the answers of a run in this process: nothing lost, nothing partial.
+    from core.catalogue.optimise import Question
+    from core.catalogue.run import run_catalogue
+
+    local = run_catalogue(3, Question(measure="J1", starts=3), jobs=1, store=False).to_dict()
+    assert [(e["id"], e["value"]) for e in doc["networks"]] == [(e["id"], e["value"]) for e in local["networks"]]
+    assert "WorkerLostError" in "\n".join(w.log_text() for w in workers)
