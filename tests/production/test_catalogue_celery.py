@@ -93,7 +93,13 @@ def test_the_page_runs_a_catalogue_on_a_single_one_process_worker(dash_duo, page
     dash_duo.wait_for_element("#catalogue-run", timeout=20)
     Select(dash_duo.find_element("#catalogue-n")).select_by_value("3")
     dash_duo.find_element("#catalogue-run").click()
-    dash_duo.wait_for_contains_text("#catalogue-status", "Done: 20 networks", timeout=180)
+    try:
+        dash_duo.wait_for_contains_text("#catalogue-status", "Done: 20 networks", timeout=180)
+    except Exception:  # say what the worker and the web server saw, then fail
+        pytest.fail(f"no result after 180 s; progress {dash_duo.find_element('#catalogue-progress').text!r}, "
+                    f"run button disabled: {dash_duo.find_element('#catalogue-run').get_attribute('disabled')}\n"
+                    f"browser console: {dash_duo.get_logs()}\n"
+                    f"worker log:\n{worker.log_text()[-6000:]}\nweb log:\n{web.log_text()[-4000:]}")
     assert "celery" in dash_duo.find_element("#catalogue-status").text
     assert len(dash_duo.find_elements(".catalogue-row")) == 20
     assert "background_callback" in worker.log_text()  # the page's callback ran on the worker
