@@ -1,7 +1,8 @@
 """The one look of every figure: colours, font and axis style as a registered Plotly template.
 
 ``import pages._theme`` registers ``pio.templates["inerterlab"]`` (plotly_white with our font, grid,
-axis lines and margins). A ``go.Figure`` takes it with :func:`apply`; a figure built as a plain dict
+axis lines and margins) and makes it Plotly's default, so every ``go.Figure`` starts in it;
+:func:`apply` adds the layout settings of a figure. A figure built as a plain dict
 (the explorer's, redrawn on every slider move) carries :data:`TEMPLATE_JSON`, the small part that
 differs from plotly.js's defaults, so it costs a few hundred bytes, not plotly_white's 10 kB.
 """
@@ -53,11 +54,17 @@ def _register() -> go.layout.Template:
 
 
 TEMPLATE: go.layout.Template = _register()
+# Every go.Figure made from now on starts in it. Plotly takes the default template without
+# validating it again; naming it in update_layout validated its 10 kB each time (about 13 ms a
+# figure: most of the cost of the fitting page's six figures).
+pio.templates.default = NAME
 
 
 def apply(fig: go.Figure, **layout) -> go.Figure:
     """``fig`` in the InerterLab template, with ``layout`` settings on top; returns ``fig``."""
-    fig.update_layout(template=NAME, **layout)
+    if pio.templates.default != NAME:  # the default was changed since the import: name ours
+        layout = {"template": NAME, **layout}
+    fig.update_layout(**layout)
     return fig
 
 
