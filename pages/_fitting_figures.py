@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 import plotly.graph_objects as go
-from plotly.subplots import make_subplots
 
 from core.fitting import DynamicMassCurve, FitCurves, FitResult
 from pages import _theme as theme
@@ -31,20 +30,32 @@ def _time_axis(t: np.ndarray) -> tuple[np.ndarray, str]:
     return t, "time t [s]"
 
 
-def _style(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
-    for trace in fig.data:
-        # Long signals travel as float32 (7 digits, more than a plot shows): half the page's bytes.
-        for axis in ("x", "y"):
-            values = getattr(trace, axis)
-            if isinstance(values, np.ndarray) and values.size > 100:
-                setattr(trace, axis, values.astype(np.float32))
+def _values(values) -> np.ndarray | list:
+    """Long signals travel as float32 (7 digits, more than a plot shows): half the page's bytes."""
+    if isinstance(values, np.ndarray) and values.size > 100:
+        return values.astype(np.float32)
+    return values
+
+
+def _trace(x, y, name: str, mode: str, hover: str, **style) -> dict:
+    return {"type": "scatter", "x": _values(x), "y": _values(y), "name": name, "mode": mode,
+            "hovertemplate": hover, **style}
+
+
+def _figure(traces: list[dict], x_title: str, y_title: str, legend_title: str = "", **layout) -> go.Figure:
+    """One ``go.Figure`` from whole traces and layout, in the template (the default, pages._theme).
+
+    Built in one go: Plotly validates each incremental ``add_scatter``/``update_*`` on its own, which
+    made the page's six figures cost about 100 ms a fit; from dicts they cost a few ms each.
+    """
     settings = {
         # The legend goes under the x axis: the toolbar keeps the top edge, and a phone's width too.
         "margin": {"l": 60, "r": 15, "t": 30, "b": 40},
-        "legend": {"orientation": "h", "y": -0.2, "yanchor": "top", "x": 0, "font": {"size": 12}},
-        "xaxis_title": x_title, "yaxis_title": y_title, "hovermode": "closest",
+        "legend": {"orientation": "h", "y": -0.2, "yanchor": "top", "x": 0, "font": {"size": 12},
+                   **({"title": {"text": legend_title}} if legend_title else {})},
+        "xaxis": {"title": {"text": x_title}}, "yaxis": {"title": {"text": y_title}}, "hovermode": "closest",
     }
-    return theme.apply(fig, **(settings | extra))
+    return go.Figure({"data": traces, "layout": settings | layout})
 
 
 def _fitted_only(curves: FitCurves, values: np.ndarray) -> np.ndarray:
@@ -63,13 +74,12 @@ def displacement_figure(curves: FitCurves, title: str = "") -> go.Figure:
         The legend's title (the file name).
     """
     t, t_title = _time_axis(curves.t)
-    fig = go.Figure()
-    fig.add_scatter(x=t, y=curves.x * 1e3, name="measured x", mode="markers",
-                    marker={"color": MEASURED, "size": 3})
-    fig.add_scatter(x=t, y=curves.x_fit * 1e3, name="fitted x₀(t), Eq. (7)", mode="lines",
-                    line={"color": LEAST_SQUARES, "width": 2})
-    fig.update_traces(hovertemplate="%{fullData.name}<br>t %{x:.4g}<br>x %{y:.5g} mm<extra></extra>")
-    return _style(fig, t_title, "displacement x [mm]", legend_title_text=title)
+    hover = "%{fullData.name}<br>t %{x:.4g}<br>x %{y:.5g} mm<extra></extra>"
+    return _figure([
+        _trace(t, curves.x * 1e3, "measured x", "markers", hover, marker={"color": MEASURED, "size": 3}),
+        _trace(t, curves.x_fit * 1e3, "fitted x₀(t), Eq. (7)", "lines", hover,
+               line={"color": LEAST_SQUARES, "width": 2}),
+    ], t_title, "displacement x [mm]", legend_title=title)
 
 
 def force_figure(curves: FitCurves, title: str = "") -> go.Figure:
@@ -83,15 +93,14 @@ def force_figure(curves: FitCurves, title: str = "") -> go.Figure:
         The legend's title (the file name).
     """
     t, t_title = _time_axis(curves.t)
-    fig = go.Figure()
-    fig.add_scatter(x=t, y=curves.force, name="measured F", mode="markers", marker={"color": MEASURED, "size": 3})
+    hover = "%{fullData.name}<br>t %{x:.4g}<br>F %{y:.5g} N<extra></extra>"
+    traces = [_trace(t, curves.force, "measured F", "markers", hover, marker={"color": MEASURED, "size": 3})]
     if curves.force_paper is not None:
-        fig.add_scatter(x=t, y=curves.force_paper, name="paper: F₀(t) sinusoid, Eq. (12)", mode="lines",
-                        line={"color": PAPER, "width": 2, "dash": "dash"})
-    fig.add_scatter(x=t, y=_fitted_only(curves, curves.force_model), name="least squares: b ẍ + c ẋ + f_c sgn ẋ + F₀", mode="lines",
-                    line={"color": LEAST_SQUARES, "width": 2})
-    fig.update_traces(hovertemplate="%{fullData.name}<br>t %{x:.4g}<br>F %{y:.5g} N<extra></extra>")
-    return _style(fig, t_title, "force F [N]", legend_title_text=title)
+        traces.append(_trace(t, curves.force_paper, "paper: F₀(t) sinusoid, Eq. (12)", "lines", hover,
+                             line={"color": PAPER, "width": 2, "dash": "dash"}))
+    traces.append(_trace(t, _fitted_only(curves, curves.force_model), "least squares: b ẍ + c ẋ + f_c sgn ẋ + F₀",
+                         "lines", hover, line={"color": LEAST_SQUARES, "width": 2}))
+    return _figure(traces, t_title, "force F [N]", legend_title=title)
 
 
 def residual_figure(curves: FitCurves) -> go.Figure:
@@ -103,14 +112,14 @@ def residual_figure(curves: FitCurves) -> go.Figure:
         From :func:`core.fitting.fitted_curves` [s, N].
     """
     t, t_title = _time_axis(curves.t)
-    fig = go.Figure()
+    hover = "%{fullData.name}<br>t %{x:.4g}<br>%{y:.4g} N<extra></extra>"
+    traces = []
     if curves.force_paper is not None:
-        fig.add_scatter(x=t, y=curves.force - curves.force_paper, name="F − F₀(t) (paper, Eq. 12)",
-                        mode="lines", line={"color": PAPER, "width": 1})
-    fig.add_scatter(x=t, y=_fitted_only(curves, curves.residual), name="F − least-squares model", mode="lines",
-                    line={"color": LEAST_SQUARES, "width": 1.2})
-    fig.update_traces(hovertemplate="%{fullData.name}<br>t %{x:.4g}<br>%{y:.4g} N<extra></extra>")
-    return _style(fig, t_title, "force residual [N]")
+        traces.append(_trace(t, curves.force - curves.force_paper, "F − F₀(t) (paper, Eq. 12)", "lines", hover,
+                             line={"color": PAPER, "width": 1}))
+    traces.append(_trace(t, _fitted_only(curves, curves.residual), "F − least-squares model", "lines", hover,
+                         line={"color": LEAST_SQUARES, "width": 1.2}))
+    return _figure(traces, t_title, "force residual [N]")
 
 
 def loop_figure(curves: FitCurves, result: FitResult, index: int = 0) -> go.Figure:
@@ -128,20 +137,23 @@ def loop_figure(curves: FitCurves, result: FitResult, index: int = 0) -> go.Figu
     used = curves.used
     acc, force, model = curves.acceleration[used], curves.force[used], curves.force_model[used]
     offset = result.force_offset[index]
-    fig = go.Figure()
-    fig.add_scatter(x=acc, y=force, name="measured F against ẍ", mode="markers",
-                    marker={"color": MEASURED, "size": 3})
-    fig.add_scatter(x=acc, y=model, name="least-squares model", mode="lines",
-                    line={"color": LEAST_SQUARES, "width": 2})
+    hover = "%{fullData.name}<br>ẍ %{x:.4g} m/s²<br>F %{y:.5g} N<extra></extra>"
     ends = np.array([acc.min(), acc.max()]) if acc.size else np.array([0.0, 0.0])
-    fig.add_scatter(x=ends, y=result.inertance * ends + offset, name=f"ideal inerter b ẍ, b = {result.inertance:.4g} kg",
-                    mode="lines", line={"color": INERTER, "width": 2})
+    traces = [
+        _trace(acc, force, "measured F against ẍ", "markers", hover, marker={"color": MEASURED, "size": 3}),
+        _trace(acc, model, "least-squares model", "lines", hover, line={"color": LEAST_SQUARES, "width": 2}),
+        _trace(ends, result.inertance * ends + offset, f"ideal inerter b ẍ, b = {result.inertance:.4g} kg", "lines",
+               hover, line={"color": INERTER, "width": 2}),
+    ]
     if result.paper is not None:
-        fig.add_scatter(x=ends, y=result.paper.inertance * ends + offset,
-                        name=f"paper's ratio m_i ẍ, m_i = {result.paper.inertance:.4g} kg", mode="lines",
-                        line={"color": PAPER, "width": 2, "dash": "dash"})
-    fig.update_traces(hovertemplate="%{fullData.name}<br>ẍ %{x:.4g} m/s²<br>F %{y:.5g} N<extra></extra>")
-    return _style(fig, "acceleration ẍ [m/s²]", "force F [N]")
+        traces.append(_trace(ends, result.paper.inertance * ends + offset,
+                             f"paper's ratio m_i ẍ, m_i = {result.paper.inertance:.4g} kg", "lines", hover,
+                             line={"color": PAPER, "width": 2, "dash": "dash"}))
+    return _figure(traces, "acceleration ẍ [m/s²]", "force F [N]")
+
+
+#: The two panels of :func:`frequency_figure` side by side (as make_subplots(1, 2, spacing 0.14) sets them).
+_PANELS = ((0.0, 0.43), (0.57, 1.0))
 
 
 def frequency_figure(result: FitResult) -> go.Figure:
@@ -154,22 +166,31 @@ def frequency_figure(result: FitResult) -> go.Figure:
     """
     points = result.frequencies
     f = [p.frequency for p in points]
-    fig = make_subplots(rows=1, cols=2, horizontal_spacing=0.14,
-                        subplot_titles=("apparent inertance b − k/ω² [kg]", "damping c [N·s/m]"))
-    fig.add_scatter(x=f, y=[p.inertance for p in points], name="b(f), per frequency", mode="markers+lines",
-                    marker={"color": LEAST_SQUARES, "size": 9}, line={"color": LEAST_SQUARES, "width": 1},
-                    row=1, col=1)
-    fig.add_scatter(x=f, y=[p.damping for p in points], name="c(f), per frequency", mode="markers+lines",
-                    marker={"color": PAPER, "size": 9}, line={"color": PAPER, "width": 1}, row=1, col=2)
-    fig.add_hline(y=result.inertance, line={"color": INERTER, "dash": "dot"}, row=1, col=1,
-                  annotation_text=f"joint fit b = {result.inertance:.4g} kg", annotation_position="bottom right")
-    fig.add_hline(y=result.damping, line={"color": INERTER, "dash": "dot"}, row=1, col=2,
-                  annotation_text=f"joint fit c = {result.damping:.4g}", annotation_position="bottom right")
-    fig.update_traces(hovertemplate="%{x:.4g} Hz<br>%{y:.5g}<extra></extra>")
-    fig = _style(fig, "", "", showlegend=False, margin={"l": 60, "r": 15, "t": 60, "b": 40})
-    fig.update_xaxes(title_text="frequency f [Hz]")
-    fig.update_annotations(font_size=12)
-    return fig
+    hover = "%{x:.4g} Hz<br>%{y:.5g}<extra></extra>"
+    panels = (
+        ("apparent inertance b − k/ω² [kg]", "b(f), per frequency", [p.inertance for p in points], LEAST_SQUARES,
+         f"joint fit b = {result.inertance:.4g} kg", result.inertance),
+        ("damping c [N·s/m]", "c(f), per frequency", [p.damping for p in points], PAPER,
+         f"joint fit c = {result.damping:.4g}", result.damping),
+    )
+    traces, shapes, annotations, layout = [], [], [], {}
+    for k, ((lo, hi), (heading, name, values, color, joint, level)) in enumerate(zip(_PANELS, panels), start=1):
+        x, y = ("x", "y") if k == 1 else (f"x{k}", f"y{k}")
+        traces.append(_trace(f, values, name, "markers+lines", hover, marker={"color": color, "size": 9},
+                             line={"color": color, "width": 1}, xaxis=x, yaxis=y))
+        layout[f"xaxis{'' if k == 1 else k}"] = {"domain": [lo, hi], "anchor": y,
+                                                 "title": {"text": "frequency f [Hz]"}}
+        layout[f"yaxis{'' if k == 1 else k}"] = {"domain": [0.0, 1.0], "anchor": x}
+        shapes.append({"type": "line", "xref": f"{x} domain", "x0": 0, "x1": 1, "yref": y, "y0": level, "y1": level,
+                       "line": {"color": INERTER, "dash": "dot"}})
+        annotations += [
+            {"text": heading, "x": (lo + hi) / 2, "xref": "paper", "xanchor": "center", "y": 1.0, "yref": "paper",
+             "yanchor": "bottom", "showarrow": False, "font": {"size": 12}},
+            {"text": joint, "x": 1, "xref": f"{x} domain", "xanchor": "right", "y": level, "yref": y,
+             "yanchor": "top", "showarrow": False, "font": {"size": 12}},
+        ]
+    return _figure(traces, "frequency f [Hz]", "", showlegend=False, margin={"l": 60, "r": 15, "t": 60, "b": 40},
+                   shapes=shapes, annotations=annotations, **layout)
 
 
 def dynamic_mass_figure(curve: DynamicMassCurve) -> go.Figure:
@@ -180,23 +201,20 @@ def dynamic_mass_figure(curve: DynamicMassCurve) -> go.Figure:
     curve : DynamicMassCurve
         From :func:`core.fitting.dynamic_mass_curve` [Hz, kg].
     """
-    fig = go.Figure()
-    fig.add_scatter(x=curve.frequency, y=curve.dynamic_mass_model, name="model |b − k/ω² − j c/ω| (friction left out)",
-                    mode="lines", line={"color": LEAST_SQUARES, "width": 2})
-    fig.add_scatter(x=curve.frequency, y=np.full(curve.frequency.shape, curve.ideal_inerter),
-                    name=f"ideal inerter b = {curve.ideal_inerter:.4g} kg", mode="lines",
-                    line={"color": INERTER, "width": 2, "dash": "dot"})
-    fig.add_scatter(x=curve.frequency_points, y=curve.dynamic_mass_points,
-                    name="measured |F|/|ẍ| (the paper's m_i)", mode="markers",
-                    marker={"color": PAPER, "size": 10, "symbol": "diamond"})
-    fig.add_scatter(x=curve.frequency_points, y=curve.inertance_points, name="measured in-phase part",
-                    mode="markers", marker={"color": LEAST_SQUARES, "size": 9, "symbol": "circle-open",
-                                            "line": {"width": 2}})
-    fig.update_traces(hovertemplate="%{fullData.name}<br>%{x:.4g} Hz<br>%{y:.5g} kg<extra></extra>")
-    fig = _style(fig, "frequency f [Hz]", "mass [kg]")
-    # The model curve spans half to one and a half times the measured band: log spreads it evenly.
-    fig.update_xaxes(type="log")
-    return fig
+    hover = "%{fullData.name}<br>%{x:.4g} Hz<br>%{y:.5g} kg<extra></extra>"
+    return _figure([
+        _trace(curve.frequency, curve.dynamic_mass_model, "model |b − k/ω² − j c/ω| (friction left out)", "lines",
+               hover, line={"color": LEAST_SQUARES, "width": 2}),
+        _trace(curve.frequency, np.full(curve.frequency.shape, curve.ideal_inerter),
+               f"ideal inerter b = {curve.ideal_inerter:.4g} kg", "lines", hover,
+               line={"color": INERTER, "width": 2, "dash": "dot"}),
+        _trace(curve.frequency_points, curve.dynamic_mass_points, "measured |F|/|ẍ| (the paper's m_i)", "markers",
+               hover, marker={"color": PAPER, "size": 10, "symbol": "diamond"}),
+        _trace(curve.frequency_points, curve.inertance_points, "measured in-phase part", "markers", hover,
+               marker={"color": LEAST_SQUARES, "size": 9, "symbol": "circle-open", "line": {"width": 2}}),
+    ], "frequency f [Hz]", "mass [kg]",
+        # The model curve spans half to one and a half times the measured band: log spreads it evenly.
+        xaxis={"title": {"text": "frequency f [Hz]"}, "type": "log"})
 
 
 #: The page's six figures, by the name :func:`fit_figures` gives them.
