@@ -27,3 +27,11 @@ celery_app = manager.handle
 from core.catalogue.distributed import register_tasks  # noqa: E402
 
 register_tasks(celery_app)
+
+# Each worker process runs at background.JOB_NICENESS: where a worker shares a host with gunicorn,
+# the pages' callbacks come first.
+from celery.signals import worker_process_init  # noqa: E402
+
+from background import lower_priority  # noqa: E402
+
+worker_process_init.connect(lambda **_: lower_priority(), weak=False)

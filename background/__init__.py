@@ -29,9 +29,28 @@ DEFAULT_CACHE_DIR = Path(__file__).resolve().parent.parent / "cache"
 #: Seconds a background result is kept after it was last read.
 RESULT_EXPIRE_S = 3600
 
+#: The niceness background jobs run at (``INERTERLAB_JOB_NICE``, default 10; 0 keeps the server's):
+#: on a host that also serves the pages, a sweep or a catalogue takes only the CPU the foreground
+#: callbacks leave, so sliders stay quick while it runs (benchmarks/load_mixed.py).
+JOB_NICENESS = int(os.environ.get("INERTERLAB_JOB_NICE", "10"))
+
 #: The cookie that names a browser session (set by security.harden on every response without it).
 SESSION_COOKIE = "inerterlab_session"
 _SESSION = re.compile(r"[0-9a-f]{32}")
+
+
+def lower_priority(niceness: int | None = None) -> int:
+    """Run this process (and what it starts) at ``niceness`` (default :data:`JOB_NICENESS`), never
+    below the niceness it has; returns the niceness it now has.
+
+    Called by a local job process as it starts and by each Celery worker process (worker.py).
+    """
+    target = JOB_NICENESS if niceness is None else niceness
+    try:
+        now = os.nice(0)
+        return os.nice(target - now) if target > now else now
+    except (AttributeError, OSError):  # no os.nice (Windows), or not allowed: run as it is
+        return 0
 
 
 def cache_dir() -> Path:

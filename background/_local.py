@@ -18,6 +18,9 @@ class _Tracked:
         self.book, self.job, self.job_fn = book, job, job_fn
 
     def __call__(self, *args, **kwargs):
+        from background import lower_priority
+
+        lower_priority()  # the foreground callbacks of this host come first
         if self.book.started(self.job, pid=os.getpid()) is False:
             return
         try:

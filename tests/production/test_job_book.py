@@ -6,6 +6,11 @@ with Celery workers, gunicorn and Chromium is in test_worker_loss.py and test_re
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+import time
+
 import diskcache
 import pytest
 
@@ -159,3 +164,35 @@ def test_an_unexpected_error_is_not_shown_to_the_user(caplog):
     assert "secret" not in message and "Traceback" not in message and "Run it again" in message
     assert "boom" in caplog.text  # the operator gets it
     assert JOB_MESSAGE not in message
+
+
+def test_a_local_job_runs_at_the_background_niceness_and_the_server_keeps_its_own(tmp_path):
+    from background import JOB_NICENESS, lower_priority
+    from background._local import LocalJobs
+
+    assert JOB_NICENESS > 0
+    server = os.nice(0)
+    cache = diskcache.Cache(str(tmp_path / "cache"))
+    jobs = LocalJobs(cache, expire=60, session_of=lambda: "s1")
+    seen = tmp_path / "niceness"
+
+    def job_fn(key, progress_key, args, context, expire=None):
+        seen.write_text(str(os.nice(0)))
+
+    handle = jobs.call_job_fn("key", job_fn, (), {})
+    assert refusal_of(handle) is None
+    for _ in range(200):
+        if seen.exists() and not jobs.job_running(handle):
+            break
+        time.sleep(0.05)
+    assert int(seen.read_text()) == max(server, JOB_NICENESS)
+    assert os.nice(0) == server  # only the job's process was lowered
+    cache.close()
+
+
+def test_lower_priority_never_raises_a_process_it_is_already_lower_than():
+    code = ("import os; from background import lower_priority; os.nice(15); "
+            "print(lower_priority(10), lower_priority(18), lower_priority(5))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=os.path.dirname(os.path.dirname(os.path.dirname(__file__))) or ".")
+    assert out.stdout.split() == ["15", "18", "18"]
