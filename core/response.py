@@ -93,14 +93,18 @@ BAND_PARAMS = table((
 
 
 def check_band(fmin: float, fmax: float) -> None:
-    """Raise InerterLabError unless 0 <= fmin < fmax are finite [Hz]."""
+    """Raise InerterLabError unless 0 <= fmin < fmax <= BAND_PARAMS' top (10 kHz) are finite [Hz]."""
     for name, value in (("fmin", fmin), ("fmax", fmax)):
         if not isinstance(value, (int, float, np.floating, np.integer)) or not math.isfinite(value):
-            raise InerterLabError(f"{name} must be a finite number of Hz, got {value!r}")
+            raise InerterLabError(f"{name} must be a finite number of Hz, got {value!r}", field=name)
     if fmin < 0:
-        raise InerterLabError(f"fmin must be >= 0 Hz, got {fmin}")
+        raise InerterLabError(f"fmin must be >= 0 Hz, got {fmin}", field="fmin")
+    top = BAND_PARAMS["fmax"].maximum
+    if fmax > top:
+        raise InerterLabError(f"fmax ({BAND_PARAMS['fmax'].help}) must be at most {top:g} Hz, got {fmax:g}: a "
+                              "quarter car's modes lie below 100 Hz", field="fmax")
     if not fmin < fmax:
-        raise InerterLabError(f"fmin must be below fmax, got fmin={fmin} Hz, fmax={fmax} Hz")
+        raise InerterLabError(f"fmin must be below fmax, got fmin={fmin} Hz, fmax={fmax} Hz", field="fmin")
 
 
 def frequency_grid(fmin: float, fmax: float, n: int) -> np.ndarray:

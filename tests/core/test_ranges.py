@@ -71,6 +71,17 @@ def test_the_issue_example_is_refused_with_the_range(cli):
     assert "k2" in run.err and "<= 1e+07" in run.err and "(--k2)" in run.err and "Traceback" not in run.err
 
 
+@pytest.mark.parametrize("command", ["dmf", "peak", "optimize"])
+def test_a_band_beyond_its_table_range_is_refused_by_every_command_that_takes_one(cli, command):
+    top = BAND_PARAMS["fmax"].maximum
+    run = cli(command, "--fmax", f"{top * 1.5:g}")
+    assert run.code == 2 and run.out == "" and "(--fmax)" in run.err and f"{top:g} Hz" in run.err
+    assert cli(command, "--fmax", f"{top:g}", *(["--n", "5"] if command == "dmf" else [])).code == 0
+    with pytest.raises(InerterLabError) as refused:
+        band_peak(np.array([1.0]), np.array([1.0, 1.0]), 0.0, top * 1.5)
+    assert refused.value.field == "fmax"
+
+
 # ------------------------------------------------------------------------- the reference
 
 def reference_dmf(car: dict, f_hz: float) -> mp.mpf:
