@@ -1,10 +1,10 @@
 """The one look of every figure: colours, font and axis style as a registered Plotly template.
 
-``import pages._theme`` registers ``pio.templates["inerterlab"]`` (plotly_white with our font, grid,
-axis lines and margins) and makes it Plotly's default, so every ``go.Figure`` starts in it;
-:func:`apply` adds the layout settings of a figure. A figure built as a plain dict
-(the explorer's, redrawn on every slider move) carries :data:`TEMPLATE_JSON`, the small part that
-differs from plotly.js's defaults, so it costs a few hundred bytes, not plotly_white's 10 kB.
+``import pages._theme`` registers ``pio.templates["inerterlab"]`` (our font, colours, grid, axis lines
+and margins on plotly.js's own white defaults) and makes it Plotly's default, so every ``go.Figure``
+starts in it; :func:`apply` adds the layout settings of a figure. A figure built as a plain dict
+(the explorer's, redrawn on every slider move) carries the same template as :data:`TEMPLATE_JSON`.
+It is a few hundred bytes: plotly_white's 10 kB are mostly defaults for trace types we never draw.
 """
 
 from __future__ import annotations
@@ -47,8 +47,10 @@ TEMPLATE_JSON: dict = {"layout": copy.deepcopy(_LAYOUT)}
 
 
 def _register() -> go.layout.Template:
-    template = go.layout.Template(pio.templates["plotly_white"])
-    template.layout.update(copy.deepcopy(_LAYOUT))
+    # The same small template as the dict figures', not plotly_white with ours on top: one look for
+    # every figure, and plotly_white's 7 kB of defaults for trace types we never draw (3-D, maps,
+    # polar, carpets) no longer deep-copied and sent with each figure (60 of the 263 kB of a fit).
+    template = go.layout.Template(copy.deepcopy(TEMPLATE_JSON))
     pio.templates[NAME] = template
     return template
 

@@ -52,7 +52,9 @@ def test_template_is_registered_and_carries_the_axis_style():
     assert template.layout.font.family == theme.FONT["family"]
     fig = theme.apply(go.Figure(), title="x")
     assert fig.layout.template.layout.xaxis.linecolor == theme.AXIS_LINE and fig.layout.title.text == "x"
-    # The dict figures' template is the same style without plotly_white's bulk.
+    # One look: the dict figures carry the very template the go.Figures start in, and it is small.
     assert theme.TEMPLATE_JSON["layout"]["xaxis"] == theme.AXIS
-    assert len(pio.to_json(go.layout.Template(theme.TEMPLATE_JSON))) < 2000
+    assert template.to_plotly_json() == go.layout.Template(theme.TEMPLATE_JSON).to_plotly_json()
+    assert go.Figure().to_plotly_json()["layout"]["template"] == template.to_plotly_json()
+    assert len(pio.to_json(template)) < 2000
     assert theme.axis("f [Hz]", log=True)["type"] == "log"
