@@ -7,6 +7,9 @@ What the page's callbacks hand over and get back are JSON-ready dicts (the store
 from __future__ import annotations
 
 import math
+import os
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -238,15 +241,47 @@ class FitOutcome:
         return {"names": list(self.names), "csv": results_csv(self.result), "json": dumps(self.result.to_dict())}
 
 
-def fit_files(files: dict, settings: dict, included: list[str], current: str | None) -> FitOutcome:
-    """Read the ticked files with their settings and fit them together.
+class FitCache:
+    """Joint fits this process has made, by what determines them: each ticked file's name, content
+    digest (its upload key) and read settings. Least recently used first out, within ``budget``
+    bytes of samples; thread-safe (gunicorn's threads share it).
 
-    Raises
-    ------
-    InerterLabError
-        A file cannot be read with its settings (the message names the file and the picker), or the
-        fit is impossible.
+    Switching the file shown among the ticked ones, or a class fitting the same example, is then
+    answered without reading and fitting again; a fit whose samples exceed the budget is not kept.
     """
+
+    def __init__(self, budget: int):
+        self.budget, self.size = budget, 0
+        self.items: OrderedDict = OrderedDict()
+        self.lock = threading.Lock()
+
+    def get(self, key: tuple):
+        with self.lock:
+            if key in self.items:
+                self.items.move_to_end(key)
+                return self.items[key][0]
+            return None
+
+    def put(self, key: tuple, value, nbytes: int) -> None:
+        with self.lock:
+            if nbytes > self.budget or key in self.items:
+                return
+            self.items[key] = (value, nbytes)
+            self.size += nbytes
+            while self.size > self.budget:
+                _, (_, dropped) = self.items.popitem(last=False)
+                self.size -= dropped
+
+
+#: The process's fits (``INERTERLAB_FIT_CACHE_MB``, default 32 MB of samples; 0 keeps none).
+FITS = FitCache(int(float(os.environ.get("INERTERLAB_FIT_CACHE_MB", "32")) * 1e6))
+
+
+def _read_and_fit(files: dict, settings: dict, included: list[str]) -> tuple[list, FitResult]:
+    key = tuple((name, files[name], repr(sorted(read_kwargs(settings.get(name, {})).items()))) for name in included)
+    kept = FITS.get(key)
+    if kept is not None:
+        return kept
     recordings = []
     for name in included:
         try:
@@ -255,6 +290,21 @@ def fit_files(files: dict, settings: dict, included: list[str], current: str | N
         except InerterLabError as exc:
             raise InerterLabError(f"{name}: {page_message(exc)}") from exc
     result = fit_least_squares(recordings)
+    FITS.put(key, (recordings, result), sum(r.t.nbytes + r.x.nbytes + r.force.nbytes for r in recordings))
+    return recordings, result
+
+
+def fit_files(files: dict, settings: dict, included: list[str], current: str | None) -> FitOutcome:
+    """Read the ticked files with their settings and fit them together (or take that fit from
+    :data:`FITS`, when this process made it before).
+
+    Raises
+    ------
+    InerterLabError
+        A file cannot be read with its settings (the message names the file and the picker), or the
+        fit is impossible.
+    """
+    recordings, result = _read_and_fit(files, settings, included)
     index = included.index(current) if current in included else 0
     title = included[index] + (f" ({index + 1} of {len(included)})" if len(included) > 1 else "")
     return FitOutcome(list(included), result, fitted_curves(recordings[index], result, index=index),

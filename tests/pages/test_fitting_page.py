@@ -223,6 +223,46 @@ def test_a_unit_picked_by_hand_refits_at_once():
     assert s.json["paper_method"]["inertance_kg"] == pytest.approx(1e3 * 34.1249, rel=1e-4)
 
 
+def test_a_fit_is_kept_by_file_digest_and_settings_and_a_change_of_either_fits_again(monkeypatch):
+    fits = []
+
+    def counted(recordings):
+        fits.append([r.name for r in recordings])
+        return fit_least_squares(recordings)
+
+    monkeypatch.setattr(model, "fit_least_squares", counted)
+    monkeypatch.setattr(model, "FITS", model.FitCache(32_000_000))
+    s = Session()
+    s.upload_examples("paper_eq9_eq12.csv", "rig_realistic.csv")
+    s.tick(["paper_eq9_eq12.csv", "rig_realistic.csv"])
+    first, count = s.json, len(fits)
+    s.current = "rig_realistic.csv"  # the file shown changes, not the fit
+    s.fit()
+    assert len(fits) == count and s.json == first and "rig_realistic.csv (2 of 2)" in str(s.fit_out)
+    assert s.settings["rig_realistic.csv"]["force"]["unit"] == "kN"  # read as its header says
+    s.pick("unit", "force", "N")  # a setting of the file shown changes: fitted again, and the answer follows it
+    assert s.settings["rig_realistic.csv"]["force"]["unit"] == "N"
+    s.fit()
+    assert len(fits) == count + 1 and s.json["inertance_kg"] != first["inertance_kg"]
+    # Without room, nothing is kept: the same question is fitted each time.
+    monkeypatch.setattr(model, "FITS", model.FitCache(0))
+    s.fit()
+    s.fit()
+    assert len(fits) == count + 3 and model.FITS.size == 0
+
+
+def test_the_fit_cache_drops_the_least_recently_used_beyond_its_budget():
+    cache = model.FitCache(100)
+    cache.put(("a",), "A", 60)
+    cache.put(("b",), "B", 30)
+    assert cache.get(("a",)) == "A"  # a is now the most recent
+    cache.put(("c",), "C", 30)  # 120 > 100: b, the least recently used, goes
+    assert cache.get(("b",)) is None and cache.get(("a",)) == "A" and cache.get(("c",)) == "C"
+    assert cache.size == 90
+    cache.put(("d",), "D", 101)  # larger than the whole budget: not kept
+    assert cache.get(("d",)) is None and cache.size == 90
+
+
 def test_a_file_without_recognisable_names_is_loaded_and_fitted_once_its_columns_are_picked():
     s = Session()
     raw = (EXAMPLES / "paper_eq9_eq12.csv").read_bytes().replace(b"t [ms],x [mm],F [N]", b"ch1,ch2,ch3")
