@@ -1,27 +1,33 @@
 """gunicorn settings for InerterLab on a 2-core machine: ``gunicorn -c gunicorn.conf.py app:server``.
 
 Every setting can be overridden from the environment (``GUNICORN_WORKERS=4``) or the command line.
-The explorer's callback is numpy plus JSON encoding under the GIL (a few ms), so processes, not
-threads, give throughput. Three workers on two cores beat two (benchmarks/load_explorer.py, 32
-clients: 494 against 387 req/s, p99 237 against 241 ms) because one worker's encoding overlaps
-another's network wait; four lose the tail (p99 331 ms) to scheduling. A few threads a worker let a
-slow request (an upload, a background-callback poll) wait without blocking the fast ones.
+A callback is numpy plus JSON encoding under the GIL (a few ms), so processes, not threads, give
+throughput: CPU-bound threads of one process only take turns at its GIL (5 ms slices), so a quick
+request waits behind a slow one's slices, and each request cost 6-12 % more CPU. Under the mixed
+load of 64 people (benchmarks/load_mixed.py: explorer, ride and road drags, fitting uploads, a
+Tab. 2 run) three single-threaded workers gave p99 171-197 ms, two 200 ms; two threads a worker
+235-536 ms (2 x 2), four 383-414 ms (3 x 4).
+The price: a slow request (a 50 MB upload being parsed, a few seconds) holds its worker, and the
+requests of the connections that worker holds wait for it; the other two workers serve on.
 """
 
 import os
 
 bind = os.environ.get("GUNICORN_BIND", f"{os.environ.get('HOST', '127.0.0.1')}:{os.environ.get('PORT', '8000')}")
 workers = int(os.environ.get("GUNICORN_WORKERS", "3"))
-threads = int(os.environ.get("GUNICORN_THREADS", "4"))
+threads = int(os.environ.get("GUNICORN_THREADS", "1"))
 worker_class = "gthread"
 # The slowest request is a 50 MB upload being parsed (a few seconds); optimisations run in the
 # background, never inside a request.
 timeout = int(os.environ.get("GUNICORN_TIMEOUT", "60"))
 graceful_timeout = 20
 keepalive = 5
-# A worker's memory grows with the uploads it has parsed; recycle workers now and then.
-max_requests = 5000
-max_requests_jitter = 500
+# Recycle workers now and then (memory of parsed uploads). Under the mixed load a worker's memory
+# stayed within 2 % over a minute, and a restart costs ~3 s of a core (importing the app) in
+# which its requests wait: rarely, then (5,000 requests a worker made a restart every ~40 s at
+# 135 req/s).
+max_requests = 20000
+max_requests_jitter = 2000
 # Each worker imports the app itself: the diskcache store's SQLite connection must not cross a fork.
 preload_app = False
 # gunicorn >= 25 opens a control socket (~/.gunicorn/gunicorn.ctl) for gunicornc; not used here.

@@ -6,7 +6,7 @@ Starts gunicorn with the project's gunicorn.conf.py on 127.0.0.1 (a free port), 
 slider values, for a fixed time, and stop. Prints requests, failures, throughput and p50/p95/p99.
 Goal (issue 8): 32 clients for 30 s, no failed request, p99 <= 300 ms.
 
-    python benchmarks/load_explorer.py [--clients 32] [--seconds 30] [--workers 2] [--threads 4]
+    python benchmarks/load_explorer.py [--clients 32] [--seconds 30] [--workers 2] [--threads 2]
                                        [--think-ms 0]
 
 ``--think-ms`` pauses each client between requests (a person moving a slider); 0 is the stress
@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import runpy
 import signal
 import socket
 import statistics
@@ -205,8 +206,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--clients", type=int, default=32)
     parser.add_argument("--seconds", type=float, default=30.0)
-    parser.add_argument("--workers", type=int, default=int(os.environ.get("GUNICORN_WORKERS", "3")))
-    parser.add_argument("--threads", type=int, default=int(os.environ.get("GUNICORN_THREADS", "4")))
+    config = runpy.run_path(str(ROOT / "gunicorn.conf.py"))  # its values, and their environment overrides
+    parser.add_argument("--workers", type=int, default=config["workers"])
+    parser.add_argument("--threads", type=int, default=config["threads"])
     parser.add_argument("--think-ms", type=float, default=0.0, help="pause of each client between requests")
     args = parser.parse_args()
     load_before = os.getloadavg()

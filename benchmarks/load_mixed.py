@@ -11,21 +11,28 @@ load), mixing:
 - **ride measures**: the /ride page's measures for moved sliders;
 - **road-test recomputes**: the /road page's run for moved controls;
 - **fitting uploads**: an example file uploaded, then fitted;
-- **Tab. 2 runs**: a few clients start Tab. 2 in the background and poll it to the end, as the page
-  does (one job a session; the next once it is done).
+- **Tab. 2 runs**: one client (``--tab2-clients``) starts Tab. 2 in the background and polls it to
+  the end, as the page does, then starts the next (one job a session).
 
-Between actions a client pauses (``--think-ms``, uniformly 0.5 to 1.5 times it). Prints, by kind and
+A client is a person: within a drag it posts the next move ``--move-ms`` after the last answer
+arrived (a hand moves a thumb every ~100 ms; Dash sends the next move only once the last one is
+answered), and between actions it looks at the result for ``--think-ms`` (both uniformly 0.5 to
+1.5 times their value). With ``--think-ms 300`` the clients ask for several times what two cores
+serve and the figures measure the queue, not the app. Prints, by kind and
 for all foreground requests, the count, failures and p50/p95/p99 latency; the Tab. 2 jobs finished
-and their time; each gunicorn worker's memory (RSS) after the warm-up and at the end; the load
-average before and after. Goals (issue 15): 64 clients for 60 s, no failed request, foreground p99
+and their time; each gunicorn worker's memory (RSS) after the warm-up and at the end; the CPU
+the workers, the clients and the rest used; why any worker was replaced; the load average before
+and after. Goals (issue 15): 64 clients for 60 s, no failed request, foreground p99
 <= 300 ms, each worker's memory within 20 % of its value after the warm-up.
 
-    python benchmarks/load_mixed.py [--clients 64] [--seconds 60] [--think-ms 300] [--tab2-clients 2]
+    python benchmarks/load_mixed.py [--clients 64] [--seconds 60] [--think-ms 2000] [--move-ms 100]
+                                   [--tab2-clients 1]
 """
 
 from __future__ import annotations
 
 import argparse
+import http.client
 import json
 import os
 import random
@@ -35,9 +42,9 @@ import threading
 import time
 from collections import defaultdict
 from pathlib import Path
+from urllib.parse import parse_qs, urlencode, urlparse
 
 import psutil
-import requests
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -180,19 +187,69 @@ def _end_id(html: str) -> str:
     return json.loads(config)["end_id"]
 
 
-def _post(session, url: str, params: dict, body: bytes, kind: str, recorder: Recorder, measuring) -> dict | None:
+class Client:
+    """One person's browser connection: a kept-alive HTTP/1.1 connection and the cookies it was given.
+
+    ``http.client`` rather than requests: the clients run on the server's two cores, and requests
+    cost about 2 ms of CPU a call (17 of the 120 core-seconds of a run), a plain connection a
+    fraction of that. Like a browser, a request that finds its kept-alive connection closed by the
+    server (a recycled worker, the keep-alive timeout) before any answer is sent again once on a new one.
+    """
+
+    def __init__(self, url: str):
+        parsed = urlparse(url)
+        self.host, self.port = parsed.hostname, parsed.port
+        self.cookies: dict[str, str] = {}
+        self.conn: http.client.HTTPConnection | None = None
+
+    def request(self, method: str, path: str, body: bytes | None = None,
+                headers: dict | None = None) -> tuple[int, bytes]:
+        headers = dict(headers or {})
+        if self.cookies:
+            headers["Cookie"] = "; ".join(f"{k}={v}" for k, v in self.cookies.items())
+        for attempt in (1, 2):
+            if self.conn is None:
+                self.conn = http.client.HTTPConnection(self.host, self.port, timeout=30)
+            try:
+                self.conn.request(method, path, body=body, headers=headers)
+                response = self.conn.getresponse()
+                data = response.read()
+            except (http.client.RemoteDisconnected, BrokenPipeError, ConnectionResetError):
+                self.close()
+                if attempt == 2:
+                    raise
+                continue
+            for cookie in response.headers.get_all("Set-Cookie") or []:
+                name, _, value = cookie.split(";", 1)[0].partition("=")
+                self.cookies[name.strip()] = value.strip()
+            if response.will_close:
+                self.close()
+            return response.status, data
+        raise AssertionError("unreachable")
+
+    def close(self) -> None:
+        if self.conn is not None:
+            self.conn.close()
+            self.conn = None
+
+
+def _post(client: Client, params: dict, body: bytes, kind: str, recorder: Recorder, measuring) -> dict | None:
     t0 = time.perf_counter()
     failure, data = None, None
     try:
-        response = session.post(url + "/_dash-update-component", params=params, data=body,
-                                headers={"Content-Type": "application/json"}, timeout=30)
-        if response.status_code == 204:  # PreventUpdate: the browser gets the same
+        status, content = client.request("POST", "/_dash-update-component?" + urlencode(params), body,
+                                         {"Content-Type": "application/json"})
+        if status == 204:  # PreventUpdate: the browser gets the same
             data = {}
-        elif response.status_code != 200:
-            failure = f"HTTP {response.status_code}"
-        else:
-            data = response.json()
-    except (requests.RequestException, ValueError) as exc:
+        elif status != 200:
+            failure = f"HTTP {status}"
+        elif kind.startswith("tab2"):
+            data = json.loads(content)
+        elif not content.startswith(b'{"multi":true,"response":'):
+            failure = "not a callback answer"
+        else:  # the clients share the server's 2 cores: they do not decode what they do not read
+            data = {}
+    except (OSError, http.client.HTTPException, ValueError) as exc:
         failure = type(exc).__name__
     if measuring():
         recorder.add(kind, (time.perf_counter() - t0) * 1e3, failure)
@@ -200,18 +257,16 @@ def _post(session, url: str, params: dict, body: bytes, kind: str, recorder: Rec
 
 
 def _params(post_url: str, end_id: str) -> dict:
-    from urllib.parse import parse_qs, urlparse
-
     params = {k: v[0] for k, v in parse_qs(urlparse(post_url).query).items()}
     params["endId"] = end_id
     return params
 
 
-def foreground_client(url: str, recorded: dict, seed: int, think_s: float, stop_at: float, measuring,
-                      recorder: Recorder) -> None:
+def foreground_client(url: str, recorded: dict, seed: int, think_s: float, move_s: float, stop_at: float,
+                      measuring, recorder: Recorder) -> None:
     rng = random.Random(seed)
-    session = requests.Session()
-    end_id = _end_id(session.get(url + "/explorer", timeout=30).text)
+    client = Client(url)
+    end_id = _end_id(client.request("GET", "/explorer")[1].decode())
     kinds = [k for k in ("explorer", "ride", "road") if recorded.get(k)]
     weights = {"explorer": 6, "ride": 2, "road": 2}
     while time.monotonic() < stop_at:
@@ -219,26 +274,27 @@ def foreground_client(url: str, recorded: dict, seed: int, think_s: float, stop_
         if recorded.get("upload") and roll < 0.08:
             i = rng.randrange(len(recorded["upload"]))
             post_url, body = recorded["upload"][i]
-            _post(session, url, _params(post_url, end_id), body, "upload", recorder, measuring)
+            _post(client, _params(post_url, end_id), body, "upload", recorder, measuring)
             if recorded.get("fit"):
                 post_url, body = rng.choice(recorded["fit"])
-                _post(session, url, _params(post_url, end_id), body, "fit", recorder, measuring)
+                _post(client, _params(post_url, end_id), body, "fit", recorder, measuring)
         else:
             kind = rng.choices(kinds, [weights[k] for k in kinds])[0]
             burst = recorded[kind]
             start = rng.randrange(len(burst))
             for j in range(rng.randint(3, 10)):  # one drag: each move posted when the last answered
                 post_url, body = burst[(start + j) % len(burst)]
-                _post(session, url, _params(post_url, end_id), body, kind, recorder, measuring)
+                _post(client, _params(post_url, end_id), body, kind, recorder, measuring)
                 if time.monotonic() >= stop_at:
                     break
+                time.sleep(move_s * rng.uniform(0.5, 1.5))
         time.sleep(think_s * rng.uniform(0.5, 1.5))
-    session.close()
+    client.close()
 
 
 def tab2_client(url: str, recorded: dict, stop_at: float, measuring, recorder: Recorder) -> None:
-    session = requests.Session()
-    end_id = _end_id(session.get(url + "/optimizer", timeout=30).text)
+    client = Client(url)
+    end_id = _end_id(client.request("GET", "/optimizer")[1].decode())
     post_url, body = recorded["tab2"][0]
     polled = json.loads(body)
     for item in polled["inputs"] + polled.get("state", []):
@@ -247,21 +303,37 @@ def tab2_client(url: str, recorded: dict, stop_at: float, measuring, recorder: R
     poll_body = json.dumps(polled).encode()
     while time.monotonic() < stop_at:
         t0 = time.monotonic()
-        started = _post(session, url, _params(post_url, end_id), body, "tab2 start", recorder, measuring)
+        started = _post(client, _params(post_url, end_id), body, "tab2 start", recorder, measuring)
         if not started or "job" not in started:
             time.sleep(1.0)
             continue
         handles = {**_params(post_url, end_id), "cacheKey": started["cacheKey"], "job": started["job"]}
         while time.monotonic() < stop_at + 60:
             time.sleep(1.0)  # the page polls once a second
-            answer = _post(session, url, handles, poll_body, "tab2 poll", recorder, measuring)
+            answer = _post(client, handles, poll_body, "tab2 poll", recorder, measuring)
             if answer and "response" in answer:
                 if measuring():
                     with recorder.lock:
                         recorder.jobs.append(time.monotonic() - t0)
                 break
         time.sleep(1.0)
-    session.close()
+    client.close()
+
+
+def cpu_account(server: Gunicorn) -> dict[str, float]:
+    """CPU seconds used so far: the whole machine, the gunicorn workers, this process (the clients)."""
+    machine = psutil.cpu_times()
+    workers = 0.0
+    for child in psutil.Process(server.proc.pid).children():
+        try:
+            times = child.cpu_times()
+            workers += times.user + times.system
+        except psutil.NoSuchProcess:
+            continue
+    me = psutil.Process().cpu_times()
+    return {"machine": machine.user + machine.system + machine.nice, "workers": workers,
+            "clients": me.user + me.system, "idle": machine.idle + machine.iowait,
+            "steal": getattr(machine, "steal", 0.0)}
 
 
 def worker_rss(server: Gunicorn) -> dict[int, int]:
@@ -280,8 +352,11 @@ def main() -> None:
     parser.add_argument("--clients", type=int, default=64)
     parser.add_argument("--seconds", type=float, default=60.0)
     parser.add_argument("--warmup", type=float, default=10.0)
-    parser.add_argument("--think-ms", type=float, default=300.0, help="mean pause of a client between actions")
-    parser.add_argument("--tab2-clients", type=int, default=2, help="clients that run Tab. 2 back to back")
+    parser.add_argument("--think-ms", type=float, default=2000.0,
+                        help="mean pause of a client between actions (looking at the result)")
+    parser.add_argument("--move-ms", type=float, default=100.0,
+                        help="mean pause between the moves of one drag, after the last answer arrived")
+    parser.add_argument("--tab2-clients", type=int, default=1, help="clients that run Tab. 2 back to back")
     args = parser.parse_args()
 
     load_before = os.getloadavg()
@@ -297,7 +372,8 @@ def main() -> None:
             return warm_until <= time.monotonic() < stop_at
 
         threads = [threading.Thread(target=foreground_client, daemon=True,
-                                    args=(server.url, recorded, k, args.think_ms / 1e3, stop_at, measuring, recorder))
+                                    args=(server.url, recorded, k, args.think_ms / 1e3, args.move_ms / 1e3, stop_at,
+                                          measuring, recorder))
                    for k in range(args.clients - args.tab2_clients)]
         if recorded.get("tab2"):
             threads += [threading.Thread(target=tab2_client, daemon=True,
@@ -307,27 +383,36 @@ def main() -> None:
             thread.start()
         time.sleep(max(0.0, warm_until - time.monotonic()))
         rss_start = worker_rss(server)
+        cpu_start = cpu_account(server)
         samples = [rss_start]
         while time.monotonic() < stop_at:
             time.sleep(5.0)
             samples.append(worker_rss(server))
         rss_end = worker_rss(server)
+        cpu = {k: v - cpu_start[k] for k, v in cpu_account(server).items()}
         for thread in threads:
             thread.join(timeout=90)
         restarts = server_log_restarts(server)
     load_after = os.getloadavg()
-    report(args, recorder, rss_start, rss_end, samples, load_before, load_after, restarts)
+    report(args, recorder, rss_start, rss_end, samples, load_before, load_after, restarts, cpu)
 
 
-def server_log_restarts(server: Gunicorn) -> int:
+def server_log_restarts(server: Gunicorn) -> str:
+    """How many workers booted, and why any was replaced, from gunicorn's log."""
     log = Path(server.tmp.name) / "gunicorn.log"
-    return log.read_text(errors="replace").count("Booting worker") if log.exists() else -1
+    if not log.exists():
+        return "no log"
+    text = log.read_text(errors="replace")
+    reasons = {"max_requests": text.count("Autorestarting worker"), "timeout": text.count("WORKER TIMEOUT"),
+               "killed": text.count("was sent SIGKILL") + text.count("was sent code")}
+    why = ", ".join(f"{n} {k}" for k, n in reasons.items() if n)
+    return f"{text.count('Booting worker')}" + (f" (replaced: {why})" if why else "")
 
 
-def report(args, recorder: Recorder, rss_start, rss_end, samples, load_before, load_after, boots) -> None:
+def report(args, recorder: Recorder, rss_start, rss_end, samples, load_before, load_after, boots, cpu) -> None:
     print(f"gunicorn (gunicorn.conf.py) on {os.cpu_count()} cores, {args.clients} clients "
           f"({args.tab2_clients} running Tab. 2), {args.seconds:g} s after {args.warmup:g} s warm-up, "
-          f"think {args.think_ms:g} ms; load average before {load_before[0]:.2f}, after {load_after[0]:.2f}")
+          f"think {args.think_ms:g} ms, drag moves {args.move_ms:g} ms apart; load average before {load_before[0]:.2f}, after {load_after[0]:.2f}")
     foreground = []
     for kind in sorted(set(recorder.ms) | set(recorder.failures)):
         lat = sorted(recorder.ms[kind])
@@ -360,6 +445,11 @@ def report(args, recorder: Recorder, rss_start, rss_end, samples, load_before, l
     for pid in sorted(set(rss_end) - set(rss_start)):
         print(f"  worker {pid}: started during the run, {rss_end[pid] / 1e6:.0f} MB at the end")
     print(f"  workers booted in all: {boots}")
+    span = args.seconds
+    rest = cpu["machine"] - cpu["workers"] - cpu["clients"]
+    print(f"  CPU over the measured {span:g} s (2 cores = {2 * span:g} core-s): gunicorn workers "
+          f"{cpu['workers']:.0f}, the client threads {cpu['clients']:.0f}, everything else (background jobs, "
+          f"other programs) {rest:.0f} core-s; idle {cpu['idle']:.0f}, stolen by the host {cpu['steal']:.0f} core-s")
     met = failures == 0 and p99 <= GOAL_P99_MS and all(g <= GOAL_RSS_GROWTH for g in growth)
     print(f"goal (no failure, foreground p99 <= {GOAL_P99_MS:g} ms, RSS growth <= {100 * GOAL_RSS_GROWTH:.0f} %): "
           f"{'met' if met else 'NOT met'}")
