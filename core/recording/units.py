@@ -89,7 +89,7 @@ def unit_factor(role: str, unit: str) -> float:
     if key not in factors:
         known = unit_names(role)
         raise InerterLabError(
-            f"unknown {role} unit '{unit}'; use one of {', '.join(known)} "
+            f"unknown {role} unit {str(unit)!r}; use one of {', '.join(known)} "
             f"(in the header, e.g. '{role} [{known[0]}]', or given with the file)",
             field=field_name(role, "unit"),
         )
