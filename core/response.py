@@ -93,16 +93,10 @@ BAND_PARAMS = table((
 
 
 def check_band(fmin: float, fmax: float) -> None:
-    """Raise InerterLabError unless 0 <= fmin < fmax <= BAND_PARAMS' top (10 kHz) are finite [Hz]."""
-    for name, value in (("fmin", fmin), ("fmax", fmax)):
-        if not isinstance(value, (int, float, np.floating, np.integer)) or not math.isfinite(value):
-            raise InerterLabError(f"{name} must be a finite number of Hz, got {value!r}", field=name)
-    if fmin < 0:
-        raise InerterLabError(f"fmin must be >= 0 Hz, got {fmin}", field="fmin")
-    top = BAND_PARAMS["fmax"].maximum
-    if fmax > top:
-        raise InerterLabError(f"fmax ({BAND_PARAMS['fmax'].help}) must be at most {top:g} Hz, got {fmax:g}: a "
-                              "quarter car's modes lie below 100 Hz", field="fmax")
+    """Raise InerterLabError unless fmin and fmax are in BAND_PARAMS' ranges (0 to 10 kHz) and
+    fmin < fmax [Hz]."""
+    BAND_PARAMS["fmin"].check(fmin)
+    BAND_PARAMS["fmax"].check(fmax)
     if not fmin < fmax:
         raise InerterLabError(f"fmin must be below fmax, got fmin={fmin} Hz, fmax={fmax} Hz", field="fmin")
 

@@ -75,7 +75,8 @@ def test_the_issue_example_is_refused_with_the_range(cli):
 def test_a_band_beyond_its_table_range_is_refused_by_every_command_that_takes_one(cli, command):
     top = BAND_PARAMS["fmax"].maximum
     run = cli(command, "--fmax", f"{top * 1.5:g}")
-    assert run.code == 2 and run.out == "" and "(--fmax)" in run.err and f"{top:g} Hz" in run.err
+    assert run.code == 2 and run.out == "" and "(--fmax)" in run.err and BAND_PARAMS["fmax"].range_text in run.err
+    assert f"{top:g}" in run.err
     assert cli(command, "--fmax", f"{top:g}", *(["--n", "5"] if command == "dmf" else [])).code == 0
     with pytest.raises(InerterLabError) as refused:
         band_peak(np.array([1.0]), np.array([1.0, 1.0]), 0.0, top * 1.5)
