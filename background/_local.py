@@ -8,6 +8,7 @@ import uuid
 
 from dash import DiskcacheManager
 
+from background import lower_priority
 from background._book import DEAD_S, REFUSALS, DiskStore, JobBook, error_result, refusal_of
 
 
@@ -18,8 +19,6 @@ class _Tracked:
         self.book, self.job, self.job_fn = book, job, job_fn
 
     def __call__(self, *args, **kwargs):
-        from background import lower_priority
-
         lower_priority()  # the foreground callbacks of this host come first
         if self.book.started(self.job, pid=os.getpid()) is False:
             return

@@ -278,7 +278,8 @@ FITS = FitCache(int(float(os.environ.get("INERTERLAB_FIT_CACHE_MB", "32")) * 1e6
 
 
 def _read_and_fit(files: dict, settings: dict, included: list[str]) -> tuple[list, FitResult]:
-    key = tuple((name, files[name], repr(sorted(read_kwargs(settings.get(name, {})).items()))) for name in included)
+    kwargs = {name: read_kwargs(settings.get(name, {})) for name in included}
+    key = tuple((name, files[name], repr(sorted(kwargs[name].items()))) for name in included)
     kept = FITS.get(key)
     if kept is not None:
         return kept
@@ -286,7 +287,7 @@ def _read_and_fit(files: dict, settings: dict, included: list[str]) -> tuple[lis
     for name in included:
         try:
             raw = upload_store.get(files[name])
-            recordings.append(read_recording(raw, name=name, max_bytes=MAX_BYTES, **read_kwargs(settings.get(name, {}))))
+            recordings.append(read_recording(raw, name=name, max_bytes=MAX_BYTES, **kwargs[name]))
         except InerterLabError as exc:
             raise InerterLabError(f"{name}: {page_message(exc)}") from exc
     result = fit_least_squares(recordings)
