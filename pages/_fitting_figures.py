@@ -43,11 +43,7 @@ def _trace(x, y, name: str, mode: str, hover: str, **style) -> dict:
 
 
 def _figure(traces: list[dict], x_title: str, y_title: str, legend_title: str = "", **layout) -> go.Figure:
-    """One ``go.Figure`` from whole traces and layout, in the template (the default, pages._theme).
-
-    Built in one go: Plotly validates each incremental ``add_scatter``/``update_*`` on its own, which
-    made the page's six figures cost about 100 ms a fit; from dicts they cost a few ms each.
-    """
+    """A figure of the page: its traces, axis titles and the page's legend and margins."""
     settings = {
         # The legend goes under the x axis: the toolbar keeps the top edge, and a phone's width too.
         "margin": {"l": 60, "r": 15, "t": 30, "b": 40},
@@ -55,7 +51,7 @@ def _figure(traces: list[dict], x_title: str, y_title: str, legend_title: str = 
                    **({"title": {"text": legend_title}} if legend_title else {})},
         "xaxis": {"title": {"text": x_title}}, "yaxis": {"title": {"text": y_title}}, "hovermode": "closest",
     }
-    return go.Figure({"data": traces, "layout": settings | layout})
+    return theme.figure(traces, settings | layout)
 
 
 def _fitted_only(curves: FitCurves, values: np.ndarray) -> np.ndarray:

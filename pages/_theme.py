@@ -57,17 +57,27 @@ def _register() -> go.layout.Template:
 
 TEMPLATE: go.layout.Template = _register()
 # Every go.Figure made from now on starts in it. Plotly takes the default template without
-# validating it again; naming it in update_layout validated its 10 kB each time (about 13 ms a
-# figure: most of the cost of the fitting page's six figures).
+# validating it again; naming it in update_layout validated it each time (13 ms a figure when it
+# was plotly_white's 10 kB under ours: most of the cost of the fitting page's six figures).
 pio.templates.default = NAME
+
+
+def _ours(layout: dict) -> dict:
+    """``layout``, naming the template only if the default was changed since the import."""
+    return layout if pio.templates.default == NAME else {"template": NAME, **layout}
 
 
 def apply(fig: go.Figure, **layout) -> go.Figure:
     """``fig`` in the InerterLab template, with ``layout`` settings on top; returns ``fig``."""
-    if pio.templates.default != NAME:  # the default was changed since the import: name ours
-        layout = {"template": NAME, **layout}
-    fig.update_layout(**layout)
+    fig.update_layout(**_ours(layout))
     return fig
+
+
+def figure(data: list[dict], layout: dict) -> go.Figure:
+    """A ``go.Figure`` in the template from whole trace and layout dicts, validated once: adding
+    traces and updating the layout step by step validates each step (100 ms for the fitting
+    page's six figures, 16 ms from dicts)."""
+    return go.Figure({"data": data, "layout": _ours(layout)})
 
 
 def axis(title: str, log: bool = False, **extra) -> dict:
