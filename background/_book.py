@@ -234,7 +234,7 @@ class JobBook:
         elif state == "running" and self.beats and age > DEAD_S:
             why = (f"The worker running this job stopped (no sign of life for {_duration(DEAD_S)}), so no result "
                    "will come and nothing partial is shown. Run it again.")
-        elif state == "running" and self.alive is not None and not self.alive(job, record):
+        elif self.alive is not None and not self.alive(job, record):  # queued too: a local job's pid is known at once
             why = "The process running this job stopped before it finished; nothing partial is shown. Run it again."
         if why is not None:
             self.close(job, "lost", why=why, record=record)
@@ -263,6 +263,19 @@ class JobBook:
             return False
         self._write(job, **{**record, **extra, "state": "running", "t": self.store.now()})
         return True
+
+    def spawned(self, job: str, **extra) -> None:
+        """The submitter's note of where a queued job runs (the local manager's pid, known the
+        moment the process is started): so a process killed before its first step is found dead at
+        once instead of after the queue wait. A compare-and-swap, so it never undoes the job's own
+        ``started`` or ``close`` written meanwhile."""
+        key = _RECORD + job
+        raw = self.store.get(key)
+        if raw is None:
+            return
+        record = json.loads(raw)
+        if record["state"] == "queued":
+            self.store.swap(key, raw, json.dumps({**record, **extra}), RECORD_TTL_S)
 
     def beat(self, job: str) -> None:
         """A running job's sign of life."""

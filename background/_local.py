@@ -53,6 +53,7 @@ class LocalJobs(DiskcacheManager):
         if refusal:
             return f"{refusal}-{job}"
         pid = super().call_job_fn(key, _Tracked(self.book, job, job_fn), args, context)
+        self.book.spawned(job, pid=pid)
         return f"{job}-{pid}"
 
     @staticmethod

@@ -138,6 +138,55 @@ def test_without_beats_the_process_check_decides(store):
     assert "process running this job stopped" in book.trouble("a")
 
 
+def test_a_queued_job_whose_noted_process_died_is_lost_at_once_not_after_the_queue_wait(store):
+    alive = {"a": True}
+    book = JobBook(store, beats=False, alive=lambda job, record: record.get("pid") is None or alive[job],
+                   queue_wait_s=30)
+    book.open("a", "s1")
+    book.spawned("a", pid=321)  # the submitter knows the pid before the process takes its first step
+    assert book.record("a")["state"] == "queued" and book.record("a")["pid"] == 321
+    assert book.trouble("a") is None
+    alive["a"] = False  # killed before it recorded its start
+    why = book.trouble("a")
+    assert "process running this job stopped" in why and "waited" not in why
+    assert book.open("b", "s1") is None  # the session is free again
+
+
+def test_the_submitters_note_never_undoes_the_jobs_own_start_or_end(store):
+    book = JobBook(store, beats=False)
+    book.open("a", "s1")
+    book.started("a", pid=5)
+    book.spawned("a", pid=5)
+    assert book.record("a")["state"] == "running"
+    book.close("a")
+    book.spawned("a", pid=5)
+    assert book.record("a")["state"] == "finished"
+    book.spawned("never-recorded", pid=5)
+    assert book.record("never-recorded") is None
+
+
+def test_a_local_job_killed_before_its_first_step_is_reported_as_stopped(tmp_path, monkeypatch):
+    """The race test_worker_loss once lost: the job's process killed before it wrote its start. The
+    record then said queued with no pid, and the page waited the whole queue wait (30 s)."""
+    import signal
+
+    from background import _local
+    from background._local import LocalJobs
+
+    monkeypatch.setattr(_local, "lower_priority", lambda: time.sleep(60))  # inherited by the fork
+    cache = diskcache.Cache(str(tmp_path / "cache"))
+    jobs = LocalJobs(cache, expire=60, session_of=lambda: "s1")
+    handle = jobs.call_job_fn("key", lambda *a, **k: None, (), {})
+    pid = int(handle.rsplit("-", 1)[1])
+    assert jobs.job_running(handle)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    assert not jobs.job_running(handle)
+    result = jobs.get_result("key", handle)
+    assert "process running this job stopped" in result["background_callback_error"]["msg"]
+    cache.close()
+
+
 def test_a_task_the_web_server_did_not_submit_runs_untracked(store):
     book = JobBook(store)
     assert book.started("chunk-of-a-catalogue") is None
