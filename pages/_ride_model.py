@@ -32,7 +32,7 @@ from core.ride import (MEASURES, RideMeasures, RideResponse, quarter_car_measure
                        ride_measures, ride_polynomials, ride_response)
 from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
 from pages import _format as fmt
-from pages._catalogue_model import decode_network
+from pages._links import decode_network
 from pages._typed import parse_typed
 
 #: The road dropdown: an ISO 8608 class, or "kappa" to type the roughness directly.

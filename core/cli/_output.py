@@ -6,6 +6,7 @@ import sys
 from collections.abc import Callable, Iterable
 from typing import Any
 
+from core.errors import InerterLabError
 from core.serialize import dumps, json_ready
 
 
@@ -44,3 +45,22 @@ def add_param_args(parser, params: Iterable) -> None:
         else:
             parser.add_argument(p.flag, dest=p.name, type=float, default=None,
                                 help=f"{p.label} [{p.unit}], {p.range_text}; default {p.default:g}")
+
+
+def parse_bounds(text: str | None) -> dict[str, tuple[float, float]]:
+    """``B=0:20000,G=0:1000`` -> {"B": (0, 20000), "G": (0, 1000)}."""
+    out: dict[str, tuple[float, float]] = {}
+    for item in (text or "").split(","):
+        if not item.strip():
+            continue
+        name, sep, rng = item.partition("=")
+        low, colon, high = rng.partition(":")
+        try:
+            if not (sep and colon):
+                raise ValueError
+            out[name.strip()] = (float(low), float(high))
+        except ValueError:
+            raise InerterLabError(
+                f"--bounds entry {item.strip()!r} is not NAME=LOW:HIGH (e.g. --bounds B=0:20000,G=0:1000)"
+            ) from None
+    return out

@@ -8,7 +8,7 @@ import sys
 from core.catalogue.optimise import DEFAULT_BOUNDS, MEASURES, Question
 from core.catalogue.run import WORKER_KINDS, run_catalogue
 from core.catalogue.structures import MAX_ELEMENTS
-from core.cli._output import add_param_args
+from core.cli._output import add_param_args, parse_bounds
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
 from core.quarter_car import VEHICLE_PARAMS
@@ -20,13 +20,7 @@ CAR_FLAGS = ("m1", "m2", "k1", "k2")
 def question_from_args(args: argparse.Namespace) -> Question:
     """The question the command line asks (defaults: the paper's vehicle, Smith & Wang's road)."""
     car = {name: getattr(args, name) for name in CAR_FLAGS if getattr(args, name) is not None}
-    bounds = {}
-    if args.bounds:
-        # The one NAME=LOW:HIGH parser; imported only when needed: its module pulls in the
-        # optimisers (0.6 s), which a question answered from the store does not need.
-        from core.cli.network import _bounds
-
-        bounds = _bounds(args.bounds)
+    bounds = parse_bounds(args.bounds)
     return Question(measure=args.objective, car=car, road=road_from(args.road, args.kappa, args.speed),
                     fmin=args.fmin, fmax=args.fmax, bounds=bounds, starts=args.starts, seed=args.seed)
 

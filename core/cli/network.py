@@ -6,6 +6,7 @@ import argparse
 
 from core import defaults
 from core.errors import InerterLabError
+from core.cli._output import parse_bounds
 from core.cli.ride import add_limit_args, add_road_args, limits_from_args, road_from_args
 from core.network_optimize import optimize_network
 from core.ride import MEASURES
@@ -19,29 +20,10 @@ def _names(text: str) -> list[str]:
     return names
 
 
-def _bounds(text: str | None) -> dict[str, tuple[float, float]]:
-    """``B=0:20000,G=0:1000`` -> {"B": (0, 20000), "G": (0, 1000)}."""
-    out: dict[str, tuple[float, float]] = {}
-    for item in (text or "").split(","):
-        if not item.strip():
-            continue
-        name, sep, rng = item.partition("=")
-        low, colon, high = rng.partition(":")
-        try:
-            if not (sep and colon):
-                raise ValueError
-            out[name.strip()] = (float(low), float(high))
-        except ValueError:
-            raise InerterLabError(
-                f"--bounds entry {item.strip()!r} is not NAME=LOW:HIGH (e.g. --bounds B=0:20000,G=0:1000)"
-            ) from None
-    return out
-
-
 def _optimize(args: argparse.Namespace) -> dict:
     preset = load_preset_file(args.network)
     names = _names(args.free)
-    given = _bounds(args.bounds)
+    given = parse_bounds(args.bounds)
     stray = sorted(set(given) - set(names))
     if stray:
         raise InerterLabError(f"--bounds names {stray}, which are not in --free {names}; add them to --free")
