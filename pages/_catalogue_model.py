@@ -237,7 +237,9 @@ def links(doc: Mapping, strut_id: str) -> dict[str, str]:
         ride["objective"] = doc["objective"]
     return {"topology": "/topology?" + urlencode({"network": network}),
             "ride": "/ride?" + urlencode({**ride, "network": network}),
-            "road": "/road?" + urlencode({"network": network})}
+            # The road test tunes the S1 beside it the catalogue's way: least J for J, least J1 otherwise.
+            "road": "/road?" + urlencode({"network": network,
+                                          "tuning": "paper" if doc["objective"] == "J" else "comfort"})}
 
 
 def to_query(state: Mapping[str, object]) -> str:

@@ -163,8 +163,13 @@ def design(preset_id: str, tuning: str = DEFAULT_TUNING) -> Design:
 LINKED = "network:"
 LINKED_NAME = "linked network"
 #: Said beside the tuning when a linked network is shown under the comfort tuning.
-LINKED_TUNING_NOTE = ("The tuning applies to the presets only: the linked network runs with its values "
-                      "as linked, on its own car.")
+LINKED_TUNING_NOTE = ("The linked network runs with its values as linked. S1 is on the same car (the network's "
+                      "m1, m2, k1, k2), its c tuned as chosen here: the two cars differ only in the strut.")
+#: Said instead when the linked network does not name its car (no branches m1, m2, k1 and k2).
+LINKED_PAPER_S1_NOTE = ("The linked network runs with its values as linked. It does not name its car (branches "
+                        "m1, m2, k1, k2), so S1 is the paper's car: the two cars may differ in more than the strut.")
+#: The symbols by which a linked network names its car (the catalogue's networks do).
+CAR_SYMBOLS = ("m1", "m2", "k1", "k2")
 
 
 def is_linked(design_id: str) -> bool:
@@ -187,6 +192,49 @@ def linked_design(text: str) -> Design:
     has_inerter = any(b.element == "inerter" for b in network.branches)
     return Design(LINKED + text, "Linked network (from the catalogue, its own car)", ride_polynomials(network),
                   has_inerter, {})
+
+
+def linked_car(text: str) -> tuple[float, float, float, float] | None:
+    """The car ``(m1, m2, k1, k2)`` a linked network names by its branches' symbols, or None when it
+    does not name each exactly once."""
+    values: dict[str, list[float]] = {}
+    for branch in linked_network(text).branches:
+        if branch.symbol in CAR_SYMBOLS:
+            values.setdefault(branch.symbol, []).append(branch.value)
+    if any(len(values.get(symbol, ())) != 1 for symbol in CAR_SYMBOLS):
+        return None
+    return tuple(values[symbol][0] for symbol in CAR_SYMBOLS)
+
+
+@lru_cache(maxsize=16)
+def s1_on(car: tuple[float, float, float, float], tuning: str = DEFAULT_TUNING) -> Design:
+    """S1 on ``car`` ``(m1, m2, k1, k2)`` with c tuned as ``tuning`` tunes the presets: least band peak J
+    (Tab. 2's way) or least J1 (comfort), by ``core.optimize``."""
+    if check_tuning(tuning) == "paper":
+        c = optimize("S1", *car).c
+    else:
+        c = comfort_optima(*car)[0].c
+    preset = load_preset(BASELINE)
+    names = {b.symbol: b.name for b in preset.network.branches}
+    network = preset.network.with_values({**{names[s]: v for s, v in zip(CAR_SYMBOLS, car)}, names["c"]: c})
+    return Design(BASELINE, "S1 on the linked network's car", ride_polynomials(network), False, {"c": c})
+
+
+def baseline_for(design_id: str, tuning: str = DEFAULT_TUNING) -> Design:
+    """The S1 that ``design_id`` is compared with: the paper's under ``tuning``, or for a linked network
+    that names its car, S1 on that car (:func:`s1_on`) so that the two differ only in the strut."""
+    if is_linked(design_id):
+        car = linked_car(design_id[len(LINKED):])
+        if car is not None:
+            return s1_on(car, tuning)
+    return design(BASELINE, tuning)
+
+
+def linked_note(design_id: str) -> str | None:
+    """What the page says of a linked network's S1 (:data:`LINKED_TUNING_NOTE`), None for a preset."""
+    if not is_linked(design_id):
+        return None
+    return LINKED_TUNING_NOTE if linked_car(design_id[len(LINKED):]) is not None else LINKED_PAPER_S1_NOTE
 
 
 def any_design(design_id: str, tuning: str = DEFAULT_TUNING) -> Design:
@@ -306,8 +354,8 @@ class RoadView:
 
 def road_view(design_id: str, values: Mapping[str, object], tuning: str = DEFAULT_TUNING) -> RoadView:
     """S1 and ``design_id`` (a preset, or a linked network: :data:`LINKED`), both under ``tuning``
-    (the presets; a linked network runs as linked), over the road test of ``values`` (by parameter
-    name; missing: defaults).
+    (the presets; a linked network runs as linked beside S1 on its own car, :func:`baseline_for`),
+    over the road test of ``values`` (by parameter name; missing: defaults).
 
     Raises
     ------
@@ -316,8 +364,7 @@ def road_view(design_id: str, values: Mapping[str, object], tuning: str = DEFAUL
     """
     test = RoadTest.from_dict(values)
     runs = []
-    for preset_id in (BASELINE, design_id):
-        shown = any_design(preset_id, tuning)
+    for preset_id, shown in ((BASELINE, baseline_for(design_id, tuning)), (design_id, any_design(design_id, tuning))):
         runs.append(CarRun(preset_id, short_name(preset_id), shown.has_inerter, simulate(shown.polys, test),
                            shown.tuned))
     return RoadView(test, *runs, tuning=tuning)

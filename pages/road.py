@@ -70,8 +70,8 @@ def _controls(design_id: str, tuning: str, values: dict) -> dbc.Card:
 
 def _tuning_note(view: model.RoadView) -> list:
     """What the tuning optimises (one sentence) and the damper and inerter of both as run."""
-    linked = [html.Div(model.LINKED_TUNING_NOTE, className="mt-1 road-linked-note")] \
-        if view.tuning == "comfort" and model.is_linked(view.design.id) else []
+    said = model.linked_note(view.design.id)
+    linked = [html.Div(said, className="mt-1 road-linked-note")] if said else []
     return [html.Div(model.TUNING_NOTES[view.tuning]), *linked,
             html.Div(view.tuning_text(), className="number mt-1")]
 

@@ -70,3 +70,70 @@ def test_a_phone_does_not_scroll_sideways_with_a_ranking(duo, private_store):
     widths = duo.driver.execute_script("return [window.innerWidth, document.documentElement.scrollWidth]")
     assert widths[0] == 390 and widths[1] <= 390, widths
     assert duo.get_logs() == []
+
+
+def test_each_link_of_a_picked_row_opens_that_network_with_the_catalogues_numbers(duo, private_store):
+    """A person follows the picked row's three links (as clicks on the anchors). Each page shows the
+    linked network, not a preset: the numbers it shows are the engine's for the network decoded from
+    the link itself (the ride page's J1 is the catalogue's)."""
+    from urllib.parse import parse_qs, urlparse
+
+    from core.network import Network
+    from core.response import band_peak
+    from core.ride import ride_measures, ride_polynomials
+    from core.road import Road
+    from pages._links import decode_network
+
+    duo.open("/catalogue?m1=35&m2=250&k1=150e3&k2=120e3&objective=J1")
+    duo.wait_for_element("#catalogue-run", timeout=10)
+    run_small(duo)
+    wait_until(lambda: len(trace_names(duo)) == 3, timeout=20)
+    best = duo.find_elements(".catalogue-row")[0]
+    assert "k2 || (b -- c)" in best.text  # the series inerter-damper: not a preset of any page
+    links = {a.text: a.get_attribute("href") for a in duo.find_elements("#catalogue-detail a")}
+    query = parse_qs(urlparse(links["ride measures"]).query)
+    network = Network.from_dict(decode_network(query["network"][0]))
+    road = Road(kappa=float(query["kappa"][0]), speed=float(query["speed"][0]))
+    j1 = ride_measures(ride_polynomials(network), road).J1
+    assert f"J1 = {j1:.4g}" in trace_names(duo)[0]
+
+    # The ride page: the linked network's column carries the same J1.
+    duo.find_element("#catalogue-detail").find_element("link text", "ride measures").click()
+    duo.wait_for_contains_text("#ride-measures", "linked network", timeout=20)
+    table = wait_until(lambda: duo.driver.execute_script(
+        "return [...document.querySelectorAll('#ride-measures tr')].map("
+        "r => [...r.querySelectorAll('th, td')].map(c => c.textContent.trim()))"), timeout=20)
+    column = next(i for i, head in enumerate(table[0]) if head.startswith("linked network"))
+    row = next(r for r in table[1:] if r[0].startswith("J1") and not r[0].startswith("J1w"))
+    assert f"{j1:.4g}" in row[column], (table[0], row)
+    assert duo.get_logs() == []
+
+    # The road test: the linked network beside S1, with the note that the tuning leaves it as linked.
+    duo.driver.back()
+    duo.wait_for_element("#catalogue-detail a", timeout=20)
+    duo.find_element("#catalogue-detail").find_element("link text", "road test").click()
+    # The road test: the linked network beside S1 on the same car, S1 tuned for comfort as the
+    # catalogue's J1 tunes it (Smith & Wang's closed form c = k2 sqrt((m1 + m2) / k1)).
+    from pages import _format as fmt
+
+    duo.wait_for_contains_text("#road-title", "S1 and linked network", timeout=20)
+    c = 120e3 * (285 / 150e3) ** 0.5
+    duo.wait_for_contains_text("#road-tuning-note", f"S1: c = {fmt.fixed(c, 0, 'N·s/m')} · linked network: as linked",
+                               timeout=20)
+    assert duo.find_element("#road-design").text.startswith("Linked network")
+    assert duo.get_logs() == []
+
+    # The topology builder: the network's own branches and its band peak J.
+    duo.driver.back()
+    duo.wait_for_element("#catalogue-detail a", timeout=20)
+    duo.find_element("#catalogue-detail").find_element("link text", "Open in the topology builder").click()
+    num, den = network.transfer_polynomials()
+    duo.wait_for_contains_text("#topology-readout-j", fmt.peak_of(band_peak(num, den, 0.0, 50.0), f_peak=True),
+                               timeout=20)
+    values = duo.driver.execute_script(
+        "return [...document.querySelectorAll('#topology-rows input')].map(i => i.value)")
+    for branch in network.branches:
+        assert any(v and abs(float(v) - branch.value) <= 1e-3 * abs(branch.value) for v in values
+                   if v.replace('.', '', 1).replace('e', '', 1).replace('-', '', 1).replace('+', '', 1).isdigit()), \
+            (branch.name, branch.value, values)
+    assert duo.get_logs() == []

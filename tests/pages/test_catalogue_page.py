@@ -131,6 +131,7 @@ def test_picked_network_has_links_that_carry_its_json(doc):
         assert model.decode_network(query["network"][0]) == json.loads(json.dumps(entry["network"], sort_keys=True))
     ride = parse_qs(urlparse(anchors[1].href).query)
     assert ride["objective"] == ["J1"] and ride["k2"] == ["50000"] and ride["road"] == ["kappa"]
+    assert parse_qs(urlparse(anchors[2].href).query)["tuning"] == ["comfort"]  # S1 tuned as J1 tunes it
     assert [t.name.split(":")[0] for t in figure.data] == ["k2 || (b -- c)", "S1 (k2 || c)", "S2 (k2 || b || c)"]
 
 

@@ -9,9 +9,11 @@ import pytest
 from app import app  # noqa: F401  (registers the pages)
 from core.catalogue.build import strut_network
 from core.catalogue.structures import Strut
+from core.optimize import optimize
 from core.presets import load_preset
 from core.road_profiles import RoadTest
 from core.simulate import simulate
+from pages import _format as fmt
 from pages import _road_model as model
 from pages import road as page
 from pages._ids import RoadIds as Ids
@@ -19,10 +21,20 @@ from pages._links import encode_network
 from tests.pages.test_road import call, f4
 
 
+#: Smith & Wang's car, not the paper's: the linked network's S1 must be on this car.
+CAR = {"m1": 35.0, "m2": 250.0, "k1": 150e3, "k2": 120e3}
+
+
 def catalogue_network():
     """A network the catalogue builds and links: strut s(b,p(c,k)) in a quarter car."""
-    car = {"m1": 30.0, "m2": 350.0, "k1": 230e3, "k2": 50e3}
-    return strut_network(Strut.parse("s(b,p(c,k))"), {"b": 900.0, "c": 8000.0, "kb": 3e4}, car)
+    return strut_network(Strut.parse("s(b,p(c,k))"), {"b": 900.0, "c": 8000.0, "kb": 3e4}, CAR)
+
+
+def s1_on_the_car(c: float):
+    """The S1 preset on CAR with damper c (built here from the preset's symbols, not by the model)."""
+    network = load_preset("s1").network
+    names = {b.symbol: b.name for b in network.branches}
+    return network.with_values({**{names[s]: v for s, v in CAR.items()}, names["c"]: c})
 
 
 def found_in(tree) -> dict:
@@ -51,9 +63,12 @@ def test_a_linked_network_is_the_design_beside_s1_with_its_own_values():
     assert model.is_linked(design_id) and found[Ids.LINK_PROBLEMS].is_open is False
     assert design_id in [o["value"] for o in found[Ids.DESIGN].options]
     run, _, _, title, *_, classroom, lab, note, _ = call(design=design_id)
-    # The design's run is core.simulate of the linked network, values as linked; S1 is S1's.
+    # The design's run is core.simulate of the linked network, values as linked; S1 is on the same
+    # car, with the c of least band peak J there (Tab. 2's tuning), not the paper's car's S1.
     own = simulate(NETWORK, RoadTest())
-    s1 = simulate(load_preset("s1").network, RoadTest())
+    c = optimize("S1", CAR["m1"], CAR["m2"], CAR["k1"], CAR["k2"]).c
+    s1 = simulate(s1_on_the_car(c), RoadTest())
+    assert not np.allclose(s1.body, simulate(load_preset("s1").network, RoadTest()).body, rtol=1e-2)
     stride = int(round(run["dt"] / 1e-3))
     assert [car["name"] for car in run["cars"]] == ["S1", model.LINKED_NAME]
     np.testing.assert_allclose(f4(run["cars"][1]["body"]), own.body[::stride], rtol=1e-6, atol=1e-9)
@@ -67,18 +82,38 @@ def test_a_linked_network_is_the_design_beside_s1_with_its_own_values():
         assert query["network"] == LINK and "design" not in query
     assert model.from_query(dict(parse_qsl(urlparse(lab).query))).design == design_id
     assert note[-1].children.endswith("linked network: as linked")
+    assert note[-1].children.startswith(f"S1: c = {fmt.fixed(c, 0, 'N·s/m')}")
+    assert any(getattr(n, "children", None) == model.LINKED_TUNING_NOTE for n in note)
 
 
-def test_comfort_tuning_tunes_the_presets_only_and_says_so():
+def test_comfort_tuning_leaves_the_linked_network_and_tunes_s1_on_its_car_to_the_closed_form():
     design_id = model.LINKED + LINK
     run, *_, note, _ = call(design=design_id, tuning="comfort")
     own = simulate(NETWORK, RoadTest())
     stride = int(round(run["dt"] / 1e-3))
     np.testing.assert_allclose(f4(run["cars"][1]["body"]), own.body[::stride], rtol=1e-6, atol=1e-9)
+    # Smith & Wang's J1-optimal S1: c = k2 sqrt((m1 + m2) / k1) (5 231 N·s/m on this car).
+    c = CAR["k2"] * np.sqrt((CAR["m1"] + CAR["m2"]) / CAR["k1"])
+    s1 = simulate(s1_on_the_car(c), RoadTest())
+    np.testing.assert_allclose(f4(run["cars"][0]["body"]), s1.body[::stride], rtol=1e-5, atol=1e-8)
+    assert note[-1].children.startswith(f"S1: c = {fmt.fixed(c, 0, 'N·s/m')}")
     assert any(getattr(n, "children", None) == model.LINKED_TUNING_NOTE for n in note)
-    # Under the paper's tuning the note is not there.
-    *_, paper_note, _ = call(design=design_id, tuning="paper")
-    assert all(getattr(n, "children", None) != model.LINKED_TUNING_NOTE for n in paper_note)
+
+
+def test_a_linked_network_that_does_not_name_its_car_runs_beside_the_papers_s1_and_says_so():
+    data = NETWORK.to_dict()
+    data["branches"] = [dict(b, symbol="mw") if b.get("symbol") == "m1" else b for b in data["branches"]]
+    design_id = model.LINKED + encode_network(data)
+    assert model.linked_car(design_id[len(model.LINKED):]) is None
+    run, *_, note, _ = call(design=design_id)
+    s1 = simulate(load_preset("s1").network, RoadTest())
+    stride = int(round(run["dt"] / 1e-3))
+    np.testing.assert_allclose(f4(run["cars"][0]["body"]), s1.body[::stride], rtol=1e-6, atol=1e-9)
+    assert any(getattr(n, "children", None) == model.LINKED_PAPER_S1_NOTE for n in note)
+    # A preset gets neither note.
+    *_, preset_note, _ = call(design="s2")
+    assert all(getattr(n, "children", None) not in (model.LINKED_TUNING_NOTE, model.LINKED_PAPER_S1_NOTE)
+               for n in preset_note)
 
 
 @pytest.mark.parametrize(
