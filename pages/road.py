@@ -133,21 +133,23 @@ def layout(**query) -> html.Div:
         html.P("S1 and a suspension with a two-terminal mass drive over the same road. Press play, drag the "
                "time, slow it down: the animation runs in your browser from one exact simulation of each "
                "design (docs/road-test.md).", className="text-muted"),
-        dbc.Row([
-            dbc.Col([_controls(design_id, tuning, current),
-                     html.A("Open in classroom mode (large type, for a projector)", id=Ids.CLASSROOM_LINK,
-                            href="/road?classroom=1", className="small d-block mb-3")], lg=4),
-            dbc.Col([
-                link_problems, alert,
-                html.Div(id=Ids.TITLE, className="fw-semibold mb-1"),
-                stage,
-                warnings,
+        # Three areas (assets/road.css): on a desktop the controls on the left beside the cars and, under
+        # the cars, the numbers and the plot; on a phone the cars first, where a student looks, then the
+        # controls, then the numbers and the plot.
+        html.Div([
+            html.Div([_controls(design_id, tuning, current),
+                      html.A("Open in classroom mode (large type, for a projector)", id=Ids.CLASSROOM_LINK,
+                             href="/road?classroom=1", className="small d-block mb-3")],
+                     className="road-area-controls"),
+            html.Div([link_problems, alert, html.Div(id=Ids.TITLE, className="fw-semibold mb-1"), stage, warnings],
+                     className="road-area-stage"),
+            html.Div([
                 html.Div(id=Ids.NUMBERS),
                 html.Div(graph(Ids.GRAPH, "inerterlab-road-test", height="560px"), id=Ids.GRAPH_WRAP,
                          className="road-graph-wrap"),
                 html.A(id=Ids.LAB_LINK, style={"display": "none"}),
-            ], lg=8),
-        ]),
+            ], className="road-area-results"),
+        ], className="road-layout"),
     ])
 
 

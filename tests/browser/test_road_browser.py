@@ -137,12 +137,28 @@ def test_the_classroom_link_opens_the_current_settings_large_with_one_replay(duo
     assert duo.get_logs() == []
 
 
-def test_no_sideways_scroll_on_a_phone(duo):
+BOXES = ("return ['#road-stage', '.road-area-controls', '#road-numbers'].map(s => {"
+         "const r = document.querySelector(s).getBoundingClientRect(); return [r.left, r.top, r.width];})")
+
+
+def test_no_sideways_scroll_on_a_phone_and_the_cars_come_first(duo):
     duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                                {"width": 390, "height": 844, "deviceScaleFactor": 1, "mobile": True})
     for query in ("", "?classroom=1"):
         open_road(duo, query)
         assert duo.driver.execute_script("return document.documentElement.scrollWidth") <= 390
+    # On a phone the cars are above the controls, in the first screen; the numbers follow the controls.
+    open_road(duo)
+    stage, controls, numbers = duo.driver.execute_script(BOXES)
+    assert stage[1] < controls[1] < numbers[1] and stage[1] < 844, (stage, controls, numbers)
+    assert duo.get_logs() == []
+
+
+def test_on_a_desktop_the_controls_sit_left_of_the_cars_and_the_numbers_under_the_cars(duo):
+    open_road(duo)
+    stage, controls, numbers = duo.driver.execute_script(BOXES)
+    assert controls[0] + controls[2] <= stage[0] and abs(controls[1] - stage[1]) < 40, (stage, controls)
+    assert abs(numbers[0] - stage[0]) < 2 and numbers[1] > stage[1], (stage, numbers)
     assert duo.get_logs() == []
 
 
