@@ -64,14 +64,18 @@ def fig10_figure(curves: Sequence[Mapping]) -> go.Figure:
         label = f"k₂ = {curve['k2'] / 1e3:.0f} kN/m"
         # float32 (7 digits) halves what the browser downloads; a plot needs no more.
         f_hz = np.asarray(curve["f_hz"], dtype=np.float32)
-        # One legend entry a k2 (S2's line; clicking it hides both): half the entries, so the
-        # legend fits above the plot on a phone too.
+        # One legend entry a k2 (S2's line; clicking it hides both): half the entries.
         fig.add_scatter(x=f_hz, y=np.asarray(curve["dmf1"], dtype=np.float32), name=f"S1, {label}", legendgroup=label,
                         mode="lines", line={"color": c1, "dash": "dash", "width": 1.6}, showlegend=False)
         fig.add_scatter(x=f_hz, y=np.asarray(curve["dmf2"], dtype=np.float32), name=f"S2, {label}", legendgroup=label,
                         mode="lines", line={"color": c2, "width": 2})
     fig.update_traces(hovertemplate="%{fullData.name}<br>%{x:.3f} Hz<br>DMF %{y:.4f}<extra></extra>")
-    return _layout(fig, "frequency f [Hz]", "DMF |x₂/x₀| [-]")
+    # The legend sits inside the plot's top right, over the band above the resonances where every
+    # curve is near zero: above the plot it collided with the modebar on a desktop and squeezed the
+    # plot to a strip on a phone.
+    return _layout(fig, "frequency f [Hz]", "DMF |x₂/x₀| [-]",
+                   legend={"x": 0.99, "xanchor": "right", "y": 0.99, "yanchor": "top", "orientation": "v",
+                           "bgcolor": "rgba(255,255,255,0.85)", "title": {"text": "S2 (S1 dashed)"}})
 
 
 #: Axis titles of sweepable parameters: (title, divisor from SI).

@@ -38,13 +38,16 @@ def table2_table(table: dict) -> dbc.Table:
         ])
         for r in model.table2_frame(table).itertuples(index=False)
     ]
-    return dbc.Table([header, html.Tbody(body)], id=Ids.TABLE, bordered=False, hover=True, size="sm",
-                     responsive=True, class_name="table-compare mb-1")
+    caption = html.Caption("Under each value, in grey, the paper's printed one.", className="tab2-caption small")
+    return dbc.Table([caption, header, html.Tbody(body)], id=Ids.TABLE, bordered=False, hover=True, size="sm",
+                     responsive=True, class_name="table-compare table-tab2 mb-1")
 
 
 def _cell(ours: float, paper: float, digits: int = 0) -> html.Div:
     top = html.Div(fmt.fixed(ours, digits), className="fw-semibold")
-    return html.Div([top, html.Div(f"paper {fmt.fixed(paper, digits)}", className="text-muted small")])
+    # The word "paper" gives way on a phone (assets/style.css), where the table's caption says it once.
+    return html.Div([top, html.Div([html.Span("paper ", className="tab2-paper-word"), fmt.fixed(paper, digits)],
+                                   className="text-muted small")])
 
 
 def summary(table: dict) -> list:
@@ -153,7 +156,8 @@ def layout(**_query) -> html.Div:
                                        outline=True, class_name="mb-3"),
                             dcc.Download(id=Ids.DOWNLOAD),
                             html.Div(summary(table), id=Ids.SUMMARY, className="small"),
-                        ]
+                        ],
+                        class_name="tab2-card-body",
                     ),
                 ],
                 class_name="mb-4",

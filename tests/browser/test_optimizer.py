@@ -103,3 +103,22 @@ def test_tab2_downloads_as_csv_and_fig9_as_svg(duo):
     svg = wait_for_file(duo.download_path, "inerterlab-fig9.svg")
     assert svg.read_text().lstrip().startswith("<svg")
     assert duo.get_logs() == []
+
+
+def test_on_a_phone_tab2_fits_without_its_own_sideways_scroll_and_says_what_the_grey_is(duo):
+    duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                               {"width": 390, "height": 1200, "deviceScaleFactor": 1, "mobile": True})
+    duo.open("/optimizer")
+    duo.wait_for_element("#optimizer-table tbody tr", timeout=10)
+    fit = duo.driver.execute_script(
+        "const t = document.querySelector('#optimizer-table'); const box = t.parentElement;"
+        "return [t.scrollWidth, box.clientWidth, document.documentElement.scrollWidth];")
+    assert fit[0] <= fit[1] and fit[2] <= 390, fit
+    # Every number on one line: a cell of two lines (ours above the paper's) is never taller.
+    heights = duo.driver.execute_script(
+        "return [...document.querySelectorAll('#optimizer-table tbody td div.fw-semibold')].map("
+        "d => d.getBoundingClientRect().height)")
+    assert heights and max(heights) < 1.8 * min(heights), heights
+    assert "the paper's printed one" in duo.find_element("#optimizer-table caption").text
+    assert "9 019" in duo.find_element("#optimizer-table").text
+    assert duo.get_logs() == []

@@ -129,7 +129,9 @@ def test_the_page_opens_with_tab2_computed(table):
     # The optimiser's own Tab. 2, not the printed one: every J and c is ours, to the optimiser's tolerance.
     assert [r["J2"] for r in kept["rows"]] == pytest.approx([r["J2"] for r in table["rows"]], rel=1e-9)
     assert [r["c1"] for r in kept["rows"]] == pytest.approx([r["c1"] for r in table["rows"]], rel=1e-6)
-    cells = str(found[page.Ids.TABLE].children)
+    from tests.browser.helpers import text_of
+
+    cells = text_of(found[page.Ids.TABLE].children)
     assert f"{kept['rows'][0]['J1']:.4f}" in cells and "paper 9 019" in cells and "%" in cells
     assert f"{table['improvement_pct']['relative_to_J2']:.2f} %" in str(found[page.Ids.SUMMARY].children)
     assert getattr(found[page.Ids.CSV], "disabled", False) is False
