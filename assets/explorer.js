@@ -1,6 +1,6 @@
 // The explorer in the browser (pages/explorer.py): slider/text sync, the address bar, and the DMF
-// curves of S1 and S2 evaluated from the parameters on every move, so the figure follows the hand
-// without a server round trip. The exact band peaks J1, J2 come from the server and are drawn as
+// curves of S1 and S2 (or, for a ride measure, the output it is the RMS of) evaluated from the
+// parameters on every move, so the figure follows the hand without a server round trip. The exact band peaks J1, J2 come from the server and are drawn as
 // markers; the look (traces, axes, template) comes from pages/_explorer_figures.explorer_frame().
 (function () {
     "use strict";
@@ -64,6 +64,53 @@
         return out;
     }
 
+    // A polynomial (descending powers) at s = j w: [re, im].
+    function polyAt(coefs, w) {
+        let re = 0, im = 0;
+        for (let i = 0; i < coefs.length; i++) {
+            const r = re * 0 - im * w, j = re * w + im * 0;  // (re + j im)(j w)
+            re = r + coefs[i];
+            im = j;
+        }
+        return [re, im];
+    }
+
+    // The curves of one design for the measure J shown (pages/_explorer_figures.MEASURE_CURVES), over
+    // the road's displacement x0, from the same quarter car: with P = b s^2 + c s + k2 and D as in dmf,
+    // x2/x0 = k1 P / D, x1/x0 = k1 (m2 s^2 + P) / D, so the travel (x2 - x1)/x0 = -k1 m2 s^2 / D and
+    // the tyre load k1 (x1 - x0)/x0 = k1 (k1 (m2 s^2 + P) - D) / D. J1 is the RMS of s^2 x2 (its
+    // magnitude w^2 DMF), J1w the same through Wk. tests/browser/test_explorer.py holds each equal
+    // to core.ride's polynomials.
+    function measureCurve(measure, m1, m2, k1, k2, c, b, f, wk) {
+        const x2 = dmf(m1, m2, k1, k2, c, b, f);
+        if (measure === "J") {
+            return x2;
+        }
+        const out = new Float64Array(f.length);
+        const mm = m1 + m2;
+        const d4 = m1 * m2 + b * mm, d3 = c * mm, d2 = k1 * m2 + k2 * mm + b * k1, d1 = c * k1, d0 = k1 * k2;
+        for (let i = 0; i < f.length; i++) {
+            const w = 2 * Math.PI * f[i], w2 = w * w;
+            if (measure === "J1" || measure === "J1w") {
+                out[i] = w2 * x2[i];
+                if (measure === "J1w") {
+                    const n = polyAt(wk.num, w), d = polyAt(wk.den, w);
+                    out[i] *= Math.hypot(n[0], n[1]) / Math.hypot(d[0], d[1]);
+                }
+                continue;
+            }
+            const denRe = d0 - d2 * w2 + d4 * w2 * w2, denIm = w * (d1 - d3 * w2);
+            const den = Math.hypot(denRe, denIm);
+            if (measure === "J5") {
+                out[i] = k1 * m2 * w2 / den;
+            } else {  // J3: k1 (k1 (k2 - (b + m2) w^2 + j c w) - D)
+                const re = k1 * (k2 - (b + m2) * w2) - denRe, im = k1 * c * w - denIm;
+                out[i] = k1 * Math.hypot(re, im) / den;
+            }
+        }
+        return out;
+    }
+
     // The band peaks' trace from the server's markers (pages/_explorer_figures.marker_trace).
     function markerTrace(peaks, frame) {
         const m = peaks || {x: [], y: [], text: [], color: []};
@@ -72,19 +119,28 @@
         });
     }
 
-    function build(v, xscale, yscale, peaks, frame) {
+    function build(v, xscale, yscale, measure, peaks, frame) {
         const logX = xscale === "log", logY = yscale === "log";
         const f = frequencyAxis(v.fmin, v.fmax, logX, frame.n);
+        const kind = frame.measures[measure] ? measure : "J";
+        const look = frame.measures[kind];
+        const hover = function (name) {
+            return name + "<br>%{x:.3f} Hz<br>" + look.hover + " %{y:.4g}<extra></extra>";
+        };
         const data = [
-            Object.assign({}, frame.curves[0], {x: f, y: dmf(v.m1, v.m2, v.k1, v.k2, v.c1, 0, f)}),
-            Object.assign({}, frame.curves[1], {x: f, y: dmf(v.m1, v.m2, v.k1, v.k2, v.c2, v.b, f)}),
-            markerTrace(peaks, frame),
+            Object.assign({}, frame.curves[0], {x: f, hovertemplate: hover("S1"),
+                y: measureCurve(kind, v.m1, v.m2, v.k1, v.k2, v.c1, 0, f, frame.wk)}),
+            Object.assign({}, frame.curves[1], {x: f, hovertemplate: hover("S2"),
+                y: measureCurve(kind, v.m1, v.m2, v.k1, v.k2, v.c2, v.b, f, frame.wk)}),
+            // The band peaks mark J only: a ride measure is an RMS over all frequencies, not a peak.
+            markerTrace(kind === "J" ? peaks : null, frame),
         ];
         const layout = Object.assign({}, frame.layout, {
             xaxis: Object.assign({}, frame.layout.xaxis, {type: logX ? "log" : "linear"}),
-            yaxis: Object.assign({}, frame.layout.yaxis, {type: logY ? "log" : "linear"}),
+            yaxis: Object.assign({}, frame.layout.yaxis, {type: logY ? "log" : "linear",
+                title: Object.assign({}, frame.layout.yaxis.title, {text: look.y})}),
             // Keeps a user's zoom while sliders move; a change of axis type resets it.
-            uirevision: xscale + "-" + yscale,
+            uirevision: xscale + "-" + yscale + "-" + kind,
         });
         if (document.documentElement.clientWidth < frame.narrow_px) {
             layout.margin = frame.narrow.margin;
@@ -99,21 +155,22 @@
     }
 
     // What the figure shows: the parameters, scales, peaks and frame it was drawn from.
-    const shown = {key: null, values: null, xscale: "linear", yscale: "linear", peaks: null, frame: null, gd: null};
+    const shown = {key: null, values: null, xscale: "linear", yscale: "linear", measure: "J", peaks: null,
+                   frame: null, gd: null};
 
     // Draw unless the figure shows exactly this already. Once the graph is on the page plotly.js
     // redraws it directly (handing a figure to Dash would go through a React render of the
     // dcc.Graph first); before that the figure goes to Dash as the graph's prop.
-    function show(values, xscale, yscale, peaks, frame) {
-        const key = JSON.stringify([values, xscale, yscale, peaks]);
+    function show(values, xscale, yscale, measure, peaks, frame) {
+        const key = JSON.stringify([values, xscale, yscale, measure, peaks]);
         const gd = graphDiv();
         // The same picture on the same plot: nothing to do. A page visited again has a new plot.
         if (key === shown.key && gd && gd === shown.gd) {
             return window.dash_clientside.no_update;
         }
-        Object.assign(shown, {key: key, values: values, xscale: xscale, yscale: yscale, peaks: peaks, frame: frame,
-                              gd: gd});
-        const fig = build(values, xscale, yscale, peaks, frame);
+        Object.assign(shown, {key: key, values: values, xscale: xscale, yscale: yscale, measure: measure,
+                              peaks: peaks, frame: frame, gd: gd});
+        const fig = build(values, xscale, yscale, measure, peaks, frame);
         if (gd) {
             window.Plotly.react(gd, fig.data, fig.layout, gd._context);
             return window.dash_clientside.no_update;
@@ -121,14 +178,14 @@
         return fig;
     }
 
-    // The text boxes (typing, presets, the optimiser) or an axis scale changed.
-    function figure(texts, xscale, yscale, peaks, frame) {
+    // The text boxes (typing, presets, the optimiser), an axis scale or the measure shown changed.
+    function figure(texts, xscale, yscale, measure, peaks, frame) {
         watchSliders();
         const values = frame && texts ? parseValues(texts, frame) : null;
         if (!values) {
             return window.dash_clientside.no_update;  // the server names the problem
         }
-        return show(values, xscale, yscale, shown.peaks || peaks, frame);
+        return show(values, xscale, yscale, measure || "J", shown.peaks || peaks, frame);
     }
 
     // The server's exact peaks arrived: the same curves, the markers where the peaks are.
@@ -136,7 +193,7 @@
         if (!shown.values) {
             return window.dash_clientside.no_update;
         }
-        return show(shown.values, shown.xscale, shown.yscale, peaks, frame);
+        return show(shown.values, shown.xscale, shown.yscale, shown.measure, peaks, frame);
     }
 
     // A slider moved: the curves are redrawn at once from its value and the other parameters shown.
@@ -151,7 +208,7 @@
             const [lo, hi, positive] = shown.frame.params[name];
             const ok = (positive ? values[name] > lo : values[name] >= lo) && values[name] <= hi;
             if (ok && values.fmin < values.fmax) {
-                show(values, shown.xscale, shown.yscale, shown.peaks, shown.frame);
+                show(values, shown.xscale, shown.yscale, shown.measure, shown.peaks, shown.frame);
             }
         }
         return text;

@@ -95,13 +95,13 @@ def wait_for(predicate, timeout: float = 10.0):
     raise SystemExit("the page did not get there in time")
 
 
-def measure(url: str, n: int, param: str, settle_ms: float) -> list[float]:
-    """``n`` keydown -> afterplot latencies [ms] on slider ``param``."""
+def measure(url: str, n: int, param: str, settle_ms: float, query: str = "") -> list[float]:
+    """``n`` keydown -> afterplot latencies [ms] on slider ``param`` of ``/explorer<query>``."""
     from selenium.webdriver.common.keys import Keys
 
     browser = driver()
     try:
-        browser.get(url + "/explorer")
+        browser.get(url + "/explorer" + query)
         wait_for(lambda: browser.execute_script(
             "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
             "return gd && gd._fullData && gd._fullData.length > 1;"))
@@ -139,6 +139,8 @@ def main() -> None:
     parser.add_argument("--settle-ms", type=float, default=250.0, help="quiet time between presses")
     parser.add_argument("--repo", type=Path, default=ROOT, help="checkout whose app.py to start")
     parser.add_argument("--url", help="measure an app already running here instead")
+    parser.add_argument("--measure", default="J", help="the measure the explorer shows: J (the DMF) or a ride "
+                        "measure J1, J1w, J3, J5 (its output's curves)")
     args = parser.parse_args()
 
     proc = None
@@ -146,7 +148,8 @@ def main() -> None:
     if url is None:
         proc, url = start_app(args.repo)
     try:
-        samples = measure(url, args.n, args.param, args.settle_ms)
+        query = "" if args.measure == "J" else f"?measure={args.measure}&road=C&speed=20"
+        samples = measure(url, args.n, args.param, args.settle_ms, query)
     finally:
         if proc is not None:
             proc.terminate()
@@ -155,7 +158,7 @@ def main() -> None:
     median = statistics.median(samples)
     p90 = samples[min(len(samples) - 1, int(round(0.9 * (len(samples) - 1))))]
     load = os.getloadavg()[0]
-    print(f"explorer keydown -> plotly_afterplot over {len(samples)} presses on {args.param} "
+    print(f"explorer ({args.measure}) keydown -> plotly_afterplot over {len(samples)} presses on {args.param} "
           f"(load {load:.1f}): median {median:.1f} ms, p90 {p90:.1f} ms, min {samples[0]:.1f}, "
           f"max {samples[-1]:.1f}; goal median <= {GOAL_MS:.0f} ms: {'met' if median <= GOAL_MS else 'NOT met'}")
 

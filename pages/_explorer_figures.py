@@ -1,4 +1,5 @@
-"""The explorer's figure: DMF of S1 and S2 with their band peaks (Eq. 17, 20, 21).
+"""The explorer's figure: DMF of S1 and S2 with their band peaks (Eq. 17, 20, 21), or for a ride
+measure the output it is the RMS of (:data:`MEASURE_CURVES`).
 
 The explorer draws it in the browser: ``assets/explorer.js`` evaluates the two curves from the
 parameters on every slider move and fills :func:`explorer_frame` (the look, decided here in the one
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from core.ride.h2 import WK_DEN, WK_NUM
 from pages import _format as fmt
 from pages import _theme as theme
 from pages._explorer_model import N_POINTS, PARAMS, ExplorerPeaks, ExplorerView
@@ -26,6 +28,18 @@ CURVES = (
      "line": {"color": COLOR_S2, "width": 2.5},
      "hovertemplate": "S2<br>%{x:.3f} Hz<br>DMF %{y:.4f}<extra></extra>"},
 )
+
+
+#: What the curves are for each measure J the explorer shows (``assets/explorer.js`` evaluates them):
+#: the paper's DMF for J, else the output the ride measure is the RMS of, over the road's
+#: displacement, as /ride plots them. ``y``: the axis title; ``hover``: the value's name.
+MEASURE_CURVES = {
+    "J": {"y": "DMF |x₂/x₀| [-]", "hover": "DMF"},
+    "J1": {"y": "body acceleration |s²x₂/x₀| [1/s²]", "hover": "|s²x₂/x₀|"},
+    "J1w": {"y": "Wk-weighted body acceleration |Wk s²x₂/x₀| [1/s²]", "hover": "|Wk s²x₂/x₀|"},
+    "J3": {"y": "dynamic tyre load |k₁(x₁−x₀)/x₀| [N/m]", "hover": "|k₁(x₁−x₀)/x₀|"},
+    "J5": {"y": "suspension travel |(x₂−x₁)/x₀| [-]", "hover": "|(x₂−x₁)/x₀|"},
+}
 
 
 #: The band peaks J1 and J2 as one trace (positions, colours and hover text from :func:`peak_markers`).
@@ -62,7 +76,8 @@ def explorer_frame() -> dict:
         positive]}``, the physical ranges a typed value must meet), ``sliders`` (``{name: [min,
         max, step]}``), ``n`` (points a curve),
         ``curves`` (two trace styles) and ``markers`` (one), ``layout``, ``narrow`` (layout
-        overrides for a screen narrower than ``narrow_px``).
+        overrides for a screen narrower than ``narrow_px``), ``measures`` (:data:`MEASURE_CURVES`)
+        and ``wk`` (the Wk filter's polynomials).
     """
     return {
         "names": list(PARAMS),
@@ -74,6 +89,9 @@ def explorer_frame() -> dict:
         "layout": _LAYOUT,
         "narrow": _NARROW,
         "narrow_px": NARROW_PX,
+        "measures": MEASURE_CURVES,
+        # ISO 2631-1's Wk as a rational filter (core.ride.h2), descending powers of s.
+        "wk": {"num": [float(v) for v in WK_NUM], "den": [float(v) for v in WK_DEN]},
     }
 
 

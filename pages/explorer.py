@@ -202,7 +202,7 @@ def _scales_and_link() -> html.Div:
                                        class_name="d-inline small")], xs="auto")
 
     return html.Div([
-        dbc.Row([scale("frequency axis ", Ids.XSCALE), scale("DMF axis ", Ids.YSCALE)], class_name="g-3 mb-2"),
+        dbc.Row([scale("frequency axis ", Ids.XSCALE), scale("y axis ", Ids.YSCALE)], class_name="g-3 mb-2"),
         dbc.InputGroup(
             [
                 dbc.InputGroupText("Link to this view", class_name="small"),
@@ -235,7 +235,8 @@ def layout(**query) -> html.Div:
             html.P(
                 "Move a slider or type a value: the body's displacement magnification factor "
                 "DMF = |x₂/x₀| of S1 (spring and damper, Eq. 17) and S2 (with a two-terminal mass m_i "
-                "in parallel, Eq. 20) follows at once. J is the largest DMF in the band (Eq. 21).",
+                "in parallel, Eq. 20) follows at once. J is the largest DMF in the band (Eq. 21). Pick a "
+                "ride measure and the curves become the output it is the RMS of on a random road.",
                 className="text-muted",
             ),
             html.Div(
@@ -294,6 +295,7 @@ clientside_callback(
     Input({"type": Ids.TEXT, "param": ALL}, "value"),
     Input(Ids.XSCALE, "value"),
     Input(Ids.YSCALE, "value"),
+    Input(Ids.MEASURE, "value"),
     State(Ids.PEAKS, "data"),
     State(Ids.FRAME, "data"),
 )

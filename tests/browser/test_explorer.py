@@ -291,11 +291,60 @@ def test_the_measure_selector_shows_and_optimises_a_ride_measure(duo):
     duo.wait_for_contains_text("#explorer-optimise-status", "Optimised for J3", timeout=20)
     best = optimize("S2", 30, 350, 230e3, 50e3, objective="J3", road=road)
     duo.wait_for_text_to_equal("#explorer-j2", fmt.quantity(best.value, "N"), timeout=10)
-    # The curves still are the DMF of what the boxes hold.
+    # The curves are the dynamic tyre load over the road of what the boxes hold, J3's output.
     b = float(duo.find_element(TEXT.format("b")).get_attribute("value"))
     c2 = float(duo.find_element(TEXT.format("c2")).get_attribute("value"))
     wait_until(lambda: curves_in_browser(duo)[1]["y"][200] == pytest.approx(
-        engine_dmf({**values, "c2": c2, "b": b}, [curves_in_browser(duo)[1]["x"][200]])[1][0], rel=1e-9))
+        engine_curves({**values, "c2": c2, "b": b}, "J3", [curves_in_browser(duo)[1]["x"][200]])[1][0], rel=1e-9))
+    assert duo.get_logs() == []
+
+
+def engine_curves(values, measure, f_hz):
+    """S1's and S2's curves for ``measure`` from core.ride's polynomials (not the page's formulas)."""
+    import numpy as np
+
+    from core.ride import quarter_car_ride_polynomials
+    from core.ride.h2 import wk_weighting
+
+    output = {"J1": "body_acc", "J1w": "body_acc", "J3": "tyre_load", "J5": "travel"}[measure]
+    f_hz = np.asarray(f_hz, dtype=float)
+    out = []
+    for c, b in ((values["c1"], 0.0), (values["c2"], values["b"])):
+        polys = quarter_car_ride_polynomials(values["m1"], values["m2"], values["k1"], values["k2"], c, b)
+        num, den = polys.displacement_transfer(output)
+        s = 2j * np.pi * f_hz
+        y = np.abs(np.polyval(num, s) / np.polyval(den, s))
+        out.append(y * wk_weighting(f_hz) if measure == "J1w" else y)
+    return out
+
+
+@pytest.mark.parametrize("measure", ["J1", "J1w", "J3", "J5"])
+def test_a_ride_measure_draws_the_output_it_is_the_rms_of_without_band_peak_markers(duo, measure):
+    from selenium.webdriver.support.select import Select
+
+    from pages._explorer_figures import MEASURE_CURVES
+
+    values = {**model.preset(2), "fmin": 0.0, "fmax": 50.0}
+    open_explorer(duo, model.to_query(values))
+    wait_until(lambda: len(curves_in_browser(duo)[2]["x"]) == 2)  # J: the band peaks are marked
+    Select(duo.find_element("#explorer-measure")).select_by_value(measure)
+    wait_until(lambda: duo.driver.execute_script(
+        "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
+        "return gd._fullLayout.yaxis.title.text;") == MEASURE_CURVES[measure]["y"])
+    traces = curves_in_browser(duo)
+    expected = engine_curves(values, measure, traces[0]["x"])
+    for trace, want in zip(traces[:2], expected):
+        assert trace["y"] == pytest.approx(want, rel=1e-9, abs=0)
+    assert traces[2]["x"] == []  # an RMS has no band peak to mark
+    # A key on a slider redraws the same output at the new value, in the browser.
+    duo.find_element(SLIDER.format("c2")).send_keys(Keys.ARROW_RIGHT)
+    moved = wait_until(lambda: float(duo.find_element(TEXT.format("c2")).get_attribute("value")) != values["c2"]
+                       and float(duo.find_element(TEXT.format("c2")).get_attribute("value")))
+    wait_until(lambda: curves_in_browser(duo)[1]["y"][100] == pytest.approx(
+        engine_curves({**values, "c2": moved}, measure, [curves_in_browser(duo)[1]["x"][100]])[1][0], rel=1e-9))
+    # Back to J: the DMF and its markers.
+    Select(duo.find_element("#explorer-measure")).select_by_value("J")
+    wait_until(lambda: len(curves_in_browser(duo)[2]["x"]) == 2, timeout=10)
     assert duo.get_logs() == []
 
 
