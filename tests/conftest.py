@@ -76,7 +76,10 @@ def inerterlab_app():
 def duo(dash_duo, inerterlab_app):
     """``dash_duo`` with the app started on a free port; the test opens pages with ``duo.open(path)``."""
     port = free_port()
-    dash_duo.start_server(inerterlab_app, port=port)
+    # Not navigate: every test opens its own page first, so loading the home page here (all of
+    # Dash's and Plotly's scripts, a figure) was a second page load a test, about a second each.
+    dash_duo.start_server(inerterlab_app, navigate=False, port=port)
+    dash_duo._url = dash_duo.server.url  # what start_server's navigation would have set
     # Tall enough that every control is above the fold: a person scrolls, a click here cannot.
     dash_duo.driver.set_window_size(1400, 2600)
 
