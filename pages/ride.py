@@ -117,13 +117,21 @@ def layout(**query) -> html.Div:
                "acceleration; J1w through ISO 2631-1's Wk filter), road holding J3 (RMS dynamic tyre load) and "
                "suspension travel J5, exact (H2 norms, not sampled). Designs tuned for the paper's band peak J are "
                "not the best here: press Optimise.", className="text-muted"),
-        dbc.Row([
-            dbc.Col(_controls(state), lg=4),
-            dbc.Col([
-                dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_ALERT, color="warning",
-                          is_open=bool(problems), class_name="py-2 small", dismissable=True),
-                dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small"),
-                html.Div(id=Ids.MEASURES, className="mb-3"),
+        # Three areas (assets/ride.css). On a desktop: the controls on the left; the measures, then the
+        # figures and tables, on the right. On a phone: the measures stick to the top of the screen while
+        # the controls under them scroll by, so a slider moved there is in sight of the numbers it moves;
+        # the figures and tables follow.
+        html.Div([
+            html.Div([
+                html.Div([
+                    dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_ALERT, color="warning",
+                              is_open=bool(problems), class_name="py-2 small", dismissable=True),
+                    dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small"),
+                    html.Div(id=Ids.MEASURES),
+                ], className="ride-area-measures"),
+                html.Div(_controls(state), className="ride-area-controls"),
+            ], className="ride-area-top"),
+            html.Div([
                 graph(Ids.TRANSFER, "inerterlab-ride-transfer", height="520px"),
                 html.H3("Comfort against road holding", className="h5 mt-3"),
                 dbc.Row([
@@ -140,8 +148,8 @@ def layout(**query) -> html.Div:
                     dbc.Input(id=Ids.URL_SINK, readonly=True, size="sm"),
                     dbc.InputGroupText(dcc.Clipboard(id=Ids.COPY, target_id=Ids.URL_SINK, title="copy the link")),
                 ], size="sm", class_name="mb-3"),
-            ], lg=8),
-        ]),
+            ], className="ride-area-rest"),
+        ], className="ride-layout"),
     ])
 
 

@@ -63,3 +63,52 @@ def test_ride_page_follows_the_hand_and_keeps_bad_input(duo):
     wait_until(lambda: "series_inerter_damper" in duo.find_element("#ride-comparison").text
                or "series" in duo.find_element("#ride-comparison").text.lower(), timeout=30)
     assert duo.get_logs() == []
+
+
+IN_VIEW = ("const r = document.querySelector(arguments[0]).getBoundingClientRect();"
+           "return [r.top, r.bottom, window.innerHeight];")
+
+
+def test_on_a_phone_the_measures_stay_in_sight_of_a_slider_moved_far_down(duo):
+    duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                               {"width": 390, "height": 844, "deviceScaleFactor": 1, "mobile": True})
+    duo.open("/ride")
+    duo.wait_for_element(SLIDER.format("c2"), timeout=10)
+    wait_until(lambda: "J1 RMS body acceleration" in duo.find_element("#ride-measures").text)
+    # The S2 damper's slider is in the third card, well below the first screen.
+    thumb = duo.find_element(SLIDER.format("c2"))
+    # Bootstrap scrolls smoothly: scroll at once, as a finger's flick ends, then look.
+    duo.driver.execute_script("arguments[0].scrollIntoView({block: 'end', behavior: 'instant'});", thumb)
+    top, bottom, height = duo.driver.execute_script(IN_VIEW, SLIDER.format("c2"))
+    assert top > 500, "the slider is far down the page"
+    m_top, m_bottom, _ = duo.driver.execute_script(IN_VIEW, "#ride-measures")
+    assert 0 <= m_top and m_bottom <= top, (m_top, m_bottom, top)  # the numbers are on screen, above it
+    before = duo.find_element("#ride-measures").text
+    thumb.click()  # a tap where the thumb is on the screen
+    for _ in range(3):
+        thumb.send_keys(Keys.PAGE_UP)
+    wait_until(lambda: duo.find_element(TEXT.format("c2")).get_attribute("value") != "9019", timeout=10)
+    wait_until(lambda: duo.find_element("#ride-measures").text != before, timeout=10)
+    m_top, m_bottom, _ = duo.driver.execute_script(IN_VIEW, "#ride-measures")
+    top, _, _ = duo.driver.execute_script(IN_VIEW, SLIDER.format("c2"))
+    assert 0 <= m_top and m_bottom <= top, (m_top, m_bottom, top)  # still both in sight
+    assert duo.driver.execute_script("return document.documentElement.scrollWidth") <= 390
+    # Further down, past the controls, the figures are not covered by the measures.
+    duo.driver.execute_script(
+        "document.querySelector('#ride-comparison').scrollIntoView({block: 'start', behavior: 'instant'});")
+    m_top, m_bottom, _ = duo.driver.execute_script(IN_VIEW, "#ride-measures")
+    assert m_bottom <= 0, (m_top, m_bottom)
+    assert duo.get_logs() == []
+
+
+def test_on_a_desktop_the_controls_sit_left_of_the_measures_and_the_figures_under_them(duo):
+    duo.open("/ride")
+    duo.wait_for_element(SLIDER.format("c2"), timeout=10)
+    wait_until(lambda: "J1 RMS body acceleration" in duo.find_element("#ride-measures").text)
+    boxes = duo.driver.execute_script(
+        "return ['.ride-area-controls', '#ride-measures', '#ride-transfer'].map(s => {"
+        "const r = document.querySelector(s).getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom];})")
+    controls, measures, transfer = boxes
+    assert controls[2] <= measures[0] and abs(controls[1] - measures[1]) < 40, boxes
+    assert abs(transfer[0] - measures[0]) < 2 and transfer[1] >= measures[3], boxes
+    assert duo.get_logs() == []
