@@ -18,7 +18,7 @@ from core.improvement import improvement_pct
 from core.network_optimize import optimize_network
 from core.optimize import OptimResult, optimize
 from core.presets import load_preset, preset_ids
-from core.ride import RidePolynomials, ride_polynomials
+from core.ride import RidePolynomials, quarter_car_ride_polynomials, ride_polynomials
 from core.road import Road
 from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
 from core.simulate import MEASURED, Simulation, simulate
@@ -88,10 +88,29 @@ def check_tuning(tuning: object) -> str:
     return str(tuning)
 
 
+#: The symbols by which a network names its car (the presets and the catalogue's networks do).
+CAR_SYMBOLS = ("m1", "m2", "k1", "k2")
+
+
+def network_car(network) -> tuple[float, float, float, float] | None:
+    """The car ``(m1, m2, k1, k2)`` [kg, kg, N/m, N/m] a network names by its branches' symbols, or
+    None when it does not name each exactly once."""
+    values: dict[str, list[float]] = {}
+    for branch in network.branches:
+        if branch.symbol in CAR_SYMBOLS:
+            values.setdefault(branch.symbol, []).append(branch.value)
+    if any(len(values.get(symbol, ())) != 1 for symbol in CAR_SYMBOLS):
+        return None
+    return tuple(values[symbol][0] for symbol in CAR_SYMBOLS)
+
+
 def vehicle_of(preset_id: str) -> tuple[float, float, float, float]:
     """The preset's quarter-car vehicle ``(m1, m2, k1, k2)`` [kg, kg, N/m, N/m], from its symbols."""
-    values = {b.symbol: b.value for b in load_preset(preset_id).network.branches}
-    return values["m1"], values["m2"], values["k1"], values["k2"]
+    car = network_car(load_preset(preset_id).network)
+    if car is None:
+        raise InerterLabError(f"preset {preset_id!r} does not name its car (branches m1, m2, k1, k2)",
+                              field="design")
+    return car
 
 
 @lru_cache(maxsize=None)
@@ -168,8 +187,6 @@ LINKED_TUNING_NOTE = ("The linked network runs with its values as linked. S1 is 
 #: Said instead when the linked network does not name its car (no branches m1, m2, k1 and k2).
 LINKED_PAPER_S1_NOTE = ("The linked network runs with its values as linked. It does not name its car (branches "
                         "m1, m2, k1, k2), so S1 is the paper's car: the two cars may differ in more than the strut.")
-#: The symbols by which a linked network names its car (the catalogue's networks do).
-CAR_SYMBOLS = ("m1", "m2", "k1", "k2")
 
 
 def is_linked(design_id: str) -> bool:
@@ -194,16 +211,11 @@ def linked_design(text: str) -> Design:
                   has_inerter, {})
 
 
+@lru_cache(maxsize=16)
 def linked_car(text: str) -> tuple[float, float, float, float] | None:
-    """The car ``(m1, m2, k1, k2)`` a linked network names by its branches' symbols, or None when it
-    does not name each exactly once."""
-    values: dict[str, list[float]] = {}
-    for branch in linked_network(text).branches:
-        if branch.symbol in CAR_SYMBOLS:
-            values.setdefault(branch.symbol, []).append(branch.value)
-    if any(len(values.get(symbol, ())) != 1 for symbol in CAR_SYMBOLS):
-        return None
-    return tuple(values[symbol][0] for symbol in CAR_SYMBOLS)
+    """The car a linked network names (:func:`network_car`), or None. Cached by the link's text, as
+    :func:`linked_design` is: the page asks for it twice a recompute (S1 and the note)."""
+    return network_car(linked_network(text))
 
 
 @lru_cache(maxsize=16)
@@ -214,10 +226,8 @@ def s1_on(car: tuple[float, float, float, float], tuning: str = DEFAULT_TUNING) 
         c = optimize("S1", *car).c
     else:
         c = comfort_optima(*car)[0].c
-    preset = load_preset(BASELINE)
-    names = {b.symbol: b.name for b in preset.network.branches}
-    network = preset.network.with_values({**{names[s]: v for s, v in zip(CAR_SYMBOLS, car)}, names["c"]: c})
-    return Design(BASELINE, "S1 on the linked network's car", ride_polynomials(network), False, {"c": c})
+    return Design(BASELINE, "S1 on the linked network's car", quarter_car_ride_polynomials(*car, c, 0.0), False,
+                  {"c": c})
 
 
 def baseline_for(design_id: str, tuning: str = DEFAULT_TUNING) -> Design:
