@@ -1,7 +1,8 @@
 // The explorer in the browser (pages/explorer.py): slider/text sync, the address bar, and the DMF
 // curves of S1 and S2 (or, for a ride measure, the output it is the RMS of) evaluated from the
-// parameters on every move, so the figure follows the hand without a server round trip. The exact band peaks J1, J2 come from the server and are drawn as
-// markers; the look (traces, axes, template) comes from pages/_explorer_figures.explorer_frame().
+// parameters on every move, so the figure follows the hand without a server round trip. The exact
+// band peaks J1, J2 come from the server and are drawn as markers; the look (traces, axes, template)
+// comes from pages/_explorer_figures.explorer_frame().
 (function () {
     "use strict";
 
@@ -47,66 +48,69 @@
         return f;
     }
 
-    // DMF = |x2/x0| of S2 (S1 when b = 0), Eq. (20): with P = b s^2 + c s + k2 the numerator is k1 P
-    // and the denominator d4 s^4 + d3 s^3 + d2 s^2 + d1 s + d0, the coefficients of
-    // core.quarter_car.quarter_car_coefficients (tests/browser/test_explorer.py holds the two equal).
-    function dmf(m1, m2, k1, k2, c, b, f) {
+    // Eq. (20)'s denominator D(s) = d4 s^4 + d3 s^3 + d2 s^2 + d1 s + d0 of S2 (S1 when b = 0), the
+    // coefficients of core.quarter_car.quarter_car_coefficients, as a function of w: [Re, Im] of D(j w).
+    function denominator(m1, m2, k1, k2, c, b) {
         const mm = m1 + m2;
         const d4 = m1 * m2 + b * mm, d3 = c * mm, d2 = k1 * m2 + k2 * mm + b * k1, d1 = c * k1, d0 = k1 * k2;
+        return function (w) {
+            const w2 = w * w;
+            return [d0 - d2 * w2 + d4 * w2 * w2, w * (d1 - d3 * w2)];
+        };
+    }
+
+    // DMF = |x2/x0| = |k1 P / D| with P = b s^2 + c s + k2 (tests/browser/test_explorer.py holds it
+    // equal to the engine's).
+    function dmf(m1, m2, k1, k2, c, b, f) {
+        const den = denominator(m1, m2, k1, k2, c, b);
         const out = new Float64Array(f.length);
         for (let i = 0; i < f.length; i++) {
             const w = 2 * Math.PI * f[i];
-            const w2 = w * w;
-            const numRe = k1 * (k2 - b * w2), numIm = k1 * c * w;
-            const denRe = d0 - d2 * w2 + d4 * w2 * w2, denIm = w * (d1 - d3 * w2);
-            out[i] = Math.hypot(numRe, numIm) / Math.hypot(denRe, denIm);
+            const [re, im] = den(w);
+            out[i] = Math.hypot(k1 * (k2 - b * w * w), k1 * c * w) / Math.hypot(re, im);
         }
         return out;
     }
 
-    // A polynomial (descending powers) at s = j w: [re, im].
+    // A polynomial (descending powers) at s = j w: [Re, Im], by Horner: (re + j im) (j w) + coefficient.
     function polyAt(coefs, w) {
         let re = 0, im = 0;
         for (let i = 0; i < coefs.length; i++) {
-            const r = re * 0 - im * w, j = re * w + im * 0;  // (re + j im)(j w)
-            re = r + coefs[i];
-            im = j;
+            [re, im] = [coefs[i] - im * w, re * w];
         }
         return [re, im];
     }
 
     // The curves of one design for the measure J shown (pages/_explorer_figures.MEASURE_CURVES), over
-    // the road's displacement x0, from the same quarter car: with P = b s^2 + c s + k2 and D as in dmf,
-    // x2/x0 = k1 P / D, x1/x0 = k1 (m2 s^2 + P) / D, so the travel (x2 - x1)/x0 = -k1 m2 s^2 / D and
-    // the tyre load k1 (x1 - x0)/x0 = k1 (k1 (m2 s^2 + P) - D) / D. J1 is the RMS of s^2 x2 (its
-    // magnitude w^2 DMF), J1w the same through Wk. tests/browser/test_explorer.py holds each equal
-    // to core.ride's polynomials.
+    // the road's displacement x0, from the same quarter car: x2/x0 = k1 P / D, x1/x0 = k1 (m2 s^2 + P) / D,
+    // so the travel (x2 - x1)/x0 = -k1 m2 s^2 / D and the tyre load k1 (x1 - x0)/x0 = k1 (k1 (m2 s^2 + P)
+    // - D) / D. J1 is the RMS of s^2 x2 (its magnitude w^2 DMF), J1w the same through Wk.
+    // tests/browser/test_explorer.py holds each equal to core.ride's polynomials.
     function measureCurve(measure, m1, m2, k1, k2, c, b, f, wk) {
-        const x2 = dmf(m1, m2, k1, k2, c, b, f);
-        if (measure === "J") {
-            return x2;
-        }
-        const out = new Float64Array(f.length);
-        const mm = m1 + m2;
-        const d4 = m1 * m2 + b * mm, d3 = c * mm, d2 = k1 * m2 + k2 * mm + b * k1, d1 = c * k1, d0 = k1 * k2;
-        for (let i = 0; i < f.length; i++) {
-            const w = 2 * Math.PI * f[i], w2 = w * w;
-            if (measure === "J1" || measure === "J1w") {
-                out[i] = w2 * x2[i];
+        if (measure === "J" || measure === "J1" || measure === "J1w") {
+            const out = dmf(m1, m2, k1, k2, c, b, f);
+            if (measure === "J") {
+                return out;
+            }
+            for (let i = 0; i < f.length; i++) {
+                const w = 2 * Math.PI * f[i];
+                out[i] *= w * w;
                 if (measure === "J1w") {
                     const n = polyAt(wk.num, w), d = polyAt(wk.den, w);
                     out[i] *= Math.hypot(n[0], n[1]) / Math.hypot(d[0], d[1]);
                 }
-                continue;
             }
-            const denRe = d0 - d2 * w2 + d4 * w2 * w2, denIm = w * (d1 - d3 * w2);
-            const den = Math.hypot(denRe, denIm);
-            if (measure === "J5") {
-                out[i] = k1 * m2 * w2 / den;
-            } else {  // J3: k1 (k1 (k2 - (b + m2) w^2 + j c w) - D)
-                const re = k1 * (k2 - (b + m2) * w2) - denRe, im = k1 * c * w - denIm;
-                out[i] = k1 * Math.hypot(re, im) / den;
-            }
+            return out;
+        }
+        const den = denominator(m1, m2, k1, k2, c, b);
+        const out = new Float64Array(f.length);
+        for (let i = 0; i < f.length; i++) {
+            const w = 2 * Math.PI * f[i], w2 = w * w;
+            const [re, im] = den(w);
+            const size = Math.hypot(re, im);
+            out[i] = measure === "J5"
+                ? k1 * m2 * w2 / size
+                : k1 * Math.hypot(k1 * (k2 - (b + m2) * w2) - re, k1 * c * w - im) / size;  // J3
         }
         return out;
     }
