@@ -9,9 +9,10 @@ from __future__ import annotations
 import math
 import os
 import threading
-from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from cachetools import LRUCache
 
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
@@ -244,33 +245,34 @@ class FitOutcome:
 class FitCache:
     """Joint fits this process has made, by what determines them: each ticked file's name, content
     digest (its upload key) and read settings. Least recently used first out, within ``budget``
-    bytes of samples; thread-safe (gunicorn's threads share it).
+    bytes of samples (cachetools' LRUCache, sized by each fit's bytes); thread-safe (gunicorn's
+    threads share it).
 
     Switching the file shown among the ticked ones, or a class fitting the same example, is then
     answered without reading and fitting again; a fit whose samples exceed the budget is not kept.
     """
 
     def __init__(self, budget: int):
-        self.budget, self.size = budget, 0
-        self.items: OrderedDict = OrderedDict()
+        self.budget = budget
+        self.items = LRUCache(maxsize=budget, getsizeof=lambda kept: kept[1])
         self.lock = threading.Lock()
+
+    @property
+    def size(self) -> int:
+        """Bytes of samples kept."""
+        return int(self.items.currsize)
 
     def get(self, key: tuple):
         with self.lock:
-            if key in self.items:
-                self.items.move_to_end(key)
-                return self.items[key][0]
-            return None
+            kept = self.items.get(key)
+        return None if kept is None else kept[0]
 
     def put(self, key: tuple, value, nbytes: int) -> None:
+        if nbytes > self.budget:
+            return
         with self.lock:
-            if nbytes > self.budget or key in self.items:
-                return
-            self.items[key] = (value, nbytes)
-            self.size += nbytes
-            while self.size > self.budget:
-                _, (_, dropped) = self.items.popitem(last=False)
-                self.size -= dropped
+            if key not in self.items:
+                self.items[key] = (value, nbytes)
 
 
 #: The process's fits (``INERTERLAB_FIT_CACHE_MB``, default 32 MB of samples; 0 keeps none).
