@@ -82,6 +82,7 @@ def test_each_link_of_a_picked_row_opens_that_network_with_the_catalogues_number
     from core.response import band_peak
     from core.ride import ride_measures, ride_polynomials
     from core.road import Road
+    from pages import _format as fmt
     from pages._links import decode_network
 
     duo.open("/catalogue?m1=35&m2=250&k1=150e3&k2=120e3&objective=J1")
@@ -108,14 +109,11 @@ def test_each_link_of_a_picked_row_opens_that_network_with_the_catalogues_number
     assert f"{j1:.4g}" in row[column], (table[0], row)
     assert duo.get_logs() == []
 
-    # The road test: the linked network beside S1, with the note that the tuning leaves it as linked.
+    # The road test: the linked network beside S1 on the same car, S1 tuned for comfort as the
+    # catalogue's J1 tunes it (Smith & Wang's closed form c = k2 sqrt((m1 + m2) / k1)).
     duo.driver.back()
     duo.wait_for_element("#catalogue-detail a", timeout=20)
     duo.find_element("#catalogue-detail").find_element("link text", "road test").click()
-    # The road test: the linked network beside S1 on the same car, S1 tuned for comfort as the
-    # catalogue's J1 tunes it (Smith & Wang's closed form c = k2 sqrt((m1 + m2) / k1)).
-    from pages import _format as fmt
-
     duo.wait_for_contains_text("#road-title", "S1 and linked network", timeout=20)
     c = 120e3 * (285 / 150e3) ** 0.5
     duo.wait_for_contains_text("#road-tuning-note", f"S1: c = {fmt.fixed(c, 0, 'N·s/m')} · linked network: as linked",
@@ -130,10 +128,11 @@ def test_each_link_of_a_picked_row_opens_that_network_with_the_catalogues_number
     num, den = network.transfer_polynomials()
     duo.wait_for_contains_text("#topology-readout-j", fmt.peak_of(band_peak(num, den, 0.0, 50.0), f_peak=True),
                                timeout=20)
+    # The builder's value boxes hold the network's values.
     values = duo.driver.execute_script(
-        "return [...document.querySelectorAll('#topology-rows input')].map(i => i.value)")
+        "return [...document.querySelectorAll('#topology-rows input')].map(i => i.value)"
+        ".filter(v => v !== '' && !isNaN(Number(v))).map(Number)")
     for branch in network.branches:
-        assert any(v and abs(float(v) - branch.value) <= 1e-3 * abs(branch.value) for v in values
-                   if v.replace('.', '', 1).replace('e', '', 1).replace('-', '', 1).replace('+', '', 1).isdigit()), \
+        assert any(abs(v - branch.value) <= 1e-3 * abs(branch.value) for v in values), \
             (branch.name, branch.value, values)
     assert duo.get_logs() == []
