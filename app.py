@@ -7,7 +7,6 @@ turns on debug). WSGI servers take ``app:server``.
 from __future__ import annotations
 
 import importlib
-import os
 import pkgutil
 
 import dash
@@ -15,6 +14,7 @@ import dash_bootstrap_components as dbc
 from dash import ClientsideFunction, Dash, Input, Output, State, clientside_callback, dcc, html
 
 from background import make_background_manager
+from background.settings import settings
 from pages._ids import AppIds
 from security import harden
 
@@ -105,8 +105,5 @@ server = harden(app.server)
 
 
 if __name__ == "__main__":
-    app.run(
-        host=os.environ.get("HOST", "127.0.0.1"),
-        port=int(os.environ.get("PORT", "8050")),
-        debug=os.environ.get("DASH_DEBUG") == "1",
-    )
+    env = settings()
+    app.run(host=env.host, port=env.port, debug=env.debug)

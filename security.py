@@ -7,18 +7,17 @@ Content-Security-Policy, a body cap, no tracebacks.
 
 from __future__ import annotations
 
-import os
 import secrets
 
 from flask import Flask, Response, request
 from werkzeug.exceptions import HTTPException, InternalServerError, RequestEntityTooLarge
 
 from background import SESSION_COOKIE
-from core.defaults import DEFAULTS
+from background.settings import MAX_REQUEST_BYTES as _MAX_REQUEST, settings
 
 #: Largest request body the server reads [bytes]. A 50 MB recording arrives base64-encoded in a
 #: JSON callback body: 4/3 x 50 MB = 66.7 MB, plus the page's other state; 72 MB covers that.
-MAX_REQUEST_BYTES: int = int(DEFAULTS["server.max_request_bytes"])
+MAX_REQUEST_BYTES: int = _MAX_REQUEST
 
 #: Sent with every response, beside the Content-Security-Policy (:func:`content_security_policy`).
 SECURITY_HEADERS: dict[str, str] = {
@@ -107,7 +106,7 @@ def harden(server: Flask, dash_app=None) -> Flask:
     The script hashes are taken on the first response, when every page has declared its
     clientside callbacks (each is an inline script of the index page), and kept.
     """
-    secret = os.environ.get("DASH_SECRET_KEY")
+    secret = settings().secret_key
     if secret:
         server.secret_key = secret
     server.config["MAX_CONTENT_LENGTH"] = MAX_REQUEST_BYTES

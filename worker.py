@@ -7,11 +7,11 @@ servers hand it.
 
 from __future__ import annotations
 
-import os
-
 from dash import CeleryManager
 
-if not os.environ.get("REDIS_URL"):
+from background.settings import settings
+
+if not settings().redis_url:
     raise SystemExit("error: set REDIS_URL (e.g. redis://127.0.0.1:6379/0) to start a Celery worker; "
                      "without it the app runs its background callbacks itself (diskcache)")
 
@@ -23,8 +23,8 @@ manager = shell.app._background_manager  # Dash keeps no public handle on it
 assert isinstance(manager, CeleryManager)
 celery_app = manager.handle
 
-# The catalogue's tasks (one strut each) run on the same workers (core/catalogue/distributed.py).
-from core.catalogue.distributed import register_tasks  # noqa: E402
+# The catalogue's tasks (one strut each) run on the same workers (background/catalogue_celery.py).
+from background.catalogue_celery import register_tasks  # noqa: E402
 
 register_tasks(celery_app)
 

@@ -17,14 +17,11 @@ from __future__ import annotations
 import logging
 import os
 import re
-from pathlib import Path
 
 from background._book import JOB_MESSAGE, REFUSALS  # noqa: F401  (REFUSALS: for the pages' tests)
+from background.settings import DEFAULT_CACHE_DIR, cache_dir, settings  # noqa: F401  (the app's names)
 
 logger = logging.getLogger(__name__)
-
-#: Where the diskcache of background results lives unless INERTERLAB_CACHE_DIR says otherwise.
-DEFAULT_CACHE_DIR = Path(__file__).resolve().parent.parent / "cache"
 
 #: Seconds a background result is kept after it was last read.
 RESULT_EXPIRE_S = 3600
@@ -32,7 +29,7 @@ RESULT_EXPIRE_S = 3600
 #: The niceness background jobs run at (``INERTERLAB_JOB_NICE``, default 10; 0 keeps the server's):
 #: on a host that also serves the pages, a sweep or a catalogue takes only the CPU the foreground
 #: callbacks leave, so sliders stay quick while it runs (benchmarks/load_mixed.py).
-JOB_NICENESS = int(os.environ.get("INERTERLAB_JOB_NICE", "10"))
+JOB_NICENESS = settings().job_nice
 
 #: The cookie that names a browser session (set by security.harden on every response without it).
 SESSION_COOKIE = "inerterlab_session"
@@ -51,11 +48,6 @@ def lower_priority(niceness: int | None = None) -> int:
         return os.nice(target - now) if target > now else now
     except (AttributeError, OSError):  # no os.nice (Windows), or not allowed: run as it is
         return 0
-
-
-def cache_dir() -> Path:
-    """The app's local cache folder: ``$INERTERLAB_CACHE_DIR``, default ``./cache``."""
-    return Path(os.environ.get("INERTERLAB_CACHE_DIR", str(DEFAULT_CACHE_DIR)))
 
 
 def session_id() -> str:
@@ -84,7 +76,7 @@ def make_background_manager():
         Celery through ``$REDIS_URL`` when it is set; otherwise diskcache in :func:`cache_dir`.
         Results expire after one hour. Both keep the job book.
     """
-    redis_url = os.environ.get("REDIS_URL")
+    redis_url = settings().redis_url
     if redis_url:
         from background._celery import CeleryJobs
 

@@ -17,18 +17,19 @@ Times are the store's clock (Redis ``TIME``), so hosts with skewed clocks agree.
 from __future__ import annotations
 
 import json
-import os
 import time
 from typing import Callable
 
+from background.settings import settings
+
 #: Seconds between a running job's signs of life (Celery workers; background._celery.JobTask).
-BEAT_S = float(os.environ.get("INERTERLAB_JOB_BEAT_S", "5"))
+BEAT_S = settings().job_beat_s
 #: A running job with no sign of life for this long has lost its worker [s].
-DEAD_S = float(os.environ.get("INERTERLAB_JOB_DEAD_S", "30"))
+DEAD_S = settings().job_dead_s
 #: A job still waiting for a free worker after this long is given up [s].
-QUEUE_WAIT_S = float(os.environ.get("INERTERLAB_QUEUE_WAIT_S", 30 * 60))
+QUEUE_WAIT_S = settings().queue_wait_s
 #: Jobs queued or running at once, over all sessions.
-MAX_ACTIVE_JOBS = int(os.environ.get("INERTERLAB_MAX_JOBS", "16"))
+MAX_ACTIVE_JOBS = settings().max_jobs
 #: How long a record is kept without news [s] (a running job refreshes it with every beat).
 RECORD_TTL_S = 2 * 3600
 

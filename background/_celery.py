@@ -29,6 +29,7 @@ from kombu.exceptions import KombuError
 from redis.exceptions import RedisError
 
 from background._book import BEAT_S, DEAD_S, RECORD_TTL_S, REFUSALS, JobBook, RedisStore, error_result, refusal_of
+from background.redis_client import COMMAND_TIMEOUT_S, CONNECT_TIMEOUT_S
 
 logger = logging.getLogger(__name__)
 
@@ -123,11 +124,11 @@ def make_celery(redis_url: str) -> Celery:
         task_soft_time_limit=JOB_TIME_LIMIT_S - 60,
         # Redis gives an unacknowledged message to another worker after this long: longer than
         # any job may run, so a live job is never run twice.
-        broker_transport_options={"visibility_timeout": 2 * JOB_TIME_LIMIT_S, "socket_connect_timeout": 2},
+        broker_transport_options={"visibility_timeout": 2 * JOB_TIME_LIMIT_S, "socket_connect_timeout": CONNECT_TIMEOUT_S},
         # The web server must not hang on a Redis that is down: short timeouts, few retries.
-        broker_connection_timeout=2,
-        redis_socket_connect_timeout=2,
-        redis_socket_timeout=10,
+        broker_connection_timeout=CONNECT_TIMEOUT_S,
+        redis_socket_connect_timeout=CONNECT_TIMEOUT_S,
+        redis_socket_timeout=COMMAND_TIMEOUT_S,
         task_publish_retry_policy={"max_retries": 2, "interval_start": 0, "interval_step": 0.5,
                                    "interval_max": 0.5},
         # Workers wait for Redis as long as it takes, and carry on when it is back.

@@ -22,9 +22,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from background.catalogue import (  # noqa: E402
+    DiskStore,
+    RedisStore,
+    run_catalogue,  # noqa: E402
+)
 from core.catalogue.optimise import Question  # noqa: E402
-from core.catalogue.run import run_catalogue  # noqa: E402
-from core.catalogue.store import DiskStore, RedisStore  # noqa: E402
 
 
 def load() -> str:

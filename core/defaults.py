@@ -29,15 +29,12 @@ DEFAULTS = MappingProxyType(
         "device.rig_velocity": 0.123,  # [m/s]
         "device.rig_angular_velocity": 6.283185307179586,  # [rad/s] 1 rev/s; not from the paper
         # Rig-data fitting (issue 5).
-        "fitting.max_upload_bytes": 50_000_000,  # largest recording read [bytes] (50 MB)
         "fitting.min_samples": 20,  # fewer usable rows cannot be fitted
         "fitting.sine_r2_min": 0.99,  # R2 of Eq. (7) above which x(t) is taken as one sinusoid
         "fitting.collinear_r2": 0.98,  # R2 of xdd on x above which k and b cannot be separated
         "fitting.step_rel_tol": 0.05,  # cycles within this relative spread of f form one step
         "fitting.min_cycles": 2,  # cycles a stepped-sine step needs to be fitted
         "fitting.plot_points": 4000,  # samples of a fitted curve handed to a plot
-        # Production serving (issue 8): a 50 MB upload is ~67 MB as base64 in a JSON callback body.
-        "server.max_request_bytes": 72_000_000,  # largest request body the server reads [bytes]
         # Tolerances of the exact band peak (core/response.py), all relative [-].
         "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise
         "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real

@@ -24,8 +24,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from background import cache_dir
-from core.defaults import DEFAULTS
+from background.redis_client import redis_client
+from background.settings import MAX_UPLOAD_BYTES, cache_dir, settings
 from core.errors import InerterLabError
 
 logger = logging.getLogger(__name__)
@@ -33,9 +33,9 @@ logger = logging.getLogger(__name__)
 #: Seconds a blob is kept after it was last stored or read.
 KEEP_S = 24 * 3600
 #: Largest blob [bytes]: the fitting page's upload limit.
-MAX_BLOB_BYTES = int(DEFAULTS["fitting.max_upload_bytes"])
+MAX_BLOB_BYTES = MAX_UPLOAD_BYTES
 #: Bytes of blobs Redis keeps at most (``INERTERLAB_BLOB_BUDGET_MB``, default 512 MB).
-REDIS_BUDGET_BYTES = int(float(os.environ.get("INERTERLAB_BLOB_BUDGET_MB", "512")) * 1e6)
+REDIS_BUDGET_BYTES = settings().blob_budget_bytes
 
 _KEY = re.compile(r"[0-9a-f]{64}")
 _BLOB = "inerterlab:blob:"
@@ -57,15 +57,17 @@ def _checked(key: object) -> str:
     return key
 
 
+#: Seconds a blob's command may take: up to 50 MB cross the network in one.
+BLOB_COMMAND_TIMEOUT_S = 20.0
+
+
 @functools.lru_cache(maxsize=4)
 def _redis_client(url: str):
-    import redis
-
-    return redis.Redis.from_url(url, socket_connect_timeout=2, socket_timeout=20)
+    return redis_client(url, command_timeout_s=BLOB_COMMAND_TIMEOUT_S)
 
 
 def _redis():
-    url = os.environ.get("REDIS_URL")
+    url = settings().redis_url
     return _redis_client(url) if url else None
 
 

@@ -7,14 +7,14 @@ What the page's callbacks hand over and get back are JSON-ready dicts (the store
 from __future__ import annotations
 
 import math
-import os
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from cachetools import LRUCache
 
-from core.defaults import DEFAULTS
+from background.settings import MAX_REQUEST_BYTES, MAX_UPLOAD_BYTES, settings
+
 from core.errors import InerterLabError
 from core.fitting import DynamicMassCurve, FitCurves, FitResult, dynamic_mass_curve, fit_least_squares, fitted_curves
 from core.fitting import results_csv
@@ -55,10 +55,10 @@ UNIT_LABELS = {"us": "µs", "um": "µm"}
 ROLE_LABELS = {"time": "Time", "displacement": "Displacement x", "force": "Force F"}
 PREVIEW_ROWS = 8
 #: Largest file the page takes [bytes] (a local file on the command line has no limit).
-MAX_BYTES = DEFAULTS["fitting.max_upload_bytes"]
+MAX_BYTES = MAX_UPLOAD_BYTES
 #: Largest sum of files one upload may carry [bytes]: they travel base64-encoded (4/3 of their size) in
-#: one request, which the server caps (``DEFAULTS['server.max_request_bytes']``); 2 MB for the rest.
-MAX_BATCH_BYTES = int((DEFAULTS["server.max_request_bytes"] - 2_000_000) * 3 / 4)
+#: one request, which the server caps (``background.settings.MAX_REQUEST_BYTES``); 2 MB for the rest.
+MAX_BATCH_BYTES = int((MAX_REQUEST_BYTES - 2_000_000) * 3 / 4)
 
 #: The page's name for each field an engine error can carry (the CLI adds its flag instead).
 FIELD_LABELS = {field_name(role, kind): f"the {label} {'column' if kind == 'col' else 'unit'} picker"
@@ -276,7 +276,7 @@ class FitCache:
 
 
 #: The process's fits (``INERTERLAB_FIT_CACHE_MB``, default 32 MB of samples; 0 keeps none).
-FITS = FitCache(int(float(os.environ.get("INERTERLAB_FIT_CACHE_MB", "32")) * 1e6))
+FITS = FitCache(settings().fit_cache_bytes)
 
 
 def _read_and_fit(files: dict, settings: dict, included: list[str]) -> tuple[list, FitResult]:

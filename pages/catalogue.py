@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 import json
-import os
 
 import dash
 import dash_bootstrap_components as dbc
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html
 
 from background import job_failed
+from background.catalogue import run_catalogue
+from background.settings import settings
 from core.catalogue.optimise import MEASURE_TEXT, MEASURES
-from core.catalogue.run import run_catalogue
 from core.errors import InerterLabError
 from core.road import ROAD_CLASSES
 from pages import _catalogue_model as model
@@ -142,7 +142,7 @@ def run(set_progress, _clicks, texts, text_ids, road, measure, n):
     set_progress((1, "starting"))
     try:
         result = run_catalogue(state["n"], model.question_of(state),
-                               workers="celery" if os.environ.get("REDIS_URL") else "local",
+                               workers="celery" if settings().redis_url else "local",
                                progress=lambda done, total: set_progress((100 * done / total, f"{done}/{total}")))
         doc = model.with_s2(result.to_dict())
     except InerterLabError as exc:

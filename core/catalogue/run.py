@@ -1,23 +1,26 @@
 """A whole catalogue: every strut optimised for one question, ranked, from the store where it can be.
 
-:func:`run_catalogue` looks every strut's key up in the store, computes the missing ones -- in this
-process, in a local process pool on the machine's cores, or as Celery tasks
-(:mod:`core.catalogue.distributed`) -- stores them, and ranks all against the optimised
-conventional strut S1 (the damper alone, ``c``) with :func:`core.improvement.improvement_pct`.
+:func:`run_catalogue` looks every strut's key up in the store it is given, has the runner it is
+given compute the missing ones -- :class:`InProcess`, :class:`OnExecutor` (any
+``concurrent.futures`` executor, e.g. a process pool), or the app's Celery workers
+(background/catalogue_celery.py) -- stores them, and ranks all against the optimised conventional
+strut S1 (the damper alone, ``c``) with :func:`core.improvement.improvement_pct`. Every runner
+solves a strut with the one task body, :func:`solve`. The app chooses the runner and the store
+(background/catalogue.py).
 """
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Executor, wait
 from dataclasses import dataclass
+from typing import Protocol
 
 from core.catalogue.build import strut_network
 from core.catalogue.measures import strut_stiffness
 from core.catalogue.optimise import MEASURE_TEXT, Question, StrutOptimum, optimise_strut
-from core.catalogue.store import MemoryStore, default_store
+from core.catalogue.store import MemoryStore
 from core.catalogue.structures import Strut, struts
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
@@ -32,7 +35,6 @@ S1_ID = "c"
 SAME_VALUE_RTOL = 1e-6
 SAME_Z_RTOL = 1e-3
 SAME_Z_OMEGA = (3.0, 30.0, 300.0)  # [rad/s]
-WORKER_KINDS = ("local", "celery")
 
 
 @dataclass(frozen=True)
@@ -168,26 +170,51 @@ def solve(strut_id: str, question: dict, worker: str | None = None) -> dict:
     return optimise_strut(Strut.parse(strut_id), Question.from_dict(question), worker=worker).to_dict()
 
 
-def local_jobs() -> int:
-    """Cores this process may run on."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
+class Runner(Protocol):
+    """Solves struts: ``runner(ids, question, on_done, cancelled)`` calls ``on_done(solve(...))`` for
+    each id and returns False when ``cancelled()`` stopped it; ``label`` names it in the result."""
+
+    label: str
+
+    def __call__(self, ids: Sequence[str], question: Question, on_done: Callable[[dict], None],
+                 cancelled: Cancelled | None) -> bool: ...
 
 
-def _run_local(ids: Sequence[str], question: Question, jobs: int, on_done: Callable[[dict], None],
-               cancelled: Cancelled | None) -> bool:
-    """Solve ``ids`` here (jobs = 1) or in a pool of ``jobs`` processes; False when cancelled."""
-    doc = question.to_dict()
-    if jobs <= 1 or len(ids) <= 1:
+class InProcess:
+    """A runner that solves the struts one after another in this process."""
+
+    label = "local (1 job)"
+
+    def __call__(self, ids: Sequence[str], question: Question, on_done: Callable[[dict], None],
+                 cancelled: Cancelled | None) -> bool:
+        doc = question.to_dict()
         for strut_id in ids:
             if cancelled is not None and cancelled():
                 return False
             on_done(solve(strut_id, doc))
         return True
-    with ProcessPoolExecutor(max_workers=min(jobs, len(ids))) as pool:
-        pending = {pool.submit(solve, strut_id, doc) for strut_id in ids}
+
+
+@dataclass(frozen=True)
+class OnExecutor:
+    """A runner that hands each strut to ``executor`` (e.g. a ``ProcessPoolExecutor`` the caller owns).
+
+    Attributes
+    ----------
+    executor : concurrent.futures.Executor
+    label : str
+        How the result names the workers, e.g. ``local (2 jobs)``.
+    """
+
+    executor: Executor
+    label: str
+
+    def __call__(self, ids: Sequence[str], question: Question, on_done: Callable[[dict], None],
+                 cancelled: Cancelled | None) -> bool:
+        if len(ids) <= 1:  # not worth a process
+            return InProcess()(ids, question, on_done, cancelled)
+        doc = question.to_dict()
+        pending = {self.executor.submit(solve, strut_id, doc) for strut_id in ids}
         while pending:
             done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
             for future in done:
@@ -195,9 +222,8 @@ def _run_local(ids: Sequence[str], question: Question, jobs: int, on_done: Calla
             if pending and cancelled is not None and cancelled():
                 for future in pending:
                     future.cancel()
-                pool.shutdown(wait=False, cancel_futures=True)
                 return False
-    return True
+        return True
 
 
 def _same_admittance(entries: list[CatalogueEntry]) -> list[CatalogueEntry]:
@@ -235,12 +261,10 @@ def rank(found: dict[str, StrutOptimum], reference: StrutOptimum, from_store: se
 def run_catalogue(
     max_elements: int,
     question: Question,
-    workers: str = "local",
-    jobs: int | None = None,
+    runner: Runner | None = None,
     store=None,
     progress: Progress | None = None,
     cancelled: Cancelled | None = None,
-    redis_url: str | None = None,
 ) -> Catalogue:
     """Optimise every strut of up to ``max_elements`` elements for ``question`` and rank them.
 
@@ -250,14 +274,12 @@ def run_catalogue(
         1 to 5 (2, 6, 20, 83, 388 struts).
     question : Question
         Measure, car, road, bounds, starts, seed.
-    workers : {"local", "celery"}
-        ``local``: this process (``jobs = 1``) or a process pool of ``jobs`` (default: the cores);
-        ``celery``: one task per strut on the Celery workers of ``redis_url`` (default ``$REDIS_URL``).
-    jobs : int, optional
-        Processes of the local pool.
-    store : store, False or None
-        Where answers are looked up and kept (:mod:`core.catalogue.store`); None: the default
-        store; False: none (everything is computed, nothing kept).
+    runner : Runner, optional
+        Who solves the struts not in the store: :class:`InProcess` (default), :class:`OnExecutor`,
+        or the app's Celery runner.
+    store : store, optional
+        Where answers are looked up and kept (``get_many``, ``put``); default a new
+        :class:`~core.catalogue.store.MemoryStore` (nothing kept after the call).
     progress : callable, optional
         ``progress(done, total)`` after each strut (stored ones count as done at once).
     cancelled : callable, optional
@@ -269,9 +291,8 @@ def run_catalogue(
     """
     start = time.perf_counter()
     every = struts(max_elements)
-    if workers not in WORKER_KINDS:
-        raise InerterLabError(f"workers must be one of {', '.join(WORKER_KINDS)}, got {workers!r}", field="workers")
-    store = MemoryStore() if store is False else (default_store() if store is None else store)
+    runner = InProcess() if runner is None else runner
+    store = MemoryStore() if store is None else store
     keys = {s.id: question.key(s) for s in every}
     kept = store.get_many(keys.values())
     found = {sid: StrutOptimum.from_dict(kept[key]) for sid, key in keys.items() if key in kept}
@@ -282,7 +303,7 @@ def run_catalogue(
         optimum = StrutOptimum.from_dict(doc)
         found[optimum.strut_id] = optimum
         # A worker has stored its own answers already; once more costs a SET and keeps the ones
-        # a caller solved itself (distributed.py) and the caller's own store, if it is another.
+        # a caller solved itself (catalogue_celery.py) and the caller's own store, if it is another.
         store.put(keys[optimum.strut_id], doc)
         if progress is not None:
             progress(len(found), total)
@@ -293,20 +314,9 @@ def run_catalogue(
     if S1_ID not in found:
         on_done(solve(S1_ID, question.to_dict()))
     missing = [s.id for s in every if s.id not in found]
-    if workers == "celery":
-        from core.catalogue.distributed import run_on_celery
-
-        finished = run_on_celery(missing, question, on_done, cancelled, redis_url)
-        label = "celery"
-    else:
-        jobs = local_jobs() if jobs is None else int(jobs)
-        if jobs < 1:
-            raise InerterLabError(f"jobs must be at least 1, got {jobs}", field="jobs")
-        finished = _run_local(missing, question, jobs, on_done, cancelled)
-        label = f"local ({jobs} job{'s' if jobs > 1 else ''})"
+    finished = runner(missing, question, on_done, cancelled)
     reference = found[S1_ID]
     entries = rank(found, reference, from_store)
     return Catalogue(question, max_elements, tuple(entries), reference, time.perf_counter() - start,
-                     computed=len(found) - len(from_store), stored=len(from_store), workers=label,
+                     computed=len(found) - len(from_store), stored=len(from_store), workers=runner.label,
                      cancelled=not finished)
-

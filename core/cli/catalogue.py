@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from background.catalogue import WORKER_KINDS, run_catalogue
 from core.catalogue.optimise import DEFAULT_BOUNDS, MEASURES, Question
-from core.catalogue.run import WORKER_KINDS, run_catalogue
 from core.catalogue.structures import MAX_ELEMENTS
 from core.cli._output import add_param_args, parse_bounds
 from core.defaults import DEFAULTS

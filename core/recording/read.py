@@ -155,7 +155,7 @@ def read_recording(
         Unit of the column, overriding the header: ``s, ms, us``; ``m, mm, um``; ``N, kN``.
         Default: the unit in the header, else s, m, N.
     max_bytes : int, optional
-        Size limit [bytes]: the web page's upload limit, ``DEFAULTS['fitting.max_upload_bytes']``.
+        Size limit [bytes]: the web page's upload limit, ``background.settings.MAX_UPLOAD_BYTES``.
         Default: none.
     name : str, optional
         Name to report (default: the file name, or ``"upload"``).

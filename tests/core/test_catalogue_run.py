@@ -6,9 +6,9 @@ import math
 
 import pytest
 
+from background.catalogue import DiskStore, run_catalogue
 from core.catalogue.optimise import Question
-from core.catalogue.run import run_catalogue
-from core.catalogue.store import DiskStore, MemoryStore
+from core.catalogue.store import MemoryStore
 from core.improvement import improvement_pct
 from core.network import Network
 from core.response import band_peak

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from background.settings import MAX_UPLOAD_BYTES
 from core.errors import InerterLabError
 from core.fitting import (
     DELTA_NOTE,
@@ -475,7 +476,7 @@ def test_cli_reads_a_local_file_above_the_upload_limit(cli, tmp_path):
     """The 50 MB limit is the web page's: a local file of any size is read (a comment pads it past 50 MB)."""
     from core.defaults import DEFAULTS
 
-    limit = DEFAULTS["fitting.max_upload_bytes"]
+    limit = MAX_UPLOAD_BYTES
     path = tmp_path / "big.csv"
     with path.open("wb") as out:
         out.write((EXAMPLES / "paper_eq9_eq12.csv").read_bytes())

@@ -71,7 +71,7 @@ def test_run_refuses_bad_input_and_keeps_the_last_result():
 
 
 def test_s2_is_optimised_when_n_is_one():
-    from core.catalogue.run import run_catalogue
+    from background.catalogue import run_catalogue
 
     q = model.question_of(model.default_state())
     one = model.with_s2(run_catalogue(1, q, jobs=1, store=False).to_dict())

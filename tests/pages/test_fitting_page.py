@@ -13,6 +13,7 @@ import dash
 import numpy as np
 import pytest
 
+from background.settings import MAX_REQUEST_BYTES
 from core.fitting import dynamic_mass_curve, fit_least_squares, fitted_curves, results_csv
 from core.recording import ROLES, read_recording
 from pages import _fitting_figures as figures
@@ -356,9 +357,8 @@ def test_a_file_the_browser_refused_for_size_is_named_with_its_size():
 
 def test_files_too_large_together_for_one_request_are_named_with_their_sum():
     """Each below 50 MB, together above what one request may carry (the server answers 413 to more)."""
-    from core.defaults import DEFAULTS
 
-    cap = DEFAULTS["server.max_request_bytes"]
+    cap = MAX_REQUEST_BYTES
     assert model.MAX_BATCH_BYTES * 4 / 3 < cap < (model.MAX_BATCH_BYTES + 4e6) * 4 / 3  # base64 of the batch
     assert model.MAX_BATCH_BYTES > model.MAX_BYTES  # one file alone always goes through
     p = page()

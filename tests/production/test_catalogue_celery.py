@@ -8,9 +8,8 @@ import sys
 
 import pytest
 
+from background.catalogue import RedisStore, run_catalogue
 from core.catalogue.optimise import Question
-from core.catalogue.run import run_catalogue
-from core.catalogue.store import RedisStore
 from tests.production.conftest import app_env, start, wait_until
 
 pytestmark = [pytest.mark.slow]

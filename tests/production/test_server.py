@@ -8,7 +8,7 @@ import json
 import pytest
 import requests
 
-from core.defaults import DEFAULTS
+from background.settings import MAX_UPLOAD_BYTES
 from pages import _explorer_model as model
 from pages import _format as fmt
 from security import MAX_REQUEST_BYTES, SECURITY_HEADERS
@@ -110,7 +110,7 @@ def test_a_body_over_the_cap_gets_413_and_the_server_keeps_serving(gunicorn_serv
 
 def test_the_cap_admits_a_50_mb_upload_as_base64():
     # 4/3 expansion plus the JSON around it.
-    assert MAX_REQUEST_BYTES > 4 / 3 * DEFAULTS["fitting.max_upload_bytes"] + 1_000_000
+    assert MAX_REQUEST_BYTES > 4 / 3 * MAX_UPLOAD_BYTES + 1_000_000
 
 
 def upload_body(url: str, name: str, raw: bytes) -> dict:
@@ -123,7 +123,7 @@ def upload_body(url: str, name: str, raw: bytes) -> dict:
 
 def test_an_upload_over_50_mb_is_refused_with_a_message_and_the_server_stays_up(gunicorn_server):
     # 51 MB: under the body cap (so the page, not the server, answers), over the file limit.
-    raw = b"t,x,F\n" + b"0,0,0\n" * ((DEFAULTS["fitting.max_upload_bytes"] + 1_000_000) // 6)
+    raw = b"t,x,F\n" + b"0,0,0\n" * ((MAX_UPLOAD_BYTES + 1_000_000) // 6)
     response = post(gunicorn_server.url, upload_body(gunicorn_server.url, "huge.csv", raw))
     assert response.status_code == 200
     out = response.json()["response"]

@@ -14,7 +14,7 @@ from tests.production.conftest import ROOT
 PROBE = """
 import json, worker
 from background._celery import JobTask
-from core.catalogue.distributed import TASK_NAME
+from background.catalogue_celery import TASK_NAME
 app = worker.celery_app
 tasks = {n: t for n, t in app.tasks.items() if not n.startswith("celery.")}
 print(json.dumps({"catalogue": TASK_NAME in tasks, "prefetch": app.conf.worker_prefetch_multiplier,

@@ -202,8 +202,8 @@ def test_a_catalogue_whose_worker_process_is_killed_still_finishes_with_every_ne
     doc = json.loads((tmp_path / "cli.out").read_text())
     assert doc["count"] == 20
     # Every network, with the answers of a run in this process: nothing lost, nothing partial.
+    from background.catalogue import run_catalogue
     from core.catalogue.optimise import Question
-    from core.catalogue.run import run_catalogue
 
     local = run_catalogue(3, Question(measure="J1", starts=3), jobs=1, store=False).to_dict()
     assert [(e["id"], e["value"]) for e in doc["networks"]] == [(e["id"], e["value"]) for e in local["networks"]]

@@ -18,11 +18,12 @@ process died takes its own claim back, and a strut whose claim lapsed is solved 
 
 from __future__ import annotations
 
-import os
 import time
 import uuid
 from collections.abc import Callable, Sequence
 
+from background.redis_client import redis_client
+from background.settings import settings
 from core.catalogue.optimise import Question
 from core.catalogue.run import solve
 from core.errors import InerterLabError
@@ -42,9 +43,7 @@ CLAIM_PREFIX = "inerterlab:catalogue-claim:"
 
 def _claims(url: str):
     """A Redis client for the claims of struts."""
-    import redis
-
-    return redis.Redis.from_url(url, socket_timeout=10)
+    return redis_client(url)
 
 
 def _claim(claims, run: str, strut_id: str, owner: str) -> bool:
@@ -97,24 +96,21 @@ def register_tasks(celery_app) -> None:
 
     @celery_app.task(name=TASK_NAME, bind=True)
     def solve_task(self, strut_id: str, question: dict, run: str | None = None) -> dict:
-        from core.catalogue.optimise import Question as Q, optimise_strut
-        from core.catalogue.store import default_store
+        from background.catalogue import default_store
         from core.catalogue.structures import Strut
 
-        q = Q.from_dict(question)
-        strut = Strut.parse(strut_id)
         if not run:
-            doc = optimise_strut(strut, q, worker=self.request.hostname).to_dict()
+            doc = solve(strut_id, question, worker=self.request.hostname)
         else:
-            claims = _claims(os.environ["REDIS_URL"])
+            claims = _claims(settings().redis_url)
             try:
                 if not _claim(claims, run, strut_id, self.request.id):
                     return {"strut_id": strut_id, "claimed": True}  # another has solved it, or is solving
                 with _Renewing(claims, run, strut_id):
-                    doc = optimise_strut(strut, q, worker=self.request.hostname).to_dict()
+                    doc = solve(strut_id, question, worker=self.request.hostname)
             finally:
                 claims.close()
-        default_store().put(q.key(strut), doc)
+        default_store().put(Question.from_dict(question).key(Strut.parse(strut_id)), doc)
         return doc
 
 
@@ -134,7 +130,7 @@ def run_on_celery(ids: Sequence[str], question: Question, on_done: Callable[[dic
     InerterLabError
         Without a Redis URL, or when no worker answers.
     """
-    url = redis_url or os.environ.get("REDIS_URL")
+    url = redis_url or settings().redis_url
     if not url:
         raise InerterLabError("the Celery workers need REDIS_URL (e.g. redis://127.0.0.1:6379/0); without it "
                               "use the local workers", field="workers")
@@ -188,3 +184,17 @@ def run_on_celery(ids: Sequence[str], question: Question, on_done: Callable[[dic
         claims.close()
         result.forget()
     return True
+
+
+class OnCelery:
+    """A runner of :func:`core.catalogue.run.run_catalogue`: one task per strut on the Celery workers
+    of ``redis_url`` (default ``$REDIS_URL``), with :func:`run_on_celery`."""
+
+    label = "celery"
+
+    def __init__(self, redis_url: str | None = None) -> None:
+        self.redis_url = redis_url
+
+    def __call__(self, ids: Sequence[str], question: Question, on_done: Callable[[dict], None],
+                 cancelled: Callable[[], bool] | None) -> bool:
+        return run_on_celery(ids, question, on_done, cancelled, self.redis_url)
