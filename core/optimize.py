@@ -318,14 +318,6 @@ class Table2Result:
                 "elapsed_s": self.elapsed_s}
 
 
-def improvement_pct(J1: Sequence[float], J2: Sequence[float]) -> dict[str, float]:
-    """Both readings of the paper's undefined "average improvement" of S2 over S1 [%].
-
-    See :func:`core.improvement.mean_improvement_pct`.
-    """
-    return mean_improvement_pct(J1, J2)
-
-
 def paper_J(layout: str, k2: float, c: float, b: float = 0.0, fmin: float = 0.0, fmax: float = 50.0) -> float:
     """J at printed parameters: the band peak of the paper's vehicle with ``k2, c, b`` [-]."""
     v = defaults.vehicle()
@@ -365,7 +357,7 @@ def table2(progress: Progress | None = None, cancelled: Cancelled | None = None)
         if progress is not None:
             progress(n, len(defaults.PAPER_TABLE2))
     done = len(rows) < len(defaults.PAPER_TABLE2)
-    pct = improvement_pct([r["J1"] for r in rows], [r["J2"] for r in rows])
+    pct = mean_improvement_pct([r["J1"] for r in rows], [r["J2"] for r in rows])
     return Table2Result(tuple(rows), pct, time.perf_counter() - start, cancelled=done)
 
 
@@ -403,7 +395,7 @@ class SweepResult:
             "values": list(self.values),
             "S1": [r.to_dict() for r in self.s1],
             "S2": [r.to_dict() for r in self.s2],
-            "improvement_pct": improvement_pct([r.J for r in self.s1], [r.J for r in self.s2]),
+            "improvement_pct": mean_improvement_pct([r.J for r in self.s1], [r.J for r in self.s2]),
             "cancelled": self.cancelled,
         }
 

@@ -228,12 +228,12 @@ class Comparison:
     @property
     def improvement_pct(self) -> float | None:
         """(S1 - S2) / S1 [%]; None when either is infinite."""
-        return improvement(self.s1, self.s2, self.s1)
+        return improvement_pct(self.s1, self.s2, self.s1)
 
     @property
     def improvement_vs_s2_pct(self) -> float | None:
         """(S1 - S2) / S2 [%]."""
-        return improvement(self.s1, self.s2, self.s2)
+        return improvement_pct(self.s1, self.s2, self.s2)
 
 
 def compare(values: Mapping[str, float], ride: Mapping[str, object], band: ExplorerPeaks | None = None) -> Comparison:
@@ -265,12 +265,12 @@ class ExplorerPeaks:
     @property
     def improvement_pct(self) -> float | None:
         """(J1 - J2) / J1 [%]: how much of S1's peak S2 removes; None when either is unbounded."""
-        return improvement(self.peak1.J, self.peak2.J, self.peak1.J)
+        return improvement_pct(self.peak1.J, self.peak2.J, self.peak1.J)
 
     @property
     def improvement_vs_j2_pct(self) -> float | None:
         """(J1 - J2) / J2 [%]: how much higher S1's peak is than S2's."""
-        return improvement(self.peak1.J, self.peak2.J, self.peak2.J)
+        return improvement_pct(self.peak1.J, self.peak2.J, self.peak2.J)
 
 
 @dataclass(frozen=True)
@@ -294,9 +294,6 @@ class ExplorerView(ExplorerPeaks):
     fmax: float
 
 
-def improvement(j1: float, j2: float, reference: float) -> float | None:
-    """``100 (j1 - j2) / reference`` [%] (:func:`core.improvement.improvement_pct`)."""
-    return improvement_pct(j1, j2, reference)
 
 
 def frequency_axis(fmin: float, fmax: float, log_x: bool, n: int = N_POINTS) -> np.ndarray:

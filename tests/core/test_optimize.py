@@ -7,7 +7,8 @@ import pytest
 
 from core import defaults
 from core.errors import InerterLabError
-from core.optimize import improvement_pct, optimize, paper_J, sweep, table2
+from core.improvement import mean_improvement_pct
+from core.optimize import optimize, paper_J, sweep, table2
 from core.quarter_car import quarter_car_band_peak, quarter_car_polynomials
 from core.response import band_peak
 
@@ -80,7 +81,7 @@ def test_table2_never_loses_to_the_printed_parameters():
 
 
 def test_improvement_definitions():
-    pct = improvement_pct([2.0, 3.0], [1.0, 2.0])
+    pct = mean_improvement_pct([2.0, 3.0], [1.0, 2.0])
     assert pct["relative_to_J2"] == pytest.approx((100 + 50) / 2)
     assert pct["relative_to_J1"] == pytest.approx((50 + 100 / 3) / 2)
 

@@ -14,6 +14,7 @@ from core.quarter_car import VEHICLE_PARAMS, quarter_car_polynomials
 from core.response import BAND_PARAMS, band_peak
 from core.ride import quarter_car_measures
 from core.road import Road
+from core.improvement import improvement_pct
 from pages import _explorer_model as model
 from pages import _format as fmt
 from tests.pages.conftest import run_with_trigger
@@ -96,7 +97,7 @@ def test_explore_peaks_equal_the_exact_band_peak_and_the_improvements():
 
 
 def test_improvement_is_none_when_a_peak_is_infinite():
-    assert model.improvement(math.inf, 1.2, math.inf) is None
+    assert improvement_pct(math.inf, 1.2, math.inf) is None
 
 
 def test_every_explorer_parameter_is_the_quarter_cars_or_the_bands():
