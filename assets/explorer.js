@@ -49,7 +49,7 @@
     }
 
     // Eq. (20)'s denominator D(s) = d4 s^4 + d3 s^3 + d2 s^2 + d1 s + d0 of S2 (S1 when b = 0), the
-    // coefficients of core.quarter_car.quarter_car_coefficients, as a function of w: [Re, Im] of D(j w).
+    // coefficients of core.quarter_car.model.quarter_car_coefficients, as a function of w: [Re, Im] of D(j w).
     function denominator(m1, m2, k1, k2, c, b) {
         const mm = m1 + m2;
         const d4 = m1 * m2 + b * mm, d3 = c * mm, d2 = k1 * m2 + k2 * mm + b * k1, d1 = c * k1, d0 = k1 * k2;

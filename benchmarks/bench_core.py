@@ -12,8 +12,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from core.quarter_car import QuarterCar, network, quarter_car_band_peak, quarter_car_polynomials  # noqa: E402
-from core.response import band_peak, frequency_grid, frequency_response  # noqa: E402
+from core.quarter_car.model import QuarterCar, network, quarter_car_band_peak, quarter_car_polynomials  # noqa: E402
+from core.rational.response import band_peak, frequency_grid, frequency_response  # noqa: E402
 
 
 def median_us(fn, repeat: int = 2000) -> float:

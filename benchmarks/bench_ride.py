@@ -23,10 +23,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from core.optimize import optimize  # noqa: E402
-from core.pareto import quarter_car_pareto  # noqa: E402
+from core.optimise.paper import optimise  # noqa: E402
+from core.optimise.pareto import quarter_car_pareto  # noqa: E402
 from core.ride import quarter_car_measures  # noqa: E402
-from core.road import Road  # noqa: E402
+from core.road.spectrum import Road  # noqa: E402
 from pages import _format as fmt  # noqa: E402
 from pages import _ride_model as model  # noqa: E402
 from pages._ids import RideIds  # noqa: E402
@@ -122,8 +122,8 @@ def main() -> None:
 
     line("four measures of one design (S2)", measure_block(5 if q else 15), 1e-6, "us", 50)
     line("S2 optimised for J1 (S&W car, k2 120 kN/m)",
-         timed(lambda: optimize("S2", **SW, objective="J1"), 10 if q else 40), 1e-3, "ms", 20)
-    line("S2 optimised for J1w", timed(lambda: optimize("S2", **SW, objective="J1w"), 5 if q else 15),
+         timed(lambda: optimise("S2", **SW, objective="J1"), 10 if q else 40), 1e-3, "ms", 20)
+    line("S2 optimised for J1w", timed(lambda: optimise("S2", **SW, objective="J1w"), 5 if q else 15),
          1e-3, "ms", 100)
     line("30-point S2 Pareto front, J1 vs J3",
          timed(lambda: quarter_car_pareto("S2", **SW, n=30), 3 if q else 7), 1, "s", 1)

@@ -26,7 +26,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from core.road_profiles import ROAD_TEST_PARAMS  # noqa: E402
+from core.road.profiles import ROAD_TEST_PARAMS  # noqa: E402
 from pages import _road_model as model  # noqa: E402
 from pages._ids import RoadIds  # noqa: E402
 

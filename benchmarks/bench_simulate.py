@@ -14,10 +14,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from core.quarter_car import QuarterCar, network  # noqa: E402
+from core.quarter_car.model import QuarterCar, network  # noqa: E402
 from core.ride import ride_polynomials  # noqa: E402
-from core.road_profiles import RoadTest  # noqa: E402
-from core.simulate import chain_form, chain_states, simulate  # noqa: E402
+from core.road.profiles import RoadTest  # noqa: E402
+from core.road.simulate import chain_form, chain_states, simulate  # noqa: E402
 
 
 def median_ms(fn, repeat: int = 200) -> tuple[float, float]:

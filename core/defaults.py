@@ -35,7 +35,7 @@ DEFAULTS = MappingProxyType(
         "fitting.step_rel_tol": 0.05,  # cycles within this relative spread of f form one step
         "fitting.min_cycles": 2,  # cycles a stepped-sine step needs to be fitted
         "fitting.plot_points": 4000,  # samples of a fitted curve handed to a plot
-        # Tolerances of the exact band peak (core/response.py), all relative [-].
+        # Tolerances of the exact band peak (core/rational/response.py), all relative [-].
         "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise
         "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real
         "peak.undamped_rtol": 1e-11,  # |D(j omega)| this small is a pole on the axis
@@ -48,10 +48,10 @@ DEFAULTS = MappingProxyType(
         "bounds.damper": (0.0, 1e5),
         "bounds.inerter": (0.0, 5e3),
         "bounds.mass": (1.0, 1e3),
-        "network_optimize.popsize": 15,  # differential evolution: members per free parameter
-        "network_optimize.maxiter": 200,  # differential evolution generations
-        "network_optimize.seed": 0,
-        "network_optimize.penalty": 1e12,  # J of an unbounded or singular candidate [-]
+        "optimise_network.popsize": 15,  # differential evolution: members per free parameter
+        "optimise_network.maxiter": 200,  # differential evolution generations
+        "optimise_network.seed": 0,
+        "optimise_network.penalty": 1e12,  # J of an unbounded or singular candidate [-]
     }
 )
 

@@ -1,7 +1,7 @@
 """One parameter schema for every model: name, label, unit, physical range, default, slider.
 
-A model lists its parameters once as :class:`Param` records (``core.quarter_car.VEHICLE_PARAMS``,
-``core.road.ROAD_PARAMS``, the devices of ``core.devices.registry``, ...). The CLI makes its flags
+A model lists its parameters once as :class:`Param` records (``core.quarter_car.model.VEHICLE_PARAMS``,
+``core.road.spectrum.ROAD_PARAMS``, the devices of ``core.devices.registry``, ...). The CLI makes its flags
 from them (``--`` + name with ``_`` as ``-``), a page its sliders and typed boxes, :meth:`Param.check`
 validates a value (and names the field in its error), and tests sweep each range to its ends.
 """

@@ -22,11 +22,11 @@ from core.catalogue.run import S1_ID
 from core.catalogue.structures import MAX_ELEMENTS, Strut, canonical_trees
 from core.errors import InerterLabError
 from core.network import Network
-from core.quarter_car import VEHICLE_PARAMS
-from core.response import frequency_response
+from core.quarter_car.model import VEHICLE_PARAMS
+from core.rational.response import frequency_response
 from core.ride import ride_response, wk_weighting
 from pages._links import decode_network, encode_network  # noqa: F401  (pages import them from here too)
-from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
+from core.road.spectrum import ROAD_CLASSES, ROAD_PARAMS, Road
 from pages import _format as fmt
 from pages._typed import parse_typed
 

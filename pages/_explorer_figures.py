@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from core.ride.h2 import WK_DEN, WK_NUM
+from core.rational.h2 import WK_DEN, WK_NUM
 from pages import _format as fmt
 from pages import _theme as theme
 from pages._explorer_model import N_POINTS, PARAMS, ExplorerPeaks, ExplorerView
@@ -90,7 +90,7 @@ def explorer_frame() -> dict:
         "narrow": _NARROW,
         "narrow_px": NARROW_PX,
         "measures": MEASURE_CURVES,
-        # ISO 2631-1's Wk as a rational filter (core.ride.h2), descending powers of s.
+        # ISO 2631-1's Wk as a rational filter (core.rational.h2), descending powers of s.
         "wk": {"num": [float(v) for v in WK_NUM], "den": [float(v) for v in WK_DEN]},
     }
 

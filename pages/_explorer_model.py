@@ -17,12 +17,12 @@ from core import defaults
 from core.defaults import DEFAULTS, PAPER_TABLE2
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
-from core.optimize import optimize
+from core.optimise.paper import optimise
 from core.params import Param, table
-from core.quarter_car import VEHICLE_PARAMS, quarter_car_polynomials
-from core.response import BAND_PARAMS, Peak, band_peak, check_band, frequency_response
+from core.quarter_car.model import VEHICLE_PARAMS, quarter_car_polynomials
+from core.rational.response import BAND_PARAMS, Peak, band_peak, check_band, frequency_response
 from core.ride import MEASURE_LABELS, MEASURE_UNITS, MEASURES, quarter_car_measures
-from core.road import ROAD_PARAMS, Road, road_from
+from core.road.spectrum import ROAD_PARAMS, Road, road_from
 from pages import _format as fmt
 from pages._typed import parse_typed
 
@@ -353,8 +353,8 @@ def optimised_values(values: Mapping[str, float], ride: Mapping[str, object] = R
     car = {k: values[k] for k in ("m1", "m2", "k1", "k2")}
     band = {"fmin": values["fmin"], "fmax": values["fmax"]}
     goal = {"objective": ride["measure"], "road": None if ride["measure"] == "J" else road_of(ride)}
-    s1 = optimize("S1", **car, **band, **goal)
-    s2 = optimize("S2", **car, **band, **goal)
+    s1 = optimise("S1", **car, **band, **goal)
+    s2 = optimise("S2", **car, **band, **goal)
     return {**values, "c1": s1.c, "c2": s2.c, "b": s2.b}
 
 

@@ -85,7 +85,7 @@ def peak(J: float, unbounded: bool = False, f_peak_hz: float | None = None, digi
 
 
 def peak_of(p, f_peak: bool = False, digits: int = 4) -> str:
-    """:func:`peak` of a ``core.response.Peak`` (or anything with ``J``, ``unbounded``, ``f_peak_hz``)."""
+    """:func:`peak` of a ``core.rational.response.Peak`` (or anything with ``J``, ``unbounded``, ``f_peak_hz``)."""
     return peak(p.J, p.unbounded, p.f_peak_hz if f_peak else None, digits)
 
 

@@ -55,7 +55,7 @@ class ExplorerIds(StrEnum):
     CARD_HINT = "explorer-card-hint"
 
 
-class OptimizerIds(StrEnum):
+class OptimiserIds(StrEnum):
     RUN = "optimizer-run"
     CANCEL = "optimizer-cancel"
     PROGRESS = "optimizer-progress"

@@ -20,17 +20,17 @@ import numpy as np
 from core import defaults
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
-from core.layouts import CAR_BRANCHES, STATIC_SPRING, compare_layouts, comparison_presets
+from core.optimise.layouts import CAR_BRANCHES, STATIC_SPRING, compare_layouts, comparison_presets
 from core.network import Network
-from core.network_optimize import optimize_network
-from core.optimize import optimize
+from core.optimise.network import optimise_network
+from core.optimise.paper import optimise
 from core.params import Param, table
-from core.pareto import quarter_car_pareto
+from core.optimise.pareto import quarter_car_pareto
 from core.presets import load_preset, preset_ids, preset_path
-from core.quarter_car import VEHICLE_PARAMS
+from core.quarter_car.model import VEHICLE_PARAMS
 from core.ride import (MEASURES, RideMeasures, RideResponse, quarter_car_measures, quarter_car_ride_polynomials,
                        ride_measures, ride_polynomials, ride_response)
-from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
+from core.road.spectrum import ROAD_CLASSES, ROAD_PARAMS, Road
 from pages import _format as fmt
 from pages._links import decode_network
 from pages._typed import parse_typed
@@ -256,8 +256,8 @@ def compute(state: Mapping[str, object], study: Mapping | None = None) -> RideVi
 def optimised_state(state: Mapping[str, object]) -> dict:
     """``state`` with c1 from optimising S1 and c2, b from optimising S2 for the chosen measure."""
     car, road, objective = car_of(state), road_of(state), str(state["objective"])
-    s1 = optimize("S1", **car, objective=objective, road=road)
-    s2 = optimize("S2", **car, objective=objective, road=road)
+    s1 = optimise("S1", **car, objective=objective, road=road)
+    s2 = optimise("S2", **car, objective=objective, road=road)
     return {**state, "c1": s1.c, "c2": s2.c, "b": s2.b}
 
 
@@ -288,7 +288,7 @@ def studies(state: Mapping[str, object]) -> dict:
     if state.get("preset"):
         preset = load_preset(str(state["preset"]))
         free = {k: v for k, v in preset.free.items() if k != STATIC_SPRING and v[0] < v[1]}
-        result = optimize_network(preset_network(preset.id, state), list(free), known_bounds=free,
+        result = optimise_network(preset_network(preset.id, state), list(free), known_bounds=free,
                                   objective=objective, road=road)
         out["preset_values"] = dict(result.values)
     return out

@@ -1,6 +1,6 @@
 """/road, the pure part: the two designs and their tuning, their runs over one road, the numbers, the
-animation's data and the page's URL. Everything numeric is ``core.simulate``'s and the optimisers'
-(``core.optimize``, ``core.network_optimize``); nothing here imports dash."""
+animation's data and the page's URL. Everything numeric is ``core.road.simulate``'s and the optimisers'
+(``core.optimise.paper``, ``core.optimise.network``); nothing here imports dash."""
 
 from __future__ import annotations
 
@@ -15,13 +15,13 @@ import numpy as np
 
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
-from core.network_optimize import optimize_network
-from core.optimize import OptimResult, optimize
+from core.optimise.network import optimise_network
+from core.optimise.paper import OptimResult, optimise
 from core.presets import load_preset, preset_ids
 from core.ride import RidePolynomials, quarter_car_ride_polynomials, ride_polynomials
-from core.road import Road
-from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
-from core.simulate import MEASURED, Simulation, simulate
+from core.road.spectrum import Road
+from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
+from core.road.simulate import MEASURED, Simulation, simulate
 from pages import _format as fmt
 from pages._figures import typed_array
 from pages._links import linked_network
@@ -74,7 +74,7 @@ TUNING_NOTES = {
                "DMF's band peak J, so which car wins depends on the measure.",
 }
 #: The road of the comfort tuning. On Psi(n) = kappa n^-2 every RMS is 2 pi sqrt(V kappa) ||H||_2
-#: (core.road), so the J1 optimum is the same on every class at every speed; class C stands for all.
+#: (core.road.spectrum), so the J1 optimum is the same on every class at every speed; class C stands for all.
 COMFORT_ROAD = Road.from_class("C")
 #: The branches a tuning sets (the paper's letters in every preset): the damper c, the inerter m_i.
 TUNED_BRANCHES = ("B", "G")
@@ -115,19 +115,19 @@ def vehicle_of(preset_id: str) -> tuple[float, float, float, float]:
 
 @lru_cache(maxsize=None)
 def comfort_optima(m1: float, m2: float, k1: float, k2: float) -> tuple[OptimResult, OptimResult]:
-    """S1's J1-optimal c and S2's J1-optimal (c, b) for one vehicle, by ``core.optimize.optimize``.
+    """S1's J1-optimal c and S2's J1-optimal (c, b) for one vehicle, by ``core.optimise.paper.optimize``.
 
     Cached per vehicle (a few milliseconds each, and the page's vehicle does not change with the road).
     """
-    return tuple(optimize(layout, m1, m2, k1, k2, objective="J1", road=COMFORT_ROAD) for layout in ("S1", "S2"))
+    return tuple(optimise(layout, m1, m2, k1, k2, objective="J1", road=COMFORT_ROAD) for layout in ("S1", "S2"))
 
 
 @lru_cache(maxsize=None)
 def tuned_values(preset_id: str, tuning: str) -> dict[str, float]:
     """The branch values ``{"B": c, "G": b}`` a tuning gives a preset ({} for the paper's: as stored).
 
-    For comfort, S1 and S2 take ``core.optimize``'s J1 optima; any other strut its damper and inerter
-    J1-optimal within the preset's bounds (``core.network_optimize``), its springs as stored.
+    For comfort, S1 and S2 take ``core.optimise.paper``'s J1 optima; any other strut its damper and inerter
+    J1-optimal within the preset's bounds (``core.optimise.network``), its springs as stored.
     """
     if check_tuning(tuning) == "paper":
         return {}
@@ -136,7 +136,7 @@ def tuned_values(preset_id: str, tuning: str) -> dict[str, float]:
         return {"B": s1.c} if preset_id == "s1" else {"B": s2.c, "G": s2.b}
     preset = load_preset(preset_id)
     free = [name for name in TUNED_BRANCHES if name in preset.free]
-    found = optimize_network(preset.network, free, known_bounds=preset.free, objective="J1", road=COMFORT_ROAD)
+    found = optimise_network(preset.network, free, known_bounds=preset.free, objective="J1", road=COMFORT_ROAD)
     return dict(found.values)
 
 
@@ -221,9 +221,9 @@ def linked_car(text: str) -> tuple[float, float, float, float] | None:
 @lru_cache(maxsize=16)
 def s1_on(car: tuple[float, float, float, float], tuning: str = DEFAULT_TUNING) -> Design:
     """S1 on ``car`` ``(m1, m2, k1, k2)`` with c tuned as ``tuning`` tunes the presets: least band peak J
-    (Tab. 2's way) or least J1 (comfort), by ``core.optimize``."""
+    (Tab. 2's way) or least J1 (comfort), by ``core.optimise.paper``."""
     if check_tuning(tuning) == "paper":
-        c = optimize("S1", *car).c
+        c = optimise("S1", *car).c
     else:
         c = comfort_optima(*car)[0].c
     return Design(BASELINE, "S1 on the linked network's car", quarter_car_ride_polynomials(*car, c, 0.0), False,

@@ -16,7 +16,7 @@ import plotly.graph_objects as go
 from dash import html
 
 from core.network import ELEMENT_UNITS, Network
-from core.topology import Topology
+from core.network.topology import Topology
 from pages import _theme as theme
 from pages._theme import COLOR_S1, COLOR_S2
 from pages._topology_model import Curve

@@ -21,8 +21,8 @@ from core.errors import InerterLabError
 from core.network.polynomials import transfer_error_bounds
 from core.network import ELEMENT_UNITS, Network, branch_field, network_from_json
 from core.presets import load_preset, preset_ids
-from core.response import Peak, band_peak, frequency_response
-from core.topology import Topology, incidence
+from core.rational.response import Peak, band_peak, frequency_response
+from core.network.topology import Topology, incidence
 from pages import _format as fmt
 from pages._links import linked_network
 

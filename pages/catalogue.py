@@ -13,7 +13,7 @@ from background.catalogue import run_catalogue
 from background.settings import settings
 from core.catalogue.optimise import MEASURE_TEXT, MEASURES
 from core.errors import InerterLabError
-from core.road import ROAD_CLASSES
+from core.road.spectrum import ROAD_CLASSES
 from pages import _catalogue_model as model
 from pages import _format as fmt
 from pages._catalogue_figures import curves_figure, strut_image

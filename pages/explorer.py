@@ -15,7 +15,7 @@ from dash import ALL, ClientsideFunction, Input, Output, State, callback, client
 from core.defaults import DEVICE_PARAMS, PAPER_TABLE2
 from core.errors import InerterLabError
 from core.ride import MEASURES
-from core.road import ROAD_CLASSES, ROAD_PARAMS
+from core.road.spectrum import ROAD_CLASSES, ROAD_PARAMS
 from pages import _explorer_model as model
 from pages import _format as fmt
 from pages._components import graph, number_card, param_row, sync_slider_and_text

@@ -13,7 +13,7 @@ from dash import ALL, ClientsideFunction, Input, Output, State, callback, client
 from background import job_failed
 from core.errors import InerterLabError
 from core.ride import MEASURE_LABELS, MEASURES
-from core.road import ISO8608_GD
+from core.road.spectrum import ISO8608_GD
 from pages import _format as fmt
 from pages import _ride_model as model
 from pages._components import dom_id, graph, sync_slider_and_text
@@ -73,7 +73,7 @@ def _controls(state: dict) -> list:
             dcc.Dropdown(id=Ids.ROAD, options=_road_options(), value=state["road"], clearable=False,
                          className="mb-2"),
             *(_param_row(n, state[n]) for n in ("kappa", "speed")),
-            html.Small("Classes are ISO 8608 class means; κ = Gd(n₀) n₀²/2 (docs/road.md).",
+            html.Small("Classes are ISO 8608 class means; κ = Gd(n₀) n₀²/2 (docs/ride.md).",
                        className="text-muted"),
         ]),
     ], class_name="mb-3")

@@ -1,6 +1,6 @@
 """/road ("Road test"): S1 and a design drive over the same road, animated side by side.
 
-The server runs both designs (``pages._road_model`` -> ``core.simulate``) once per control change
+The server runs both designs (``pages._road_model`` -> ``core.road.simulate``) once per control change
 and sends the run to a store; assets/road.js draws every frame in the browser (play, pause, the
 scrubber and slow motion need no server). Both cars are tuned as the tuning choice says: the
 paper's Tab. 2 (for the DMF's band peak) or for comfort (least RMS body acceleration, J1).
@@ -16,7 +16,7 @@ from dash import ALL, ClientsideFunction, Input, Output, State, callback, client
 
 from core.errors import InerterLabError
 from core.params import Param
-from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
+from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
 from pages import _format as fmt
 from pages import _road_model as model
 from pages._components import graph

@@ -27,7 +27,7 @@ from collections.abc import Sequence
 
 from core.catalogue.structures import Strut, Tree
 from core.ride import h2_norm_squared, wk_polynomials
-from core.road import Road
+from core.road.spectrum import Road
 
 Poly = list  # ascending coefficients, plain floats: degree <= 12 here, so lists beat numpy
 

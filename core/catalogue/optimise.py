@@ -9,7 +9,7 @@ several Sobol points of the unit box (seeded: deterministic) and keeps the best 
   the evaluations of Nelder-Mead, and unlike scipy's L-BFGS-B no BLAS calls per iteration, which
   cost milliseconds each on a loaded machine);
 - the paper's band peak J (Eq. 21) is a min-max, not smooth where two peaks are equal (where its
-  optima sit): bounded Nelder-Mead, as core.network_optimize does.
+  optima sit): bounded Nelder-Mead, as core.optimise.network does.
 
 A strut without a damper leaves the suspension lossless: its measures are infinite whatever the
 values, so it is reported as unbounded without a search. An optimum within ``ON_BOUND_U`` of an end
@@ -33,10 +33,10 @@ from core.catalogue.structures import ELEMENT_OF, Strut
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
 from core.params import check_seed
-from core.quarter_car import VEHICLE_PARAMS
-from core.response import band_peak, check_band
+from core.quarter_car.model import VEHICLE_PARAMS
+from core.rational.response import band_peak, check_band
 from core.ride import MEASURE_LABELS, MEASURE_UNITS, MEASURES as RIDE_MEASURES
-from core.road import Road
+from core.road.spectrum import Road
 
 #: Measures a catalogue can rank by (all minimised): the paper's band peak and core.ride's four.
 MEASURES = ("J", *RIDE_MEASURES)
@@ -233,13 +233,13 @@ class StrutOptimum:
 def measure_value(strut: Strut, values, question: Question, verify: bool = True) -> float:
     """The question's measure of the quarter car with ``strut`` at ``values`` (tree order).
 
-    ``verify`` (J only): check the band peak before returning it (:func:`core.response.verify_peak`);
+    ``verify`` (J only): check the band peak before returning it (:func:`core.rational.response.verify_peak`);
     the search compares unverified peaks and verifies the one it reports.
 
     Returns
     -------
     float
-        J [-] (exact band peak, :func:`core.response.band_peak`), J1 or J1w [m/s^2], J3 [N] or J5 [m];
+        J [-] (exact band peak, :func:`core.rational.response.band_peak`), J1 or J1w [m/s^2], J3 [N] or J5 [m];
         ``inf`` when an undamped mode makes it unbounded.
     """
     polys = quarter_car_polys(strut, values, **question.car)

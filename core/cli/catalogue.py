@@ -11,8 +11,8 @@ from core.catalogue.structures import MAX_ELEMENTS
 from core.cli._output import add_param_args, parse_bounds
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
-from core.quarter_car import VEHICLE_PARAMS
-from core.road import ROAD_PARAMS, road_from
+from core.quarter_car.model import VEHICLE_PARAMS
+from core.road.spectrum import ROAD_PARAMS, road_from
 
 CAR_FLAGS = ("m1", "m2", "k1", "k2")
 

@@ -8,7 +8,7 @@ from core import defaults
 from core.errors import InerterLabError
 from core.cli._output import parse_bounds
 from core.cli.ride import add_limit_args, add_road_args, limits_from_args, road_from_args
-from core.network_optimize import optimize_network
+from core.optimise.network import optimise_network
 from core.ride import MEASURES
 from core.presets import load_preset_file, preset_ids, preset_path, presets
 
@@ -20,14 +20,14 @@ def _names(text: str) -> list[str]:
     return names
 
 
-def _optimize(args: argparse.Namespace) -> dict:
+def _optimise(args: argparse.Namespace) -> dict:
     preset = load_preset_file(args.network)
     names = _names(args.free)
     given = parse_bounds(args.bounds)
     stray = sorted(set(given) - set(names))
     if stray:
         raise InerterLabError(f"--bounds names {stray}, which are not in --free {names}; add them to --free")
-    result = optimize_network(
+    result = optimise_network(
         preset.network,
         {name: given.get(name) for name in names},
         fmin=args.fmin,
@@ -45,7 +45,7 @@ def _optimize(args: argparse.Namespace) -> dict:
     return doc
 
 
-def _render_optimize(payload: dict) -> str:
+def _render_optimise(payload: dict) -> str:
     lines = [f"J = {payload['J']:.8g} at {payload['f_peak_hz']:.6g} Hz "
              f"(band {payload['fmin']:g}-{payload['fmax']:g} Hz; start J = "
              f"{payload['J_start'] if payload['J_start'] is None else format(payload['J_start'], '.8g')})"]
@@ -89,14 +89,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="search bounds in the branch's units; else the file's 'free' entry, else defaults")
     p.add_argument("--fmin", type=float, default=defaults.DEFAULTS["band.fmin"], help="band start [Hz]")
     p.add_argument("--fmax", type=float, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
-    p.add_argument("--seed", type=int, default=defaults.DEFAULTS["network_optimize.seed"],
+    p.add_argument("--seed", type=int, default=defaults.DEFAULTS["optimise_network.seed"],
                    help="seed of the global search")
     p.add_argument("--objective", default=None, choices=("J", *MEASURES),
                    help="J: the band peak (the default); J1, J1w, J3, J5: a ride measure on the road")
     add_road_args(p)
     add_limit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")
-    p.set_defaults(func=_optimize, render=_render_optimize)
+    p.set_defaults(func=_optimise, render=_render_optimise)
 
     p = subparsers.add_parser("presets", help="the stored preset networks and their free parameters")
     p.add_argument("--json", action="store_true", help="print one JSON document")

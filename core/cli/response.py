@@ -8,10 +8,10 @@ from core import defaults
 from core.errors import InerterLabError
 from core.network import Network, load_network
 from core.network.polynomials import transfer_error_bounds
-from core.quarter_car import VEHICLE_PARAMS, QuarterCar, check_layout, network
+from core.quarter_car.model import VEHICLE_PARAMS, QuarterCar, check_layout, network
 from core.cli._output import add_param_args
-from core.response import Peak, band_peak, frequency_grid, frequency_response
-from core.topology import incidence
+from core.rational.response import Peak, band_peak, frequency_grid, frequency_response
+from core.network.topology import incidence
 
 def add_source_args(parser: argparse.ArgumentParser) -> None:
     """--layout or --network FILE (mutually exclusive): what the command works on."""

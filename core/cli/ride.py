@@ -7,14 +7,14 @@ import argparse
 from core.cli._output import add_param_args
 from core.cli.response import add_source_args, car_from_args
 from core.errors import InerterLabError
-from core.layouts import compare_layouts, k2_grid
+from core.optimise.layouts import compare_layouts, k2_grid
 from core.network import load_network
-from core.pareto import PARETO_X, PARETO_Y, network_pareto, quarter_car_pareto
+from core.optimise.pareto import PARETO_X, PARETO_Y, network_pareto, quarter_car_pareto
 from core.presets import load_preset_file
-from core.quarter_car import VEHICLE_PARAMS
+from core.quarter_car.model import VEHICLE_PARAMS
 from core.ride import MEASURE_UNITS, MEASURES, quarter_car_measures, ride_measures
-from core.ride.search import constraint_field
-from core.road import ROAD_PARAMS, Road, road_from
+from core.optimise.ride import constraint_field
+from core.road.spectrum import ROAD_PARAMS, Road, road_from
 
 CAR = ("m1", "m2", "k1", "k2")
 
@@ -23,7 +23,7 @@ def add_road_args(parser: argparse.ArgumentParser) -> None:
     """--road A..H | --kappa K, and --speed V (defaults: Smith & Wang's kappa 5e-7 m^3/cycle, 25 m/s)."""
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--road", default=None, metavar="A..H",
-                       help="ISO 8608 road class (its mean; kappa = Gd(n0) n0^2 / 2, docs/road.md)")
+                       help="ISO 8608 road class (its mean; kappa = Gd(n0) n0^2 / 2, docs/ride.md)")
     add_param_args(group, (ROAD_PARAMS["kappa"],))
     add_param_args(parser, (ROAD_PARAMS["speed"],))
 

@@ -8,8 +8,8 @@ import sys
 from core.cli._output import add_param_args
 from core.cli.response import add_layout_args, network_from_args
 from core.errors import InerterLabError
-from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
-from core.simulate import MEASURED, SERIES, SERIES_UNITS, simulate
+from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
+from core.road.simulate import MEASURED, SERIES, SERIES_UNITS, simulate
 
 
 def road_test_from_args(args: argparse.Namespace) -> RoadTest:

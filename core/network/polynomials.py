@@ -227,7 +227,7 @@ def transfer_error_bounds(network: Network, node: int | None = None,
     quarter car's Z^2 terms, a large damper beside small masses) a coefficient keeps the rounding
     error of the terms, not its own size. The bound is the determinant's expansion with every term
     counted positive (a permanent of |K|), times the unit roundoff and the number of operations a
-    term takes; ``core.response.band_peak`` turns it into the error of J.
+    term takes; ``core.rational.response.band_peak`` turns it into the error of J.
 
     Returns
     -------

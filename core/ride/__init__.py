@@ -13,7 +13,7 @@ output         transfer function                  unit
 ``tyre_load``  k1 (x1 - x0) / x0                  [N/m]
 =============  =================================  =====================
 
-Under the road Psi(n) = kappa n^-2 (``core.road``) the road velocity is white, and the RMS of an
+Under the road Psi(n) = kappa n^-2 (``core.road.spectrum``) the road velocity is white, and the RMS of an
 output is 2 pi sqrt(V kappa) ||H||_2 with H the transfer function from road *velocity* (the table's
 entries divided by s). The H2 norm is exact: Åström's polynomial (Routh-table) algorithm on the
 rational function, never a sampled sum. The measures (Smith & Wang's names):
@@ -29,7 +29,7 @@ An undamped design (a pole on the imaginary axis) has infinite RMS: ``RideMeasur
 from __future__ import annotations
 
 
-from core.ride.h2 import WK_CONSTANTS, h2_norm_squared, wk_polynomials, wk_weighting
+from core.rational.h2 import WK_CONSTANTS, h2_norm_squared, wk_polynomials, wk_weighting
 from core.ride.measures import (
     GRAVITY, MEASURE_LABELS, MEASURE_UNITS, MEASURES, RideMeasures, measures_of, quarter_car_measure,
     quarter_car_measures, ride_measures,

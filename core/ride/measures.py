@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 from core.errors import InerterLabError
 from core.network import Network
-from core.quarter_car import quarter_car_coefficients, validate
-from core.ride.h2 import WK_DEN, WK_NUM, h2_norm_squared, h2_quartic, pmul
+from core.quarter_car.model import quarter_car_coefficients, validate
+from core.rational.h2 import WK_DEN, WK_NUM, h2_norm_squared, h2_quartic, pmul
 from core.ride.polynomials import RidePolynomials, polynomials_of
-from core.road import Road
+from core.road.spectrum import Road
 
 #: Standard gravity [m/s^2] for the static wheel load (m1 + m2) g.
 GRAVITY = 9.80665

@@ -12,8 +12,8 @@ import numpy as np
 
 from core.errors import InerterLabError
 from core.network import Network
-from core.quarter_car import quarter_car_coefficients
-from core.ride.h2 import divide_by_s, psub
+from core.quarter_car.model import quarter_car_coefficients
+from core.rational.h2 import divide_by_s, psub
 
 OUTPUTS = ("body", "wheel", "body_acc", "travel", "tyre_load")
 OUTPUT_UNITS = {"body": "-", "wheel": "-", "body_acc": "1/s²", "travel": "-", "tyre_load": "N/m"}

@@ -79,9 +79,9 @@ def test_each_link_of_a_picked_row_opens_that_network_with_the_catalogues_number
     from urllib.parse import parse_qs, urlparse
 
     from core.network import Network
-    from core.response import band_peak
+    from core.rational.response import band_peak
     from core.ride import ride_measures, ride_polynomials
-    from core.road import Road
+    from core.road.spectrum import Road
     from pages import _format as fmt
     from pages._links import decode_network
 

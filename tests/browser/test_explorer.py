@@ -143,8 +143,8 @@ def curves_in_browser(duo) -> list:
 
 
 def engine_dmf(values, f_hz):
-    from core.quarter_car import quarter_car_polynomials
-    from core.response import frequency_response
+    from core.quarter_car.model import quarter_car_polynomials
+    from core.rational.response import frequency_response
 
     v = values
     s1 = quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], v["c1"], 0.0)
@@ -268,9 +268,9 @@ def test_the_figure_stays_in_view_while_a_slider_moves(duo, width, height, mobil
 def test_the_measure_selector_shows_and_optimises_a_ride_measure(duo):
     from selenium.webdriver.support.select import Select
 
-    from core.optimize import optimize
+    from core.optimise.paper import optimise
     from core.ride import quarter_car_measures
-    from core.road import Road
+    from core.road.spectrum import Road
 
     open_explorer(duo)
     assert not duo.find_element("#explorer-road-box").is_displayed()  # J needs no road
@@ -289,7 +289,7 @@ def test_the_measure_selector_shows_and_optimises_a_ride_measure(duo):
     wait_until(lambda: "measure=J3" in duo.driver.current_url and "road=D" in duo.driver.current_url)
     duo.find_element("#explorer-optimise").click()
     duo.wait_for_contains_text("#explorer-optimise-status", "Optimised for J3", timeout=20)
-    best = optimize("S2", 30, 350, 230e3, 50e3, objective="J3", road=road)
+    best = optimise("S2", 30, 350, 230e3, 50e3, objective="J3", road=road)
     duo.wait_for_text_to_equal("#explorer-j2", fmt.quantity(best.value, "N"), timeout=10)
     # The curves are the dynamic tyre load over the road of what the boxes hold, J3's output.
     b = float(duo.find_element(TEXT.format("b")).get_attribute("value"))
@@ -304,7 +304,7 @@ def engine_curves(values, measure, f_hz):
     import numpy as np
 
     from core.ride import quarter_car_ride_polynomials
-    from core.ride.h2 import wk_weighting
+    from core.rational.h2 import wk_weighting
 
     output = {"J1": "body_acc", "J1w": "body_acc", "J3": "tyre_load", "J5": "travel"}[measure]
     f_hz = np.asarray(f_hz, dtype=float)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from core.response import evaluate
+from core.rational.response import evaluate
 
 
 def brute_force_peak(num, den, fmin: float, fmax: float, n: int = 20001) -> tuple[float, float]:

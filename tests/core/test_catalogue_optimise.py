@@ -14,9 +14,9 @@ from core.catalogue.measures import quarter_car_polys
 from core.catalogue.optimise import Question, StrutOptimum, measure_value, optimise_strut
 from core.catalogue.structures import Strut, struts
 from core.network import Network
-from core.response import band_peak
+from core.rational.response import band_peak
 from core.ride import ride_measures
-from core.road import Road
+from core.road.spectrum import Road
 from tests.core.conftest import brute_force_peak
 
 #: Smith & Wang (2004): m2 250 kg, m1 35 kg, k1 150 kN/m; road kappa 5e-7 m^3/cycle at V 25 m/s.

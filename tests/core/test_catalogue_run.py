@@ -11,9 +11,9 @@ from core.catalogue.optimise import Question
 from core.catalogue.store import MemoryStore
 from core.improvement import improvement_pct
 from core.network import Network
-from core.response import band_peak
+from core.rational.response import band_peak
 from core.ride import ride_measures
-from core.road import Road
+from core.road.spectrum import Road
 
 SW = ["--m1", "35", "--m2", "250", "--k1", "150e3", "--k2", "120e3", "--kappa", "5e-7", "--speed", "25"]
 ENTRY_KEYS = {"id", "expression", "elements", "network", "params", "value", "improvement_pct", "on_bound", "worker"}

@@ -9,7 +9,7 @@ import pytest
 
 from core.cli import main
 from tests.conftest import run_cli
-from core.quarter_car import QuarterCar, dmf_closed_form
+from core.quarter_car.model import QuarterCar, dmf_closed_form
 
 
 def run(*args):
@@ -62,7 +62,7 @@ def test_topology_json_contract(capsys):
     assert doc["matrix"][0] == [0, 0, 1, 1, 0, 1]
 
 
-def test_optimize_json_contract(capsys):
+def test_optimise_json_contract(capsys):
     assert main(["optimize", "--layout", "S2", "--k2", "80000", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert set(doc) == {"c", "b", "J", "f_peak_hz", "evaluations", "elapsed_s"}

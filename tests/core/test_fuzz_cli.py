@@ -21,10 +21,10 @@ from hypothesis import strategies as st
 
 from core.cli import COMMANDS, build_parser
 from core.params import Param
-from core.quarter_car import VEHICLE_PARAMS
-from core.response import BAND_PARAMS
-from core.road import ROAD_PARAMS
-from core.road_profiles import ROAD_TEST_PARAMS
+from core.quarter_car.model import VEHICLE_PARAMS
+from core.rational.response import BAND_PARAMS
+from core.road.spectrum import ROAD_PARAMS
+from core.road.profiles import ROAD_TEST_PARAMS
 from tests.conftest import run_cli
 
 ROOT = Path(__file__).resolve().parents[2]

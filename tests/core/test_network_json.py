@@ -9,8 +9,8 @@ import pytest
 
 from core.errors import InerterLabError
 from core.network import Network, load_network, network_from_json
-from core.quarter_car import QuarterCar, network
-from core.response import band_peak, evaluate
+from core.quarter_car.model import QuarterCar, network
+from core.rational.response import band_peak, evaluate
 M1, M2, K1, K2 = 30.0, 350.0, 230e3, 50e3
 F_HZ = np.linspace(0.05, 50.0, 400)
 

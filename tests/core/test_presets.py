@@ -7,9 +7,9 @@ import pytest
 
 from core.errors import InerterLabError
 from core.presets import PRESET_DIR, Preset, load_preset, load_preset_file, preset_ids, presets
-from core.quarter_car import QuarterCar, network
-from core.response import evaluate
-from core.topology import incidence
+from core.quarter_car.model import QuarterCar, network
+from core.rational.response import evaluate
+from core.network.topology import incidence
 from tests.core.test_topology import EQ1, EQ13  # the paper's Eq. (1) and (13) as printed
 
 # The struts, written down from their descriptions: rows nodes 0-4, columns A B C D E F G (H).

@@ -17,9 +17,9 @@ from core.devices.design import design
 from core.devices.registry import DEVICES
 from core.errors import InerterLabError
 from core.network import Network, network_from_json
-from core.quarter_car import QuarterCar, quarter_car_polynomials
+from core.quarter_car.model import QuarterCar, quarter_car_polynomials
 from core.recording import preview_table, read_recording
-from core.response import band_peak, frequency_grid
+from core.rational.response import band_peak, frequency_grid
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted((ROOT / "examples").glob("*.[ct]sv"))

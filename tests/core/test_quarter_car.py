@@ -6,12 +6,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.errors import InerterLabError
-from core.quarter_car import (
+from core.quarter_car.model import (
     VEHICLE_PARAMS,
     QuarterCar, closed_form_transfer, dmf_closed_form, network, paper_eq15_tyre_force, quarter_car_band_peak,
     quarter_car_polynomials,
 )
-from core.response import band_peak, frequency_response
+from core.rational.response import band_peak, frequency_response
 
 F_HZ = np.linspace(0.0, 50.0, 1001)
 S = 2j * np.pi * F_HZ[1:]

@@ -25,12 +25,12 @@ from hypothesis import strategies as st
 from core.devices.registry import DEVICES
 from core.errors import InerterLabError
 from core.network.polynomials import transfer_error_bounds
-from core.optimize import optimize
+from core.optimise.paper import optimise
 from core.params import Param
-from core.quarter_car import VEHICLE_PARAMS, network, QuarterCar, quarter_car_polynomials
-from core.response import BAND_PARAMS, REPORTED_RTOL, band_peak
-from core.road import ROAD_PARAMS
-from core.road_profiles import ROAD_TEST_PARAMS
+from core.quarter_car.model import VEHICLE_PARAMS, network, QuarterCar, quarter_car_polynomials
+from core.rational.response import BAND_PARAMS, REPORTED_RTOL, band_peak
+from core.road.spectrum import ROAD_PARAMS
+from core.road.profiles import ROAD_TEST_PARAMS
 
 PROPERTY = settings(max_examples=int(os.environ.get("INERTERLAB_PROPERTY_EXAMPLES", "60")), deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
@@ -168,7 +168,7 @@ def test_the_network_path_is_right_or_refused_too(car):
 @example({"m1": 30.0, "m2": 350.0, "k1": 200e3, "k2": 1e7}, "S2")  # the rigid suspension, at the range end
 def test_an_optimum_at_any_car_in_range_is_right_at_its_values_or_refused(vehicle, layout):
     try:
-        result = optimize(layout, **vehicle)
+        result = optimise(layout, **vehicle)
     except InerterLabError as exc:
         assert str(exc).strip()
         event("refused")

@@ -11,8 +11,8 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from core.errors import InerterLabError
-from core.quarter_car import QuarterCar, network, quarter_car_polynomials
-from core.response import (
+from core.quarter_car.model import QuarterCar, network, quarter_car_polynomials
+from core.rational.response import (
     band_peak, band_peak_batch, evaluate, frequency_grid, frequency_response, local_maxima,
     transfer_function,
 )

@@ -9,12 +9,12 @@ from scipy.integrate import quad
 from core.errors import InerterLabError
 from core.network import Branch, Network
 from core.presets import load_preset
-from core.quarter_car import QuarterCar, network
+from core.quarter_car.model import QuarterCar, network
 from core.ride import (
     MEASURES, RideMeasures, h2_norm_squared, quarter_car_measure, quarter_car_measures,
     quarter_car_ride_polynomials, ride_measures, ride_polynomials, ride_response, wk_weighting,
 )
-from core.road import Road
+from core.road.spectrum import Road
 
 SW = {"m1": 35.0, "m2": 250.0, "k1": 150e3}  # Smith & Wang's vehicle
 ROAD = Road(5e-7, 25.0)

@@ -8,7 +8,7 @@ import pytest
 from core.presets import PRESET_DIR
 from core.ride import quarter_car_measures, ride_measures
 from core.network import load_network
-from core.road import Road, kappa_of_class
+from core.road.spectrum import Road, kappa_of_class
 
 SID = str(PRESET_DIR / "series_inerter_damper.json")
 
@@ -77,7 +77,7 @@ def test_every_error_exits_2_with_one_line(cli, args, words):
     assert len(lines) == 1 and lines[0].startswith("error: ") and words in lines[0], run.err
 
 
-def test_optimize_objective_contract(cli):
+def test_optimise_objective_contract(cli):
     plain = cli("optimize", "--layout", "S1", "--json").json()
     assert set(plain) == {"c", "b", "J", "f_peak_hz", "evaluations", "elapsed_s"}
     j = cli("optimize", "--layout", "S1", "--objective", "J", "--json").json()
@@ -91,7 +91,7 @@ def test_optimize_objective_contract(cli):
     assert limited["measures"]["J5"] <= 0.003 * (1 + 1e-7) and limited["road"]["road"] == "B"
 
 
-def test_optimize_network_objective(cli):
+def test_optimise_network_objective(cli):
     doc = cli("optimize-network", "--network", SID, "--free", "B,G", "--objective", "J3", "--json").json()
     assert doc["objective"] == "J3"
     net = load_network(SID).with_values(doc["values"])

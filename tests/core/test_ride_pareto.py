@@ -6,14 +6,14 @@ import numpy as np
 import pytest
 
 from core.errors import InerterLabError
-from core.layouts import compare_layouts, k2_grid
-from core.optimize import optimize
-from core.pareto import END_RELAX, network_pareto, non_dominated, quarter_car_pareto
+from core.optimise.layouts import compare_layouts, k2_grid
+from core.optimise.paper import optimise
+from core.optimise.pareto import END_RELAX, network_pareto, non_dominated, quarter_car_pareto
 from core.presets import load_preset
 from core.ride import quarter_car_measures, ride_measures
 from core.ride.model import NetworkRideModel
 from core.ride import ride_polynomials
-from core.road import Road
+from core.road.spectrum import Road
 
 SW = {"m1": 35.0, "m2": 250.0, "k1": 150e3}
 ROAD = Road()
@@ -35,8 +35,8 @@ def test_quarter_car_fronts_are_non_dominated_and_optimal(layout, k2):
     xs, ys = front.values("J1"), front.values("J3")
     assert np.all(np.diff(xs) > 0) and np.all(np.diff(ys) < 0)
     # The ends are the single-measure optima.
-    assert xs[0] == pytest.approx(optimize(layout, **SW, k2=k2, objective="J1", road=ROAD).value, rel=1e-9)
-    least_j3 = optimize(layout, **SW, k2=k2, objective="J3", road=ROAD).value
+    assert xs[0] == pytest.approx(optimise(layout, **SW, k2=k2, objective="J1", road=ROAD).value, rel=1e-9)
+    least_j3 = optimise(layout, **SW, k2=k2, objective="J3", road=ROAD).value
     assert least_j3 * (1 - 1e-9) <= ys[-1] <= least_j3 * (1 + END_RELAX + 1e-9)
     for p in front.points:  # each point's measures are its parameters' measures
         again = quarter_car_measures(**SW, k2=k2, c=p.params["c"], b=p.params["b"], road=ROAD)
@@ -49,8 +49,8 @@ def test_s1_front_is_its_damping_curve_between_the_two_optima():
     # One parameter: every c between the two optima is Pareto-optimal, and nothing else is.
     front = quarter_car_pareto("S1", **SW, k2=20e3, n=10, road=ROAD)
     cs = [p.params["c"] for p in front.points]
-    c_j1 = optimize("S1", **SW, k2=20e3, objective="J1").c
-    c_j3 = optimize("S1", **SW, k2=20e3, objective="J3").c
+    c_j1 = optimise("S1", **SW, k2=20e3, objective="J1").c
+    c_j3 = optimise("S1", **SW, k2=20e3, objective="J3").c
     # J3 is flat at its optimum: the end point relaxes J3 by END_RELAX, which moves c by ~sqrt of it.
     assert cs[0] == pytest.approx(c_j1, rel=1e-5) and cs[-1] == pytest.approx(c_j3, rel=3e-3)
     assert all(min(c_j1, c_j3) * (1 - 1e-6) <= c <= max(c_j1, c_j3) * (1 + 1e-6) for c in cs)
@@ -66,7 +66,7 @@ def test_s2_front_is_never_above_s1s():
     assert s2.values("J1")[0] <= s1.values("J1")[0] * (1 + 1e-12)
     assert s2.values("J3")[-1] <= s1.values("J3")[-1] * (1 + 1e-9)
     for p in s1.points:  # at S1's road holding, S2 is at least as comfortable
-        r = optimize("S2", **SW, k2=60e3, objective="J1", road=ROAD, constraints={"J3": p.measures.J3})
+        r = optimise("S2", **SW, k2=60e3, objective="J1", road=ROAD, constraints={"J3": p.measures.J3})
         assert r.value <= p.measures.J1 * (1 + 1e-9)
 
 
@@ -78,7 +78,7 @@ def test_network_front_of_the_series_inerter_damper():
     for p in front.points:
         assert set(p.params) == {"B", "G"}
         assert p.measures == ride_measures(net.with_values(p.params), ROAD)
-    s2 = optimize("S2", **SW, k2=60e3, objective="J1", road=ROAD)
+    s2 = optimise("S2", **SW, k2=60e3, objective="J1", road=ROAD)
     assert front.values("J1")[0] <= s2.value  # Smith & Wang: the series layout beats the parallel one here
     d = front.to_dict()
     assert set(d["points"][0]) >= {"J1", "J3", "params"}
@@ -108,7 +108,7 @@ def test_layout_comparison_reports_improvements_over_s1_and_reproduces_them():
     assert table.layouts[:2] == ("S1", "S2") and "series_inerter_damper" in table.layouts
     for k2, row in zip(table.k2, table.rows):
         s1 = row[0]
-        assert s1.value == pytest.approx(optimize("S1", **SW, k2=k2, objective="J1").value, rel=1e-12)
+        assert s1.value == pytest.approx(optimise("S1", **SW, k2=k2, objective="J1").value, rel=1e-12)
         for cell in row:
             assert cell.improvement_pct == pytest.approx(100 * (s1.value - cell.value) / s1.value, abs=1e-12)
             assert cell.value == cell.measures.J1

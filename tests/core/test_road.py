@@ -5,7 +5,7 @@ import math
 import pytest
 
 from core.errors import InerterLabError
-from core.road import ISO8608_GD, N0, ROAD_PARAMS, Road, kappa_of_class, road_from
+from core.road.spectrum import ISO8608_GD, N0, ROAD_PARAMS, Road, kappa_of_class, road_from
 
 
 def test_class_means_are_iso8608s_and_quadruple_class_by_class():

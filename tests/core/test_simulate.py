@@ -1,4 +1,4 @@
-"""Time responses (core.simulate) against independent solutions: Newton's equations integrated by
+"""Time responses (core.road.simulate) against independent solutions: Newton's equations integrated by
 solve_ivp with the analytic road, scipy's lsim, closed-form step and steady-state responses."""
 
 import math
@@ -10,10 +10,10 @@ from scipy.integrate import solve_ivp
 
 from core.errors import InerterLabError
 from core.presets import load_preset
-from core.quarter_car import QuarterCar, dmf_closed_form, network
+from core.quarter_car.model import QuarterCar, dmf_closed_form, network
 from core.ride import GRAVITY, ride_polynomials
-from core.road_profiles import RoadTest
-from core.simulate import SERIES, chain_form, chain_states, lift_off_time, simulate
+from core.road.profiles import RoadTest
+from core.road.simulate import SERIES, chain_form, chain_states, lift_off_time, simulate
 
 S1_CAR = QuarterCar()  # the paper's vehicle, Tab. 2 row 1: c = 7967
 S2_CAR = QuarterCar(c=9019.0, b=214.2)
@@ -162,7 +162,7 @@ def _band_rms(polys, ride_name, exact_rms, road_psd, lo, hi):
 @pytest.mark.parametrize("layout", ["S1", "S2"])
 def test_a_long_random_road_run_has_the_exact_h2_rms(layout):
     from core.ride import quarter_car_measures
-    from core.road import Road
+    from core.road.spectrum import Road
 
     car, speed = CARS[layout], 25.0
     road = Road.from_class("C", speed)

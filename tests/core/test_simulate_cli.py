@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from core.presets import preset_path
-from core.quarter_car import QuarterCar, network
-from core.road_profiles import RoadTest
-from core.simulate import simulate
+from core.quarter_car.model import QuarterCar, network
+from core.road.profiles import RoadTest
+from core.road.simulate import simulate
 
 CONTRACT = {"t", "road", "body", "wheel", "body_acc", "travel", "tyre_force", "peak", "rms", "lift_off_s", "warnings"}
 

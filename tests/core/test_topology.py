@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from core.quarter_car import QuarterCar, network
-from core.topology import incidence
+from core.quarter_car.model import QuarterCar, network
+from core.network.topology import incidence
 
 EQ1 = [[0, 0, 1, 1, 0, 1],
        [0, 0, 0, 0, 1, 1],

@@ -15,7 +15,7 @@ from background import make_background_manager
 from core.defaults import PAPER_TABLE2
 from pages import _explorer_model as model
 from pages._components import dom_id
-from pages._ids import AppIds, ExplorerIds, HomeIds, OptimizerIds
+from pages._ids import AppIds, ExplorerIds, HomeIds, OptimiserIds
 from tests.browser.helpers import component_ids, page_heading, walk
 from tests.conftest import free_port
 
@@ -82,8 +82,8 @@ def test_the_explorer_optimiser_and_home_lay_out_their_figures_and_controls(iner
         assert dom_id({"type": ExplorerIds.SLIDER, "param": name}) in explorer
         assert dom_id({"type": ExplorerIds.TEXT, "param": name}) in explorer
     assert {ExplorerIds.GRAPH, ExplorerIds.J1, ExplorerIds.J2, ExplorerIds.IMPROVEMENT} <= set(explorer)
-    optimizer = component_ids(dash.page_registry["pages.optimizer"]["layout"]())
-    assert {OptimizerIds.TABLE, OptimizerIds.FIG9, OptimizerIds.FIG10, OptimizerIds.SWEEP_RUN} <= set(optimizer)
+    optimiser = component_ids(dash.page_registry["pages.optimiser"]["layout"]())
+    assert {OptimiserIds.TABLE, OptimiserIds.FIG9, OptimiserIds.FIG10, OptimiserIds.SWEEP_RUN} <= set(optimiser)
     home = component_ids(dash.page_registry["pages.home"]["layout"]())
     assert {HomeIds.GRAPH, HomeIds.K2} <= set(home)
 

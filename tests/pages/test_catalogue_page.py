@@ -14,7 +14,7 @@ import pytest
 from core.catalogue.structures import struts
 from core.errors import InerterLabError
 from core.network import Network
-from core.quarter_car import QuarterCar, dmf_closed_form
+from core.quarter_car.model import QuarterCar, dmf_closed_form
 from pages import _catalogue_model as model
 from pages._catalogue_figures import strut_image, strut_svg
 from pages._ids import CatalogueIds as Ids

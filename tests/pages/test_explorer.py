@@ -9,11 +9,11 @@ from plotly.io.json import to_json_plotly
 
 from core.defaults import PAPER_TABLE2
 from core.errors import InerterLabError
-from core.optimize import optimize
-from core.quarter_car import VEHICLE_PARAMS, quarter_car_polynomials
-from core.response import BAND_PARAMS, band_peak
+from core.optimise.paper import optimise
+from core.quarter_car.model import VEHICLE_PARAMS, quarter_car_polynomials
+from core.rational.response import BAND_PARAMS, band_peak
 from core.ride import quarter_car_measures
-from core.road import Road
+from core.road.spectrum import Road
 from core.improvement import improvement_pct
 from pages import _explorer_model as model
 from pages import _format as fmt
@@ -230,8 +230,8 @@ def test_optimise_for_a_ride_measure_uses_the_optimisers_objective():
                            [0.219, 0.029, 0.016], texts(values), "J1", "B", "30")
     written = {n: float(t) for n, t in zip(model.NAMES, out[0])}
     road = Road.from_class("B", 30.0)
-    s1 = optimize("S1", 30, 350, 230e3, 40e3, objective="J1", road=road)
-    s2 = optimize("S2", 30, 350, 230e3, 40e3, objective="J1", road=road)
+    s1 = optimise("S1", 30, 350, 230e3, 40e3, objective="J1", road=road)
+    s2 = optimise("S2", 30, 350, 230e3, 40e3, objective="J1", road=road)
     assert written["c1"] == pytest.approx(s1.c, rel=1e-5) and written["c2"] == pytest.approx(s2.c, rel=1e-5)
     assert written["b"] == pytest.approx(s2.b, rel=1e-5, abs=1e-3)
     assert "Optimised for J1 (RMS body acceleration, ISO 8608 class B at 30 m/s)" in out[1]
@@ -272,8 +272,8 @@ def test_optimise_callback_writes_the_optimum_of_both_layouts():
     out = run_with_trigger("explorer-optimise.n_clicks", page.set_parameters, None, 1, False, "ring",
                            [0.219, 0.029, 0.016], texts(values))
     written = {n: float(t) for n, t in zip(model.NAMES, out[0])}
-    s1 = optimize("S1", 30, 350, 230e3, 70e3)
-    s2 = optimize("S2", 30, 350, 230e3, 70e3)
+    s1 = optimise("S1", 30, 350, 230e3, 70e3)
+    s2 = optimise("S2", 30, 350, 230e3, 70e3)
     assert written["c1"] == pytest.approx(s1.c, rel=1e-5)
     assert written["c2"] == pytest.approx(s2.c, rel=1e-5)
     assert written["b"] == pytest.approx(s2.b, rel=1e-5)

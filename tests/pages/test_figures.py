@@ -6,11 +6,11 @@ import json
 import numpy as np
 import pytest
 
-from core.quarter_car import QuarterCar, dmf_closed_form
+from core.quarter_car.model import QuarterCar, dmf_closed_form
 from pages import _explorer_model as model
 from pages._explorer_figures import explorer_figure
 from pages._figures import typed_array
-from pages._optimizer_figures import fig9_figure, fig10_figure, sweep_figure
+from pages._optimiser_figures import fig9_figure, fig10_figure, sweep_figure
 
 
 def decode(array) -> np.ndarray:

@@ -6,7 +6,7 @@ import plotly.graph_objects as go
 import plotly.io as pio
 import pytest
 
-from core.response import Peak
+from core.rational.response import Peak
 from pages import _format as fmt
 from pages import _theme as theme
 

@@ -6,10 +6,10 @@ import dash
 from plotly.io.json import to_json_plotly
 import pytest
 
-from core.optimize import optimize
+from core.optimise.paper import optimise
 from core.ride import quarter_car_measures, ride_measures
 from core.presets import load_preset
-from core.road import Road
+from core.road.spectrum import Road
 from pages import _format as fmt
 from pages import _ride_model as model
 
@@ -108,8 +108,8 @@ def test_optimise_sets_the_optima_of_the_chosen_measure():
     state = model.default_state()
     boxes, status = page().optimise(1, texts(state), "5e-07", "kappa", None, "J3")
     values = dict(zip(page().SLIDERS, boxes))
-    s1 = optimize("S1", m1=30.0, m2=350.0, k1=230e3, k2=50e3, objective="J3")
-    s2 = optimize("S2", m1=30.0, m2=350.0, k1=230e3, k2=50e3, objective="J3")
+    s1 = optimise("S1", m1=30.0, m2=350.0, k1=230e3, k2=50e3, objective="J3")
+    s2 = optimise("S2", m1=30.0, m2=350.0, k1=230e3, k2=50e3, objective="J3")
     assert float(values["c1"]) == pytest.approx(s1.c, rel=1e-5)
     assert float(values["c2"]) == pytest.approx(s2.c, rel=1e-5) and float(values["b"]) == pytest.approx(s2.b, abs=1e-3)
     assert "J3" in status

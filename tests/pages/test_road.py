@@ -1,4 +1,4 @@
-"""/road's model, figures and callback called directly, against ``core.simulate``'s own numbers."""
+"""/road's model, figures and callback called directly, against ``core.road.simulate``'s own numbers."""
 
 import base64
 from urllib.parse import parse_qsl, urlparse
@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 
 from app import app  # noqa: F401  (registers the pages)
-from core.network_optimize import optimize_network
-from core.optimize import optimize
+from core.optimise.network import optimise_network
+from core.optimise.paper import optimise
 from core.presets import load_preset
 from core.ride import measures_of, ride_measures
-from core.road import Road
-from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
-from core.simulate import simulate
+from core.road.spectrum import Road
+from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
+from core.road.simulate import simulate
 from pages import _format as fmt
 from pages import _road_model as model
 from pages import road as page
@@ -76,12 +76,12 @@ def test_the_callback_runs_s1_and_the_design_as_the_engine_does():
 
 def test_the_comfort_tuning_is_the_optimisers_and_s2_then_rides_better_on_a_random_road():
     out = call(tuning="comfort")
-    s1, s2 = (optimize(layout, objective="J1", road=model.COMFORT_ROAD) for layout in ("S1", "S2"))
+    s1, s2 = (optimise(layout, objective="J1", road=model.COMFORT_ROAD) for layout in ("S1", "S2"))
     view = model.road_view("s2", {}, "comfort")
     assert view.baseline.tuned == {"c": s1.c} and view.design.tuned == {"c": s2.c, "b": s2.b}
     # The J1 optimum does not depend on the road's class or speed (they scale every RMS alike).
     for road in (Road.from_class("A", 5.0), Road.from_class("E", 40.0)):
-        other = optimize("S2", objective="J1", road=road)
+        other = optimise("S2", objective="J1", road=road)
         assert (other.c, other.b) == pytest.approx((s2.c, s2.b), rel=1e-5)
     assert 0 < s2.b and s2.c != s1.c
     assert out[3] == "S1 and S2 tuned for comfort over a 5 cm × 2 m bump at 10 m/s"
@@ -108,7 +108,7 @@ def test_the_comfort_tuning_is_the_optimisers_and_s2_then_rides_better_on_a_rand
 
 def test_a_preset_strut_is_tuned_for_comfort_by_the_network_optimiser():
     preset = load_preset("series_inerter_damper")
-    found = optimize_network(preset.network, ["B", "G"], known_bounds=preset.free, objective="J1",
+    found = optimise_network(preset.network, ["B", "G"], known_bounds=preset.free, objective="J1",
                              road=Road.from_class("C"))
     shown = model.design(preset.id, "comfort")
     assert shown.tuned == {"c": found.values["B"], "b": found.values["G"]}

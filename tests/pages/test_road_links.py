@@ -1,5 +1,5 @@
 """/road with a network linked from /catalogue (``?network=``): the layout and callback called
-directly, the linked design's run against ``core.simulate`` of that network."""
+directly, the linked design's run against ``core.road.simulate`` of that network."""
 
 from urllib.parse import parse_qsl, urlparse
 
@@ -9,10 +9,10 @@ import pytest
 from app import app  # noqa: F401  (registers the pages)
 from core.catalogue.build import strut_network
 from core.catalogue.structures import Strut
-from core.optimize import optimize
+from core.optimise.paper import optimise
 from core.presets import load_preset
-from core.road_profiles import RoadTest
-from core.simulate import simulate
+from core.road.profiles import RoadTest
+from core.road.simulate import simulate
 from pages import _format as fmt
 from pages import _road_model as model
 from pages import road as page
@@ -63,10 +63,10 @@ def test_a_linked_network_is_the_design_beside_s1_with_its_own_values():
     assert model.is_linked(design_id) and found[Ids.LINK_PROBLEMS].is_open is False
     assert design_id in [o["value"] for o in found[Ids.DESIGN].options]
     run, _, _, title, *_, classroom, lab, note, _ = call(design=design_id)
-    # The design's run is core.simulate of the linked network, values as linked; S1 is on the same
+    # The design's run is core.road.simulate of the linked network, values as linked; S1 is on the same
     # car, with the c of least band peak J there (Tab. 2's tuning), not the paper's car's S1.
     own = simulate(NETWORK, RoadTest())
-    c = optimize("S1", CAR["m1"], CAR["m2"], CAR["k1"], CAR["k2"]).c
+    c = optimise("S1", CAR["m1"], CAR["m2"], CAR["k1"], CAR["k2"]).c
     s1 = simulate(s1_on_the_car(c), RoadTest())
     assert not np.allclose(s1.body, simulate(load_preset("s1").network, RoadTest()).body, rtol=1e-2)
     stride = int(round(run["dt"] / 1e-3))

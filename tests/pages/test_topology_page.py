@@ -14,9 +14,9 @@ from app import app  # noqa: F401  (registers the pages)
 from core.errors import InerterLabError
 from core.network import Network
 from core.presets import load_preset, preset_ids
-from core.quarter_car import quarter_car_band_peak
-from core.response import band_peak, evaluate
-from core.topology import incidence
+from core.quarter_car.model import quarter_car_band_peak
+from core.rational.response import band_peak, evaluate
+from core.network.topology import incidence
 from pages import _topology_model as model
 from pages import topology as page
 from pages._ids import TopologyIds as Ids

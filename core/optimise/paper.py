@@ -1,12 +1,12 @@
 """The performance index J of Eq. (21): the least band peak of the DMF over the damping c (S1) or
 over c and the inertance b = m_i (S2), and the paper's Tab. 2 and Fig. 9 built from it. The same
-optimiser minimises a ride measure instead (``objective="J1"`` ..., :mod:`core.ride.search`).
+optimiser minimises a ride measure instead (``objective="J1"`` ..., :mod:`core.optimise.ride`).
 
 J is a min over parameters of a max over frequency: non-smooth where two peaks are equal, which is
 where optima sit. The search is global by construction:
 
 1. every point of a coarse grid over the whole box (log-spaced c, b from 0 to b_max) is evaluated
-   with the exact band peak, vectorised (:func:`core.response.band_peak_batch`);
+   with the exact band peak, vectorised (:func:`core.rational.response.band_peak_batch`);
 2. the best few grid points in different cells seed a bounded local search (Brent for S1, Nelder-Mead
    restarted until it stops improving for S2) on the exact peak, and the best result wins.
 """
@@ -24,11 +24,11 @@ from scipy.optimize import minimize, minimize_scalar
 from core import defaults
 from core.errors import InerterLabError
 from core.improvement import mean_improvement_pct
-from core.quarter_car import VEHICLE_PARAMS, check_layout, quarter_car_band_peak, quarter_car_polynomials, validate
-from core.response import band_peak, band_peak_batch, check_band, local_maxima
+from core.quarter_car.model import VEHICLE_PARAMS, check_layout, quarter_car_band_peak, quarter_car_polynomials, validate
+from core.rational.response import band_peak, band_peak_batch, check_band, local_maxima
 from core.ride import RideMeasures, quarter_car_measures
-from core.ride.search import check_constraints, check_objective, quarter_car_search
-from core.road import Road
+from core.optimise.ride import check_constraints, check_objective, quarter_car_search
+from core.road.spectrum import Road
 
 #: Relative height within which another local maximum counts as one of the optimum's equal peaks.
 EQUAL_PEAK_RTOL = 1e-4
@@ -144,7 +144,7 @@ def _check_bound(name: str, value: float | None, default: float, unit: str, maxi
     return float(value)
 
 
-def optimize(
+def optimise(
     layout: str,
     m1: float = defaults.DEFAULTS["vehicle.m1"],
     m2: float = defaults.DEFAULTS["vehicle.m2"],
@@ -343,8 +343,8 @@ def table2(progress: Progress | None = None, cancelled: Cancelled | None = None)
         if cancelled is not None and cancelled():
             break
         car = {**vehicle, "k2": printed["k2"]}
-        s1 = optimize("S1", **car, fmin=fmin, fmax=fmax)
-        s2 = optimize("S2", **car, fmin=fmin, fmax=fmax)
+        s1 = optimise("S1", **car, fmin=fmin, fmax=fmax)
+        s2 = optimise("S2", **car, fmin=fmin, fmax=fmax)
         rows.append({
             "k2": printed["k2"], "c1": s1.c, "J1": s1.J, "c2": s2.c, "b2": s2.b, "J2": s2.J,
             "f1_hz": list(s1.f_peak_hz), "f2_hz": list(s2.f_peak_hz),
@@ -447,7 +447,7 @@ def sweep(
             if cancelled is not None and cancelled():
                 stopped = True
                 break
-            results.append(optimize(layout, **point, fmin=fmin, fmax=fmax, c_max=c_max, b_max=b_max))
+            results.append(optimise(layout, **point, fmin=fmin, fmax=fmax, c_max=c_max, b_max=b_max))
         if stopped:
             break
         s1.append(results[0])

@@ -22,7 +22,7 @@ from core import defaults
 from core.errors import InerterLabError
 from core.network import Branch, Network
 from core.params import Param, table
-from core.response import LEADING_RTOL, band_peak, companion_roots
+from core.rational.response import LEADING_RTOL, band_peak, companion_roots
 
 LAYOUTS = ("S1", "S2")
 
@@ -228,7 +228,7 @@ def quarter_car_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, 
                  fmin: float, fmax: float) -> tuple[float, float]:
     """Exact band peak of S2 (S1 when b = 0) in scalar arithmetic: the optimiser's inner loop.
 
-    The method of :func:`core.response.band_peak` written out for Eq. (20): with w = omega^2 scaled
+    The method of :func:`core.rational.response.band_peak` written out for Eq. (20): with w = omega^2 scaled
     by W = sqrt(d0/d4), |N|^2 and |D|^2 become p(u) = 1 + (g - 2 beta) u + beta^2 u^2 and
     q(u) = (1 + e1 u + u^2)^2 + u (o0 + o1 u)^2, and DMF^2 = p/q exactly. Tests check it against the
     general method; an undamped network (c = 0) goes through the general one.
@@ -277,7 +277,7 @@ def quarter_car_band_peak(m1: float, m2: float, k1: float, k2: float, c: float, 
         for j, v in enumerate(dq):
             r[i + j] -= a * v
     size = max(abs(v) for v in r)
-    while len(r) > 1 and abs(r[-1]) <= LEADING_RTOL * size:  # see core.response: rounding-level b
+    while len(r) > 1 and abs(r[-1]) <= LEADING_RTOL * size:  # see core.rational.response: rounding-level b
         r.pop()
     two_pi = 2.0 * math.pi
     u_lo = (two_pi * fmin) ** 2 / big_w

@@ -3,7 +3,7 @@
 The free values map to the unit box (log-spaced where the lower bound is > 0, and for a damper,
 whose zero is undamped; linear otherwise), a Sobol sample of the box is evaluated through the fast
 :class:`core.ride.model.NetworkRideModel`, and the best few points seed SLSQP
-(:func:`core.ride.search.smooth_minimum`). The caller recomputes the measures from the network.
+(:func:`core.optimise.ride.smooth_minimum`). The caller recomputes the measures from the network.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from core.params import check_seed
 from core.ride.measures import polynomial_measure
 from core.ride.model import NetworkRideModel
 from core.ride.polynomials import ride_polynomials
-from core.ride.search import SmoothMinimum, check_constraints, infeasible_error, smooth_minimum
+from core.optimise.ride import SmoothMinimum, check_constraints, infeasible_error, smooth_minimum
 
 _DAMPER_RANGE = 1e-5  # a damper free from 0 is searched log-spaced from high * this
 _ZERO_RANGE = 1e-7  # any other value free from 0, from high * this

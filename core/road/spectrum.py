@@ -9,7 +9,7 @@ n0 = 0.1 cycle/m, Gd(n) = Gd(n0) (n / n0)^-w with waviness w = 2; the class valu
 
 At speed V [m/s] the road's vertical velocity is white noise of two-sided PSD (2 pi)^2 V kappa
 [m^2/s^2 per Hz], so the RMS of any output y is 2 pi sqrt(V kappa) ||H||_2, H the transfer function
-from road velocity to y (``core.ride``). docs/road.md sets this beside the other public conventions
+from road velocity to y (``core.ride``). docs/ride.md sets this beside the other public conventions
 (class bounds instead of means, angular n0 = 1 rad/m), which differ by factors of 2 to 16.
 """
 

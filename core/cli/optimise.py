@@ -6,11 +6,11 @@ import argparse
 
 from core import defaults
 from core.cli.ride import add_limit_args, add_road_args, limits_from_args, road_from_args
-from core.optimize import optimize, table2
+from core.optimise.paper import optimise, table2
 from core.ride import MEASURES
 
 
-def _optimize(args: argparse.Namespace) -> dict:
+def _optimise(args: argparse.Namespace) -> dict:
     vehicle = defaults.vehicle()
     for name in vehicle:
         if getattr(args, name) is not None:
@@ -18,12 +18,12 @@ def _optimize(args: argparse.Namespace) -> dict:
     objective = args.objective or "J"
     ride = objective != "J"
     limits = limits_from_args(args)
-    result = optimize(args.layout, **vehicle, fmin=args.fmin, fmax=args.fmax, c_max=args.c_max, b_max=args.b_max,
+    result = optimise(args.layout, **vehicle, fmin=args.fmin, fmax=args.fmax, c_max=args.c_max, b_max=args.b_max,
                       objective=objective, road=road_from_args(args) if ride else None, constraints=limits)
-    return optimize_document(result.to_dict(), args.objective is not None)
+    return optimise_document(result.to_dict(), args.objective is not None)
 
 
-def optimize_document(full: dict, with_objective: bool) -> dict:
+def optimise_document(full: dict, with_objective: bool) -> dict:
     """The ``optimize`` contract from ``OptimResult.to_dict()``: c, b, J, f_peak_hz, evaluations,
     elapsed_s; with --objective also objective and value (and, for a ride measure, the road and the
     four measures at the optimum)."""
@@ -74,7 +74,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_road_args(p)
     add_limit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")
-    p.set_defaults(func=_optimize)
+    p.set_defaults(func=_optimise)
 
     p = subparsers.add_parser("table2", help="the paper's Tab. 2 reproduced beside the printed values")
     p.add_argument("--json", action="store_true", help="print one JSON document")

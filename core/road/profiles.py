@@ -15,7 +15,7 @@ obstacle at t = 0):
 ==========  =================================================================================
 
 **The random road.** ISO 8608's one-sided PSD Gd(n) = Gd(n0) (n / n0)^-2 (class means, n0 = 0.1
-cycle/m, ``core.road``) over the spatial band 0.011 <= n <= 2.83 cycle/m is written as
+cycle/m, ``core.road.spectrum``) over the spatial band 0.011 <= n <= 2.83 cycle/m is written as
 
     x0(s) = sum_k A_k cos(2 pi n_k s + phi_k),    A_k^2 / 2 = integral of Gd over bin k,
 
@@ -38,7 +38,7 @@ from scipy import fft as sp_fft
 
 from core.errors import InerterLabError
 from core.params import Param, table
-from core.road import N0, ROAD_CLASSES, ISO8608_GD
+from core.road.spectrum import N0, ROAD_CLASSES, ISO8608_GD
 
 ROADS = ("bump", "kerb", "sine", "sweep", "random")
 

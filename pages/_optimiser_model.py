@@ -1,6 +1,6 @@
 """Tables, CSV frames and Fig. 10's curves from the optimiser's results: the optimiser page's helper.
 
-Inputs are the JSON documents of ``core.optimize`` (``Table2Result.to_dict()``,
+Inputs are the JSON documents of ``core.optimise.paper`` (``Table2Result.to_dict()``,
 ``SweepResult.to_dict()``), as the page's stores hold them. No dash here.
 """
 
@@ -16,9 +16,9 @@ import pandas as pd
 from core import defaults
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
-from core.optimize import SWEEP_PARAMS, table2
-from core.quarter_car import quarter_car_polynomials
-from core.response import frequency_grid, frequency_response
+from core.optimise.paper import SWEEP_PARAMS, table2
+from core.quarter_car.model import quarter_car_polynomials
+from core.rational.response import frequency_grid, frequency_response
 
 #: Columns of the Tab. 2 CSV, with units.
 TABLE2_COLUMNS = {

@@ -18,7 +18,7 @@ exactly for an input linear between samples (first-order hold) by one matrix exp
 and because A is lower bidiagonal, Phi is lower triangular: state k is a first-order recursion
 driven by the input and the states before it, which ``scipy.signal.lfilter`` runs in compiled code.
 No step-size error beyond the road's own linear interpolation between samples, and no hand-written
-time-stepping loop. A random road (``core.road_profiles``) starts in its steady state: each state's
+time-stepping loop. A random road (``core.road.profiles``) starts in its steady state: each state's
 q_k(0) is the sum over the road's sinusoids of their steady-state response.
 
 **Tyre lift-off.** The model keeps the tyre on the road. When the dynamic tyre force k1 (x1 - x0)
@@ -39,9 +39,9 @@ from scipy.signal import lfilter
 
 from core.errors import InerterLabError
 from core.network import Network
-from core.response import companion_roots
+from core.rational.response import companion_roots
 from core.ride import GRAVITY, RidePolynomials, polynomials_of
-from core.road_profiles import SAMPLES_PER_PERIOD, RoadProfile, RoadTest
+from core.road.profiles import SAMPLES_PER_PERIOD, RoadProfile, RoadTest
 
 #: The time series of a run, in the CLI contract's order and names, with their units.
 SERIES = ("road", "body", "wheel", "body_acc", "travel", "tyre_force")
@@ -330,7 +330,7 @@ def simulate(design: Network | RidePolynomials, road: RoadTest | RoadProfile | N
     Parameters
     ----------
     design : Network or RidePolynomials
-        S1, S2 (``core.quarter_car.network``) or any network with a tyre spring at its input and a
+        S1, S2 (``core.quarter_car.model.network``) or any network with a tyre spring at its input and a
         body mass at its output (``core.ride``).
     road : RoadTest or RoadProfile, optional
         The road in time; default :class:`RoadTest()` (a 5 cm x 2 m bump at 10 m/s, 3 s, dt 1 ms).

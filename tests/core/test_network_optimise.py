@@ -10,7 +10,7 @@ import pytest
 
 from core.errors import InerterLabError
 from core.network import Network
-from core.network_optimize import band_peak_of, optimize_network, resolve_bounds
+from core.optimise.network import band_peak_of, optimise_network, resolve_bounds
 from core.presets import PRESET_DIR, load_preset
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -31,7 +31,7 @@ def test_one_parameter_matches_a_dense_grid():
     s1 = load_preset("s1").network
     axis = np.linspace(2000.0, 20000.0, 1801)  # 10 N*s/m steps
     j_grid, (c_grid,) = grid_minimum(s1, ["B"], [axis], 0.0, 20.0)
-    result = optimize_network(s1, {"B": (2000.0, 20000.0)}, fmin=0.0, fmax=20.0)
+    result = optimise_network(s1, {"B": (2000.0, 20000.0)}, fmin=0.0, fmax=20.0)
     assert result.J <= j_grid * (1 + 1e-12)
     assert abs(result.values["B"] - c_grid) <= 10.0  # within one grid step of the grid's best
 
@@ -40,7 +40,7 @@ def test_two_parameters_beat_a_grid_on_the_series_inerter_damper():
     strut = load_preset("series_inerter_damper").network
     c_axis, b_axis = np.linspace(2000.0, 15000.0, 41), np.linspace(100.0, 3000.0, 41)
     j_grid, _ = grid_minimum(strut, ["B", "G"], [c_axis, b_axis], 0.0, 20.0)
-    result = optimize_network(strut, {"B": (2000.0, 15000.0), "G": (100.0, 3000.0)}, fmin=0.0, fmax=20.0)
+    result = optimise_network(strut, {"B": (2000.0, 15000.0), "G": (100.0, 3000.0)}, fmin=0.0, fmax=20.0)
     assert result.J <= j_grid * (1 + 1e-12)
     assert result.J > 0.95 * j_grid  # the grid is not far off either: a wrong objective would be
     assert result.J == pytest.approx(band_peak_of(result.network, 0.0, 20.0), rel=1e-12)
@@ -49,7 +49,7 @@ def test_two_parameters_beat_a_grid_on_the_series_inerter_damper():
 
 def test_equal_bounds_fix_a_parameter_at_its_generating_value():
     s2 = load_preset("s2").network
-    result = optimize_network(s2, {"B": (9019.0, 9019.0), "G": (0.0, 1000.0)})
+    result = optimise_network(s2, {"B": (9019.0, 9019.0), "G": (0.0, 1000.0)})
     assert result.values["B"] == 9019.0
     assert result.network.branch("B").value == 9019.0
     assert 0.0 <= result.values["G"] <= 1000.0
@@ -59,7 +59,7 @@ def test_s2_reaches_the_paper_tab2_row1():
     # Tab. 2 row 1: c = 9019 N*s/m, m_i = 214.2 kg minimise the 0-50 Hz peak of S2 at k2 = 50 kN/m.
     preset = load_preset("s2")
     j_paper = band_peak_of(preset.network, 0.0, 50.0)
-    result = optimize_network(preset.network, ["B", "G"], known_bounds=preset.free)
+    result = optimise_network(preset.network, ["B", "G"], known_bounds=preset.free)
     assert result.J <= j_paper * (1 + 1e-12)
     assert result.J == pytest.approx(j_paper, rel=1e-3)
     assert result.values["G"] == pytest.approx(214.2, rel=0.05)
@@ -87,15 +87,15 @@ def test_bounds_come_from_the_call_then_the_preset_then_the_defaults():
 )
 def test_bad_free_parameters(free, message):
     with pytest.raises(InerterLabError, match=message):
-        optimize_network(load_preset("s2").network, free)
+        optimise_network(load_preset("s2").network, free)
 
 
 def test_all_undamped_bounds_are_an_error():
     with pytest.raises(InerterLabError, match="undamped resonance"):
-        optimize_network(load_preset("s1").network, {"B": (0.0, 0.0)})
+        optimise_network(load_preset("s1").network, {"B": (0.0, 0.0)})
 
 
-def test_cli_optimize_network_json():
+def test_cli_optimise_network_json():
     proc = subprocess.run(
         [sys.executable, "-m", "core", "optimize-network", "--network", str(PRESET_DIR / "s1.json"),
          "--free", "B", "--bounds", "B=2000:20000", "--fmax", "20", "--json"],
@@ -118,7 +118,7 @@ def test_cli_optimize_network_json():
         (["--free", "B", "--bounds", "G=0:1"], "not in --free"),
     ],
 )
-def test_cli_optimize_network_errors(cli, args, message):
+def test_cli_optimise_network_errors(cli, args, message):
     run = cli("optimize-network", "--network", str(PRESET_DIR / "s2.json"), *args)
     assert run.code == 2 and run.out == ""
     assert run.err.startswith("error: ") and message in run.err
@@ -136,21 +136,21 @@ def test_engine_errors_name_fields_not_flags():
 
 def test_ride_objective_beats_a_grid_and_is_achieved_by_the_values():
     from core.ride import ride_measures
-    from core.road import Road
+    from core.road.spectrum import Road
 
     strut = load_preset("series_inerter_damper").network.with_values({"A": 120e3, "C": 250.0, "D": 35.0,
                                                                        "E": 150e3})
-    result = optimize_network(strut, {"B": (100.0, 3e4), "G": (0.0, 3000.0)}, objective="J1")
+    result = optimise_network(strut, {"B": (100.0, 3e4), "G": (0.0, 3000.0)}, objective="J1")
     best = min(ride_measures(strut.with_values({"B": c, "G": b}), Road()).J1
                for c in np.geomspace(1e3, 3e4, 25) for b in np.linspace(0.0, 3000.0, 25))
     assert result.value <= best * (1 + 1e-9)
     assert result.value == ride_measures(result.network, Road()).J1
     assert result.value <= 2.083  # issue 14: about 16 % better than S1's 2.489 at this k2
     assert result.J == pytest.approx(band_peak_of(result.network, 0.0, 50.0), rel=1e-12)
-    limited = optimize_network(strut, ["B", "G"], known_bounds={"B": (100.0, 3e4), "G": (0.0, 3000.0)},
+    limited = optimise_network(strut, ["B", "G"], known_bounds={"B": (100.0, 3e4), "G": (0.0, 3000.0)},
                                objective="J1", constraints={"J5": 0.9 * result.measures.J5})
     assert limited.measures.J5 <= 0.9 * result.measures.J5 * (1 + 1e-7)
     assert limited.value >= result.value
     with pytest.raises(InerterLabError) as info:
-        optimize_network(strut, ["B"], objective="J1", constraints={"J3": 1.0})
+        optimise_network(strut, ["B"], objective="J1", constraints={"J3": 1.0})
     assert info.value.field == "j3_max"

@@ -8,13 +8,13 @@ from background import job_failed
 from core import defaults
 from core.defaults import PAPER_IMPROVEMENT_PCT
 from core.errors import InerterLabError
-from core.optimize import SWEEP_PARAMS, sweep, table2
+from core.optimise.paper import SWEEP_PARAMS, sweep, table2
 from pages import _format as fmt
-from pages import _optimizer_model as model
+from pages import _optimiser_model as model
 from pages._components import graph
 from pages._figures import empty_figure
-from pages._optimizer_figures import SWEEP_AXES, fig9_figure, fig10_figure, sweep_figure
-from pages._ids import AppIds, OptimizerIds as Ids
+from pages._optimiser_figures import SWEEP_AXES, fig9_figure, fig10_figure, sweep_figure
+from pages._ids import AppIds, OptimiserIds as Ids
 
 dash.register_page(__name__, path="/optimizer", name="Optimiser", order=2,
                    title="InerterLab · Optimiser", description="Tab. 2, Fig. 9, Fig. 10 reproduced")

@@ -1,13 +1,13 @@
 """Optimise any network over the branch values a user marks free: min over them of the band peak,
-or of a ride measure (``objective="J1"`` ..., :mod:`core.ride.network_search`).
+or of a ride measure (``objective="J1"`` ..., :mod:`core.optimise.ride_network`).
 
 J(values) = max over f in [fmin, fmax] of DMF(f) (Eq. 16, 21), computed exactly by
-:func:`core.response.band_peak`, never sampled. J is not smooth (the maximiser jumps between
+:func:`core.rational.response.band_peak`, never sampled. J is not smooth (the maximiser jumps between
 resonances) and can have several basins, so the search is global first -- differential evolution
 over the bounds, seeded with the starting values -- and then polished by bounded Nelder-Mead,
 which needs no gradient.
 
-The S1/S2 optimiser of the paper's Tab. 2 is :mod:`core.optimize`; this one takes any network.
+The S1/S2 optimiser of the paper's Tab. 2 is :mod:`core.optimise.paper`; this one takes any network.
 """
 
 from __future__ import annotations
@@ -24,11 +24,11 @@ from core.errors import InerterLabError
 from core.network import Network
 from core.params import check_seed
 from core.network.polynomials import transfer_error_bounds
-from core.response import band_peak, check_band, local_maxima
+from core.rational.response import band_peak, check_band, local_maxima
 from core.ride import RideMeasures, ride_measures
-from core.ride.network_search import network_ride_search
-from core.ride.search import check_constraints, check_objective
-from core.road import Road
+from core.optimise.ride_network import network_ride_search
+from core.optimise.ride import check_constraints, check_objective
+from core.road.spectrum import Road
 
 _D = defaults.DEFAULTS
 
@@ -178,22 +178,22 @@ def resolve_bounds(
 def band_peak_of(network: Network, fmin: float, fmax: float, verify: bool = True) -> float:
     """J = max DMF over [fmin, fmax] of ``network`` [-] (Eq. 21); ``inf`` when unbounded.
 
-    ``verify``: see :func:`core.response.band_peak` (the search compares unverified peaks and
+    ``verify``: see :func:`core.rational.response.band_peak` (the search compares unverified peaks and
     verifies the optimum it reports)."""
     num, den = network.transfer_polynomials()
     errors = transfer_error_bounds(network) if verify else None
     return band_peak(num, den, fmin, fmax, verify=verify, coef_error=errors).J
 
 
-def optimize_network(
+def optimise_network(
     network: Network,
     free: Sequence[str] | Mapping[str, tuple[float, float] | None],
     fmin: float = _D["band.fmin"],
     fmax: float = _D["band.fmax"],
     known_bounds: Mapping[str, tuple[float, float]] | None = None,
-    seed: int = _D["network_optimize.seed"],
-    maxiter: int = _D["network_optimize.maxiter"],
-    popsize: int = _D["network_optimize.popsize"],
+    seed: int = _D["optimise_network.seed"],
+    maxiter: int = _D["optimise_network.maxiter"],
+    popsize: int = _D["optimise_network.popsize"],
     objective: str = "J",
     road: Road | None = None,
     constraints: Mapping[str, float | None] | None = None,
@@ -203,7 +203,7 @@ def optimize_network(
     For J: differential evolution (global, seeded with the starting values, deterministic for a
     given ``seed``) then bounded Nelder-Mead from its best point; the better of the two is returned.
     Candidates that make the network singular or undamped in the band count as a large penalty.
-    For a ride measure (smooth): a Sobol sample and SLSQP, :mod:`core.ride.network_search`.
+    For a ride measure (smooth): a Sobol sample and SLSQP, :mod:`core.optimise.ride_network`.
 
     Parameters
     ----------
@@ -296,7 +296,7 @@ def _band_peak_search(network: Network, fixed: Mapping[str, float], search: Mapp
                       popsize: int) -> tuple[dict[str, float], int]:
     """The values of ``search`` minimising the band peak (differential evolution, then Nelder-Mead)."""
     names = list(search)
-    penalty = float(_D["network_optimize.penalty"])
+    penalty = float(_D["optimise_network.penalty"])
     count = 0
 
     def values_of(x: np.ndarray) -> dict[str, float]:

@@ -19,13 +19,13 @@ import numpy as np
 
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
-from core.optimize import optimize
+from core.optimise.paper import optimise
 from core.presets import Preset, presets
-from core.quarter_car import VEHICLE_PARAMS, validate
+from core.quarter_car.model import VEHICLE_PARAMS, validate
 from core.ride import RideMeasures, ride_measures
-from core.ride.network_search import NetworkRideProblem
-from core.ride.search import check_constraints, check_objective
-from core.road import Road
+from core.optimise.ride_network import NetworkRideProblem
+from core.optimise.ride import check_constraints, check_objective
+from core.road.spectrum import Road
 
 #: The car's branches in every preset (the paper's letters): body m2, wheel m1, tyre k1, static k2.
 CAR_BRANCHES = {"m2": "C", "m1": "D", "k1": "E"}
@@ -204,12 +204,12 @@ def compare_layouts(
     for i, k2 in enumerate(k2s, start=1):
         if cancelled is not None and cancelled():
             break
-        s1 = optimize("S1", **car, k2=k2, objective=objective, road=road, constraints=limits)
+        s1 = optimise("S1", **car, k2=k2, objective=objective, road=road, constraints=limits)
         ref = s1.value
         row = [LayoutOptimum("S1", {"c": s1.c}, ref, s1.measures, 0.0)]
         for x in wanted:
             if x == "S2":
-                r = optimize("S2", **car, k2=k2, objective=objective, road=road, constraints=limits)
+                r = optimise("S2", **car, k2=k2, objective=objective, road=road, constraints=limits)
                 params, measures = {"c": r.c, "b": r.b}, r.measures
             else:
                 params, measures = networks[x].optimise(objective, k2, road, limits)

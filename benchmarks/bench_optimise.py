@@ -3,7 +3,7 @@
 The straightforward search: the peak taken as the max of |H| on a dense 4,001-point grid over 0-50 Hz,
 minimised by Nelder-Mead from each start of a coarse grid (5 values of c for S1; 4 x 4 of (c, b) for
 S2), the best kept. Goal (issue 3): Tab. 2 in <= 0.5 s, >= 10x faster, with J equal or better.
-Run: ``python benchmarks/bench_optimize.py``.
+Run: ``python benchmarks/bench_optimise.py``.
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ import numpy as np  # noqa: E402
 from scipy.optimize import minimize  # noqa: E402
 
 from core import defaults  # noqa: E402
-from core.optimize import table2  # noqa: E402
-from core.quarter_car import quarter_car_polynomials  # noqa: E402
-from core.response import band_peak, evaluate  # noqa: E402
+from core.optimise.paper import table2  # noqa: E402
+from core.quarter_car.model import quarter_car_polynomials  # noqa: E402
+from core.rational.response import band_peak, evaluate  # noqa: E402
 
 F_GRID = np.linspace(0.0, 50.0, 4001)
 

@@ -19,12 +19,12 @@ import numpy as np
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Network
-from core.network_optimize import resolve_bounds
-from core.quarter_car import check_layout, validate
+from core.optimise.network import resolve_bounds
+from core.quarter_car.model import check_layout, validate
 from core.ride import RideMeasures, quarter_car_measures, ride_measures
-from core.ride.network_search import NetworkRideProblem
-from core.ride.search import quarter_car_search
-from core.road import Road
+from core.optimise.ride_network import NetworkRideProblem
+from core.optimise.ride import quarter_car_search
+from core.road.spectrum import Road
 
 PARETO_X = ("J1", "J1w")
 PARETO_Y = ("J3",)

@@ -1,6 +1,6 @@
 """The optimiser's figures: Fig. 9 (J against k2), Fig. 10 (DMF at each k2) and a custom sweep.
 
-Drawn once per run, from the JSON documents of ``core.optimize`` that the page's stores hold.
+Drawn once per run, from the JSON documents of ``core.optimise.paper`` that the page's stores hold.
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ def fig10_figure(curves: Sequence[Mapping]) -> go.Figure:
     Parameters
     ----------
     curves : sequence of dict
-        ``{"k2" [N/m], "f_hz", "dmf1", "dmf2"}`` per row (see ``pages._optimizer_model``).
+        ``{"k2" [N/m], "f_hz", "dmf1", "dmf2"}`` per row (see ``pages._optimiser_model``).
     """
     fig = go.Figure()
     n = max(len(curves) - 1, 1)

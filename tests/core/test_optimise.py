@@ -8,9 +8,9 @@ import pytest
 from core import defaults
 from core.errors import InerterLabError
 from core.improvement import mean_improvement_pct
-from core.optimize import optimize, paper_J, sweep, table2
-from core.quarter_car import quarter_car_band_peak, quarter_car_polynomials
-from core.response import band_peak
+from core.optimise.paper import optimise, paper_J, sweep, table2
+from core.quarter_car.model import quarter_car_band_peak, quarter_car_polynomials
+from core.rational.response import band_peak
 
 
 def _grid_min(m1, m2, k1, k2, fmin, fmax, cs, bs):
@@ -23,7 +23,7 @@ def _grid_min(m1, m2, k1, k2, fmin, fmax, cs, bs):
 
 
 def test_s1_optimum_beats_a_dense_brute_force():
-    result = optimize("S1", k2=50e3)
+    result = optimise("S1", k2=50e3)
     cs = np.linspace(1000, 30000, 2901)
     brute = min(quarter_car_band_peak(30, 350, 230e3, 50e3, c, 0.0, 0, 50)[0] for c in cs)
     assert result.J <= brute * (1 + 1e-12)
@@ -33,7 +33,7 @@ def test_s1_optimum_beats_a_dense_brute_force():
 
 @pytest.mark.parametrize("k2, fmax", [(50e3, 50.0), (100e3, 50.0), (30e3, 10.0)])
 def test_s2_optimum_beats_a_brute_force_grid(k2, fmax):
-    result = optimize("S2", k2=k2, fmax=fmax)
+    result = optimise("S2", k2=k2, fmax=fmax)
     # Coarse global grid, then a fine grid around its best cell.
     J0, c0, b0 = _grid_min(30, 350, 230e3, k2, 0, fmax, np.geomspace(100, 1e5, 60), np.linspace(0, 2000, 81))
     fine = _grid_min(30, 350, 230e3, k2, 0, fmax, np.linspace(c0 * 0.8, c0 * 1.2, 61),
@@ -44,24 +44,24 @@ def test_s2_optimum_beats_a_brute_force_grid(k2, fmax):
 
 def test_reported_J_is_the_peak_at_the_reported_parameters():
     for layout in ("S1", "S2"):
-        r = optimize(layout, k2=70e3)
+        r = optimise(layout, k2=70e3)
         peak = band_peak(*quarter_car_polynomials(30, 350, 230e3, 70e3, r.c, r.b), 0, 50)
         assert r.J == pytest.approx(peak.J, rel=1e-12)
         assert r.evaluations > 0 and r.elapsed_s > 0
 
 
 def test_s2_optimum_has_two_equal_peaks():
-    r = optimize("S2", k2=60e3)
+    r = optimise("S2", k2=60e3)
     assert len(r.f_peak_hz) == 2
     lo, hi = sorted(r.f_peak_hz)
     assert 1.0 < lo < 2.5 and 4.0 < hi < 5.5  # body and wheel-hop modes
 
 
 def test_bounded_inertance_is_respected_and_costs_performance():
-    free = optimize("S2", k2=50e3)
-    limited = optimize("S2", k2=50e3, b_max=50.0)
+    free = optimise("S2", k2=50e3)
+    limited = optimise("S2", k2=50e3, b_max=50.0)
     assert limited.b <= 50.0
-    assert free.J < limited.J < optimize("S1", k2=50e3).J
+    assert free.J < limited.J < optimise("S1", k2=50e3).J
 
 
 def test_table2_never_loses_to_the_printed_parameters():
@@ -92,7 +92,7 @@ def test_sweep_calls_progress_each_point_and_matches_single_optimisations():
     assert calls == [(1, 3), (2, 3), (3, 3)]
     assert not result.cancelled
     for value, s1, s2 in zip(result.values, result.s1, result.s2):
-        assert s1.J == pytest.approx(optimize("S1", k2=value).J, rel=1e-12)
+        assert s1.J == pytest.approx(optimise("S1", k2=value).J, rel=1e-12)
         assert s2.J < s1.J
     d = result.to_dict()
     assert d["param"] == "k2" and len(d["S1"]) == len(d["S2"]) == 3
@@ -119,7 +119,7 @@ def test_sweep_stops_promptly_when_cancelled():
 )
 def test_bad_input(kwargs, words):
     with pytest.raises(InerterLabError) as info:
-        optimize(**kwargs)
+        optimise(**kwargs)
     assert words in str(info.value)
 
 

@@ -9,9 +9,9 @@ import pytest
 
 from core.defaults import PAPER_TABLE2
 from core.errors import InerterLabError
-from core.optimize import optimize, sweep, table2
-from core.quarter_car import QuarterCar, dmf_closed_form
-from pages import _optimizer_model as model
+from core.optimise.paper import optimise, sweep, table2
+from core.quarter_car.model import QuarterCar, dmf_closed_form
+from pages import _optimiser_model as model
 
 
 @pytest.fixture(scope="module")
@@ -19,8 +19,8 @@ def table():
     return table2().to_dict()
 
 
-def optimizer():
-    from pages import optimizer as page  # registered by app.py
+def optimiser():
+    from pages import optimiser as page  # registered by app.py
 
     return page
 
@@ -49,7 +49,7 @@ def test_fig10_curves_are_eq17_and_eq20_at_the_optima(table):
 
 
 def test_show_table2_fills_table_summary_and_both_figures(table):
-    page = optimizer()
+    page = optimiser()
     table_div, summary, fig9, fig10, csv_disabled = page.show_table2(table)
     assert len(fig9.data) == 4 and len(fig10.data) == 12
     assert csv_disabled is False
@@ -60,13 +60,13 @@ def test_show_table2_fills_table_summary_and_both_figures(table):
 
 
 def test_show_table2_without_a_run_keeps_the_paper_table():
-    page = optimizer()
+    page = optimiser()
     out = page.show_table2(None)
     assert all(o is dash.no_update for o in out[:4]) and out[4] is True
 
 
 def test_table2_csv_has_units_and_six_rows(table):
-    page = optimizer()
+    page = optimiser()
     sent = page.download_table2(1, table)
     frame = pd.read_csv(io.StringIO(sent["content"]))
     assert sent["filename"] == "inerterlab-table2.csv"
@@ -89,7 +89,7 @@ def test_sweep_values_are_evenly_spaced():
 
 
 def test_sweep_base_takes_the_explorer_vehicle():
-    page = optimizer()
+    page = optimiser()
     base, fmin, fmax = page.sweep_base({"explorer": {"m1": 40.0, "m2": 300.0, "k1": 2e5, "k2": 6e4,
                                                      "fmin": 1.0, "fmax": 20.0}})
     assert base == {"m1": 40.0, "m2": 300.0, "k1": 2e5, "k2": 6e4} and (fmin, fmax) == (1.0, 20.0)
@@ -97,10 +97,10 @@ def test_sweep_base_takes_the_explorer_vehicle():
 
 
 def test_sweep_frame_and_figure_match_the_optimiser():
-    page = optimizer()
+    page = optimiser()
     result = sweep("k1", [150e3, 300e3]).to_dict()
     frame = model.sweep_frame(result)
-    assert frame["J1 [-]"].tolist() == pytest.approx([optimize("S1", 30, 350, k1, 50e3).J for k1 in (150e3, 300e3)])
+    assert frame["J1 [-]"].tolist() == pytest.approx([optimise("S1", 30, 350, k1, 50e3).J for k1 in (150e3, 300e3)])
     figure, table_component, disabled = page.show_sweep(result)
     assert list(figure.data[0].x) == [150, 300] and disabled is False
     csv = page.download_sweep(1, result)
@@ -123,7 +123,7 @@ def walk(node, found=None):
 
 
 def test_the_page_opens_with_tab2_computed(table):
-    page = optimizer()
+    page = optimiser()
     found = walk(page.layout())
     kept = found[page.Ids.RESULT].data
     # The optimiser's own Tab. 2, not the printed one: every J and c is ours, to the optimiser's tolerance.
@@ -148,7 +148,7 @@ def test_the_cached_tab2_is_a_fresh_copy_each_time():
 
 
 def test_figures_say_what_comes_until_drawn_and_the_sweep_what_to_do():
-    page = optimizer()
+    page = optimiser()
     graphs = {key: node.figure for key, node in walk(page.layout()).items()
               if key in (page.Ids.FIG9, page.Ids.FIG10, page.Ids.SWEEP_GRAPH)}
     assert set(graphs) == {page.Ids.FIG9, page.Ids.FIG10, page.Ids.SWEEP_GRAPH}
@@ -158,6 +158,6 @@ def test_figures_say_what_comes_until_drawn_and_the_sweep_what_to_do():
 
 
 def test_show_sweep_without_a_run_keeps_the_placeholder():
-    page = optimizer()
+    page = optimiser()
     figure, table_component, disabled = page.show_sweep(None)
     assert figure is dash.no_update and table_component is dash.no_update and disabled is True
