@@ -13,12 +13,21 @@ import json
 import os
 import shutil
 import socket
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 import pytest
 
 CHROMIUM = os.environ.get("DASH_TEST_CHROMEPATH", "/usr/bin/chromium")
 CHROMEDRIVER = shutil.which("chromedriver")
+
+# Each test process (an xdist worker, or the one process) has a cache folder of its own, made new
+# for the run: the background jobs, the catalogue's store and the uploads of one never meet another's
+# or a developer's ./cache. Set before app.py is imported (it opens the folder).
+os.environ["INERTERLAB_CACHE_DIR"] = tempfile.mkdtemp(
+    prefix=f"inerterlab-tests-{os.environ.get('PYTEST_XDIST_WORKER', 'main')}-",
+    dir=os.environ.get("INERTERLAB_TEST_CACHE_ROOT"))
 
 # Selenium must not look for drivers online; dash.testing reads the browser binary from here.
 os.environ.setdefault("SE_OFFLINE", "true")
@@ -72,23 +81,71 @@ def inerterlab_app():
     return app
 
 
-@pytest.fixture
-def duo(dash_duo, inerterlab_app):
-    """``dash_duo`` with the app started on a free port; the test opens pages with ``duo.open(path)``."""
-    port = free_port()
-    # Not navigate: every test opens its own page first, so loading the home page here (all of
-    # Dash's and Plotly's scripts, a figure) was a second page load a test, about a second each.
-    dash_duo.start_server(inerterlab_app, navigate=False, port=port)
-    dash_duo._url = dash_duo.server.url  # what start_server's navigation would have set
+@pytest.fixture(scope="session")
+def browser_session(request, inerterlab_app, tmp_path_factory):
+    """One Chromium and one app server for all the browser tests of this process (an xdist worker).
+
+    A browser start and a server start cost about a second a test; :func:`duo` gives each test the
+    same browser reset to a new visitor's (no cookies, no storage, no emulation, no downloads).
+    """
+    from dash.testing.application_runners import ThreadedRunner
+    from dash.testing.composite import DashComposite
+
+    downloads = tmp_path_factory.mktemp("download")
+    option = request.config.getoption
+    with ThreadedRunner() as runner, DashComposite(
+        server=runner, browser=option("webdriver"), remote=option("remote"), remote_url=option("remote_url"),
+        headless=option("headless"), options=request.config.hook.pytest_setup_options(),
+        download_path=str(downloads), percy_assets_root=option("percy_assets"),
+        percy_finalize=option("nopercyfinalize"), pause=option("pause"),
+    ) as composite:
+        composite.start_server(inerterlab_app, navigate=False, port=free_port())
+        composite._url = composite.server.url  # what start_server's navigation would have set
+        composite.added_scripts = []
+        send = composite.driver.execute_cdp_cmd
+
+        def execute_cdp_cmd(cmd: str, args: dict):
+            # A script added to every new document outlives the test: note it, the reset removes it.
+            result = send(cmd, args)
+            if cmd == "Page.addScriptToEvaluateOnNewDocument":
+                composite.added_scripts.append(result["identifier"])
+            return result
+
+        composite.driver.execute_cdp_cmd = execute_cdp_cmd
+
+        def open_path(path: str) -> None:
+            composite.driver.get(f"{composite.server_url}{path}")
+            composite.wait_for_element("#react-entry-point ._dash-undo-redo, #app-navbar", timeout=10)
+
+        composite.open = open_path
+        yield composite
+
+
+def reset_browser(composite) -> None:
+    """The shared browser as a new visitor finds it: a blank page, no cookies (so a new session),
+    no local or session storage, no device emulation or added scripts, no downloads, no old logs."""
+    driver = composite.driver
+    if driver.current_url.startswith(composite.server_url):
+        driver.execute_script("window.localStorage.clear(); window.sessionStorage.clear();")
+    driver.get("about:blank")
+    driver.delete_all_cookies()
+    for identifier in composite.added_scripts:
+        composite.driver.execute_cdp_cmd("Page.removeScriptToEvaluateOnNewDocument", {"identifier": identifier})
+    composite.added_scripts.clear()
+    driver.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})
     # Tall enough that every control is above the fold: a person scrolls, a click here cannot.
-    dash_duo.driver.set_window_size(1400, 2600)
+    driver.set_window_size(1400, 2600)
+    for kept in Path(composite.download_path).iterdir():
+        kept.unlink()
+    driver.get_log("browser")  # read and dropped: get_logs() reports this test's entries only
+    composite._last_ts = 0
 
-    def open_path(path: str) -> None:
-        dash_duo.driver.get(f"{dash_duo.server_url}{path}")
-        dash_duo.wait_for_element("#react-entry-point ._dash-undo-redo, #app-navbar", timeout=10)
 
-    dash_duo.open = open_path
-    return dash_duo
+@pytest.fixture
+def duo(browser_session):
+    """The shared browser and app server, reset; the test opens pages with ``duo.open(path)``."""
+    reset_browser(browser_session)
+    return browser_session
 
 
 @dataclass(frozen=True)
