@@ -18,6 +18,7 @@ from core.improvement import improvement_pct
 from core.optimise.network import optimise_network
 from core.optimise.paper import OptimResult, optimise
 from core.presets import load_preset, preset_ids
+from core.quarter_car.frame import CAR_SYMBOLS, car_of
 from core.ride import RidePolynomials, quarter_car_ride_polynomials, ride_polynomials
 from core.road.spectrum import Road
 from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
@@ -88,20 +89,11 @@ def check_tuning(tuning: object) -> str:
     return str(tuning)
 
 
-#: The symbols by which a network names its car (the presets and the catalogue's networks do).
-CAR_SYMBOLS = ("m1", "m2", "k1", "k2")
-
-
 def network_car(network) -> tuple[float, float, float, float] | None:
-    """The car ``(m1, m2, k1, k2)`` [kg, kg, N/m, N/m] a network names by its branches' symbols, or
-    None when it does not name each exactly once."""
-    values: dict[str, list[float]] = {}
-    for branch in network.branches:
-        if branch.symbol in CAR_SYMBOLS:
-            values.setdefault(branch.symbol, []).append(branch.value)
-    if any(len(values.get(symbol, ())) != 1 for symbol in CAR_SYMBOLS):
-        return None
-    return tuple(values[symbol][0] for symbol in CAR_SYMBOLS)
+    """The car ``(m1, m2, k1, k2)`` [kg, kg, N/m, N/m] a network names by its branches' symbols
+    (:func:`core.quarter_car.frame.car_of`), or None when it does not name each exactly once."""
+    car = car_of(network)
+    return None if car is None else tuple(car[symbol] for symbol in CAR_SYMBOLS)
 
 
 def vehicle_of(preset_id: str) -> tuple[float, float, float, float]:
@@ -115,7 +107,7 @@ def vehicle_of(preset_id: str) -> tuple[float, float, float, float]:
 
 @lru_cache(maxsize=None)
 def comfort_optima(m1: float, m2: float, k1: float, k2: float) -> tuple[OptimResult, OptimResult]:
-    """S1's J1-optimal c and S2's J1-optimal (c, b) for one vehicle, by ``core.optimise.paper.optimize``.
+    """S1's J1-optimal c and S2's J1-optimal (c, b) for one vehicle, by ``core.optimise.paper.optimise``.
 
     Cached per vehicle (a few milliseconds each, and the page's vehicle does not change with the road).
     """

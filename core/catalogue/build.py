@@ -7,9 +7,10 @@ from collections.abc import Mapping
 from core.catalogue.structures import Strut
 from core.errors import InerterLabError
 from core.network import Branch, Network
+from core.quarter_car.frame import CAR_SYMBOLS, quarter_car_network
 
-#: The quarter car around the strut, with the paper's letters (Fig. 2b): A k2, C m2, D m1, E k1, F source.
-CAR_KEYS = ("m1", "m2", "k1", "k2")
+#: The quarter car around the strut (core.quarter_car.frame).
+CAR_KEYS = CAR_SYMBOLS
 
 
 def strut_network(strut: Strut, values: Mapping[str, float], car: Mapping[str, float]) -> Network:
@@ -31,14 +32,5 @@ def strut_network(strut: Strut, values: Mapping[str, float], car: Mapping[str, f
     missing = [s for s in strut.symbols if s not in values]
     if missing:
         raise InerterLabError(f"strut {strut.id} needs values for {missing}", field="network")
-    branches = [
-        Branch("A", "spring", (2, 3), float(car["k2"]), "k2"),
-        Branch("C", "mass", (0, 3), float(car["m2"]), "m2"),
-        Branch("D", "mass", (0, 2), float(car["m1"]), "m1"),
-        Branch("E", "spring", (1, 2), float(car["k1"]), "k1"),
-        Branch("F", "source", (0, 1), 0.0, "x0"),
-    ]
-    branches += [Branch(leaf.name, leaf.element, leaf.nodes, float(values[leaf.symbol]), leaf.symbol)
-                 for leaf in strut.leaves]
-    branches.sort(key=lambda b: b.name)
-    return Network(tuple(branches), output=3, name=strut.expression)
+    return quarter_car_network(car, (Branch(leaf.name, leaf.element, leaf.nodes, float(values[leaf.symbol]), leaf.symbol)
+                                     for leaf in strut.leaves), strut.expression)

@@ -21,6 +21,7 @@ import numpy as np
 from core import defaults
 from core.errors import InerterLabError
 from core.network import Branch, Network
+from core.quarter_car.frame import BODY, WHEEL, quarter_car_network
 from core.params import Param, table
 from core.rational.response import LEADING_RTOL, band_peak, companion_roots
 
@@ -113,19 +114,12 @@ def network(layout: str, car: QuarterCar) -> Network:
         For S1 ``car.b`` must be 0 (S1 has no inerter).
     """
     layout = check_layout(layout)
-    branches = [
-        Branch("A", "spring", (2, 3), car.k2, "k2"),
-        Branch("B", "damper", (2, 3), car.c, "c"),
-        Branch("C", "mass", (0, 3), car.m2, "m2"),
-        Branch("D", "mass", (0, 2), car.m1, "m1"),
-        Branch("E", "spring", (1, 2), car.k1, "k1"),
-        Branch("F", "source", (0, 1), 0.0, "x0"),
-    ]
+    strut = [Branch("B", "damper", (WHEEL, BODY), car.c, "c")]
     if layout == "S2":
-        branches.append(Branch("G", "inerter", (2, 3), car.b, "m_i"))
+        strut.append(Branch("G", "inerter", (WHEEL, BODY), car.b, "m_i"))
     elif car.b:
         raise InerterLabError("S1 has no inerter: b applies to S2 only", field="b")
-    return Network(tuple(branches), output=3, name=layout)
+    return quarter_car_network({"m1": car.m1, "m2": car.m2, "k1": car.k1, "k2": car.k2}, strut, layout)
 
 
 def check_layout(layout: str) -> str:
