@@ -96,16 +96,16 @@ def explorer_frame() -> dict:
 
 
 def peak_markers(peaks: ExplorerPeaks) -> dict:
-    """The band peaks J1 and J2 as marker positions, colours and hover text; an unbounded one has none.
+    """The band peaks (J of S1 and of S2) as marker positions, colours and hover text; an unbounded one has none.
 
     Full precision: a marker sits exactly on the peak the numbers report.
     """
     out = {"x": [], "y": [], "text": [], "color": []}
-    for name, peak, color in (("J1", peaks.peak1, COLOR_S1), ("J2", peaks.peak2, COLOR_S2)):
+    for name, peak, color in (("S1", peaks.peak1, COLOR_S1), ("S2", peaks.peak2, COLOR_S2)):
         if not peak.unbounded:
             out["x"].append(peak.f_peak_hz)
             out["y"].append(peak.J)
-            out["text"].append(f"band peak {name} = {fmt.peak_of(peak, f_peak=True)}")
+            out["text"].append(f"band peak J of {name} = {fmt.peak_of(peak, f_peak=True)}")
             out["color"].append(color)
     return out
 

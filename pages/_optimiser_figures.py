@@ -23,7 +23,7 @@ def _layout(fig: go.Figure, x_title: str, y_title: str, **extra) -> go.Figure:
 
 
 def fig9_figure(table: Mapping) -> go.Figure:
-    """Fig. 9: the optimised J1 and J2 against k2, with J at the paper's printed parameters.
+    """Fig. 9: the optimised J of S1 and of S2 (the paper's J1, J2) against k2, with J at the paper's printed parameters.
 
     Parameters
     ----------
@@ -33,13 +33,13 @@ def fig9_figure(table: Mapping) -> go.Figure:
     rows = table["rows"]
     k2 = [r["k2"] / 1e3 for r in rows]
     fig = go.Figure()
-    fig.add_scatter(x=k2, y=[r["J1"] for r in rows], name="J1, S1 optimised", mode="lines+markers",
+    fig.add_scatter(x=k2, y=[r["J1"] for r in rows], name="S1 optimised", mode="lines+markers",
                     line={"color": COLOR_S1, "dash": "dash"}, marker={"size": 9})
-    fig.add_scatter(x=k2, y=[r["J2"] for r in rows], name="J2, S2 optimised", mode="lines+markers",
+    fig.add_scatter(x=k2, y=[r["J2"] for r in rows], name="S2 optimised", mode="lines+markers",
                     line={"color": COLOR_S2}, marker={"size": 9})
-    fig.add_scatter(x=k2, y=[r["paper"]["J1"] for r in rows], name="J1 at Tab. 2's c", mode="markers",
+    fig.add_scatter(x=k2, y=[r["paper"]["J1"] for r in rows], name="S1 at Tab. 2's c", mode="markers",
                     marker={"color": COLOR_S1, "symbol": "x-thin-open", "size": 12, "line": {"width": 2}})
-    fig.add_scatter(x=k2, y=[r["paper"]["J2"] for r in rows], name="J2 at Tab. 2's c, m_i", mode="markers",
+    fig.add_scatter(x=k2, y=[r["paper"]["J2"] for r in rows], name="S2 at Tab. 2's c, m_i", mode="markers",
                     marker={"color": COLOR_S2, "symbol": "x-thin-open", "size": 12, "line": {"width": 2}})
     fig.update_traces(hovertemplate="k2 %{x:.0f} kN/m<br>J %{y:.4f}")
     return _layout(fig, "suspension stiffness k₂ [kN/m]", "J = max DMF over the band [-]",
@@ -88,7 +88,7 @@ SWEEP_AXES = {
 
 
 def sweep_figure(result: Mapping) -> go.Figure:
-    """J1 and J2 of the optima along a custom sweep (Fig. 9 over any vehicle parameter).
+    """J of S1 and of S2 at the optima along a custom sweep (Fig. 9 over any vehicle parameter).
 
     Parameters
     ----------
@@ -98,8 +98,8 @@ def sweep_figure(result: Mapping) -> go.Figure:
     title, scale = SWEEP_AXES[result["param"]]
     x = [v / scale for v in result["values"]]
     fig = go.Figure()
-    fig.add_scatter(x=x, y=[r["J"] for r in result["S1"]], name="J1, S1 optimised", mode="lines+markers",
+    fig.add_scatter(x=x, y=[r["J"] for r in result["S1"]], name="S1 optimised", mode="lines+markers",
                     line={"color": COLOR_S1, "dash": "dash"})
-    fig.add_scatter(x=x, y=[r["J"] for r in result["S2"]], name="J2, S2 optimised", mode="lines+markers",
+    fig.add_scatter(x=x, y=[r["J"] for r in result["S2"]], name="S2 optimised", mode="lines+markers",
                     line={"color": COLOR_S2})
     return _layout(fig, title, "J = max DMF over the band [-]")

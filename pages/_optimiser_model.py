@@ -26,16 +26,16 @@ TABLE2_COLUMNS = {
     "k2": "k2 [N/m]",
     "c1": "S1 c optimised [N*s/m]",
     "paper_c1": "S1 c Tab. 2 [N*s/m]",
-    "J1": "J1 optimised [-]",
-    "paper_J1": "J1 at Tab. 2 c [-]",
+    "J1": "J of S1 optimised [-]",
+    "paper_J1": "J of S1 at Tab. 2 c [-]",
     "c2": "S2 c optimised [N*s/m]",
     "paper_c2": "S2 c Tab. 2 [N*s/m]",
     "b2": "S2 m_i optimised [kg]",
     "paper_b2": "S2 m_i Tab. 2 [kg]",
-    "J2": "J2 optimised [-]",
-    "paper_J2": "J2 at Tab. 2 c, m_i [-]",
-    "improvement_vs_J2": "(J1-J2)/J2 [%]",
-    "improvement_vs_J1": "(J1-J2)/J1 [%]",
+    "J2": "J of S2 optimised [-]",
+    "paper_J2": "J of S2 at Tab. 2 c, m_i [-]",
+    "improvement_vs_J2": "(J of S1 - J of S2)/J of S2 [%]",
+    "improvement_vs_J1": "(J of S1 - J of S2)/J of S1 [%]",
 }
 
 
@@ -144,9 +144,9 @@ def sweep_frame(result: Mapping) -> pd.DataFrame:
     """A custom sweep's optima, one row a value of the swept parameter."""
     param = result["param"]
     records = [
-        {param: value, "S1 c [N*s/m]": s1["c"], "J1 [-]": s1["J"], "S2 c [N*s/m]": s2["c"],
-         "S2 m_i [kg]": s2["b"], "J2 [-]": s2["J"],
-         "(J1-J2)/J2 [%]": improvement_pct(s1["J"], s2["J"], s2["J"]), "(J1-J2)/J1 [%]": improvement_pct(s1["J"], s2["J"])}
+        {param: value, "S1 c [N*s/m]": s1["c"], "J of S1 [-]": s1["J"], "S2 c [N*s/m]": s2["c"],
+         "S2 m_i [kg]": s2["b"], "J of S2 [-]": s2["J"],
+         "(J of S1 - J of S2)/J of S2 [%]": improvement_pct(s1["J"], s2["J"], s2["J"]), "(J of S1 - J of S2)/J of S1 [%]": improvement_pct(s1["J"], s2["J"])}
         for value, s1, s2 in zip(result["values"], result["S1"], result["S2"])
     ]
     return pd.DataFrame.from_records(records)

@@ -71,10 +71,10 @@ def card_words(ride: dict) -> list[tuple[str, str]]:
     """Title and hint of the four number cards for the ride settings' measure."""
     measure = ride["measure"]
     if measure == "J":
-        return [("J1: band peak of S1", "max DMF of S1 in the band"),
-                ("J2: band peak of S2", "max DMF of S2 in the band"),
-                ("S2 lowers the peak by", "(J1 − J2) / J1"),
-                ("S1's peak is higher by", "(J1 − J2) / J2")]
+        return [("J of S1: its band peak", "max DMF of S1 in the band"),
+                ("J of S2: its band peak", "max DMF of S2 in the band"),
+                ("S2 lowers the peak by", "(J of S1 − J of S2) / J of S1"),
+                ("S1's peak is higher by", "(J of S1 − J of S2) / J of S2")]
     name = f"{measure}, {model.measure_label(measure)}"
     road = model.road_text(ride)
     return [(f"S1: {name}", road), (f"S2: {name}", road),

@@ -36,8 +36,8 @@ def benefit(row: int) -> tuple[dict, str]:
     view = model.explore(model.preset(row))
     pct = view.improvement_pct
     sentence = (f"At k₂ = {fmt.fixed(PAPER_TABLE2[row - 1]['k2'] / 1e3, 0, 'kN/m')} with the paper's optimised "
-                f"parameters, the worst-case DMF falls from J1 = {fmt.peak_of(view.peak1, digits=3)} (S1) to "
-                f"J2 = {fmt.peak_of(view.peak2, digits=3)} (S2): {fmt.percent(pct, 1)} lower.")
+                f"parameters, the worst-case DMF (the band peak J) falls from "
+                f"{fmt.peak_of(view.peak1, digits=3)} for S1 to {fmt.peak_of(view.peak2, digits=3)} for S2: {fmt.percent(pct, 1)} lower.")
     return explorer_figure(view), sentence
 
 

@@ -26,8 +26,8 @@ SWEEP_DEFAULTS = {"k2": (20e3, 150e3), "k1": (100e3, 400e3), "m1": (15.0, 80.0),
 def table2_table(table: dict) -> dbc.Table:
     """Tab. 2: our optimum above the paper's printed value in every cell."""
     header = html.Thead(html.Tr([
-        html.Th("No."), html.Th("k₂ [N/m]"), html.Th("S1 c [N·s/m]"), html.Th("J1 [-]"),
-        html.Th("S2 c [N·s/m]"), html.Th("S2 mᵢ [kg]"), html.Th("J2 [-]"), html.Th("(J1−J2)/J2"),
+        html.Th("No."), html.Th("k₂ [N/m]"), html.Th("S1 c [N·s/m]"), html.Th("J of S1 [-]"),
+        html.Th("S2 c [N·s/m]"), html.Th("S2 mᵢ [kg]"), html.Th("J of S2 [-]"), html.Th("lower by (of S2's J)"),
     ]))
     body = [
         html.Tr([
@@ -56,7 +56,8 @@ def summary(table: dict) -> list:
     printed = model.paper_improvement(table)
     return [
         html.P(["The paper reports that S2 improves on S1 'averagely ", html.Strong(f"{PAPER_IMPROVEMENT_PCT} %"),
-                "' but does not define the average. Two readings:"]),
+                "' but does not define the average. Two readings, with the paper's J1 and J2 for the band peaks J "
+                "of S1 and of S2 (elsewhere in InerterLab J1 is Smith & Wang's comfort measure):"]),
         html.Ul([
             html.Li([html.Strong("mean of (J1 − J2) / J2"), f": {fmt.percent(ours['relative_to_J2'])} with our optima, "
                      f"{fmt.percent(printed['relative_to_J2'])} at Tab. 2's printed c and mᵢ. How much higher "
@@ -164,7 +165,7 @@ def layout(**_query) -> html.Div:
             ),
             dbc.Row(
                 [
-                    dbc.Col(dbc.Card([dbc.CardHeader("Fig. 9: J1 and J2 against k₂", class_name="fw-semibold"),
+                    dbc.Col(dbc.Card([dbc.CardHeader("Fig. 9: J of S1 and of S2 against k₂", class_name="fw-semibold"),
                                       dbc.CardBody(graph(Ids.FIG9, "inerterlab-fig9", height="400px",
                                                          figure=empty_figure("Drawing Fig. 9 …")))]),
                             lg=6, class_name="mb-4"),

@@ -41,8 +41,8 @@ def _table2(args: argparse.Namespace) -> dict:
 
 
 def _render_table2(payload: dict) -> str:
-    head = (f"{'k2 [kN/m]':>9} | {'c1':>8} {'paper':>7} {'J1':>8} {'J1@paper':>8} | "
-            f"{'c2':>8} {'paper':>7} {'b2':>7} {'paper':>6} {'J2':>8} {'J2@paper':>8}")
+    head = (f"{'k2 [kN/m]':>9} | {'c1':>8} {'paper':>7} {'J(S1)':>8} {'@paper':>8} | "
+            f"{'c2':>8} {'paper':>7} {'b2':>7} {'paper':>6} {'J(S2)':>8} {'@paper':>8}")
     lines = [head, "-" * len(head)]
     for r in payload["rows"]:
         p = r["paper"]
@@ -52,7 +52,7 @@ def _render_table2(payload: dict) -> str:
         )
     pct = payload["improvement_pct"]
     lines.append("")
-    lines.append(f"mean (J1-J2)/J2 = {pct['relative_to_J2']:.2f} %   mean (J1-J2)/J1 = {pct['relative_to_J1']:.2f} %"
+    lines.append(f"mean (J(S1)-J(S2))/J(S2) = {pct['relative_to_J2']:.2f} %   mean (J(S1)-J(S2))/J(S1) = {pct['relative_to_J1']:.2f} %"
                  f"   (paper prints {defaults.PAPER_IMPROVEMENT_PCT} %)")
     lines.append(f"elapsed {payload['elapsed_s']:.3f} s")
     return "\n".join(lines)

@@ -120,7 +120,7 @@ def test_home_sentence_states_the_benefit_of_each_row():
     for row in range(1, len(PAPER_TABLE2) + 1):
         figure, sentence = home.benefit(row)
         view = model.explore(model.preset(row))
-        assert f"J1 = {view.peak1.J:.3f}" in sentence and f"J2 = {view.peak2.J:.3f}" in sentence
+        assert f"from {view.peak1.J:.3f} for S1 to {view.peak2.J:.3f} for S2" in sentence
         assert f"{view.improvement_pct:.1f} % lower" in sentence
         assert len(figure["data"]) == 3 and figure["data"][2]["y"] == [view.peak1.J, view.peak2.J]
 

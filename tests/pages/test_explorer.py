@@ -157,7 +157,7 @@ def test_update_numbers_returns_exact_peaks_markers_query_and_store():
     assert imp_j2 == f"{100 * (exact1.J - exact2.J) / exact2.J:.2f} %"
     # The markers sit exactly on the peaks the numbers report, and say where.
     assert peaks["x"] == [exact1.f_peak_hz, exact2.f_peak_hz] and peaks["y"] == [exact1.J, exact2.J]
-    assert peaks["text"][0] == f"band peak J1 = {exact1.J:.4f} at {exact1.f_peak_hz:.3g} Hz"
+    assert peaks["text"][0] == f"band peak J of S1 = {exact1.J:.4f} at {exact1.f_peak_hz:.3g} Hz"
     assert query == model.to_query(values)
     assert alert_open is False and not any(invalid) and speed_invalid is False
     assert store == {"other": 1, "explorer": values}
@@ -211,7 +211,7 @@ def test_cards_say_the_measure_and_the_road_and_the_road_shows_for_a_ride_measur
     assert titles[0] == "S1: J3, RMS dynamic tyre load" and titles[2] == "S2 lowers J3 by"
     assert hints[0] == "κ = 5.0 × 10⁻⁷ m³/cycle (Smith & Wang) at 25 m/s" and style == {}
     titles, hints, style = page.reword_cards("J", "", "25")
-    assert titles[0] == "J1: band peak of S1" and style == {"display": "none"}
+    assert titles[0] == "J of S1: its band peak" and style == {"display": "none"}
     assert page.reword_cards("J1", "C", "-3") == (dash.no_update,) * 3
 
 

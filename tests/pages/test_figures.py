@@ -82,7 +82,7 @@ def test_an_undamped_s1_has_no_peak_marker():
     assert view.peak1.unbounded
     figure = explorer_figure(view)
     (markers,) = [t for t in figure["data"] if t["mode"] == "markers"]
-    assert markers["y"] == [view.peak2.J] and markers["text"][0].startswith("band peak J2")
+    assert markers["y"] == [view.peak2.J] and markers["text"][0].startswith("band peak J of S2")
 
 
 TABLE = {
@@ -99,8 +99,8 @@ TABLE = {
 
 def test_fig9_plots_j_against_k2_in_kn_per_m():
     figure = fig9_figure(TABLE)
-    assert [t.name for t in figure.data] == ["J1, S1 optimised", "J2, S2 optimised", "J1 at Tab. 2's c",
-                                             "J2 at Tab. 2's c, m_i"]
+    assert [t.name for t in figure.data] == ["S1 optimised", "S2 optimised", "S1 at Tab. 2's c",
+                                             "S2 at Tab. 2's c, m_i"]
     assert list(figure.data[0].x) == [50, 60]
     assert list(figure.data[1].y) == [1.245, 1.27]
     assert list(figure.data[3].y) == [1.246, 1.271]

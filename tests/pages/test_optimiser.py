@@ -100,7 +100,7 @@ def test_sweep_frame_and_figure_match_the_optimiser():
     page = optimiser()
     result = sweep("k1", [150e3, 300e3]).to_dict()
     frame = model.sweep_frame(result)
-    assert frame["J1 [-]"].tolist() == pytest.approx([optimise("S1", 30, 350, k1, 50e3).J for k1 in (150e3, 300e3)])
+    assert frame["J of S1 [-]"].tolist() == pytest.approx([optimise("S1", 30, 350, k1, 50e3).J for k1 in (150e3, 300e3)])
     figure, table_component, disabled = page.show_sweep(result)
     assert list(figure.data[0].x) == [150, 300] and disabled is False
     csv = page.download_sweep(1, result)
