@@ -21,6 +21,7 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from core.errors import InerterLabError
+from core.rational import poly
 
 if TYPE_CHECKING:
     from core.network.model import Network
@@ -138,9 +139,9 @@ def transfer_polynomials(network: Network, node: int | None = None,
     den = _poly_det(k_ff)
     num = den.copy() if node == network.input else _numerator(k_ff, rhs, network.free_nodes.index(node))
     if cancel and np.any(num):
-        common = min(_lowest_power(num), _lowest_power(den))
+        common = min(poly.lowest_power(num), poly.lowest_power(den))
         num, den = num[common:], den[common:]
-    return _trim(num[::-1]), _trim(den[::-1])
+    return poly.trim(num)[::-1], poly.trim(den)[::-1]
 
 
 @dataclass(frozen=True)
@@ -209,11 +210,11 @@ def node_transfers(network: Network, cancel: bool = True) -> NodeTransfers:
     nums = [den.copy()] + [_numerator(k_ff, rhs, i) for i in range(len(network.free_nodes))]
     common = 0
     if cancel:
-        common = min(_lowest_power(p) for p in (den, *nums))
+        common = min(poly.lowest_power(p) for p in (den, *nums))
         common = 0 if common >= len(den) else common
         den, nums = den[common:], [p[common:] for p in nums]
-    den_desc = _trim(den[::-1])
-    descs = [_trim(p[::-1]) for p in nums]
+    den_desc = poly.trim(den)[::-1]
+    descs = [poly.trim(p)[::-1] for p in nums]
     width = max(len(den_desc), *(len(d) for d in descs))  # x_node/x_in is proper: the denominator's
     padded = [np.concatenate((np.zeros(width - len(d)), d)) for d in descs]
     return NodeTransfers((network.input, *network.free_nodes), tuple(padded), den_desc, common)
@@ -248,13 +249,13 @@ def transfer_error_bounds(network: Network, node: int | None = None,
         num = _numerator(k_ff, rhs, column)
         num_b = _poly_det([row[:column] + [np.abs(rhs[i])] + row[column + 1:] for i, row in enumerate(absolute)],
                           positive=True)
-    common = min(_lowest_power(num), _lowest_power(den)) if cancel and np.any(num) else 0
+    common = min(poly.lowest_power(num), poly.lowest_power(den)) if cancel and np.any(num) else 0
 
-    def like(poly: np.ndarray, bound: np.ndarray) -> np.ndarray:
+    def like(p: np.ndarray, bound: np.ndarray) -> np.ndarray:
         # The same powers as transfer_polynomials keeps: the cancelled low ones out, the exactly-zero
         # high ones trimmed.
-        bound = np.concatenate((bound, np.zeros(max(0, len(poly) - len(bound)))))[: len(poly)][common:]
-        return gamma * bound[::-1][len(poly) - common - len(_trim(poly[common:][::-1])):]
+        bound = np.concatenate((bound, np.zeros(max(0, len(p) - len(bound)))))[: len(p)][common:]
+        return gamma * bound[::-1][len(p) - common - len(poly.trim(p[common:])):]
 
     return like(num, num_b), like(den, den_b)
 
@@ -287,14 +288,3 @@ def _poly_det(matrix: Sequence[Sequence[np.ndarray]], positive: bool = False) ->
 
     return minor(0, (1 << n) - 1)
 
-
-def _lowest_power(p: np.ndarray) -> int:
-    """Index of the first non-zero ascending coefficient (the power of s that divides p)."""
-    nz = np.flatnonzero(p)
-    return int(nz[0]) if nz.size else len(p)
-
-
-def _trim(p: np.ndarray) -> np.ndarray:
-    """Drop exactly-zero leading coefficients (highest powers first)."""
-    nz = np.flatnonzero(p)
-    return p[nz[0] :] if nz.size else np.zeros(1)

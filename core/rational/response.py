@@ -20,6 +20,7 @@ from numpy.polynomial import polynomial as P
 
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
+from core.rational import poly
 from core.params import Param, table
 
 TWO_PI = 2.0 * math.pi
@@ -148,35 +149,21 @@ def _split_even_odd(coef_asc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return even, odd
 
 
-def _padd(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Sum of two ascending-coefficient polynomials of any lengths."""
-    if len(p) < len(q):
-        p, q = q, p
-    out = p.copy()
-    out[: len(q)] += q
-    return out
-
-
 def _magnitude_squared(coef_asc: np.ndarray) -> np.ndarray:
     """Ascending coefficients of |p(j omega)|^2 as a polynomial in w = omega^2."""
     even, odd = _split_even_odd(coef_asc)
     sq = np.convolve(even, even)
     if odd.size:
-        sq = _padd(sq, np.concatenate(([0.0], np.convolve(odd, odd))))
+        sq = poly.add(sq, np.concatenate(([0.0], np.convolve(odd, odd))))
     return sq
-
-
-def _derivative(p: np.ndarray) -> np.ndarray:
-    return p[1:] * np.arange(1, len(p)) if len(p) > 1 else np.zeros(1)
 
 
 def _stationary_polynomial(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """R = P'Q - PQ' (ascending), whose real roots are the stationary points of P/Q."""
-    r = _padd(np.convolve(_derivative(p), q), -np.convolve(p, _derivative(q)))
+    r = poly.sub(poly.mul(poly.derivative(p), q), poly.mul(p, poly.derivative(q)))
     # Leading terms at rounding level (a b of 1e-60 kg, say) would put their root at ~1/eps, far out
     # of any band, and wreck the companion matrix: drop them.
-    nz = np.flatnonzero(np.abs(r) > LEADING_RTOL * np.abs(r).max()) if np.any(r) else np.zeros(0, int)
-    return r[: nz[-1] + 1] if nz.size else np.zeros(1)
+    return poly.trim(r, LEADING_RTOL)
 
 
 @lru_cache(maxsize=None)
@@ -418,7 +405,7 @@ def local_maxima(num: np.ndarray, den: np.ndarray, fmin: float, fmax: float) -> 
     w_lo = (TWO_PI * fmin / omega_ref) ** 2
     w_hi = (TWO_PI * fmax / omega_ref) ** 2
     r = _stationary_polynomial(_magnitude_squared(num_s), _magnitude_squared(den_s))
-    dr = _derivative(r)
+    dr = poly.derivative(r)
     found = [
         root.real
         for root in companion_roots(r)

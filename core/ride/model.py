@@ -19,6 +19,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from core.errors import InerterLabError
+from core.rational import poly
 from core.network import Network
 from core.ride.polynomials import RidePolynomials, ride_polynomials, wheel_node
 
@@ -100,6 +101,5 @@ class NetworkRideModel:
 
 
 def _trim(p: np.ndarray) -> tuple[float, ...]:
-    """Coefficients as floats without the leading zeros a zero value leaves (e.g. b = 0)."""
-    big = np.abs(p) > 1e-13 * np.abs(p).max()
-    return tuple(p[int(np.argmax(big)):].tolist()) if big.any() else (0.0,)
+    """Descending coefficients as floats without the leading zeros a zero value leaves (e.g. b = 0)."""
+    return tuple(poly.trim(np.asarray(p)[::-1], 1e-13)[::-1].tolist())
