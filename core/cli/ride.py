@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from core.cli._output import add_param_args
+from core.cli.car import car_ride, render_car_ride
 from core.cli.response import add_source_args, car_from_args
 from core.errors import InerterLabError
 from core.layouts import compare_layouts, k2_grid
@@ -57,6 +58,8 @@ def _unbounded(measures, layout: bool) -> None:
 
 def _ride(args: argparse.Namespace) -> dict:
     road = road_from_args(args)
+    if args.car is not None:
+        return car_ride(args, road)
     if args.network is None:
         _, car = car_from_args(args)
         measures = quarter_car_measures(car.m1, car.m2, car.k1, car.k2, car.c, car.b, road)
@@ -72,6 +75,8 @@ def _ride(args: argparse.Namespace) -> dict:
 
 
 def _render_ride(payload: dict) -> str:
+    if "car" in payload:
+        return render_car_ride(payload)
     road = f"class {payload['road']}" if payload["road"] else "custom"
     return "\n".join([
         f"road: {road}, kappa = {payload['kappa']:.4g} m³/cycle, V = {payload['speed']:g} m/s",
@@ -134,8 +139,11 @@ def _render_compare(payload: dict) -> str:
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``ride``, ``pareto`` and ``compare-layouts`` to the CLI."""
-    p = subparsers.add_parser("ride", help="J1, J1w, J3, J5 of a design on an ISO 8608 random road")
+    p = subparsers.add_parser("ride", help="J1, J1w, J3, J5 of a design (or a half or full car's measures) "
+                                           "on an ISO 8608 random road")
     add_source_args(p)
+    p.add_argument("--car", metavar="FILE", default=None,
+                   help="a half or full car file (JSON, docs/car.md): its exact measures with the wheelbase delay")
     add_param_args(p, VEHICLE_PARAMS.values())
     add_road_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")

@@ -1,0 +1,276 @@
+"""The half and full car as linear state spaces driven by the road displacement under each wheel.
+
+Coordinates (docs/car.md): x forward, y left, z up from the static equilibrium. The body has heave z
+at its centre of mass, pitch theta positive nose-up and (full car) roll phi positive left side up,
+so a body point (x, y) moves z + x theta + y phi. Each wheel moves x_w; the road under it w.
+
+Every suspension element acts on a deflection that is a linear form e^T q of the degrees of freedom
+q: a corner's travel s = (z + x theta + y phi) - x_w (body minus wheel), an anti-roll bar's s_L - s_R,
+a tyre's x_w - w. A strut (any catalogue strut, ``core.catalogue``) of dynamic stiffness Z(s) = n/d
+(force over deflection, ``strut_stiffness``) has the impedance Q = Z / s = b_inf s + c_inf + Q_sp(s),
+Q_sp strictly proper (a positive-real Q has relative degree -1, 0 or 1): b_inf adds b_inf e e^T to
+the mass matrix (the inerter's coupling), c_inf e e^T to the damping, and Q_sp a small state space
+xi' = A_q xi + B_q e^T q', force C_q xi. With x = (q, q', xi):
+
+    M q'' = -K q - C q' - sum_struts e C_q xi + sum_tyres e_t k_t w.
+
+The state is absolute, so A is Hurwitz for a damped car (the tyres ground it) and every output is
+y = C x + D w with D != 0 for accelerations: a tyre's force reaches its wheel, and through an
+inerter the body, at once. ``core.car.variance`` turns this into exact RMS values under road velocity.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import tf2ss
+
+from core.car.model import Car, StrutSpec
+from core.catalogue.measures import strut_stiffness
+from core.ride.h2 import WK_CONSTANTS
+
+#: The wheels of each car, in input order.
+HALF_WHEELS = ("front", "rear")
+FULL_WHEELS = ("front_left", "front_right", "rear_left", "rear_right")
+
+
+@dataclass(frozen=True)
+class StateSpace:
+    """x' = A x + B w, y = C x + D w: outputs over the road displacements ``w`` under the wheels.
+
+    Attributes
+    ----------
+    a, b, c, d : ndarray
+        [1/s], [state/m/s], [output/state], [output/m].
+    inputs : tuple of str
+        The wheel under which each column of B and D is the road.
+    outputs : tuple of str
+        The rows of C and D.
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+
+    def select(self, names) -> StateSpace:
+        """Only the outputs ``names``."""
+        rows = [self.outputs.index(n) for n in names]
+        return StateSpace(self.a, self.b, self.c[rows], self.d[rows], self.inputs, tuple(names))
+
+    def frequency_response(self, omega: np.ndarray) -> np.ndarray:
+        """H(j omega) = C (j omega I - A)^-1 B + D, shape (frequencies, outputs, inputs) [output/m]."""
+        n = self.a.shape[0]
+        out = np.empty((len(omega), len(self.outputs), len(self.inputs)), dtype=complex)
+        for k, w in enumerate(np.asarray(omega, dtype=float)):
+            out[k] = self.c @ np.linalg.solve(1j * w * np.eye(n) - self.a, self.b) + self.d
+        return out
+
+    def to_dict(self) -> dict:
+        """JSON-ready, lossless."""
+        return {"a": self.a.tolist(), "b": self.b.tolist(), "c": self.c.tolist(), "d": self.d.tolist(),
+                "inputs": list(self.inputs), "outputs": list(self.outputs)}
+
+
+def strut_impedance(spec: StrutSpec) -> tuple[float, float, np.ndarray, np.ndarray, np.ndarray]:
+    """Q = Z / s = b_inf s + c_inf + C_q (sI - A_q)^-1 B_q of a strut: force over deflection *velocity*.
+
+    Parameters
+    ----------
+    spec : StrutSpec
+
+    Returns
+    -------
+    b_inf : float
+        The inertance that acts at high frequency [kg].
+    c_inf : float
+        The damping that acts at high frequency [N s/m].
+    a_q, b_q, c_q : ndarray
+        A realisation of the strictly proper rest [1/s, -, N s/m] (0 states for e.g. ``p(b,c)``).
+    """
+    n, d = strut_stiffness(spec.strut.tree, spec.values)  # ascending; n(0) = 0: no spring path
+    num = np.array(n[1:][::-1], dtype=float)  # n / s, descending
+    den = np.array(d[::-1], dtype=float)
+    num, den = num / den[0], den / den[0]
+    quotient, rest = (np.polydiv(num, den) if num.size >= den.size else (np.zeros(1), num))
+    quotient = np.concatenate([np.zeros(2 - quotient.size), quotient])
+    b_inf, c_inf = float(quotient[0]), float(quotient[1])
+    rest = np.atleast_1d(rest)
+    if den.size == 1 or not np.any(np.abs(rest) > 1e-12 * max(1.0, np.abs(num).max())):
+        return b_inf, c_inf, np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0))
+    a_q, b_q, c_q, _ = tf2ss(rest, den)
+    return b_inf, c_inf, a_q, b_q, c_q
+
+
+class _Mechanics:
+    """Collects masses, springs, dampers, strut states and tyres on n degrees of freedom."""
+
+    def __init__(self, masses) -> None:
+        self.m = np.diag(np.asarray(masses, dtype=float))
+        n = self.m.shape[0]
+        self.k = np.zeros((n, n))
+        self.damp = np.zeros((n, n))
+        self.internal: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+        self.tyres: list[tuple[np.ndarray, float]] = []
+
+    def spring(self, e: np.ndarray, k: float) -> None:
+        self.k += k * np.outer(e, e)
+
+    def strut(self, e: np.ndarray, spec: StrutSpec) -> None:
+        b_inf, c_inf, a_q, b_q, c_q = strut_impedance(spec)
+        self.m += b_inf * np.outer(e, e)
+        self.damp += c_inf * np.outer(e, e)
+        if a_q.size:
+            self.internal.append((e, a_q, b_q, c_q))
+
+    def tyre(self, dof: int, k: float) -> None:
+        e = np.zeros(self.m.shape[0])
+        e[dof] = 1.0
+        self.k += k * np.outer(e, e)
+        self.tyres.append((e, k))
+
+    def state_space(self, outputs: dict[str, tuple[str, np.ndarray]], inputs: tuple[str, ...]) -> StateSpace:
+        """Outputs by name: ``("acc", e)`` the acceleration e^T q'', ``("pos", e)`` the displacement
+        e^T q, ``("tyre", index)`` the dynamic load k_t (w - x_w) of tyre ``index`` (+ presses harder)."""
+        n = self.m.shape[0]
+        sizes = [a_q.shape[0] for _, a_q, _, _ in self.internal]
+        ns = 2 * n + sum(sizes)
+        minv = np.linalg.inv(self.m)
+        a = np.zeros((ns, ns))
+        b = np.zeros((ns, len(self.tyres)))
+        a[:n, n:2 * n] = np.eye(n)
+        force_x = np.zeros((n, ns))  # generalised force = force_x x + force_w w
+        force_x[:, :n] = -self.k
+        force_x[:, n:2 * n] = -self.damp
+        force_w = np.zeros((n, len(self.tyres)))
+        for j, (e, k) in enumerate(self.tyres):
+            force_w[:, j] = k * e
+        at = 2 * n
+        for (e, a_q, b_q, c_q), size in zip(self.internal, sizes):
+            block = slice(at, at + size)
+            a[block, block] = a_q
+            a[block, n:2 * n] = np.outer(b_q[:, 0], e)
+            force_x[:, block] = -np.outer(e, c_q[0])
+            at += size
+        acc_x, acc_w = minv @ force_x, minv @ force_w
+        a[n:2 * n] = acc_x
+        b[n:2 * n] = acc_w
+        c = np.zeros((len(outputs), ns))
+        d = np.zeros((len(outputs), len(self.tyres)))
+        for i, (kind, what) in enumerate(outputs.values()):
+            if kind == "acc":
+                c[i], d[i] = what @ acc_x, what @ acc_w
+            elif kind == "pos":
+                c[i, :n] = what
+            else:
+                e, k = self.tyres[what]
+                c[i, :n], d[i, what] = -k * e, k
+        return StateSpace(a, b, c, d, inputs, tuple(outputs))
+
+
+def half_car_system(car: Car) -> StateSpace:
+    """The half car (pitch plane): q = (z, theta, x_front, x_rear); inputs the roads under the wheels.
+
+    Outputs: ``heave_acc`` [m/s^2], ``pitch_acc`` [rad/s^2], ``seat_acc`` [m/s^2] (z'' + x theta''),
+    ``tyre_load_front``/``_rear`` [N], ``travel_front``/``_rear`` [m] (body corner minus wheel).
+    """
+    mech = _Mechanics((car.mass, car.pitch_inertia, car.front.unsprung, car.rear.unsprung))
+    corners = {"front": np.array([1.0, car.lf, -1.0, 0.0]), "rear": np.array([1.0, -car.lr, 0.0, -1.0])}
+    for i, (name, axle) in enumerate((("front", car.front), ("rear", car.rear))):
+        mech.spring(corners[name], axle.k2)
+        mech.strut(corners[name], axle.strut)
+        mech.tyre(2 + i, axle.tyre)
+    outputs = {"heave_acc": ("acc", np.array([1.0, 0, 0, 0])), "pitch_acc": ("acc", np.array([0, 1.0, 0, 0])),
+               "seat_acc": ("acc", np.array([1.0, car.seat_x, 0, 0]))}
+    for i, name in enumerate(HALF_WHEELS):
+        outputs[f"tyre_load_{name}"] = ("tyre", i)
+    for name in HALF_WHEELS:
+        outputs[f"travel_{name}"] = ("pos", corners[name])
+    return mech.state_space(outputs, HALF_WHEELS)
+
+
+def full_car_system(car: Car) -> StateSpace:
+    """The full car: q = (z, theta, phi, x_fl, x_fr, x_rl, x_rr); inputs the roads under the four wheels.
+
+    Each axle's corners carry k2 and the strut; its anti-roll bar (and strut, if any) acts on the
+    difference of its left and right travels. Outputs as :func:`half_car_system` plus ``roll_acc``
+    [rad/s^2], the seat at (x, y) and every quantity per wheel (``tyre_load_front_left`` ...).
+    """
+    mech = _Mechanics((car.mass, car.pitch_inertia, car.roll_inertia,
+                       car.front.unsprung, car.front.unsprung, car.rear.unsprung, car.rear.unsprung))
+    geometry = {"front_left": (car.lf, car.track_front / 2), "front_right": (car.lf, -car.track_front / 2),
+                "rear_left": (-car.lr, car.track_rear / 2), "rear_right": (-car.lr, -car.track_rear / 2)}
+    corners = {}
+    for i, (name, (x, y)) in enumerate(geometry.items()):
+        e = np.zeros(7)
+        e[:3] = (1.0, x, y)
+        e[3 + i] = -1.0
+        corners[name] = e
+        axle = car.front if name.startswith("front") else car.rear
+        mech.spring(e, axle.k2)
+        mech.strut(e, axle.strut)
+        mech.tyre(3 + i, axle.tyre)
+    for side, axle in (("front", car.front), ("rear", car.rear)):
+        e = corners[f"{side}_left"] - corners[f"{side}_right"]
+        mech.spring(e, axle.anti_roll)
+        if axle.anti_roll_strut is not None:
+            mech.strut(e, axle.anti_roll_strut)
+    unit = np.eye(7)
+    outputs = {"heave_acc": ("acc", unit[0]), "pitch_acc": ("acc", unit[1]), "roll_acc": ("acc", unit[2]),
+               "seat_acc": ("acc", np.array([1.0, car.seat_x, car.seat_y, 0, 0, 0, 0]))}
+    for i, name in enumerate(FULL_WHEELS):
+        outputs[f"tyre_load_{name}"] = ("tyre", i)
+    for name in FULL_WHEELS:
+        outputs[f"travel_{name}"] = ("pos", corners[name])
+    return mech.state_space(outputs, FULL_WHEELS)
+
+
+def car_system(car: Car) -> StateSpace:
+    """:func:`half_car_system` or :func:`full_car_system` by ``car.kind``."""
+    return full_car_system(car) if car.full else half_car_system(car)
+
+
+def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """ISO 2631-1 Wk (``core.ride.wk_polynomials``) as a cascade of its four second-order sections.
+
+    A cascade keeps each section's coefficients near its own frequency (the expanded degree-8
+    denominator spans 20 decades). Returns A, B, C, D of acceleration in, weighted acceleration out.
+    """
+    w = {k: 2.0 * np.pi * v for k, v in WK_CONSTANTS.items() if k.startswith("f")}
+    q4, q5, q6 = WK_CONSTANTS["Q4"], WK_CONSTANTS["Q5"], WK_CONSTANTS["Q6"]
+    r2 = np.sqrt(2.0)
+    w1, w2, w3, w4, w5, w6 = (w[f"f{i}"] for i in range(1, 7))
+    sections = (([1.0, 0.0, 0.0], [1.0, r2 * w1, w1 * w1]), ([w2 * w2], [1.0, r2 * w2, w2 * w2]),
+                ([w4 * w4 / w3, w4 * w4], [1.0, w4 / q4, w4 * w4]), ([1.0, w5 / q5, w5 * w5], [1.0, w6 / q6, w6 * w6]))
+    a, b, c, d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
+    for num, den in sections:
+        a2, b2, c2, d2 = tf2ss(num, den)
+        a, b, c, d = _series(a, b, c, d, a2, b2, c2, d2)
+    return a, b, c, d
+
+
+def _series(a1, b1, c1, d1, a2, b2, c2, d2):
+    """System 1 followed by system 2 (the output of 1 drives 2)."""
+    n1, n2 = a1.shape[0], a2.shape[0]
+    a = np.zeros((n1 + n2, n1 + n2))
+    a[:n1, :n1], a[n1:, :n1], a[n1:, n1:] = a1, b2 @ c1, a2
+    return a, np.vstack([b1, b2 @ d1]), np.hstack([d2 @ c1, c2]), d2 @ d1
+
+
+#: Wk's realisation (A, B, C, D), built once.
+WK_SYSTEM = wk_state_space()
+
+
+def weighted(system: StateSpace, output: str, name: str) -> StateSpace:
+    """``system`` with one more output, ``name``: its ``output`` through ISO 2631-1's Wk.
+
+    The car's states come first and Wk's after them, so every output of ``system`` keeps its row.
+    """
+    row = system.outputs.index(output)
+    a, b, c, d = _series(system.a, system.b, system.c[row:row + 1], system.d[row:row + 1], *WK_SYSTEM)
+    extra = a.shape[0] - system.a.shape[0]
+    c_all = np.vstack([np.hstack([system.c, np.zeros((system.c.shape[0], extra))]), c])
+    return StateSpace(a, b, c_all, np.vstack([system.d, d]), system.inputs, (*system.outputs, name))

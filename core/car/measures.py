@@ -1,0 +1,157 @@
+"""The ride measures of a half or full car on a random road, exact with the wheelbase delay.
+
+Heave, pitch (and roll) acceleration, the seat's acceleration raw and ISO 2631-1 Wk-weighted, each
+wheel's dynamic tyre load (also over its static load) and suspension travel: RMS values under
+Smith & Wang's road (white road velocity of two-sided PSD (2 pi)^2 V kappa, ``core.road``), from
+:func:`core.car.variance.delayed_variances` on the car's state space (``core.car.linear``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.car.linear import FULL_WHEELS, HALF_WHEELS, StateSpace, car_system, weighted
+from core.car.model import Car
+from core.car.variance import delayed_variances
+from core.ride import GRAVITY
+from core.road import Road
+
+#: The body measures a car reports, and their units.
+BODY_MEASURES = ("heave_acc", "pitch_acc", "roll_acc", "seat_acc", "seat_acc_w")
+WHEEL_MEASURES = ("tyre_load", "travel")
+MEASURE_UNITS = {"heave_acc": "m/s²", "pitch_acc": "rad/s²", "roll_acc": "rad/s²", "seat_acc": "m/s²",
+                 "seat_acc_w": "m/s²", "tyre_load": "N", "tyre_load_rel": "-", "travel": "m"}
+MEASURE_LABELS = {"heave_acc": "RMS heave acceleration at the centre of mass",
+                  "pitch_acc": "RMS pitch acceleration", "roll_acc": "RMS roll acceleration",
+                  "seat_acc": "RMS seat acceleration", "seat_acc_w": "RMS Wk-weighted seat acceleration",
+                  "tyre_load": "RMS dynamic tyre load", "tyre_load_rel": "RMS dynamic tyre load / static load",
+                  "travel": "RMS suspension travel"}
+
+
+def wheels_of(car: Car) -> tuple[str, ...]:
+    """The wheel names of ``car``: ``front``, ``rear`` or ``front_left`` ... ``rear_right``."""
+    return FULL_WHEELS if car.full else HALF_WHEELS
+
+
+def track_inputs(car: Car) -> tuple[np.ndarray, np.ndarray]:
+    """How the road tracks drive the wheels: the front (now) and rear (tau later) input matrices.
+
+    A half car has one track. A full car's left wheels follow the left track and its right wheels
+    the right; ``identical`` tracks are one process (one column), ``independent`` ones two.
+    """
+    if not car.full:
+        return np.array([[1.0], [0.0]]), np.array([[0.0], [1.0]])
+    if car.tracks == "identical":
+        return np.array([[1.0], [1.0], [0.0], [0.0]]), np.array([[0.0], [0.0], [1.0], [1.0]])
+    eye = np.eye(2)
+    zero = np.zeros((2, 2))
+    return np.vstack([eye, zero]), np.vstack([zero, eye])
+
+
+@dataclass(frozen=True)
+class CarMeasures:
+    """RMS ride measures of one car on one road.
+
+    Attributes
+    ----------
+    kind : {"half", "full"}
+    heave_acc : float
+        At the centre of mass [m/s^2].
+    pitch_acc : float
+        [rad/s^2].
+    roll_acc : float or None
+        [rad/s^2] (full car; None for a half car).
+    seat_acc, seat_acc_w : float
+        At the seat point, raw and ISO 2631-1 Wk-weighted [m/s^2].
+    tyre_load : dict
+        Dynamic tyre load of each wheel [N].
+    tyre_load_rel : dict
+        The same over each wheel's static load [-].
+    travel : dict
+        Suspension travel of each wheel [m].
+    static_load : dict
+        Each wheel's static load from the geometry [N].
+    road : Road
+    tracks : str or None
+        The full car's track model.
+    """
+
+    kind: str
+    heave_acc: float
+    pitch_acc: float
+    roll_acc: float | None
+    seat_acc: float
+    seat_acc_w: float
+    tyre_load: Mapping[str, float]
+    tyre_load_rel: Mapping[str, float]
+    travel: Mapping[str, float]
+    static_load: Mapping[str, float]
+    road: Road
+    tracks: str | None = None
+
+    @property
+    def unbounded(self) -> tuple[str, ...]:
+        """The measures (``tyre_load.front`` for one wheel's) that are infinite."""
+        out = [m for m in BODY_MEASURES if getattr(self, m) is not None and not math.isfinite(getattr(self, m))]
+        for m in WHEEL_MEASURES:
+            out += [f"{m}.{w}" for w, v in getattr(self, m).items() if not math.isfinite(v)]
+        return tuple(out)
+
+    def value(self, name: str) -> float:
+        """One measure by name: ``seat_acc_w``, or a wheel's as ``tyre_load.front``; the worst wheel for ``tyre_load``."""
+        head, _, wheel = name.partition(".")
+        got = getattr(self, head)
+        if isinstance(got, Mapping):
+            return got[wheel] if wheel else max(got.values())
+        return got
+
+    def to_dict(self) -> dict:
+        """The CLI contract of issue 19 (``roll_acc`` and ``tracks`` only for a full car), plus
+        ``tyre_load_rel``, ``static_load``, ``road`` and ``unbounded``; infinite values stay ``inf``."""
+        out: dict = {"car": self.kind, "heave_acc": self.heave_acc, "pitch_acc": self.pitch_acc}
+        if self.roll_acc is not None:
+            out["roll_acc"] = self.roll_acc
+        out.update(seat_acc=self.seat_acc, seat_acc_w=self.seat_acc_w, tyre_load=dict(self.tyre_load),
+                   travel=dict(self.travel), kappa=self.road.kappa, speed=self.road.speed, road=self.road.road_class,
+                   tyre_load_rel=dict(self.tyre_load_rel), static_load=dict(self.static_load),
+                   unbounded=list(self.unbounded))
+        if self.tracks is not None:
+            out["tracks"] = self.tracks
+        return out
+
+
+def car_measures(car: Car, road: Road | None = None, system: StateSpace | None = None) -> CarMeasures:
+    """Every ride measure of ``car`` on ``road``, exact (no frequency sum, no Padé of the delay).
+
+    Parameters
+    ----------
+    car : Car
+    road : Road, optional
+        Default Smith & Wang's kappa = 5e-7 m^3/cycle at 25 m/s.
+    system : StateSpace, optional
+        ``car_system(car)`` when the caller has it (without Wk: it is added here).
+
+    Returns
+    -------
+    CarMeasures
+        ``inf`` for an undamped car, and for the tyre loads and travels of a full car whose
+        track widths differ on independent tracks (its warp then follows a Brownian road difference).
+    """
+    road = road or Road()
+    system = weighted(system or car_system(car), "seat_acc", "seat_acc_w")
+    front, rear = track_inputs(car)
+    rms = dict(zip(system.outputs, np.sqrt(
+        delayed_variances(system, front, rear, car.delay(road.speed), road.velocity_psd))))
+    wheels = wheels_of(car)
+    loads = car.static_loads(GRAVITY)
+    static = {w: loads["front" if w.startswith("front") else "rear"] for w in wheels}
+    tyre = {w: float(rms[f"tyre_load_{w}"]) for w in wheels}
+    return CarMeasures(
+        car.kind, float(rms["heave_acc"]), float(rms["pitch_acc"]),
+        float(rms["roll_acc"]) if car.full else None, float(rms["seat_acc"]), float(rms["seat_acc_w"]), tyre,
+        {w: tyre[w] / static[w] for w in wheels}, {w: float(rms[f"travel_{w}"]) for w in wheels}, static,
+        road, car.tracks if car.full else None)
