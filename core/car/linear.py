@@ -75,12 +75,13 @@ class StateSpace:
                 "inputs": list(self.inputs), "outputs": list(self.outputs)}
 
 
-def strut_impedance(spec: StrutSpec) -> tuple[float, float, np.ndarray, np.ndarray, np.ndarray]:
-    """Q = Z / s = b_inf s + c_inf + C_q (sI - A_q)^-1 B_q of a strut: force over deflection *velocity*.
+def impedance(n: list[float], d: list[float]) -> tuple[float, float, np.ndarray, np.ndarray, np.ndarray]:
+    """Q = Z / s = b_inf s + c_inf + C_q (sI - A_q)^-1 B_q of a dynamic stiffness Z = n / d with Z(0) = 0.
 
     Parameters
     ----------
-    spec : StrutSpec
+    n, d : list of float
+        Z's numerator and denominator, ascending powers of s [N/m]; n(0) = 0 (no static stiffness).
 
     Returns
     -------
@@ -91,18 +92,26 @@ def strut_impedance(spec: StrutSpec) -> tuple[float, float, np.ndarray, np.ndarr
     a_q, b_q, c_q : ndarray
         A realisation of the strictly proper rest [1/s, -, N s/m] (0 states for e.g. ``p(b,c)``).
     """
-    n, d = strut_stiffness(spec.strut.tree, spec.values)  # ascending; n(0) = 0: no spring path
     num = np.array(n[1:][::-1], dtype=float)  # n / s, descending
     den = np.array(d[::-1], dtype=float)
     num, den = num / den[0], den / den[0]
-    quotient, rest = (np.polydiv(num, den) if num.size >= den.size else (np.zeros(1), num))
-    quotient = np.concatenate([np.zeros(2 - quotient.size), quotient])
-    b_inf, c_inf = float(quotient[0]), float(quotient[1])
-    rest = np.atleast_1d(rest)
+    b_inf = c_inf = 0.0
+    rest = num
+    if rest.size == den.size + 1:  # degree one above: an inerter at high frequency
+        b_inf = float(rest[0])
+        rest = (rest - b_inf * np.append(den, 0.0))[1:]
+    if rest.size == den.size:  # equal degrees: a damper at high frequency
+        c_inf = float(rest[0])
+        rest = (rest - c_inf * den)[1:]
     if den.size == 1 or not np.any(np.abs(rest) > 1e-12 * max(1.0, np.abs(num).max())):
         return b_inf, c_inf, np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0))
     a_q, b_q, c_q, _ = tf2ss(rest, den)
     return b_inf, c_inf, a_q, b_q, c_q
+
+
+def strut_impedance(spec: StrutSpec) -> tuple[float, float, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`impedance` of a catalogue strut with its values (Z from its tree, ``strut_stiffness``)."""
+    return impedance(*strut_stiffness(spec.strut.tree, spec.values))
 
 
 class _Mechanics:
@@ -120,7 +129,11 @@ class _Mechanics:
         self.k += k * np.outer(e, e)
 
     def strut(self, e: np.ndarray, spec: StrutSpec) -> None:
-        b_inf, c_inf, a_q, b_q, c_q = strut_impedance(spec)
+        self.element(e, strut_impedance(spec))
+
+    def element(self, e: np.ndarray, realised: tuple) -> None:
+        """An element of impedance ``realised`` (:func:`impedance`) on the deflection e^T q."""
+        b_inf, c_inf, a_q, b_q, c_q = realised
         self.m += b_inf * np.outer(e, e)
         self.damp += c_inf * np.outer(e, e)
         if a_q.size:
@@ -132,22 +145,28 @@ class _Mechanics:
         self.k += k * np.outer(e, e)
         self.tyres.append((e, k))
 
-    def state_space(self, outputs: dict[str, tuple[str, np.ndarray]], inputs: tuple[str, ...]) -> StateSpace:
+    def state_space(self, outputs: dict[str, tuple[str, np.ndarray]], inputs: tuple[str, ...],
+                    forces: tuple[np.ndarray, ...] = ()) -> StateSpace:
         """Outputs by name: ``("acc", e)`` the acceleration e^T q'', ``("pos", e)`` the displacement
-        e^T q, ``("tyre", index)`` the dynamic load k_t (w - x_w) of tyre ``index`` (+ presses harder)."""
+        e^T q, ``("tyre", index)`` the dynamic load k_t (w - x_w) of tyre ``index`` (+ presses harder).
+
+        Inputs: the roads under the tyres, then one force [N] a generalised-force vector of ``forces``."""
         n = self.m.shape[0]
         sizes = [a_q.shape[0] for _, a_q, _, _ in self.internal]
         ns = 2 * n + sum(sizes)
         minv = np.linalg.inv(self.m)
         a = np.zeros((ns, ns))
-        b = np.zeros((ns, len(self.tyres)))
+        width = len(self.tyres) + len(forces)
+        b = np.zeros((ns, width))
         a[:n, n:2 * n] = np.eye(n)
         force_x = np.zeros((n, ns))  # generalised force = force_x x + force_w w
         force_x[:, :n] = -self.k
         force_x[:, n:2 * n] = -self.damp
-        force_w = np.zeros((n, len(self.tyres)))
+        force_w = np.zeros((n, width))
         for j, (e, k) in enumerate(self.tyres):
             force_w[:, j] = k * e
+        for j, e in enumerate(forces):
+            force_w[:, len(self.tyres) + j] = e
         at = 2 * n
         for (e, a_q, b_q, c_q), size in zip(self.internal, sizes):
             block = slice(at, at + size)
@@ -159,7 +178,7 @@ class _Mechanics:
         a[n:2 * n] = acc_x
         b[n:2 * n] = acc_w
         c = np.zeros((len(outputs), ns))
-        d = np.zeros((len(outputs), len(self.tyres)))
+        d = np.zeros((len(outputs), width))
         for i, (kind, what) in enumerate(outputs.values()):
             if kind == "acc":
                 c[i], d[i] = what @ acc_x, what @ acc_w

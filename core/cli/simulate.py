@@ -1,4 +1,7 @@
-"""``simulate``: the time response of S1, S2 or a network file to a road in time (issue 12)."""
+"""``simulate``: the time response of S1, S2 or a network file to a road in time (issue 12).
+
+Non-linear by default (issue 19): the tyre pushes but never pulls, and with --free-travel bump stops
+act beyond it (``core.car.contact``); --linear is issue 12's run with the tyre always on the road."""
 
 from __future__ import annotations
 
@@ -6,6 +9,7 @@ import argparse
 import sys
 
 from core.cli._output import add_param_args
+from core.car.contact import CONTACT_PARAMS, simulate_quarter
 from core.cli.response import add_layout_args, network_from_args
 from core.errors import InerterLabError
 from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
@@ -27,13 +31,32 @@ def road_test_from_args(args: argparse.Namespace) -> RoadTest:
     return test
 
 
-def _simulate(args: argparse.Namespace) -> dict:
-    sim = simulate(network_from_args(args), road_test_from_args(args))
-    for warning in sim.warnings:
-        print(f"warning: {warning}", file=sys.stderr)
+def _document(sim) -> dict:
     payload = {"t": sim.t}
     payload.update({name: getattr(sim, name) for name in SERIES})
     payload.update(peak=sim.peak, rms=sim.rms, lift_off_s=sim.lift_off_s, warnings=list(sim.warnings))
+    return payload
+
+
+def _simulate(args: argparse.Namespace) -> dict:
+    net, test = network_from_args(args), road_test_from_args(args)
+    if args.linear:
+        if args.free_travel is not None or args.stop_stiffness is not None:
+            raise InerterLabError("--free-travel and --stop-stiffness need the non-linear run; drop --linear")
+        sim = simulate(net, test)
+        payload = {**_document(sim), "contact": "linear"}
+    else:
+        if args.stop_stiffness is not None and args.free_travel is None:
+            raise InerterLabError("--stop-stiffness needs --free-travel (the bump stops act beyond it)")
+        stiffness = CONTACT_PARAMS["stop_stiffness"].default if args.stop_stiffness is None else args.stop_stiffness
+        run = simulate_quarter(net, test, args.free_travel, stiffness)
+        sim = run.simulation
+        payload = {**_document(sim), "contact": "unilateral", "airborne_s": run.airborne_s}
+        if args.free_travel is not None:
+            payload["bump_stop_peak_n"] = run.bump_stop_peak_n
+        payload["linear"] = {"peak": run.linear.peak, "rms": run.linear.rms, "lift_off_s": run.linear.lift_off_s}
+    for warning in sim.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
     return payload
 
 
@@ -45,6 +68,14 @@ def _render(payload: dict) -> str:
         lines.append(f"{name:<11}{payload['peak'][name]:>12.5g}{payload['rms'][name]:>12.5g}  [{SERIES_UNITS[name]}]")
     lift = payload["lift_off_s"]
     lines.append("tyre lift-off: " + ("none" if lift is None else f"at t = {lift:.4g} s"))
+    if payload["contact"] == "unilateral":
+        lines.append(f"contact: unilateral tyre, {payload['airborne_s']:.4g} s in the air in all"
+                     + (f"; bump-stop peak {payload['bump_stop_peak_n']:.5g} N" if "bump_stop_peak_n" in payload else ""))
+        lin = payload["linear"]
+        lines.append("linear (tyre always on the road): peak " + ", ".join(
+            f"{name} {lin['peak'][name]:.5g} [{SERIES_UNITS[name]}]" for name in MEASURED))
+    else:
+        lines.append("contact: linear (the tyre never leaves the road)")
     lines.append("(--json prints every sample)")
     return "\n".join(lines)
 
@@ -55,4 +86,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "simulate", help="time response to a road: bump, kerb, sine, sweep or ISO 8608 random road")
     add_layout_args(p, band=False)
     add_param_args(p, ROAD_TEST_PARAMS.values())
+    p.add_argument("--linear", action="store_true",
+                   help="the linear run: the tyre never leaves the road, no bump stops (issue 12's run)")
+    add_param_args(p, CONTACT_PARAMS.values())
     p.set_defaults(func=_simulate, render=_render)

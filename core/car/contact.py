@@ -1,0 +1,490 @@
+"""Non-linear contact in time: a tyre that pushes but never pulls, and bump stops beyond a free travel.
+
+A car is written as a *free* linear body (no tyres: ``core.car.linear``'s masses, springs and struts)
+driven by forces: at each wheel the tyre's dynamic force f (up on the wheel) and across each
+suspension a bump stop's force p (up on the body, down on the wheel). From the static equilibrium,
+with F_s the wheel's static load and k_t its tyre stiffness,
+
+    f = k_t (w - x_w)            while the tyre is on the road, i.e. while F_s + k_t (w - x_w) > 0,
+    f = -F_s                     in the air (the total tyre force F_s + f is 0: the wheel flies),
+    p = -k_stop (s - free)       s > free (rebound stop),    p = k_stop (-free - s)   s < -free,
+
+s = body corner minus wheel (the travel). Between two changes of contact the equations are linear
+and smooth, so the run is an ODE solve (``scipy.integrate.solve_ivp``, DOP853) that stops at each
+change -- lift-off, landing, a stop met or left -- found as a root of that change's event function,
+and restarts from there under the new forces. Nothing is regularised: the tyre force is exactly
+zero in the air. Tests check it against an independent fixed-step integrator of the same car's
+equations of motion written out by hand.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.signal import lfilter
+
+from core.car.linear import StateSpace, _Mechanics, impedance
+from core.errors import InerterLabError
+from core.network import Network
+from core.params import Param, table
+from core.ride import GRAVITY, ride_polynomials, wheel_node
+from core.ride.h2 import psub
+from core.simulate import _expm as expm  # scipy's expm: ms of BLAS start-up on these sizes
+
+CONTACTS = ("unilateral", "linear")
+
+#: The contact's parameters (the CLI's --free-travel and --stop-stiffness; the pages' controls).
+CONTACT_PARAMS: Mapping[str, Param] = table((
+    Param("free_travel", "free travel to the bump stops", "m", 0.08, maximum=1.0, slider=(0.01, 0.2, 0.005),
+          help="the suspension travel either way from the static ride height before a bump stop acts"),
+    Param("stop_stiffness", "bump-stop stiffness", "N/m", 1e6, maximum=1e9,
+          help="the stiffness of a bump stop once it acts"),
+))
+#: The most contact changes a run may have (a wheel chattering on the road).
+MAX_EVENTS = 20_000
+
+
+@dataclass(frozen=True)
+class ContactCar:
+    """A car as a free body driven by tyre and bump-stop forces.
+
+    Attributes
+    ----------
+    system : StateSpace
+        Inputs: the tyre force of each wheel, then the bump-stop force of each wheel [N]; outputs
+        ``wheel_<w>``, ``travel_<w>`` for each wheel, then any others (``body``, ``body_acc`` ...).
+    wheels : tuple of str
+    tyre : tuple of float
+        Each wheel's tyre stiffness [N/m].
+    static_load : tuple of float
+        Each wheel's static load [N].
+    """
+
+    system: StateSpace
+    wheels: tuple[str, ...]
+    tyre: tuple[float, ...]
+    static_load: tuple[float, ...]
+
+    def closed_loop(self) -> tuple[np.ndarray, np.ndarray]:
+        """A and B of the linear car (every tyre on the road, no stops) over the roads under the wheels."""
+        n = len(self.wheels)
+        rows = [self.system.outputs.index(f"wheel_{w}") for w in self.wheels]
+        cw = self.system.c[rows]
+        k = np.diag(self.tyre)
+        b_tyre = self.system.b[:, :n]
+        return self.system.a - b_tyre @ k @ cw, b_tyre @ k
+
+
+def _trim(p: np.ndarray) -> np.ndarray:
+    """Descending coefficients without the leading ones that are rounding beside the largest."""
+    big = np.abs(p) > 1e-12 * np.abs(p).max()
+    return p[int(np.argmax(big)):]
+
+
+def quarter_contact_car(network: Network) -> ContactCar:
+    """The quarter car of ``network`` (S1, S2 or a network file) as a :class:`ContactCar`.
+
+    Its suspension P(s) between wheel and body is read from the ride polynomials
+    (x2/x0 = N2/D, x1/x0 = N1/D give P = m2 s^2 N2 / (N1 - N2)), so any strut works; the car must
+    have exactly two masses, the wheel and the body.
+
+    Outputs: ``wheel_wheel``, ``travel_wheel``, ``body``, ``body_acc``.
+    """
+    wheel, k1 = wheel_node(network)
+    polys = ride_polynomials(network)
+    masses = {node: sum(b.value for b in network.branches if b.element == "mass" and node in b.nodes)
+              for node in (wheel, network.output)}
+    m1, m2 = masses[wheel], masses[network.output]
+    if not (m1 > 0 and math.isclose(m1 + m2, polys.mass, rel_tol=1e-12)):
+        raise InerterLabError("non-linear contact needs a quarter car whose only masses are the wheel and the "
+                              "body (a mass at another node, or none at the wheel); run it linear", field="network")
+    diff = np.array(psub(polys.wheel, polys.body))  # k1 m2 s^2 d g: divide the s^2 out
+    scale = np.abs(diff).max()
+    if np.any(np.abs(diff[-2:]) > 1e-9 * scale):
+        raise InerterLabError("the network's suspension is not a two-terminal element between wheel and body; "
+                              "run it linear", field="network")
+    pd = _trim(diff[:-2])
+    pn = _trim(m2 * np.array(polys.body))
+    k2 = pn[-1] / pd[-1]
+    zn = np.array(psub(pn, k2 * pd))
+    zn[-1] = 0.0  # Z(0) = P(0) - k2 = 0
+    zn = _trim(zn) if np.any(zn) else np.zeros(1)
+    mech = _Mechanics((m2, m1))
+    e = np.array([1.0, -1.0])
+    mech.spring(e, k2)
+    mech.element(e, impedance(list(zn[::-1]), list(pd[::-1])))
+    outputs = {"wheel_wheel": ("pos", np.array([0.0, 1.0])), "travel_wheel": ("pos", e),
+               "body": ("pos", np.array([1.0, 0.0])), "body_acc": ("acc", np.array([1.0, 0.0]))}
+    system = mech.state_space(outputs, ("tyre_wheel", "stop_wheel"), forces=(np.array([0.0, 1.0]), e))
+    return ContactCar(system, ("wheel",), (k1,), ((m1 + m2) * GRAVITY,))
+
+
+@dataclass(frozen=True)
+class ContactRun:
+    """A non-linear run: every output of the car at the samples, and what the contact did.
+
+    Attributes
+    ----------
+    t : ndarray
+        [s].
+    outputs : dict
+        ``{name: ndarray}`` of the car's outputs, plus ``tyre_force_<w>`` the dynamic tyre force
+        (F_s - total: positive unloading, F_s in the air) and ``stop_force_<w>`` [N].
+    airborne_s : dict
+        Total time each wheel was off the road [s].
+    lift_off_s : dict
+        The first time each wheel left the road [s], or None.
+    bump_stop_peak_n : dict
+        The largest bump-stop force of each wheel [N] (0 when no stop acted, or without stops).
+    events : int
+        How many contact changes the run had.
+    """
+
+    t: np.ndarray
+    outputs: Mapping[str, np.ndarray]
+    airborne_s: Mapping[str, float]
+    lift_off_s: Mapping[str, float | None]
+    bump_stop_peak_n: Mapping[str, float]
+    events: int
+
+    def to_dict(self) -> dict:
+        """JSON-ready, lossless."""
+        return {"t": self.t.tolist(), "outputs": {k: v.tolist() for k, v in self.outputs.items()},
+                "airborne_s": dict(self.airborne_s), "lift_off_s": dict(self.lift_off_s),
+                "bump_stop_peak_n": dict(self.bump_stop_peak_n), "events": self.events}
+
+
+class _Modes:
+    """The car's affine equations under each combination of contacts, and their exact steps.
+
+    In one mode the forces are affine in the state and the roads, u = F_x x + F_r r + F_c, so
+    x' = (A + B F_x) x + B F_r r + B F_c; with the roads linear between samples a step of h is exact:
+    x(h) = Phi x + (G_a - G_b) U_0 + G_b U_1 with U = (r, 1) (``core.simulate.discretise``'s hold).
+    """
+
+    def __init__(self, car: ContactCar, free_travel: float | None, stop_stiffness: float) -> None:
+        sys_ = car.system
+        self.sys = sys_
+        self.nw = len(car.wheels)
+        self.cw = sys_.c[[sys_.outputs.index(f"wheel_{w}") for w in car.wheels]]
+        self.cs = sys_.c[[sys_.outputs.index(f"travel_{w}") for w in car.wheels]]
+        self.k = np.asarray(car.tyre, dtype=float)
+        self.load = np.asarray(car.static_load, dtype=float)
+        self.free, self.ks = free_travel, stop_stiffness
+        self._forces: dict = {}
+        self._steps: dict = {}
+        self._eig: dict = {}
+        self.dt = 1.0
+
+    def forces(self, mode) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """F_x, F_r, F_c of ``mode`` = (contact per wheel, stop per wheel: -1 bump, 0 free, 1 rebound)."""
+        if mode not in self._forces:
+            contact, stop = mode
+            nw, n = self.nw, self.sys.a.shape[0]
+            fx, fr, fc = np.zeros((2 * nw, n)), np.zeros((2 * nw, nw)), np.zeros(2 * nw)
+            for i in range(nw):
+                if contact[i]:
+                    fx[i], fr[i, i] = -self.k[i] * self.cw[i], self.k[i]
+                else:
+                    fc[i] = -self.load[i]
+                if stop[i]:
+                    fx[nw + i] = -self.ks * self.cs[i]
+                    fc[nw + i] = self.ks * self.free * stop[i]
+            self._forces[mode] = (fx, fr, fc)
+        return self._forces[mode]
+
+    def step(self, mode, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Phi, G_a - G_b and G_b of a step h [s] in ``mode`` (cached for the sampling step)."""
+        key = (mode, h)
+        if key in self._steps:
+            return self._steps[key]
+        fx, fr, fc = self.forces(mode)
+        a = self.sys.a + self.sys.b @ fx
+        b = np.hstack([self.sys.b @ fr, (self.sys.b @ fc)[:, None]])
+        n, m = a.shape[0], b.shape[1]
+        big = np.zeros((n + 2 * m, n + 2 * m))
+        big[:n, :n], big[:n, n:n + m], big[n:n + m, n + m:] = a * h, b * h, np.eye(m)
+        e = expm(big)
+        out = (e[:n, :n], e[:n, n:n + m] - e[:n, n + m:], e[:n, n + m:])
+        if len(self._steps) < 256:
+            self._steps[key] = out
+        return out
+
+    def advance(self, mode, x, r0, r1, h):
+        """The state after h [s] from x with the roads going from r0 to r1."""
+        phi, g0, g1 = self.step(mode, h)
+        return phi @ x + g0 @ np.append(r0, 1.0) + g1 @ np.append(r1, 1.0)
+
+    def block(self, mode, x, roads: np.ndarray) -> np.ndarray | None:
+        """The states at every sample of ``roads`` (columns) from x at the first, staying in ``mode``.
+
+        The exact step's recursion x[k+1] = Phi x[k] + drive[k] in Phi's eigenvectors is one
+        first-order filter a component (``scipy.signal.lfilter``: compiled code, no Python loop);
+        None when Phi's eigenvectors are too ill-conditioned for that (the caller steps instead).
+        """
+        phi, g0, g1 = self.step(mode, self.dt)
+        if mode not in self._eig:
+            lam, vec = np.linalg.eig(phi)
+            self._eig[mode] = (lam, vec, np.linalg.inv(vec)) if np.linalg.cond(vec) < 1e8 else None
+        if self._eig[mode] is None:
+            return None
+        lam, vec, inv = self._eig[mode]
+        u = np.vstack([roads, np.ones(roads.shape[1])])
+        drive = inv @ (g0 @ u[:, :-1] + g1 @ u[:, 1:])
+        z0 = inv @ x
+        z = np.empty((lam.size, roads.shape[1]), dtype=complex)
+        z[:, 0] = z0
+        for i, li in enumerate(lam):
+            z[i, 1:], _ = lfilter([1.0], [1.0, -li], drive[i], zi=[li * z0[i]])
+        return np.real(vec @ z)
+
+    def stays(self, mode, states: np.ndarray, roads: np.ndarray) -> np.ndarray:
+        """Whether each column (state, road) keeps ``mode`` (no switching function has crossed)."""
+        tyre = self.load[:, None] + self.k[:, None] * (roads - self.cw @ states)
+        ok = np.all((tyre > 0) == np.array(mode[0])[:, None], axis=0)
+        if self.free is not None:
+            s = self.cs @ states
+            stop = np.array(mode[1])[:, None]
+            want = np.where(s - self.free > 0, 1, np.where(s + self.free < 0, -1, 0))
+            ok &= np.all(want == stop, axis=0)
+        return ok
+
+    def guards(self, mode, x, r) -> np.ndarray:
+        """The mode's switching functions at (x, r): each tyre's total force, each travel minus free, plus free."""
+        s = self.cs @ x
+        tyre = self.load + self.k * (r - self.cw @ x)
+        if self.free is None:
+            return tyre
+        return np.concatenate([tyre, s - self.free, s + self.free])
+
+    def next_mode(self, mode, g):
+        """The mode the switching values ``g`` call for."""
+        nw = self.nw
+        contact = tuple(bool(v > 0) for v in g[:nw])
+        if self.free is None:
+            return contact, mode[1]
+        stop = []
+        for i, current in enumerate(mode[1]):
+            over, under = g[nw + i], g[2 * nw + i]
+            stop.append(1 if over > 0 else (-1 if under < 0 else 0))
+        return contact, tuple(stop)
+
+
+def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start: np.ndarray | None = None,
+                     free_travel: float | None = None,
+                     stop_stiffness: float = CONTACT_PARAMS["stop_stiffness"].default) -> ContactRun:
+    """The car over ``roads`` with unilateral tyres (and bump stops when ``free_travel`` is given).
+
+    Exact piecewise-linear stepping: each sample step is exact for the mode's linear equations (the
+    roads linear between samples); where a switching function changes sign within a step, the
+    crossing is found by Brent's method on the exact solution, and the step goes on from there in
+    the new mode. (A contact that begins and ends within one step is not seen: dt is the resolution.)
+
+    Parameters
+    ----------
+    car : ContactCar
+    t : ndarray
+        Sample times, equally spaced from 0 [s].
+    roads : ndarray, shape (wheels, samples)
+        The road under each wheel at ``t`` [m], from the static equilibrium.
+    x_start : ndarray, optional
+        The state at t = 0 (default the static equilibrium, 0).
+    free_travel : float, optional
+        Travel either way before a bump stop acts [m]; None: no stops.
+    stop_stiffness : float
+        [N/m].
+
+    Returns
+    -------
+    ContactRun
+    """
+    if free_travel is not None:
+        free_travel = float(CONTACT_PARAMS["free_travel"].check(free_travel))
+        stop_stiffness = float(CONTACT_PARAMS["stop_stiffness"].check(stop_stiffness))
+    modes = _Modes(car, free_travel, stop_stiffness)
+    sys_, nw = car.system, len(car.wheels)
+    roads = np.atleast_2d(np.asarray(roads, dtype=float))
+    dt = float(t[1] - t[0]) if t.size > 1 else 1.0
+    modes.dt = dt
+    x = np.zeros(sys_.a.shape[0]) if x_start is None else np.asarray(x_start, dtype=float)
+    mode = modes.next_mode(((True,) * nw, (0,) * nw), modes.guards(((True,) * nw, (0,) * nw), x, roads[:, 0]))
+    u_all = np.empty((2 * nw, t.size))
+    states = np.empty((x.size, t.size))
+    airborne = np.zeros(nw)
+    lift: list[float | None] = [None] * nw
+    events = 0
+
+    def record(j, mode, x):
+        fx, fr, fc = modes.forces(mode)
+        u_all[:, j] = fx @ x + fr @ roads[:, j] + fc
+        states[:, j] = x
+
+    record(0, mode, x)
+    j = 0
+    while j < t.size - 1:
+        # Run the mode to the end in one go; keep it up to the sample before its first change.
+        run = modes.block(mode, x, roads[:, j:])
+        if run is not None:
+            ok = modes.stays(mode, run, roads[:, j:])
+            bad = np.flatnonzero(~ok)
+            last = (bad[0] - 1) if bad.size else run.shape[1] - 1  # columns 0..last keep the mode
+            if last > 0:
+                fx, fr, fc = modes.forces(mode)
+                cols = slice(j + 1, j + last + 1)
+                states[:, cols] = run[:, 1:last + 1]
+                u_all[:, cols] = fx @ run[:, 1:last + 1] + fr @ roads[:, cols] + fc[:, None]
+                airborne += (~np.array(mode[0])) * dt * last
+                x = run[:, last]
+                j += last
+                if j >= t.size - 1:
+                    break
+        r0, r1 = roads[:, j], roads[:, j + 1]
+        done = 0.0  # of this step
+        while True:
+            h = dt - done
+            ra = r0 + (r1 - r0) * (done / dt)
+            x_end = modes.advance(mode, x, ra, r1, h)
+            g_end = modes.guards(mode, x_end, r1)
+            after = modes.next_mode(mode, g_end)
+            if after == mode:
+                airborne += (~np.array(mode[0])) * h
+                x = x_end
+                break
+            g_start = modes.guards(mode, x, ra)
+
+            def gap(tau, mode=mode, x=x, ra=ra):  # the first switching function that changes, at tau into the rest
+                rt = ra + (r1 - ra) * (tau / h)
+                g = modes.guards(mode, modes.advance(mode, x, ra, rt, tau), rt)
+                return g[which]
+
+            changed = np.flatnonzero(np.sign(g_end) != np.sign(g_start))
+            which, best = changed[0], h
+            for c in changed:  # the earliest crossing wins
+                which = c
+                root = brentq(gap, 0.0, h, xtol=1e-12 * dt) if gap(0.0) * gap(h) < 0 else h
+                if root < best:
+                    best, first = root, c
+            which = first if best < h else changed[0]
+            tau = best
+            rt = ra + (r1 - ra) * (tau / h)
+            x = modes.advance(mode, x, ra, rt, tau)
+            airborne += (~np.array(mode[0])) * tau
+            g = modes.guards(mode, x, rt)
+            g[which] = -g_start[which] if g_start[which] != 0 else g_end[which]  # across the crossing
+            new = modes.next_mode(mode, g)
+            for i in range(nw):
+                if mode[0][i] and not new[0][i] and lift[i] is None:
+                    lift[i] = float(t[j] + done + tau)
+            mode = new
+            done += tau
+            events += 1
+            if events > MAX_EVENTS:
+                raise InerterLabError(f"more than {MAX_EVENTS} contact changes (a wheel chattering on the road); "
+                                      "shorten the run or make dt smaller", field="duration")
+            if done >= dt * (1.0 - 1e-12):
+                break
+        record(j + 1, mode, x)
+        j += 1
+    y = sys_.c @ states + sys_.d @ u_all
+    outputs = dict(zip(sys_.outputs, y))
+    for i, w in enumerate(car.wheels):
+        outputs[f"tyre_force_{w}"] = -u_all[i]
+        outputs[f"stop_force_{w}"] = u_all[nw + i]
+    return ContactRun(t, outputs, dict(zip(car.wheels, airborne.tolist())), dict(zip(car.wheels, lift)),
+                      {w: float(np.max(np.abs(u_all[nw + i]))) for i, w in enumerate(car.wheels)}, events)
+
+
+def steady_start(car: ContactCar, omega: np.ndarray, amplitude: np.ndarray, lags: np.ndarray | None = None) -> np.ndarray:
+    """The linear car's state at t = 0 in the steady state of roads sum_m Re(a_m e^{j w_m (t - lag_i)}).
+
+    Parameters
+    ----------
+    omega : ndarray
+        [rad/s].
+    amplitude : ndarray of complex
+        a_m [m].
+    lags : ndarray, optional
+        Each wheel's delay [s] (default 0: one road under every wheel).
+    """
+    a_cl, b_cl = car.closed_loop()
+    lags = np.zeros(len(car.wheels)) if lags is None else np.asarray(lags, dtype=float)
+    n = a_cl.shape[0]
+    x = np.zeros(n)
+    for w, amp in zip(np.asarray(omega), np.asarray(amplitude)):
+        drive = b_cl @ (amp * np.exp(-1j * w * lags))
+        x += np.real(np.linalg.solve(1j * w * np.eye(n) - a_cl, drive))
+    return x
+
+
+@dataclass(frozen=True)
+class QuarterContact:
+    """A quarter car's non-linear run beside its linear one.
+
+    Attributes
+    ----------
+    simulation : Simulation
+        The non-linear run in ``core.simulate``'s form (``tyre_force`` is F_s in the air; ``lift_off_s``
+        the first take-off).
+    linear : Simulation
+        The linear run (tyre always on the road, no stops), ``core.simulate.simulate``.
+    airborne_s : float
+        Total time the tyre was off the road [s].
+    bump_stop_peak_n : float or None
+        The largest bump-stop force [N]; None without stops.
+    free_travel : float or None
+        [m].
+    """
+
+    simulation: object
+    linear: object
+    airborne_s: float
+    bump_stop_peak_n: float | None
+    free_travel: float | None
+
+    def to_dict(self) -> dict:
+        """The non-linear run's ``to_dict()`` with ``contact``, ``airborne_s``, ``bump_stop_peak_n``,
+        ``free_travel`` and ``linear`` (the linear run's)."""
+        return {**self.simulation.to_dict(), "contact": "unilateral", "airborne_s": self.airborne_s,
+                "bump_stop_peak_n": self.bump_stop_peak_n, "free_travel": self.free_travel,
+                "linear": self.linear.to_dict()}
+
+
+def simulate_quarter(network: Network, test=None, free_travel: float | None = None,
+                     stop_stiffness: float = CONTACT_PARAMS["stop_stiffness"].default) -> QuarterContact:
+    """The quarter car of ``network`` over a road test with a unilateral tyre (and bump stops).
+
+    Parameters
+    ----------
+    network : Network
+        S1, S2 or a two-mass network file.
+    test : RoadTest, optional
+        Default :class:`core.road_profiles.RoadTest` (a 5 cm x 2 m bump at 10 m/s).
+    free_travel : float, optional
+        Bump stops beyond this travel either way [m]; None: none.
+    stop_stiffness : float
+        [N/m].
+
+    Returns
+    -------
+    QuarterContact
+    """
+    from core.road_profiles import RoadTest
+    from core.simulate import Simulation, simulate
+
+    test = test or RoadTest()
+    profile = test.profile()
+    linear = simulate(network, profile)  # checks dt against the fastest mode
+    car = quarter_contact_car(network)
+    start = steady_start(car, *profile.components) if profile.components is not None else None
+    run = simulate_contact(car, profile.t, profile.x0[None, :], start, free_travel, stop_stiffness)
+    out = run.outputs
+    lift = run.lift_off_s["wheel"]
+    warnings = [w for w in linear.warnings if not w.startswith("tyre lift-off")]
+    sim = Simulation(profile.t, profile.x0, out["body"], out["wheel_wheel"], out["body_acc"], out["travel_wheel"],
+                     out["tyre_force_wheel"], car.static_load[0], lift, tuple(warnings), test)
+    return QuarterContact(sim, linear, run.airborne_s["wheel"],
+                          run.bump_stop_peak_n["wheel"] if free_travel is not None else None, free_travel)
