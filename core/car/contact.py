@@ -10,10 +10,10 @@ with F_s the wheel's static load and k_t its tyre stiffness,
     p = -k_stop (s - free)       s > free (rebound stop),    p = k_stop (-free - s)   s < -free,
 
 s = body corner minus wheel (the travel). Between two changes of contact the equations are linear
-and smooth, so the run is an ODE solve (``scipy.integrate.solve_ivp``, DOP853) that stops at each
-change -- lift-off, landing, a stop met or left -- found as a root of that change's event function,
-and restarts from there under the new forces. Nothing is regularised: the tyre force is exactly
-zero in the air. Tests check it against an independent fixed-step integrator of the same car's
+and smooth: each sample step is exact for the mode's linear equations, and a change -- lift-off,
+landing, a stop met or left -- is found as a root of its switching function within the step, the
+step going on from there under the new forces (:func:`simulate_contact`). Nothing is regularised: the tyre force is exactly
+zero in the air. Tests check it against an independent event-driven ODE solve of the same car's
 equations of motion written out by hand.
 """
 
@@ -27,12 +27,9 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.signal import lfilter
 
-from core.car.linear import StateSpace, _Mechanics, impedance
+from core.car.linear import StateSpace
 from core.errors import InerterLabError
-from core.network import Network
 from core.params import Param, table
-from core.ride import GRAVITY, ride_polynomials, wheel_node
-from core.ride.h2 import psub
 from core.simulate import _expm as expm  # scipy's expm: ms of BLAS start-up on these sizes
 
 CONTACTS = ("unilateral", "linear")
@@ -79,50 +76,6 @@ class ContactCar:
         return self.system.a - b_tyre @ k @ cw, b_tyre @ k
 
 
-def _trim(p: np.ndarray) -> np.ndarray:
-    """Descending coefficients without the leading ones that are rounding beside the largest."""
-    big = np.abs(p) > 1e-12 * np.abs(p).max()
-    return p[int(np.argmax(big)):]
-
-
-def quarter_contact_car(network: Network) -> ContactCar:
-    """The quarter car of ``network`` (S1, S2 or a network file) as a :class:`ContactCar`.
-
-    Its suspension P(s) between wheel and body is read from the ride polynomials
-    (x2/x0 = N2/D, x1/x0 = N1/D give P = m2 s^2 N2 / (N1 - N2)), so any strut works; the car must
-    have exactly two masses, the wheel and the body.
-
-    Outputs: ``wheel_wheel``, ``travel_wheel``, ``body``, ``body_acc``.
-    """
-    wheel, k1 = wheel_node(network)
-    polys = ride_polynomials(network)
-    masses = {node: sum(b.value for b in network.branches if b.element == "mass" and node in b.nodes)
-              for node in (wheel, network.output)}
-    m1, m2 = masses[wheel], masses[network.output]
-    if not (m1 > 0 and math.isclose(m1 + m2, polys.mass, rel_tol=1e-12)):
-        raise InerterLabError("non-linear contact needs a quarter car whose only masses are the wheel and the "
-                              "body (a mass at another node, or none at the wheel); run it linear", field="network")
-    diff = np.array(psub(polys.wheel, polys.body))  # k1 m2 s^2 d g: divide the s^2 out
-    scale = np.abs(diff).max()
-    if np.any(np.abs(diff[-2:]) > 1e-9 * scale):
-        raise InerterLabError("the network's suspension is not a two-terminal element between wheel and body; "
-                              "run it linear", field="network")
-    pd = _trim(diff[:-2])
-    pn = _trim(m2 * np.array(polys.body))
-    k2 = pn[-1] / pd[-1]
-    zn = np.array(psub(pn, k2 * pd))
-    zn[-1] = 0.0  # Z(0) = P(0) - k2 = 0
-    zn = _trim(zn) if np.any(zn) else np.zeros(1)
-    mech = _Mechanics((m2, m1))
-    e = np.array([1.0, -1.0])
-    mech.spring(e, k2)
-    mech.element(e, impedance(list(zn[::-1]), list(pd[::-1])))
-    outputs = {"wheel_wheel": ("pos", np.array([0.0, 1.0])), "travel_wheel": ("pos", e),
-               "body": ("pos", np.array([1.0, 0.0])), "body_acc": ("acc", np.array([1.0, 0.0]))}
-    system = mech.state_space(outputs, ("tyre_wheel", "stop_wheel"), forces=(np.array([0.0, 1.0]), e))
-    return ContactCar(system, ("wheel",), (k1,), ((m1 + m2) * GRAVITY,))
-
-
 @dataclass(frozen=True)
 class ContactRun:
     """A non-linear run: every output of the car at the samples, and what the contact did.
@@ -166,7 +119,9 @@ class _Modes:
     x(h) = Phi x + (G_a - G_b) U_0 + G_b U_1 with U = (r, 1) (``core.simulate.discretise``'s hold).
     """
 
-    def __init__(self, car: ContactCar, free_travel: float | None, stop_stiffness: float) -> None:
+    def __init__(self, car: ContactCar, free_travel: float | None, stop_stiffness: float,
+                 unilateral: bool = True) -> None:
+        self.unilateral = unilateral
         sys_ = car.system
         self.sys = sys_
         self.nw = len(car.wheels)
@@ -245,6 +200,8 @@ class _Modes:
     def stays(self, mode, states: np.ndarray, roads: np.ndarray) -> np.ndarray:
         """Whether each column (state, road) keeps ``mode`` (no switching function has crossed)."""
         tyre = self.load[:, None] + self.k[:, None] * (roads - self.cw @ states)
+        if not self.unilateral:
+            return np.ones(states.shape[1], dtype=bool)
         ok = np.all((tyre > 0) == np.array(mode[0])[:, None], axis=0)
         if self.free is not None:
             s = self.cs @ states
@@ -264,6 +221,8 @@ class _Modes:
     def next_mode(self, mode, g):
         """The mode the switching values ``g`` call for."""
         nw = self.nw
+        if not self.unilateral:
+            return mode
         contact = tuple(bool(v > 0) for v in g[:nw])
         if self.free is None:
             return contact, mode[1]
@@ -276,7 +235,8 @@ class _Modes:
 
 def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start: np.ndarray | None = None,
                      free_travel: float | None = None,
-                     stop_stiffness: float = CONTACT_PARAMS["stop_stiffness"].default) -> ContactRun:
+                     stop_stiffness: float = CONTACT_PARAMS["stop_stiffness"].default,
+                     unilateral: bool = True) -> ContactRun:
     """The car over ``roads`` with unilateral tyres (and bump stops when ``free_travel`` is given).
 
     Exact piecewise-linear stepping: each sample step is exact for the mode's linear equations (the
@@ -297,21 +257,26 @@ def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start:
         Travel either way before a bump stop acts [m]; None: no stops.
     stop_stiffness : float
         [N/m].
+    unilateral : bool
+        False: the linear car (every tyre on the road, pulling when it must; no stops).
 
     Returns
     -------
     ContactRun
     """
+    if not unilateral and free_travel is not None:
+        raise InerterLabError("bump stops need the non-linear run (unilateral contact)", field="free_travel")
     if free_travel is not None:
         free_travel = float(CONTACT_PARAMS["free_travel"].check(free_travel))
         stop_stiffness = float(CONTACT_PARAMS["stop_stiffness"].check(stop_stiffness))
-    modes = _Modes(car, free_travel, stop_stiffness)
+    modes = _Modes(car, free_travel, stop_stiffness, unilateral)
     sys_, nw = car.system, len(car.wheels)
     roads = np.atleast_2d(np.asarray(roads, dtype=float))
     dt = float(t[1] - t[0]) if t.size > 1 else 1.0
     modes.dt = dt
     x = np.zeros(sys_.a.shape[0]) if x_start is None else np.asarray(x_start, dtype=float)
-    mode = modes.next_mode(((True,) * nw, (0,) * nw), modes.guards(((True,) * nw, (0,) * nw), x, roads[:, 0]))
+    rest = ((True,) * nw, (0,) * nw)
+    mode = modes.next_mode(rest, modes.guards(rest, x, roads[:, 0]))
     u_all = np.empty((2 * nw, t.size))
     states = np.empty((x.size, t.size))
     airborne = np.zeros(nw)
@@ -324,14 +289,16 @@ def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start:
         states[:, j] = x
 
     record(0, mode, x)
-    j = 0
+    j, chunk = 0, 32
     while j < t.size - 1:
-        # Run the mode to the end in one go; keep it up to the sample before its first change.
-        run = modes.block(mode, x, roads[:, j:])
+        # Run the mode ahead in one go (a chunk that doubles while nothing changes); keep it up to
+        # the sample before its first change.
+        run = modes.block(mode, x, roads[:, j:j + chunk + 1])
         if run is not None:
-            ok = modes.stays(mode, run, roads[:, j:])
+            ok = modes.stays(mode, run, roads[:, j:j + chunk + 1])
             bad = np.flatnonzero(~ok)
             last = (bad[0] - 1) if bad.size else run.shape[1] - 1  # columns 0..last keep the mode
+            chunk = 32 if bad.size else min(2 * chunk, 1 << 16)
             if last > 0:
                 fx, fr, fc = modes.forces(mode)
                 cols = slice(j + 1, j + last + 1)
@@ -398,93 +365,19 @@ def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start:
                       {w: float(np.max(np.abs(u_all[nw + i]))) for i, w in enumerate(car.wheels)}, events)
 
 
-def steady_start(car: ContactCar, omega: np.ndarray, amplitude: np.ndarray, lags: np.ndarray | None = None) -> np.ndarray:
-    """The linear car's state at t = 0 in the steady state of roads sum_m Re(a_m e^{j w_m (t - lag_i)}).
+def steady_start(car: ContactCar, omega: np.ndarray, amplitudes: np.ndarray) -> np.ndarray:
+    """The linear car's state at t = 0 in the steady state of roads r_i(t) = sum_m Re(a_im e^{j w_m t}).
 
     Parameters
     ----------
+    car : ContactCar
     omega : ndarray
         [rad/s].
-    amplitude : ndarray of complex
-        a_m [m].
-    lags : ndarray, optional
-        Each wheel's delay [s] (default 0: one road under every wheel).
+    amplitudes : ndarray of complex, shape (wheels, m) or (m,)
+        a_im [m] (one row for every wheel alike; a delayed wheel's row carries e^{-j w tau}).
     """
     a_cl, b_cl = car.closed_loop()
-    lags = np.zeros(len(car.wheels)) if lags is None else np.asarray(lags, dtype=float)
-    n = a_cl.shape[0]
-    x = np.zeros(n)
-    for w, amp in zip(np.asarray(omega), np.asarray(amplitude)):
-        drive = b_cl @ (amp * np.exp(-1j * w * lags))
-        x += np.real(np.linalg.solve(1j * w * np.eye(n) - a_cl, drive))
-    return x
-
-
-@dataclass(frozen=True)
-class QuarterContact:
-    """A quarter car's non-linear run beside its linear one.
-
-    Attributes
-    ----------
-    simulation : Simulation
-        The non-linear run in ``core.simulate``'s form (``tyre_force`` is F_s in the air; ``lift_off_s``
-        the first take-off).
-    linear : Simulation
-        The linear run (tyre always on the road, no stops), ``core.simulate.simulate``.
-    airborne_s : float
-        Total time the tyre was off the road [s].
-    bump_stop_peak_n : float or None
-        The largest bump-stop force [N]; None without stops.
-    free_travel : float or None
-        [m].
-    """
-
-    simulation: object
-    linear: object
-    airborne_s: float
-    bump_stop_peak_n: float | None
-    free_travel: float | None
-
-    def to_dict(self) -> dict:
-        """The non-linear run's ``to_dict()`` with ``contact``, ``airborne_s``, ``bump_stop_peak_n``,
-        ``free_travel`` and ``linear`` (the linear run's)."""
-        return {**self.simulation.to_dict(), "contact": "unilateral", "airborne_s": self.airborne_s,
-                "bump_stop_peak_n": self.bump_stop_peak_n, "free_travel": self.free_travel,
-                "linear": self.linear.to_dict()}
-
-
-def simulate_quarter(network: Network, test=None, free_travel: float | None = None,
-                     stop_stiffness: float = CONTACT_PARAMS["stop_stiffness"].default) -> QuarterContact:
-    """The quarter car of ``network`` over a road test with a unilateral tyre (and bump stops).
-
-    Parameters
-    ----------
-    network : Network
-        S1, S2 or a two-mass network file.
-    test : RoadTest, optional
-        Default :class:`core.road_profiles.RoadTest` (a 5 cm x 2 m bump at 10 m/s).
-    free_travel : float, optional
-        Bump stops beyond this travel either way [m]; None: none.
-    stop_stiffness : float
-        [N/m].
-
-    Returns
-    -------
-    QuarterContact
-    """
-    from core.road_profiles import RoadTest
-    from core.simulate import Simulation, simulate
-
-    test = test or RoadTest()
-    profile = test.profile()
-    linear = simulate(network, profile)  # checks dt against the fastest mode
-    car = quarter_contact_car(network)
-    start = steady_start(car, *profile.components) if profile.components is not None else None
-    run = simulate_contact(car, profile.t, profile.x0[None, :], start, free_travel, stop_stiffness)
-    out = run.outputs
-    lift = run.lift_off_s["wheel"]
-    warnings = [w for w in linear.warnings if not w.startswith("tyre lift-off")]
-    sim = Simulation(profile.t, profile.x0, out["body"], out["wheel_wheel"], out["body_acc"], out["travel_wheel"],
-                     out["tyre_force_wheel"], car.static_load[0], lift, tuple(warnings), test)
-    return QuarterContact(sim, linear, run.airborne_s["wheel"],
-                          run.bump_stop_peak_n["wheel"] if free_travel is not None else None, free_travel)
+    amplitudes = np.broadcast_to(np.atleast_2d(amplitudes), (len(car.wheels), len(omega)))
+    lam, vec = np.linalg.eig(a_cl)  # (jw - A)^-1 = V (jw - Lambda)^-1 V^-1 for every w at once
+    drive = np.linalg.solve(vec, b_cl) @ amplitudes  # (states, m)
+    return np.real(vec @ np.sum(drive / (1j * np.asarray(omega)[None, :] - lam[:, None]), axis=1))

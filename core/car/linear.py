@@ -190,66 +190,83 @@ class _Mechanics:
         return StateSpace(a, b, c, d, inputs, tuple(outputs))
 
 
-def half_car_system(car: Car) -> StateSpace:
-    """The half car (pitch plane): q = (z, theta, x_front, x_rear); inputs the roads under the wheels.
+def car_frame(car: Car, tyres: bool = True) -> tuple[_Mechanics, dict[str, np.ndarray], int]:
+    """The car's masses, springs and struts on q = (z, theta[, phi], one x_w a wheel), in one place.
 
-    Outputs: ``heave_acc`` [m/s^2], ``pitch_acc`` [rad/s^2], ``seat_acc`` [m/s^2] (z'' + x theta''),
-    ``tyre_load_front``/``_rear`` [N], ``travel_front``/``_rear`` [m] (body corner minus wheel).
+    Half car: q = (z, theta, x_front, x_rear); full car: q = (z, theta, phi, x_fl, x_fr, x_rl, x_rr).
+    Each corner carries k2 and the axle's strut on its travel; a full car's anti-roll bar (and its
+    strut, if any) acts on the difference of an axle's left and right travels.
+
+    Parameters
+    ----------
+    car : Car
+    tyres : bool
+        Whether the tyres are springs to the road (the linear car), or left out (``core.car.contact``
+        drives the wheels with their forces).
+
+    Returns
+    -------
+    mech : _Mechanics
+    corners : dict
+        ``{wheel: e}``, the travel (body corner minus wheel) of each wheel as e^T q.
+    body : int
+        Number of body degrees of freedom (2 or 3), the wheels following.
     """
-    mech = _Mechanics((car.mass, car.pitch_inertia, car.front.unsprung, car.rear.unsprung))
-    corners = {"front": np.array([1.0, car.lf, -1.0, 0.0]), "rear": np.array([1.0, -car.lr, 0.0, -1.0])}
-    for i, (name, axle) in enumerate((("front", car.front), ("rear", car.rear))):
-        mech.spring(corners[name], axle.k2)
-        mech.strut(corners[name], axle.strut)
-        mech.tyre(2 + i, axle.tyre)
-    outputs = {"heave_acc": ("acc", np.array([1.0, 0, 0, 0])), "pitch_acc": ("acc", np.array([0, 1.0, 0, 0])),
-               "seat_acc": ("acc", np.array([1.0, car.seat_x, 0, 0]))}
-    for i, name in enumerate(HALF_WHEELS):
-        outputs[f"tyre_load_{name}"] = ("tyre", i)
-    for name in HALF_WHEELS:
-        outputs[f"travel_{name}"] = ("pos", corners[name])
-    return mech.state_space(outputs, HALF_WHEELS)
-
-
-def full_car_system(car: Car) -> StateSpace:
-    """The full car: q = (z, theta, phi, x_fl, x_fr, x_rl, x_rr); inputs the roads under the four wheels.
-
-    Each axle's corners carry k2 and the strut; its anti-roll bar (and strut, if any) acts on the
-    difference of its left and right travels. Outputs as :func:`half_car_system` plus ``roll_acc``
-    [rad/s^2], the seat at (x, y) and every quantity per wheel (``tyre_load_front_left`` ...).
-    """
-    mech = _Mechanics((car.mass, car.pitch_inertia, car.roll_inertia,
-                       car.front.unsprung, car.front.unsprung, car.rear.unsprung, car.rear.unsprung))
-    geometry = {"front_left": (car.lf, car.track_front / 2), "front_right": (car.lf, -car.track_front / 2),
-                "rear_left": (-car.lr, car.track_rear / 2), "rear_right": (-car.lr, -car.track_rear / 2)}
+    if car.full:
+        geometry = {"front_left": (car.lf, car.track_front / 2), "front_right": (car.lf, -car.track_front / 2),
+                    "rear_left": (-car.lr, car.track_rear / 2), "rear_right": (-car.lr, -car.track_rear / 2)}
+        inertia = (car.mass, car.pitch_inertia, car.roll_inertia)
+    else:
+        geometry = {"front": (car.lf, 0.0), "rear": (-car.lr, 0.0)}
+        inertia = (car.mass, car.pitch_inertia)
+    body = len(inertia)
+    axles = {w: (car.front if w.startswith("front") else car.rear) for w in geometry}
+    mech = _Mechanics((*inertia, *(axles[w].unsprung for w in geometry)))
     corners = {}
     for i, (name, (x, y)) in enumerate(geometry.items()):
-        e = np.zeros(7)
-        e[:3] = (1.0, x, y)
-        e[3 + i] = -1.0
+        e = np.zeros(body + len(geometry))
+        e[:body] = (1.0, x, y)[:body]
+        e[body + i] = -1.0
         corners[name] = e
-        axle = car.front if name.startswith("front") else car.rear
-        mech.spring(e, axle.k2)
-        mech.strut(e, axle.strut)
-        mech.tyre(3 + i, axle.tyre)
-    for side, axle in (("front", car.front), ("rear", car.rear)):
-        e = corners[f"{side}_left"] - corners[f"{side}_right"]
-        mech.spring(e, axle.anti_roll)
-        if axle.anti_roll_strut is not None:
-            mech.strut(e, axle.anti_roll_strut)
-    unit = np.eye(7)
-    outputs = {"heave_acc": ("acc", unit[0]), "pitch_acc": ("acc", unit[1]), "roll_acc": ("acc", unit[2]),
-               "seat_acc": ("acc", np.array([1.0, car.seat_x, car.seat_y, 0, 0, 0, 0]))}
-    for i, name in enumerate(FULL_WHEELS):
-        outputs[f"tyre_load_{name}"] = ("tyre", i)
-    for name in FULL_WHEELS:
-        outputs[f"travel_{name}"] = ("pos", corners[name])
-    return mech.state_space(outputs, FULL_WHEELS)
+        mech.spring(e, axles[name].k2)
+        mech.strut(e, axles[name].strut)
+        if tyres:
+            mech.tyre(body + i, axles[name].tyre)
+    if car.full:
+        for side, axle in (("front", car.front), ("rear", car.rear)):
+            e = corners[f"{side}_left"] - corners[f"{side}_right"]
+            mech.spring(e, axle.anti_roll)
+            if axle.anti_roll_strut is not None:
+                mech.strut(e, axle.anti_roll_strut)
+    return mech, corners, body
+
+
+def body_outputs(car: Car, body: int, kind: str = "acc") -> dict[str, tuple[str, np.ndarray]]:
+    """Heave, pitch (roll) and the seat as ``kind`` outputs (``"acc"`` -> ``heave_acc`` ..., ``"pos"`` -> ``heave`` ...)."""
+    n = body + (4 if car.full else 2)
+    unit = np.eye(n)
+    seat = np.zeros(n)
+    seat[:body] = (1.0, car.seat_x, car.seat_y)[:body]
+    names = ("heave", "pitch", "roll")[:body]
+    suffix = "_acc" if kind == "acc" else ""
+    out = {f"{name}{suffix}": (kind, unit[i]) for i, name in enumerate(names)}
+    out[f"seat{suffix}"] = (kind, seat)
+    return out
 
 
 def car_system(car: Car) -> StateSpace:
-    """:func:`half_car_system` or :func:`full_car_system` by ``car.kind``."""
-    return full_car_system(car) if car.full else half_car_system(car)
+    """The linear car over the roads under its wheels (``HALF_WHEELS`` or ``FULL_WHEELS`` order).
+
+    Outputs: ``heave_acc`` [m/s^2], ``pitch_acc`` [rad/s^2] (full car: ``roll_acc``), ``seat_acc``
+    [m/s^2] (z'' + x theta'' + y phi''), ``tyre_load_<wheel>`` [N], ``travel_<wheel>`` [m].
+    """
+    mech, corners, body = car_frame(car)
+    outputs = body_outputs(car, body)
+    for i, name in enumerate(corners):
+        outputs[f"tyre_load_{name}"] = ("tyre", i)
+    for name, e in corners.items():
+        outputs[f"travel_{name}"] = ("pos", e)
+    return mech.state_space(outputs, tuple(corners))
 
 
 def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -9,7 +9,10 @@ import argparse
 import sys
 
 from core.cli._output import add_param_args
-from core.car.contact import CONTACT_PARAMS, simulate_quarter
+from core.car.contact import CONTACT_PARAMS
+from core.car import load_car
+from core.car.runs import simulate_car, simulate_quarter
+from core.cli.car import refuse_quarter_car_flags
 from core.cli.response import add_layout_args, network_from_args
 from core.errors import InerterLabError
 from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
@@ -39,16 +42,14 @@ def _document(sim) -> dict:
 
 
 def _simulate(args: argparse.Namespace) -> dict:
+    if args.car is not None:
+        return _simulate_car(args)
     net, test = network_from_args(args), road_test_from_args(args)
+    stiffness = _stop_args(args)
     if args.linear:
-        if args.free_travel is not None or args.stop_stiffness is not None:
-            raise InerterLabError("--free-travel and --stop-stiffness need the non-linear run; drop --linear")
         sim = simulate(net, test)
         payload = {**_document(sim), "contact": "linear"}
     else:
-        if args.stop_stiffness is not None and args.free_travel is None:
-            raise InerterLabError("--stop-stiffness needs --free-travel (the bump stops act beyond it)")
-        stiffness = CONTACT_PARAMS["stop_stiffness"].default if args.stop_stiffness is None else args.stop_stiffness
         run = simulate_quarter(net, test, args.free_travel, stiffness)
         sim = run.simulation
         payload = {**_document(sim), "contact": "unilateral", "airborne_s": run.airborne_s}
@@ -60,7 +61,45 @@ def _simulate(args: argparse.Namespace) -> dict:
     return payload
 
 
+def _stop_args(args: argparse.Namespace) -> float:
+    """The bump-stop stiffness of the flags, after checking that they go together."""
+    if args.linear and (args.free_travel is not None or args.stop_stiffness is not None):
+        raise InerterLabError("--free-travel and --stop-stiffness need the non-linear run; drop --linear")
+    if args.stop_stiffness is not None and args.free_travel is None:
+        raise InerterLabError("--stop-stiffness needs --free-travel (the bump stops act beyond it)")
+    return CONTACT_PARAMS["stop_stiffness"].default if args.stop_stiffness is None else args.stop_stiffness
+
+
+def _simulate_car(args: argparse.Namespace) -> dict:
+    refuse_quarter_car_flags(args)
+    stiffness = _stop_args(args)
+    run = simulate_car(load_car(args.car), road_test_from_args(args), args.free_travel, stiffness, linear=args.linear)
+    for warning in run.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+    return run.to_dict()
+
+
+def _render_car(payload: dict) -> str:
+    t = payload["t"]
+    lines = [f"{payload['car']} car, {len(t)} samples to t = {t[-1]:g} s, contact {payload['contact']}, "
+             f"rear delay {payload['delay_s']:.4g} s", f"{'':<24}{'peak':>12}{'RMS':>12}"]
+    body = payload["body"]
+    for name, peak in body["peak"].items():
+        lines.append(f"{name:<24}{peak:>12.5g}{body['rms'][name]:>12.5g}")
+    for wheel, series in payload["wheels"].items():
+        for name in MEASURED:
+            lines.append(f"{wheel + ' ' + name:<24}{series['peak'][name]:>12.5g}{series['rms'][name]:>12.5g}"
+                         f"  [{SERIES_UNITS[name]}]")
+        stop = payload.get("bump_stop_peak_n", {}).get(wheel)
+        lines.append(f"{wheel + ' in the air':<24}{series['airborne_s']:>12.4g} s"
+                     + ("" if stop is None else f"   bump-stop peak {stop:.5g} N"))
+    lines.append("(--json prints every sample)")
+    return "\n".join(lines)
+
+
 def _render(payload: dict) -> str:
+    if "wheels" in payload:
+        return _render_car(payload)
     t = payload["t"]
     lines = [f"{len(t)} samples, t = 0 .. {t[-1]:g} s every {t[1] - t[0] if len(t) > 1 else 0:g} s",
              f"{'':<11}{'peak':>12}{'RMS':>12}"]
@@ -85,6 +124,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "simulate", help="time response to a road: bump, kerb, sine, sweep or ISO 8608 random road")
     add_layout_args(p, band=False)
+    p.add_argument("--car", metavar="FILE", default=None,
+                   help="a half or full car file (docs/car.md): every wheel and the body, the rear a wheelbase later")
     add_param_args(p, ROAD_TEST_PARAMS.values())
     p.add_argument("--linear", action="store_true",
                    help="the linear run: the tyre never leaves the road, no bump stops (issue 12's run)")

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from core.car.contact import quarter_contact_car, simulate_contact, simulate_quarter
+from core.car.contact import simulate_contact
+from core.car.runs import quarter_contact_car, simulate_quarter
 from core.presets import load_preset
 from core.quarter_car import QuarterCar, network
 from core.ride import GRAVITY
