@@ -111,6 +111,12 @@ class ContactRun:
                 "bump_stop_peak_n": dict(self.bump_stop_peak_n), "events": self.events}
 
 
+def _mm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a @ b for a small a and a long b (states x samples) without BLAS: OpenBLAS starts its threads
+    for these thin products, 6x slower than einsum's own loop on a busy two-core machine."""
+    return np.einsum("ij,jk->ik", a, b)
+
+
 class _Modes:
     """The car's affine equations under each combination of contacts, and their exact steps.
 
@@ -189,22 +195,24 @@ class _Modes:
             return None
         lam, vec, inv = self._eig[mode]
         u = np.vstack([roads, np.ones(roads.shape[1])])
-        drive = inv @ (g0 @ u[:, :-1] + g1 @ u[:, 1:])
+        real = _mm(g0, u[:, :-1]) + _mm(g1, u[:, 1:])
+        # complex products as real ones: numpy's complex matmul of these thin shapes is ~100x slower
+        drive = _mm(inv.real, real) + 1j * _mm(inv.imag, real)
         z0 = inv @ x
         z = np.empty((lam.size, roads.shape[1]), dtype=complex)
         z[:, 0] = z0
         for i, li in enumerate(lam):
             z[i, 1:], _ = lfilter([1.0], [1.0, -li], drive[i], zi=[li * z0[i]])
-        return np.real(vec @ z)
+        return _mm(vec.real, z.real) - _mm(vec.imag, z.imag)
 
     def stays(self, mode, states: np.ndarray, roads: np.ndarray) -> np.ndarray:
         """Whether each column (state, road) keeps ``mode`` (no switching function has crossed)."""
-        tyre = self.load[:, None] + self.k[:, None] * (roads - self.cw @ states)
+        tyre = self.load[:, None] + self.k[:, None] * (roads - _mm(self.cw, states))
         if not self.unilateral:
             return np.ones(states.shape[1], dtype=bool)
         ok = np.all((tyre > 0) == np.array(mode[0])[:, None], axis=0)
         if self.free is not None:
-            s = self.cs @ states
+            s = _mm(self.cs, states)
             stop = np.array(mode[1])[:, None]
             want = np.where(s - self.free > 0, 1, np.where(s + self.free < 0, -1, 0))
             ok &= np.all(want == stop, axis=0)
@@ -303,7 +311,7 @@ def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start:
                 fx, fr, fc = modes.forces(mode)
                 cols = slice(j + 1, j + last + 1)
                 states[:, cols] = run[:, 1:last + 1]
-                u_all[:, cols] = fx @ run[:, 1:last + 1] + fr @ roads[:, cols] + fc[:, None]
+                u_all[:, cols] = _mm(fx, run[:, 1:last + 1]) + _mm(fr, roads[:, cols]) + fc[:, None]
                 airborne += (~np.array(mode[0])) * dt * last
                 x = run[:, last]
                 j += last
@@ -321,28 +329,34 @@ def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start:
                 airborne += (~np.array(mode[0])) * h
                 x = x_end
                 break
-            g_start = modes.guards(mode, x, ra)
+            # Each part of the mode that the step's end calls for changes at its guard's crossing;
+            # the earliest goes first. A guard already past zero at the start (rounding at the last
+            # crossing) switches at once, so the loop always advances.
+            candidates = []
+            for i in range(nw):
+                if mode[0][i] != after[0][i]:
+                    candidates.append((i, ("contact", i, after[0][i])))
+                if mode[1][i] != after[1][i]:
+                    guard = nw + i if 1 in (mode[1][i], after[1][i]) else 2 * nw + i
+                    candidates.append((guard, ("stop", i, after[1][i])))
 
-            def gap(tau, mode=mode, x=x, ra=ra):  # the first switching function that changes, at tau into the rest
+            def gap(tau, guard, mode=mode, x=x, ra=ra):
                 rt = ra + (r1 - ra) * (tau / h)
-                g = modes.guards(mode, modes.advance(mode, x, ra, rt, tau), rt)
-                return g[which]
+                return modes.guards(mode, modes.advance(mode, x, ra, rt, tau), rt)[guard]
 
-            changed = np.flatnonzero(np.sign(g_end) != np.sign(g_start))
-            which, best = changed[0], h
-            for c in changed:  # the earliest crossing wins
-                which = c
-                root = brentq(gap, 0.0, h, xtol=1e-12 * dt) if gap(0.0) * gap(h) < 0 else h
-                if root < best:
-                    best, first = root, c
-            which = first if best < h else changed[0]
-            tau = best
+            tau, change = h, candidates[0][1]
+            for guard, what in candidates:
+                g0, g1 = gap(0.0, guard), g_end[guard]
+                root = brentq(gap, 0.0, h, args=(guard,), xtol=1e-12 * dt) if g0 * g1 < 0 else 0.0
+                if root < tau:
+                    tau, change = root, what
             rt = ra + (r1 - ra) * (tau / h)
-            x = modes.advance(mode, x, ra, rt, tau)
+            x = modes.advance(mode, x, ra, rt, tau) if tau > 0 else x
             airborne += (~np.array(mode[0])) * tau
-            g = modes.guards(mode, x, rt)
-            g[which] = -g_start[which] if g_start[which] != 0 else g_end[which]  # across the crossing
-            new = modes.next_mode(mode, g)
+            kind, i, value = change
+            contact, stop = list(mode[0]), list(mode[1])
+            (contact if kind == "contact" else stop)[i] = value
+            new = (tuple(contact), tuple(stop))
             for i in range(nw):
                 if mode[0][i] and not new[0][i] and lift[i] is None:
                     lift[i] = float(t[j] + done + tau)
@@ -356,7 +370,7 @@ def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start:
                 break
         record(j + 1, mode, x)
         j += 1
-    y = sys_.c @ states + sys_.d @ u_all
+    y = _mm(sys_.c, states) + _mm(sys_.d, u_all)
     outputs = dict(zip(sys_.outputs, y))
     for i, w in enumerate(car.wheels):
         outputs[f"tyre_force_{w}"] = -u_all[i]
@@ -379,5 +393,5 @@ def steady_start(car: ContactCar, omega: np.ndarray, amplitudes: np.ndarray) -> 
     a_cl, b_cl = car.closed_loop()
     amplitudes = np.broadcast_to(np.atleast_2d(amplitudes), (len(car.wheels), len(omega)))
     lam, vec = np.linalg.eig(a_cl)  # (jw - A)^-1 = V (jw - Lambda)^-1 V^-1 for every w at once
-    drive = np.linalg.solve(vec, b_cl) @ amplitudes  # (states, m)
+    drive = np.linalg.solve(vec, b_cl) @ amplitudes  # (states, m), complex: small beside the sum below
     return np.real(vec @ np.sum(drive / (1j * np.asarray(omega)[None, :] - lam[:, None]), axis=1))

@@ -82,3 +82,14 @@ def test_simulate_car_cli(cli):
     assert run.code == 2 and "--m1" in run.err
     run = cli("simulate", "--car", HALF, "--linear", "--free-travel", "0.1", "--json")
     assert run.code == 2 and "drop --linear" in run.err
+
+
+def test_a_rough_road_runs_through_near_simultaneous_contact_changes():
+    # A wheel's guard a rounding error past zero at the start of a step once stopped the run from
+    # advancing (the same crossing found again and again until MAX_EVENTS).
+    car = load_car(FULL)
+    run = simulate_car(car, RoadTest(road="random", road_class="D", speed=20.0, duration=5.0))
+    assert 20 < run.run.events < 1000
+    assert all(0.05 < s < 1.0 for s in run.run.airborne_s.values())
+    load = car.static_loads(9.80665)["front"]
+    assert run.run.outputs["tyre_force_front_left"].max() == pytest.approx(load, rel=1e-12)  # in the air, never pulling

@@ -1,0 +1,72 @@
+"""The whole car's speed (issue 19 goals): all measures of a half car <= 1 ms, of a full car <= 3 ms,
+a 10 s non-linear half-car bump run <= 100 ms.
+
+Run: ``python benchmarks/bench_car.py``. Median wall time and mean CPU time after a warm-up; the
+load average is printed beside the figures (other processes share the machine's two cores).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from core.car import car_measures, load_car  # noqa: E402
+from core.car.linear import car_system  # noqa: E402
+from core.car.runs import simulate_car, simulate_quarter  # noqa: E402
+from core.quarter_car import QuarterCar, network  # noqa: E402
+from core.road import Road  # noqa: E402
+from core.road_profiles import RoadTest  # noqa: E402
+
+
+def median_ms(fn, repeat: int = 100) -> tuple[float, float]:
+    """Median wall time and mean CPU time of one call [ms] over ``repeat`` calls, after a warm-up."""
+    for _ in range(max(3, repeat // 10)):
+        fn()
+    times = []
+    cpu0 = time.process_time()
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times) * 1e3, (time.process_time() - cpu0) / repeat * 1e3
+
+
+def main() -> None:
+    half = load_car(ROOT / "examples" / "half_car.json")
+    full = load_car(ROOT / "examples" / "full_car.json")
+    identical = dataclasses.replace(full, tracks="identical")
+    road = Road.from_class("C", 25.0)
+    system = car_system(half)
+    bump_10s = RoadTest(duration=10.0, dt=1e-3)
+    hard = RoadTest(height=0.08, length=1.0, duration=10.0, dt=1e-3)
+    s2 = network("S2", QuarterCar(c=9019.0, b=214.2))
+    rows = [
+        ("half car: all measures (car_measures)", median_ms(lambda: car_measures(half, road))),
+        ("  of which: the state space (car_system)", median_ms(lambda: car_system(half))),
+        ("  the measures of a given state space", median_ms(lambda: car_measures(half, road, system))),
+        ("full car, independent tracks: all measures", median_ms(lambda: car_measures(full, road))),
+        ("full car, identical tracks: all measures", median_ms(lambda: car_measures(identical, road))),
+        ("half car, 10 s non-linear, default bump (no lift-off)", median_ms(lambda: simulate_car(half, bump_10s), 10)),
+        ("half car, 10 s non-linear, 8 cm x 1 m bump, stops at 5 cm",
+         median_ms(lambda: simulate_car(half, hard, free_travel=0.05), 10)),
+        ("full car, 10 s non-linear, 8 cm x 1 m bump (left track), stops at 5 cm",
+         median_ms(lambda: simulate_car(full, hard, free_travel=0.05), 5)),
+        ("quarter car S2, 10 s non-linear, default bump (lift-off), with the linear run",
+         median_ms(lambda: simulate_quarter(s2, bump_10s), 10)),
+    ]
+    print(f"load average before: {os.getloadavg()[0]:.2f}")
+    print(f"{'':<78}{'median ms':>10}{'CPU ms':>10}")
+    for label, (wall, cpu) in rows:
+        print(f"{label:<78}{wall:>10.3f}{cpu:>10.3f}")
+    print(f"load average after: {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
