@@ -145,7 +145,7 @@ def car_measures(car: Car, road: Road | None = None, system: StateSpace | None =
     system = weighted(system or car_system(car), "seat_acc", "seat_acc_w")
     front, rear = track_inputs(car)
     rms = dict(zip(system.outputs, np.sqrt(
-        delayed_variances(system, front, rear, car.delay(road.speed), road.velocity_psd))))
+        delayed_variances(system, front, rear, car.delay(road.speed), road.velocity_psd, ("seat_acc_w",)))))
     wheels = wheels_of(car)
     loads = car.static_loads(GRAVITY)
     static = {w: loads["front" if w.startswith("front") else "rear"] for w in wheels}

@@ -59,7 +59,7 @@ def _lyapunov(t: np.ndarray, u: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float,
-                      intensity: float) -> np.ndarray:
+                      intensity: float, static_zero: tuple[str, ...] = ()) -> np.ndarray:
     """Var of every output of ``system`` when the columns ``front`` and ``rear`` see one road, ``rear`` tau later.
 
     Parameters
@@ -74,6 +74,10 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
         The wheelbase delay (lf + lr) / V [s], >= 0.
     intensity : float
         Phi, the two-sided PSD of each track's road velocity [m^2/s^2 per Hz] (``Road.velocity_psd``).
+    static_zero : tuple of str
+        Outputs whose static gain is zero by construction (e.g. through Wk, whose DC gain is 0): their
+        H(0) is set to 0 rather than computed (D - C A^-1 B cancels there in rounding that can exceed
+        any fixed tolerance, through the high-pass's states).
 
     Returns
     -------
@@ -93,6 +97,9 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
     scale = np.abs(np.linalg.inv(a))
     scale = np.abs(df) + np.abs(dr) + np.abs(c) @ scale @ (np.abs(bf) + np.abs(br))
     unbounded = np.any(np.abs(static_f + static_r) > _STATIC_RTOL * np.maximum(scale, 1e-300), axis=1)
+    known = np.array([name in static_zero for name in system.outputs])
+    unbounded &= ~known
+    static_f[known] = 0.0
     t, u = schur(a, output="real")  # one factorisation for both equations A Y + Y A^T = -Q
     lyap = _lyapunov(t, u, ainv_bf @ ainv_bf.T + ainv_br @ ainv_br.T)
     cross = _lyapunov(t, u, ainv_bf @ ainv_br.T)

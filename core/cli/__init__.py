@@ -33,6 +33,7 @@ COMMANDS = {
     "ride": "core.cli.ride",
     "pareto": "core.cli.ride",
     "compare-layouts": "core.cli.ride",
+    "optimize-car": "core.cli.car",
 }
 COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 

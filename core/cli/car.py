@@ -1,4 +1,4 @@
-"""The whole car on the command line: ``ride --car FILE`` (issue 19; docs/car.md)."""
+"""The whole car on the command line: ``ride --car FILE`` and ``optimize-car`` (issue 19; docs/car.md)."""
 
 from __future__ import annotations
 
@@ -52,3 +52,57 @@ def render_car_ride(payload: dict) -> str:
     for wheel, travel in payload["travel"].items():
         lines.append(f"{'RMS suspension travel, ' + wheel:<44}{num(travel):>12} m")
     return "\n".join(lines)
+
+
+def _limits(items: list[str] | None) -> dict[str, float]:
+    out = {}
+    for item in items or ():
+        name, sep, value = item.partition("=")
+        try:
+            if not sep:
+                raise ValueError
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise InerterLabError(f"--limit {item!r} is not MEASURE=VALUE (e.g. --limit tyre_load=900)") from None
+    return out
+
+
+def _optimize_car(args: argparse.Namespace) -> dict:
+    from core.car.optimise import optimise_car
+    from core.cli.ride import road_from_args
+
+    result = optimise_car(load_car(args.car), args.objective, _limits(args.limit), road_from_args(args),
+                          starts=args.starts, seed=args.seed)
+    doc = result.to_dict()
+    return {"car": doc["car"], "objective": doc["objective"], "value": doc["value"],
+            "start_value": doc["start_value"], "feasible": doc["feasible"], "limits": doc["limits"],
+            "measures": doc["measures"], "evaluations": doc["evaluations"], "elapsed_s": doc["elapsed_s"]}
+
+
+def _render_optimize(payload: dict) -> str:
+    lines = [f"{payload['objective']}: {payload['value']:.6g} (the car file's values: {payload['start_value']:.6g})"
+             + ("" if payload["feasible"] else "  -- no start met the limits"),
+             *(f"{axle} {payload['car'][axle]['strut']}: " + ", ".join(
+                 f"{k} = {v:.6g}" for k, v in payload["car"][axle]["values"].items()) for axle in ("front", "rear")),
+             render_car_ride(payload["measures"])]
+    return "\n".join(lines)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``optimize-car`` to the CLI."""
+    from core.car.optimise import OBJECTIVES
+    from core.cli.ride import add_road_args
+
+    p = subparsers.add_parser("optimize-car", help="front and rear struts of a car file optimised together for a "
+                                                   "measure, with limits on others")
+    p.add_argument("--car", metavar="FILE", required=True, help="a half or full car file (docs/car.md)")
+    p.add_argument("--objective", default="seat_acc_w",
+                   help=f"the measure minimised: {', '.join(OBJECTIVES)} (a wheel measure: its worst wheel, or "
+                        "one wheel as tyre_load.front); default seat_acc_w")
+    p.add_argument("--limit", action="append", metavar="MEASURE=VALUE",
+                   help="a limit, e.g. tyre_load=900 (every wheel's RMS tyre load <= 900 N) or travel=0.012; repeat")
+    p.add_argument("--starts", type=int, default=4, help="Sobol starts besides the file's values; default 4")
+    p.add_argument("--seed", type=int, default=0, help="the starts' seed; default 0")
+    add_road_args(p)
+    p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.set_defaults(func=_optimize_car, render=_render_optimize)

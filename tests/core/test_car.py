@@ -257,3 +257,20 @@ def test_an_undamped_car_is_unbounded():
     car = _half(front__strut="b", front__values={"b": 50}, rear__strut="b", rear__values={"b": 50})
     m = car_measures(car, Road())
     assert math.isinf(m.heave_acc) and math.isinf(m.tyre_load["front"])
+
+
+def test_every_damped_strut_of_three_elements_gives_finite_measures():
+    # the static-gain check must not call a stationary output unbounded (rounding in D - C A^-1 B)
+    from core.catalogue.structures import struts
+    values = {"k": 2e4, "c": 1500.0, "b": 60.0}
+    for strut in struts(3):
+        if not strut.damped:
+            continue
+        spec = {leaf.symbol: values[leaf.letter] for leaf in strut.leaves}
+        car = _half(front__strut=strut.id, front__values=spec, rear__strut=strut.id, rear__values=spec)
+        m = car_measures(car, Road())
+        assert not m.unbounded, (strut.id, m.unbounded)
+        full = car_measures(_full("independent").with_axles(
+            dataclasses.replace(_full().front, strut=car.front.strut),
+            dataclasses.replace(_full().rear, strut=car.rear.strut)), Road())
+        assert not full.unbounded, (strut.id, full.unbounded)

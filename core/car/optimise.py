@@ -1,0 +1,173 @@
+"""Front and rear struts optimised together for one of a car's measures, with limits on others.
+
+Every strut value of both axles (``StrutSpec.values``, by symbol) is free; k2, the tyres and the
+body stay. The search is the catalogue's (``core.catalogue.optimise``): each value on a log scale
+between the element's default bounds, SLSQP from the car file's values and from scrambled Sobol
+starts, the limits as inequality constraints; the exact measures (``core.car.measures``) at the
+best point found are reported.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.car.measures import BODY_MEASURES, WHEEL_MEASURES, CarMeasures, car_measures
+from core.car.model import Axle, Car, StrutSpec
+from core.catalogue.optimise import DEFAULT_BOUNDS, PENALTY
+from core.catalogue.structures import ELEMENT_OF
+from core.errors import InerterLabError
+from core.road import Road
+
+#: Measures a car can be optimised for: the body's, and a wheel measure's worst wheel (or one wheel,
+#: ``tyre_load.front``).
+OBJECTIVES = (*BODY_MEASURES, *WHEEL_MEASURES)
+
+
+@dataclass(frozen=True)
+class CarOptimum:
+    """The best front and rear strut values found.
+
+    Attributes
+    ----------
+    car : Car
+        The car with the optimised values.
+    objective : str
+    value : float
+        The objective there [its unit].
+    start_value : float
+        The objective at the car file's values.
+    measures : CarMeasures
+        Every measure there.
+    limits : dict
+        ``{measure: limit}`` applied (each wheel's, for a wheel measure).
+    feasible : bool
+        Whether every limit holds (to 1e-6 relative).
+    evaluations : int
+    elapsed_s : float
+    """
+
+    car: Car
+    objective: str
+    value: float
+    start_value: float
+    measures: CarMeasures
+    limits: Mapping[str, float]
+    feasible: bool
+    evaluations: int
+    elapsed_s: float
+
+    def to_dict(self) -> dict:
+        """``{"car": the car file, "objective", "value", "start_value", "measures", "limits", "feasible",
+        "evaluations", "elapsed_s"}``."""
+        return {"car": self.car.to_dict(), "objective": self.objective, "value": self.value,
+                "start_value": self.start_value, "measures": self.measures.to_dict(), "limits": dict(self.limits),
+                "feasible": self.feasible, "evaluations": self.evaluations, "elapsed_s": self.elapsed_s}
+
+
+def check_measure(name: str, field: str) -> str:
+    """``name`` if it is a car measure (``seat_acc_w``, ``tyre_load``, ``tyre_load.front`` ...), else an error."""
+    head, _, wheel = str(name).partition(".")
+    if head not in OBJECTIVES or (wheel and head not in WHEEL_MEASURES):
+        raise InerterLabError(f"unknown car measure {name!r}; use one of {', '.join(OBJECTIVES)} "
+                              "(a wheel measure optionally of one wheel, e.g. tyre_load.front)", field=field)
+    return str(name)
+
+
+def _with_values(car: Car, values: np.ndarray) -> Car:
+    n_front = len(car.front.strut.values)
+
+    def axle(a: Axle, part: np.ndarray) -> Axle:
+        return Axle(a.unsprung, a.tyre, a.k2, StrutSpec(a.strut.strut, tuple(float(v) for v in part)),
+                    a.anti_roll, a.anti_roll_strut)
+
+    return car.with_axles(axle(car.front, values[:n_front]), axle(car.rear, values[n_front:]))
+
+
+def optimise_car(car: Car, objective: str, limits: Mapping[str, float] | None = None, road: Road | None = None,
+                 starts: int = 4, seed: int = 0) -> CarOptimum:
+    """Minimise ``objective`` over both axles' strut values, subject to ``limits``.
+
+    Parameters
+    ----------
+    car : Car
+    objective : str
+        A measure of :data:`OBJECTIVES` (``seat_acc_w``, ``pitch_acc``, ``tyre_load`` the worst wheel...).
+    limits : mapping, optional
+        ``{measure: limit}``, e.g. ``{"tyre_load": 900.0, "travel": 0.012}`` [N, m]: every wheel's at
+        most that (or one wheel's, ``tyre_load.front``).
+    road : Road, optional
+        Default Smith & Wang's.
+    starts : int
+        Sobol starts besides the car file's values.
+    seed : int
+        The Sobol sequence's seed.
+
+    Returns
+    -------
+    CarOptimum
+    """
+    from scipy import optimize
+    from scipy.stats import qmc
+
+    begin = time.perf_counter()
+    road = road or Road()
+    objective = check_measure(objective, "objective")
+    limits = {check_measure(k, "limit"): float(v) for k, v in (limits or {}).items()}
+    for name, limit in limits.items():
+        if not limit > 0:
+            raise InerterLabError(f"the limit on {name} must be > 0, got {limit:g}", field="limit")
+    leaves = [*car.front.strut.strut.leaves, *car.rear.strut.strut.leaves]
+    lo = np.log([DEFAULT_BOUNDS[ELEMENT_OF[leaf.letter]][0] for leaf in leaves])
+    span = np.log([DEFAULT_BOUNDS[ELEMENT_OF[leaf.letter]][1] for leaf in leaves]) - lo
+    start = np.array([*car.front.strut.values, *car.rear.strut.values])
+    u_start = np.clip((np.log(start) - lo) / span, 0.0, 1.0)
+    evaluations = 0
+    memo: dict = {}
+
+    def measures_at(u: np.ndarray) -> CarMeasures | None:
+        nonlocal evaluations
+        key = tuple(np.round(u, 15))
+        if key not in memo:
+            evaluations += 1
+            try:
+                memo[key] = car_measures(_with_values(car, np.exp(lo + np.clip(u, 0, 1) * span)), road)
+            except (InerterLabError, np.linalg.LinAlgError, ValueError):
+                memo[key] = None
+            if len(memo) > 4096:
+                memo.pop(next(iter(memo)))
+        return memo[key]
+
+    def value_of(m: CarMeasures | None, name: str) -> float:
+        v = m.value(name) if m is not None else math.inf
+        return v if math.isfinite(v) else PENALTY
+
+    scale = max(value_of(measures_at(u_start), objective), 1e-12)
+    constraints = [{"type": "ineq", "fun": (lambda u, n=name, lim=lim: 1.0 - value_of(measures_at(u), n) / lim)}
+                   for name, lim in limits.items()]
+    points = [u_start]
+    if starts > 0:
+        sobol = qmc.Sobol(len(leaves), scramble=True, seed=seed)
+        points += list(sobol.random_base2(max(0, math.ceil(math.log2(starts))))[:starts])
+    best_u, best = u_start, math.inf
+    for u0 in points:
+        res = optimize.minimize(lambda u: value_of(measures_at(u), objective) / scale, u0, method="SLSQP",
+                                bounds=[(0.0, 1.0)] * len(leaves), constraints=constraints,
+                                options={"ftol": 1e-10, "maxiter": 200})
+        u = np.clip(res.x, 0.0, 1.0)
+        m = measures_at(u)
+        ok = m is not None and all(value_of(m, n) <= lim * (1 + 1e-6) for n, lim in limits.items())
+        score = value_of(m, objective) if ok else math.inf
+        if score < best:
+            best_u, best = u, score
+    feasible = math.isfinite(best)
+    if not feasible:  # no start met the limits: report the start, marked infeasible
+        best_u = u_start
+    optimum = _with_values(car, np.exp(lo + best_u * span))
+    measures = car_measures(optimum, road)
+    return CarOptimum(optimum, objective, measures.value(objective), car_measures(car, road).value(objective),
+                      measures, limits, feasible, evaluations, time.perf_counter() - begin)
