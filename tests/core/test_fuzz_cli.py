@@ -28,7 +28,7 @@ from core.road_profiles import ROAD_TEST_PARAMS
 from tests.conftest import run_cli
 
 ROOT = Path(__file__).resolve().parents[2]
-PRESETS = sorted((ROOT / "core" / "presets").glob("*.json"))
+PRESETS = sorted((ROOT / "core" / "presets").glob("*.json")) + sorted((ROOT / "examples").glob("*_car.json"))
 RECORDINGS = sorted((ROOT / "examples").glob("*.[ct]sv"))
 #: The commands of issues 11, 12 and 14 and the readers' commands; ``COMMANDS`` grows, this follows.
 FUZZED = sorted(COMMANDS)
@@ -86,6 +86,7 @@ BASE = {
     "fit": [str(ROOT / "examples" / "paper_eq9_eq12.csv")],
     "optimize-network": ["--network", str(ROOT / "core" / "presets" / "s2.json"), "--free", "B,G"],
     "catalogue": ["--max-elements", "1"],
+    "optimize-car": ["--car", str(ROOT / "examples" / "half_car.json"), "--starts", "0"],
     "device": ["ballscrew", "--pitch"],  # a value follows: the fuzz's
 }
 
