@@ -32,7 +32,6 @@ from core.errors import InerterLabError
 from core.params import Param, table
 from core.simulate import _expm as expm  # scipy's expm: ms of BLAS start-up on these sizes
 
-CONTACTS = ("unilateral", "linear")
 
 #: The contact's parameters (the CLI's --free-travel and --stop-stiffness; the pages' controls).
 CONTACT_PARAMS: Mapping[str, Param] = table((

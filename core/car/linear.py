@@ -114,8 +114,14 @@ def strut_impedance(spec: StrutSpec) -> tuple[float, float, np.ndarray, np.ndarr
     return impedance(*strut_stiffness(spec.strut.tree, spec.values))
 
 
-class _Mechanics:
-    """Collects masses, springs, dampers, strut states and tyres on n degrees of freedom."""
+class Mechanics:
+    """A linear mechanical system on n degrees of freedom q, built element by element.
+
+    Parameters
+    ----------
+    masses : sequence of float
+        The diagonal of the mass matrix [kg, kg m^2]; inerters add to it (:meth:`element`).
+    """
 
     def __init__(self, masses) -> None:
         self.m = np.diag(np.asarray(masses, dtype=float))
@@ -126,9 +132,11 @@ class _Mechanics:
         self.tyres: list[tuple[np.ndarray, float]] = []
 
     def spring(self, e: np.ndarray, k: float) -> None:
+        """A spring of stiffness ``k`` [N/m] on the deflection e^T q."""
         self.k += k * np.outer(e, e)
 
     def strut(self, e: np.ndarray, spec: StrutSpec) -> None:
+        """A catalogue strut on the deflection e^T q."""
         self.element(e, strut_impedance(spec))
 
     def element(self, e: np.ndarray, realised: tuple) -> None:
@@ -140,6 +148,7 @@ class _Mechanics:
             self.internal.append((e, a_q, b_q, c_q))
 
     def tyre(self, dof: int, k: float) -> None:
+        """A tyre of stiffness ``k`` [N/m] between degree of freedom ``dof`` and the next road input."""
         e = np.zeros(self.m.shape[0])
         e[dof] = 1.0
         self.k += k * np.outer(e, e)
@@ -190,7 +199,7 @@ class _Mechanics:
         return StateSpace(a, b, c, d, inputs, tuple(outputs))
 
 
-def car_frame(car: Car, tyres: bool = True) -> tuple[_Mechanics, dict[str, np.ndarray], int]:
+def car_frame(car: Car, tyres: bool = True) -> tuple[Mechanics, dict[str, np.ndarray], int]:
     """The car's masses, springs and struts on q = (z, theta[, phi], one x_w a wheel), in one place.
 
     Half car: q = (z, theta, x_front, x_rear); full car: q = (z, theta, phi, x_fl, x_fr, x_rl, x_rr).
@@ -206,7 +215,7 @@ def car_frame(car: Car, tyres: bool = True) -> tuple[_Mechanics, dict[str, np.nd
 
     Returns
     -------
-    mech : _Mechanics
+    mech : Mechanics
     corners : dict
         ``{wheel: e}``, the travel (body corner minus wheel) of each wheel as e^T q.
     body : int
@@ -221,7 +230,7 @@ def car_frame(car: Car, tyres: bool = True) -> tuple[_Mechanics, dict[str, np.nd
         inertia = (car.mass, car.pitch_inertia)
     body = len(inertia)
     axles = {w: (car.front if w.startswith("front") else car.rear) for w in geometry}
-    mech = _Mechanics((*inertia, *(axles[w].unsprung for w in geometry)))
+    mech = Mechanics((*inertia, *(axles[w].unsprung for w in geometry)))
     corners = {}
     for i, (name, (x, y)) in enumerate(geometry.items()):
         e = np.zeros(body + len(geometry))

@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from core.car.contact import CONTACT_PARAMS, ContactCar, ContactRun, simulate_contact, steady_start
-from core.car.linear import _Mechanics, body_outputs, car_frame, impedance
+from core.car.linear import Mechanics, body_outputs, car_frame, impedance
 from core.car.model import Car
 from core.errors import InerterLabError
 from core.network import Network
@@ -65,7 +65,7 @@ def quarter_contact_car(network: Network) -> ContactCar:
     zn = np.array(psub(pn, k2 * pd))
     zn[-1] = 0.0  # Z(0) = P(0) - k2 = 0
     zn = _trim(zn) if np.any(zn) else np.zeros(1)
-    mech = _Mechanics((m2, m1))
+    mech = Mechanics((m2, m1))
     e = np.array([1.0, -1.0])
     mech.spring(e, k2)
     mech.element(e, impedance(list(zn[::-1]), list(pd[::-1])))
