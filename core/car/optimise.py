@@ -171,3 +171,64 @@ def optimise_car(car: Car, objective: str, limits: Mapping[str, float] | None = 
     measures = car_measures(optimum, road)
     return CarOptimum(optimum, objective, measures.value(objective), car_measures(car, road).value(objective),
                       measures, limits, feasible, evaluations, time.perf_counter() - begin)
+
+
+#: The quarter-car measure (core.ride) that tunes one axle alone for each car objective.
+QUARTER_MEASURE = {"heave_acc": "J1", "pitch_acc": "J1", "roll_acc": "J1", "seat_acc": "J1", "seat_acc_w": "J1w",
+                   "tyre_load": "J3", "travel": "J5"}
+
+
+@dataclass(frozen=True)
+class AxlesAlone:
+    """Each axle's strut tuned alone as a quarter car, then the whole car's measures with them.
+
+    Attributes
+    ----------
+    quarter_measure : str
+        The quarter car's measure each axle minimised (``J1``, ``J1w``, ``J3``, ``J5``).
+    car : Car
+        The car with those values.
+    value : float
+        The car objective there.
+    measures : CarMeasures
+    """
+
+    quarter_measure: str
+    car: Car
+    value: float
+    measures: CarMeasures
+
+    def to_dict(self) -> dict:
+        """``{"quarter_measure", "front", "rear" (the struts with their values), "value", "measures"}``."""
+        return {"quarter_measure": self.quarter_measure, "front": self.car.front.strut.to_dict(),
+                "rear": self.car.rear.strut.to_dict(), "value": self.value, "measures": self.measures.to_dict()}
+
+
+def axles_alone(car: Car, objective: str, road: Road | None = None, seed: int = 0) -> AxlesAlone:
+    """Tune each axle as a quarter car (body mass m lr / L in front, m lf / L behind, per wheel on a
+    full car), each for the quarter measure of ``objective``, without the car's limits; then measure
+    the whole car with those struts: what a designer gets who ignores pitch, roll and the delay.
+
+    Parameters
+    ----------
+    car : Car
+    objective : str
+        A car measure (:data:`OBJECTIVES`).
+    road : Road, optional
+    seed : int
+    """
+    from core.catalogue.optimise import Question, optimise_strut
+
+    road = road or Road()
+    objective = check_measure(objective, "objective")
+    measure = QUARTER_MEASURE[objective.partition(".")[0]]
+    corners = 2.0 if car.full else 1.0
+    tuned = []
+    for axle, share in ((car.front, car.lr), (car.rear, car.lf)):
+        quarter = {"m1": axle.unsprung, "m2": car.mass * share / car.wheelbase / corners, "k1": axle.tyre,
+                   "k2": axle.k2}
+        best = optimise_strut(axle.strut.strut, Question(measure, quarter, road, seed=seed))
+        tuned.append(np.array([best.params.get(sym, v) for sym, v in axle.strut.named().items()]))
+    optimum = _with_values(car, np.concatenate(tuned))
+    measures = car_measures(optimum, road)
+    return AxlesAlone(measure, optimum, measures.value(objective), measures)

@@ -68,15 +68,18 @@ def _limits(items: list[str] | None) -> dict[str, float]:
 
 
 def _optimize_car(args: argparse.Namespace) -> dict:
-    from core.car.optimise import optimise_car
+    from core.car.optimise import axles_alone, optimise_car
     from core.cli.ride import road_from_args
 
-    result = optimise_car(load_car(args.car), args.objective, _limits(args.limit), road_from_args(args),
-                          starts=args.starts, seed=args.seed)
+    car, road = load_car(args.car), road_from_args(args)
+    result = optimise_car(car, args.objective, _limits(args.limit), road, starts=args.starts, seed=args.seed)
     doc = result.to_dict()
-    return {"car": doc["car"], "objective": doc["objective"], "value": doc["value"],
-            "start_value": doc["start_value"], "feasible": doc["feasible"], "limits": doc["limits"],
-            "measures": doc["measures"], "evaluations": doc["evaluations"], "elapsed_s": doc["elapsed_s"]}
+    out = {"car": doc["car"], "objective": doc["objective"], "value": doc["value"],
+           "start_value": doc["start_value"], "feasible": doc["feasible"], "limits": doc["limits"],
+           "measures": doc["measures"], "evaluations": doc["evaluations"], "elapsed_s": doc["elapsed_s"]}
+    if args.axles_alone:
+        out["axles_alone"] = axles_alone(car, args.objective, road, seed=args.seed).to_dict()
+    return out
 
 
 def _render_optimize(payload: dict) -> str:
@@ -85,6 +88,10 @@ def _render_optimize(payload: dict) -> str:
              *(f"{axle} {payload['car'][axle]['strut']}: " + ", ".join(
                  f"{k} = {v:.6g}" for k, v in payload["car"][axle]["values"].items()) for axle in ("front", "rear")),
              render_car_ride(payload["measures"])]
+    if "axles_alone" in payload:
+        alone = payload["axles_alone"]
+        lines.append(f"each axle tuned alone as a quarter car for {alone['quarter_measure']}: "
+                     f"{payload['objective']} = {alone['value']:.6g}")
     return "\n".join(lines)
 
 
@@ -103,6 +110,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="a limit, e.g. tyre_load=900 (every wheel's RMS tyre load <= 900 N) or travel=0.012; repeat")
     p.add_argument("--starts", type=int, default=4, help="Sobol starts besides the file's values; default 4")
     p.add_argument("--seed", type=int, default=0, help="the starts' seed; default 0")
+    p.add_argument("--axles-alone", dest="axles_alone", action="store_true",
+                   help="also tune each axle alone as a quarter car (without the limits) and measure the car so")
     add_road_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.set_defaults(func=_optimize_car, render=_render_optimize)

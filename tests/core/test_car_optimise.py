@@ -53,3 +53,25 @@ def test_optimize_car_cli(cli):
                         (["--limit", "travel"], "MEASURE=VALUE"), (["--limit", "travel=-1"], "> 0")):
         run = cli("optimize-car", "--car", EXAMPLES / "half_car.json", *args, "--json")
         assert run.code == 2 and words in run.err, run.err
+
+
+def test_a_split_car_optimised_is_its_axles_tuned_alone():
+    # With Iy = m lf lr the front corner is a quarter car: the catalogue's J3 optimum of its strut alone
+    # is the car optimiser's front tyre load optimum.
+    from core.car.optimise import axles_alone
+    data = json.loads(json.dumps(S1_S1))
+    data["front"].update(strut="s(b,c)", values={"b": 200.0, "c": 3000.0})
+    car = car_from_dict(data)
+    car = dataclasses.replace(car, pitch_inertia=car.mass * car.lf * car.lr)
+    alone = axles_alone(car, "tyre_load.front")
+    both = optimise_car(car, "tyre_load.front", starts=4)
+    assert alone.quarter_measure == "J3"
+    assert both.value == pytest.approx(alone.value, rel=1e-4)
+    assert alone.value < car_measures(car, Road()).tyre_load["front"]
+
+
+def test_axles_alone_in_the_cli(cli):
+    doc = cli("optimize-car", "--car", EXAMPLES / "half_car.json", "--starts", "0", "--axles-alone", "--json").json()
+    alone = doc["axles_alone"]
+    assert alone["quarter_measure"] == "J1w" and alone["front"]["strut"] == "p(b,c)"
+    assert alone["value"] == alone["measures"]["seat_acc_w"]
