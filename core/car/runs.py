@@ -24,8 +24,7 @@ from core.ride.h2 import psub
 from core.road_profiles import MAX_DURATION, SAMPLES_PER_PERIOD, RoadTest
 from core.simulate import Simulation, simulate
 
-#: A run's series of one wheel and of the body, and their units.
-WHEEL_SERIES = ("road", "body", "wheel", "body_acc", "travel", "tyre_force")
+#: A car run's series of the body, and the series of a wheel and of the body it reports peak and RMS of.
 BODY_SERIES = ("heave", "pitch", "roll", "seat", "heave_acc", "pitch_acc", "roll_acc", "seat_acc")
 MEASURED_WHEEL = ("body_acc", "travel", "tyre_force")
 MEASURED_BODY = ("heave_acc", "pitch_acc", "roll_acc", "seat_acc")
@@ -94,8 +93,8 @@ class QuarterContact:
         [m].
     """
 
-    simulation: object
-    linear: object
+    simulation: Simulation
+    linear: Simulation
     airborne_s: float
     bump_stop_peak_n: float | None
     free_travel: float | None
