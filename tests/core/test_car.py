@@ -211,7 +211,7 @@ def test_a_long_random_road_has_the_exact_rms():
                         ("seat_acc", exact.seat_acc), ("travel_front", exact.travel["front"]),
                         ("travel_rear", exact.travel["rear"]), ("tyre_load_front", exact.tyre_load["front"]),
                         ("tyre_load_rear", exact.tyre_load["rear"])):
-        assert sim[name] == pytest.approx(value, rel=0.04), name
+        assert sim[name] == pytest.approx(value, rel=0.02), name  # measured: within 1.1 %
 
 
 # ------------------------------------------------------------------ the car file
