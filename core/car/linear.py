@@ -1,0 +1,321 @@
+"""The half and full car as linear state spaces driven by the road displacement under each wheel.
+
+Coordinates (docs/car.md): x forward, y left, z up from the static equilibrium. The body has heave z
+at its centre of mass, pitch theta positive nose-up and (full car) roll phi positive left side up,
+so a body point (x, y) moves z + x theta + y phi. Each wheel moves x_w; the road under it w.
+
+Every suspension element acts on a deflection that is a linear form e^T q of the degrees of freedom
+q: a corner's travel s = (z + x theta + y phi) - x_w (body minus wheel), an anti-roll bar's s_L - s_R,
+a tyre's x_w - w. A strut (any catalogue strut, ``core.catalogue``) of dynamic stiffness Z(s) = n/d
+(force over deflection, ``strut_stiffness``) has the impedance Q = Z / s = b_inf s + c_inf + Q_sp(s),
+Q_sp strictly proper (a positive-real Q has relative degree -1, 0 or 1): b_inf adds b_inf e e^T to
+the mass matrix (the inerter's coupling), c_inf e e^T to the damping, and Q_sp a small state space
+xi' = A_q xi + B_q e^T q', force C_q xi. With x = (q, q', xi):
+
+    M q'' = -K q - C q' - sum_struts e C_q xi + sum_tyres e_t k_t w.
+
+The state is absolute, so A is Hurwitz for a damped car (the tyres ground it) and every output is
+y = C x + D w with D != 0 for accelerations: a tyre's force reaches its wheel, and through an
+inerter the body, at once. ``core.car.variance`` turns this into exact RMS values under road velocity.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import tf2ss
+
+from core.car.model import Car, StrutSpec
+from core.catalogue.measures import strut_stiffness
+from core.ride.h2 import WK_CONSTANTS
+
+#: The wheels of each car, in input order.
+HALF_WHEELS = ("front", "rear")
+FULL_WHEELS = ("front_left", "front_right", "rear_left", "rear_right")
+
+
+@dataclass(frozen=True)
+class StateSpace:
+    """x' = A x + B w, y = C x + D w: outputs over the road displacements ``w`` under the wheels.
+
+    Attributes
+    ----------
+    a, b, c, d : ndarray
+        [1/s], [state/m/s], [output/state], [output/m].
+    inputs : tuple of str
+        The wheel under which each column of B and D is the road.
+    outputs : tuple of str
+        The rows of C and D.
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+
+    def select(self, names) -> StateSpace:
+        """Only the outputs ``names``."""
+        rows = [self.outputs.index(n) for n in names]
+        return StateSpace(self.a, self.b, self.c[rows], self.d[rows], self.inputs, tuple(names))
+
+    def frequency_response(self, omega: np.ndarray) -> np.ndarray:
+        """H(j omega) = C (j omega I - A)^-1 B + D, shape (frequencies, outputs, inputs) [output/m]."""
+        n = self.a.shape[0]
+        out = np.empty((len(omega), len(self.outputs), len(self.inputs)), dtype=complex)
+        for k, w in enumerate(np.asarray(omega, dtype=float)):
+            out[k] = self.c @ np.linalg.solve(1j * w * np.eye(n) - self.a, self.b) + self.d
+        return out
+
+    def to_dict(self) -> dict:
+        """JSON-ready, lossless."""
+        return {"a": self.a.tolist(), "b": self.b.tolist(), "c": self.c.tolist(), "d": self.d.tolist(),
+                "inputs": list(self.inputs), "outputs": list(self.outputs)}
+
+
+def impedance(n: list[float], d: list[float]) -> tuple[float, float, np.ndarray, np.ndarray, np.ndarray]:
+    """Q = Z / s = b_inf s + c_inf + C_q (sI - A_q)^-1 B_q of a dynamic stiffness Z = n / d with Z(0) = 0.
+
+    Parameters
+    ----------
+    n, d : list of float
+        Z's numerator and denominator, ascending powers of s [N/m]; n(0) = 0 (no static stiffness).
+
+    Returns
+    -------
+    b_inf : float
+        The inertance that acts at high frequency [kg].
+    c_inf : float
+        The damping that acts at high frequency [N s/m].
+    a_q, b_q, c_q : ndarray
+        A realisation of the strictly proper rest [1/s, -, N s/m] (0 states for e.g. ``p(b,c)``).
+    """
+    num = np.array(n[1:][::-1], dtype=float)  # n / s, descending
+    den = np.array(d[::-1], dtype=float)
+    num, den = num / den[0], den / den[0]
+    b_inf = c_inf = 0.0
+    rest = num
+    if rest.size == den.size + 1:  # degree one above: an inerter at high frequency
+        b_inf = float(rest[0])
+        rest = (rest - b_inf * np.append(den, 0.0))[1:]
+    if rest.size == den.size:  # equal degrees: a damper at high frequency
+        c_inf = float(rest[0])
+        rest = (rest - c_inf * den)[1:]
+    if den.size == 1 or not np.any(np.abs(rest) > 1e-12 * max(1.0, np.abs(num).max())):
+        return b_inf, c_inf, np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0))
+    a_q, b_q, c_q, _ = tf2ss(rest, den)
+    return b_inf, c_inf, a_q, b_q, c_q
+
+
+def strut_impedance(spec: StrutSpec) -> tuple[float, float, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`impedance` of a catalogue strut with its values (Z from its tree, ``strut_stiffness``)."""
+    return impedance(*strut_stiffness(spec.strut.tree, spec.values))
+
+
+class Mechanics:
+    """A linear mechanical system on n degrees of freedom q, built element by element.
+
+    Parameters
+    ----------
+    masses : sequence of float
+        The diagonal of the mass matrix [kg, kg m^2]; inerters add to it (:meth:`element`).
+    """
+
+    def __init__(self, masses) -> None:
+        self.m = np.diag(np.asarray(masses, dtype=float))
+        n = self.m.shape[0]
+        self.k = np.zeros((n, n))
+        self.damp = np.zeros((n, n))
+        self.internal: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
+        self.tyres: list[tuple[np.ndarray, float]] = []
+
+    def spring(self, e: np.ndarray, k: float) -> None:
+        """A spring of stiffness ``k`` [N/m] on the deflection e^T q."""
+        self.k += k * np.outer(e, e)
+
+    def strut(self, e: np.ndarray, spec: StrutSpec) -> None:
+        """A catalogue strut on the deflection e^T q."""
+        self.element(e, strut_impedance(spec))
+
+    def element(self, e: np.ndarray, realised: tuple) -> None:
+        """An element of impedance ``realised`` (:func:`impedance`) on the deflection e^T q."""
+        b_inf, c_inf, a_q, b_q, c_q = realised
+        self.m += b_inf * np.outer(e, e)
+        self.damp += c_inf * np.outer(e, e)
+        if a_q.size:
+            self.internal.append((e, a_q, b_q, c_q))
+
+    def tyre(self, dof: int, k: float) -> None:
+        """A tyre of stiffness ``k`` [N/m] between degree of freedom ``dof`` and the next road input."""
+        e = np.zeros(self.m.shape[0])
+        e[dof] = 1.0
+        self.k += k * np.outer(e, e)
+        self.tyres.append((e, k))
+
+    def state_space(self, outputs: dict[str, tuple[str, np.ndarray]], inputs: tuple[str, ...],
+                    forces: tuple[np.ndarray, ...] = ()) -> StateSpace:
+        """Outputs by name: ``("acc", e)`` the acceleration e^T q'', ``("pos", e)`` the displacement
+        e^T q, ``("tyre", index)`` the dynamic load k_t (w - x_w) of tyre ``index`` (+ presses harder).
+
+        Inputs: the roads under the tyres, then one force [N] a generalised-force vector of ``forces``."""
+        n = self.m.shape[0]
+        sizes = [a_q.shape[0] for _, a_q, _, _ in self.internal]
+        ns = 2 * n + sum(sizes)
+        minv = np.linalg.inv(self.m)
+        a = np.zeros((ns, ns))
+        width = len(self.tyres) + len(forces)
+        b = np.zeros((ns, width))
+        a[:n, n:2 * n] = np.eye(n)
+        force_x = np.zeros((n, ns))  # generalised force = force_x x + force_w w
+        force_x[:, :n] = -self.k
+        force_x[:, n:2 * n] = -self.damp
+        force_w = np.zeros((n, width))
+        for j, (e, k) in enumerate(self.tyres):
+            force_w[:, j] = k * e
+        for j, e in enumerate(forces):
+            force_w[:, len(self.tyres) + j] = e
+        at = 2 * n
+        for (e, a_q, b_q, c_q), size in zip(self.internal, sizes):
+            block = slice(at, at + size)
+            a[block, block] = a_q
+            a[block, n:2 * n] = np.outer(b_q[:, 0], e)
+            force_x[:, block] = -np.outer(e, c_q[0])
+            at += size
+        acc_x, acc_w = minv @ force_x, minv @ force_w
+        a[n:2 * n] = acc_x
+        b[n:2 * n] = acc_w
+        c = np.zeros((len(outputs), ns))
+        d = np.zeros((len(outputs), width))
+        for i, (kind, what) in enumerate(outputs.values()):
+            if kind == "acc":
+                c[i], d[i] = what @ acc_x, what @ acc_w
+            elif kind == "pos":
+                c[i, :n] = what
+            else:
+                e, k = self.tyres[what]
+                c[i, :n], d[i, what] = -k * e, k
+        return StateSpace(a, b, c, d, inputs, tuple(outputs))
+
+
+def car_frame(car: Car, tyres: bool = True) -> tuple[Mechanics, dict[str, np.ndarray], int]:
+    """The car's masses, springs and struts on q = (z, theta[, phi], one x_w a wheel), in one place.
+
+    Half car: q = (z, theta, x_front, x_rear); full car: q = (z, theta, phi, x_fl, x_fr, x_rl, x_rr).
+    Each corner carries k2 and the axle's strut on its travel; a full car's anti-roll bar (and its
+    strut, if any) acts on the difference of an axle's left and right travels.
+
+    Parameters
+    ----------
+    car : Car
+    tyres : bool
+        Whether the tyres are springs to the road (the linear car), or left out (``core.car.contact``
+        drives the wheels with their forces).
+
+    Returns
+    -------
+    mech : Mechanics
+    corners : dict
+        ``{wheel: e}``, the travel (body corner minus wheel) of each wheel as e^T q.
+    body : int
+        Number of body degrees of freedom (2 or 3), the wheels following.
+    """
+    if car.full:
+        geometry = {"front_left": (car.lf, car.track_front / 2), "front_right": (car.lf, -car.track_front / 2),
+                    "rear_left": (-car.lr, car.track_rear / 2), "rear_right": (-car.lr, -car.track_rear / 2)}
+        inertia = (car.mass, car.pitch_inertia, car.roll_inertia)
+    else:
+        geometry = {"front": (car.lf, 0.0), "rear": (-car.lr, 0.0)}
+        inertia = (car.mass, car.pitch_inertia)
+    body = len(inertia)
+    axles = {w: (car.front if w.startswith("front") else car.rear) for w in geometry}
+    mech = Mechanics((*inertia, *(axles[w].unsprung for w in geometry)))
+    corners = {}
+    for i, (name, (x, y)) in enumerate(geometry.items()):
+        e = np.zeros(body + len(geometry))
+        e[:body] = (1.0, x, y)[:body]
+        e[body + i] = -1.0
+        corners[name] = e
+        mech.spring(e, axles[name].k2)
+        mech.strut(e, axles[name].strut)
+        if tyres:
+            mech.tyre(body + i, axles[name].tyre)
+    if car.full:
+        for side, axle in (("front", car.front), ("rear", car.rear)):
+            e = corners[f"{side}_left"] - corners[f"{side}_right"]
+            mech.spring(e, axle.anti_roll)
+            if axle.anti_roll_strut is not None:
+                mech.strut(e, axle.anti_roll_strut)
+    return mech, corners, body
+
+
+def body_outputs(car: Car, body: int, kind: str = "acc") -> dict[str, tuple[str, np.ndarray]]:
+    """Heave, pitch (roll) and the seat as ``kind`` outputs (``"acc"`` -> ``heave_acc`` ..., ``"pos"`` -> ``heave`` ...)."""
+    n = body + (4 if car.full else 2)
+    unit = np.eye(n)
+    seat = np.zeros(n)
+    seat[:body] = (1.0, car.seat_x, car.seat_y)[:body]
+    names = ("heave", "pitch", "roll")[:body]
+    suffix = "_acc" if kind == "acc" else ""
+    out = {f"{name}{suffix}": (kind, unit[i]) for i, name in enumerate(names)}
+    out[f"seat{suffix}"] = (kind, seat)
+    return out
+
+
+def car_system(car: Car) -> StateSpace:
+    """The linear car over the roads under its wheels (``HALF_WHEELS`` or ``FULL_WHEELS`` order).
+
+    Outputs: ``heave_acc`` [m/s^2], ``pitch_acc`` [rad/s^2] (full car: ``roll_acc``), ``seat_acc``
+    [m/s^2] (z'' + x theta'' + y phi''), ``tyre_load_<wheel>`` [N], ``travel_<wheel>`` [m].
+    """
+    mech, corners, body = car_frame(car)
+    outputs = body_outputs(car, body)
+    for i, name in enumerate(corners):
+        outputs[f"tyre_load_{name}"] = ("tyre", i)
+    for name, e in corners.items():
+        outputs[f"travel_{name}"] = ("pos", e)
+    return mech.state_space(outputs, tuple(corners))
+
+
+def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """ISO 2631-1 Wk (``core.ride.wk_polynomials``) as a cascade of its four second-order sections.
+
+    A cascade keeps each section's coefficients near its own frequency (the expanded degree-8
+    denominator spans 20 decades). Returns A, B, C, D of acceleration in, weighted acceleration out.
+    """
+    w = {k: 2.0 * np.pi * v for k, v in WK_CONSTANTS.items() if k.startswith("f")}
+    q4, q5, q6 = WK_CONSTANTS["Q4"], WK_CONSTANTS["Q5"], WK_CONSTANTS["Q6"]
+    r2 = np.sqrt(2.0)
+    w1, w2, w3, w4, w5, w6 = (w[f"f{i}"] for i in range(1, 7))
+    sections = (([1.0, 0.0, 0.0], [1.0, r2 * w1, w1 * w1]), ([w2 * w2], [1.0, r2 * w2, w2 * w2]),
+                ([w4 * w4 / w3, w4 * w4], [1.0, w4 / q4, w4 * w4]), ([1.0, w5 / q5, w5 * w5], [1.0, w6 / q6, w6 * w6]))
+    a, b, c, d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
+    for num, den in sections:
+        a2, b2, c2, d2 = tf2ss(num, den)
+        a, b, c, d = _series(a, b, c, d, a2, b2, c2, d2)
+    return a, b, c, d
+
+
+def _series(a1, b1, c1, d1, a2, b2, c2, d2):
+    """System 1 followed by system 2 (the output of 1 drives 2)."""
+    n1, n2 = a1.shape[0], a2.shape[0]
+    a = np.zeros((n1 + n2, n1 + n2))
+    a[:n1, :n1], a[n1:, :n1], a[n1:, n1:] = a1, b2 @ c1, a2
+    return a, np.vstack([b1, b2 @ d1]), np.hstack([d2 @ c1, c2]), d2 @ d1
+
+
+#: Wk's realisation (A, B, C, D), built once.
+WK_SYSTEM = wk_state_space()
+
+
+def weighted(system: StateSpace, output: str, name: str) -> StateSpace:
+    """``system`` with one more output, ``name``: its ``output`` through ISO 2631-1's Wk.
+
+    The car's states come first and Wk's after them, so every output of ``system`` keeps its row.
+    """
+    row = system.outputs.index(output)
+    a, b, c, d = _series(system.a, system.b, system.c[row:row + 1], system.d[row:row + 1], *WK_SYSTEM)
+    extra = a.shape[0] - system.a.shape[0]
+    c_all = np.vstack([np.hstack([system.c, np.zeros((system.c.shape[0], extra))]), c])
+    return StateSpace(a, b, c_all, np.vstack([system.d, d]), system.inputs, (*system.outputs, name))
