@@ -20,9 +20,9 @@ sys.path.insert(0, str(ROOT))
 from core.car import car_measures, load_car  # noqa: E402
 from core.car.linear import car_system  # noqa: E402
 from core.car.runs import simulate_car, simulate_quarter  # noqa: E402
-from core.quarter_car import QuarterCar, network  # noqa: E402
-from core.road import Road  # noqa: E402
-from core.road_profiles import RoadTest  # noqa: E402
+from core.quarter_car.model import QuarterCar, network  # noqa: E402
+from core.road.spectrum import Road  # noqa: E402
+from core.road.profiles import RoadTest  # noqa: E402
 
 
 def median_ms(fn, repeat: int = 100) -> tuple[float, float]:

@@ -19,7 +19,6 @@ equations of motion written out by hand.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -30,7 +29,7 @@ from scipy.signal import lfilter
 from core.car.linear import StateSpace
 from core.errors import InerterLabError
 from core.params import Param, table
-from core.simulate import _expm as expm  # scipy's expm: ms of BLAS start-up on these sizes
+from core.road.simulate import _expm as expm  # scipy's expm: ms of BLAS start-up on these sizes
 
 
 #: The contact's parameters (the CLI's --free-travel and --stop-stiffness; the pages' controls).
@@ -121,7 +120,7 @@ class _Modes:
 
     In one mode the forces are affine in the state and the roads, u = F_x x + F_r r + F_c, so
     x' = (A + B F_x) x + B F_r r + B F_c; with the roads linear between samples a step of h is exact:
-    x(h) = Phi x + (G_a - G_b) U_0 + G_b U_1 with U = (r, 1) (``core.simulate.discretise``'s hold).
+    x(h) = Phi x + (G_a - G_b) U_0 + G_b U_1 with U = (r, 1) (``core.road.simulate.discretise``'s hold).
     """
 
     def __init__(self, car: ContactCar, free_travel: float | None, stop_stiffness: float,

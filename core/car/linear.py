@@ -28,7 +28,7 @@ from scipy.signal import tf2ss
 
 from core.car.model import Car, StrutSpec
 from core.catalogue.measures import strut_stiffness
-from core.ride.h2 import WK_CONSTANTS
+from core.rational.h2 import WK_CONSTANTS
 
 #: The wheels of each car, in input order.
 HALF_WHEELS = ("front", "rear")

@@ -2,7 +2,7 @@
 
 Heave, pitch (and roll) acceleration, the seat's acceleration raw and ISO 2631-1 Wk-weighted, each
 wheel's dynamic tyre load (also over its static load) and suspension travel: RMS values under
-Smith & Wang's road (white road velocity of two-sided PSD (2 pi)^2 V kappa, ``core.road``), from
+Smith & Wang's road (white road velocity of two-sided PSD (2 pi)^2 V kappa, ``core.road.spectrum``), from
 :func:`core.car.variance.delayed_variances` on the car's state space (``core.car.linear``).
 """
 
@@ -18,7 +18,7 @@ from core.car.linear import FULL_WHEELS, HALF_WHEELS, StateSpace, car_system, we
 from core.car.model import Car
 from core.car.variance import delayed_variances
 from core.ride import GRAVITY
-from core.road import Road
+from core.road.spectrum import Road
 
 #: The body measures a car reports, and their units.
 BODY_MEASURES = ("heave_acc", "pitch_acc", "roll_acc", "seat_acc", "seat_acc_w")

@@ -21,7 +21,7 @@ from core.car.model import Axle, Car, StrutSpec
 from core.catalogue.optimise import DEFAULT_BOUNDS, PENALTY
 from core.catalogue.structures import ELEMENT_OF
 from core.errors import InerterLabError
-from core.road import Road
+from core.road.spectrum import Road
 
 #: Measures a car can be optimised for: the body's, and a wheel measure's worst wheel (or one wheel,
 #: ``tyre_load.front``).

@@ -1,6 +1,6 @@
 """Runs in time: the quarter car and the half and full car over a road test, non-linear or linear.
 
-The roads come from ``core.road_profiles`` (bump, kerb, sine, sweep, ISO 8608 random); a car's rear
+The roads come from ``core.road.profiles`` (bump, kerb, sine, sweep, ISO 8608 random); a car's rear
 wheels meet the front's road tau = (lf + lr) / V later. A full car's right track is the left's
 (``identical``), or for ``independent`` tracks another random road (the next seed) or, for an
 obstacle, a flat road (the bump or kerb under the left wheels only). The contact is
@@ -20,9 +20,9 @@ from core.car.model import Car
 from core.errors import InerterLabError
 from core.network import Network
 from core.ride import GRAVITY, ride_polynomials, wheel_node
-from core.ride.h2 import psub
-from core.road_profiles import MAX_DURATION, SAMPLES_PER_PERIOD, RoadTest
-from core.simulate import Simulation, simulate
+from core.rational.h2 import psub
+from core.road.profiles import MAX_DURATION, SAMPLES_PER_PERIOD, RoadTest
+from core.road.simulate import Simulation, simulate
 
 #: A car run's series of the body, and the series of a wheel and of the body it reports peak and RMS of.
 BODY_SERIES = ("heave", "pitch", "roll", "seat", "heave_acc", "pitch_acc", "roll_acc", "seat_acc")
@@ -81,10 +81,10 @@ class QuarterContact:
     Attributes
     ----------
     simulation : Simulation
-        The non-linear run in ``core.simulate``'s form (``tyre_force`` is F_s in the air; ``lift_off_s``
+        The non-linear run in ``core.road.simulate``'s form (``tyre_force`` is F_s in the air; ``lift_off_s``
         the first take-off).
     linear : Simulation
-        The linear run (tyre always on the road, no stops), ``core.simulate.simulate``.
+        The linear run (tyre always on the road, no stops), ``core.road.simulate.simulate``.
     airborne_s : float
         Total time the tyre was off the road [s].
     bump_stop_peak_n : float or None
@@ -116,7 +116,7 @@ def simulate_quarter(network: Network, test=None, free_travel: float | None = No
     network : Network
         S1, S2 or a two-mass network file.
     test : RoadTest, optional
-        Default :class:`core.road_profiles.RoadTest` (a 5 cm x 2 m bump at 10 m/s).
+        Default :class:`core.road.profiles.RoadTest` (a 5 cm x 2 m bump at 10 m/s).
     free_travel : float, optional
         Bump stops beyond this travel either way [m]; None: none.
     stop_stiffness : float

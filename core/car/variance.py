@@ -36,7 +36,7 @@ from scipy.linalg import schur
 from scipy.linalg.lapack import dtrsyl
 
 from core.car.linear import StateSpace
-from core.simulate import _expm as expm  # scipy's expm spends ms in BLAS thread start-up on these sizes
+from core.road.simulate import _expm as expm  # scipy's expm spends ms in BLAS thread start-up on these sizes
 
 # Real parts of eigenvalues this close to 0 (relative to |lambda|) are undamped: infinite RMS.
 _UNDAMPED_RTOL = 1e-9

@@ -8,8 +8,8 @@ import math
 from core.car import car_measures, load_car
 from core.car.measures import MEASURE_LABELS, MEASURE_UNITS
 from core.errors import InerterLabError
-from core.quarter_car import VEHICLE_PARAMS
-from core.road import Road
+from core.quarter_car.model import VEHICLE_PARAMS
+from core.road.spectrum import Road
 
 _BODY = ("heave_acc", "pitch_acc", "roll_acc", "seat_acc", "seat_acc_w")
 
@@ -82,7 +82,7 @@ def _optimize_car(args: argparse.Namespace) -> dict:
     return out
 
 
-def _render_optimize(payload: dict) -> str:
+def _render_optimise(payload: dict) -> str:
     lines = [f"{payload['objective']}: {payload['value']:.6g} (the car file's values: {payload['start_value']:.6g})"
              + ("" if payload["feasible"] else "  -- no start met the limits"),
              *(f"{axle} {payload['car'][axle]['strut']}: " + ", ".join(
@@ -114,4 +114,4 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="also tune each axle alone as a quarter car (without the limits) and measure the car so")
     add_road_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")
-    p.set_defaults(func=_optimize_car, render=_render_optimize)
+    p.set_defaults(func=_optimize_car, render=_render_optimise)

@@ -24,8 +24,8 @@ from core.car.model import Axle
 from core.catalogue.measures import quarter_car_polys, ride_value, strut_stiffness
 from core.catalogue.structures import Strut
 from core.ride import quarter_car_measures, wk_weighting
-from core.road import Road, kappa_of_class
-from core.road_profiles import RoadTest, random_road
+from core.road.spectrum import Road, kappa_of_class
+from core.road.profiles import RoadTest, random_road
 
 HALF = {"car": "half", "body": {"mass": 1150, "pitch_inertia": 1850, "lf": 1.2, "lr": 1.5},
         "front": {"unsprung": 40, "tyre": 190000, "k2": 30000, "strut": "p(b,c)", "values": {"b": 80, "c": 1800}},
@@ -205,13 +205,21 @@ def test_a_long_random_road_has_the_exact_rms():
     _, y, _ = lsim((system.a, system.b, system.c, system.d), inputs, t)
     keep = t > 20.0  # past the start-up transient
     sim = dict(zip(system.outputs, np.sqrt(np.mean(y[keep] ** 2, axis=0))))
-    exact = car_measures(car, Road(kappa_of_class("C"), speed))
-    # the ISO band 0.011..2.83 cycle/m of the sampled road leaves out a little of the white-velocity road
+    road = Road(kappa_of_class("C"), speed)
+    exact = car_measures(car, road)
+    # The sampled road holds only ISO 8608's band 0.011..2.83 cycle/m of the white-velocity road, and
+    # the tyre loads reach far up in frequency: the reference is the delayed spectra's quadrature over
+    # that band (the test above holds the quadrature over all frequencies to the closed form).
+    omega = np.linspace(2 * np.pi * 0.011 * speed, 2 * np.pi * 2.83 * speed, 400_000)
+    h = _dynamic_response(car, omega)
     for name, value in (("heave_acc", exact.heave_acc), ("pitch_acc", exact.pitch_acc),
                         ("seat_acc", exact.seat_acc), ("travel_front", exact.travel["front"]),
                         ("travel_rear", exact.travel["rear"]), ("tyre_load_front", exact.tyre_load["front"]),
                         ("tyre_load_rear", exact.tyre_load["rear"])):
-        assert sim[name] == pytest.approx(value, rel=0.02), name  # measured: within 1.1 %
+        g = (h[name][:, 0] + h[name][:, 1] * np.exp(-1j * omega * tau)) / (1j * omega)
+        in_band = math.sqrt(road.velocity_psd / np.pi * np.trapezoid(np.abs(g) ** 2, omega))
+        assert in_band <= value * (1 + 1e-9) and in_band == pytest.approx(value, rel=0.05), name
+        assert sim[name] == pytest.approx(in_band, rel=0.02), name  # a 380 s estimate of the band's RMS
 
 
 # ------------------------------------------------------------------ the car file

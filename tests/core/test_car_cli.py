@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from core.car import car_measures, load_car
-from core.road import Road, kappa_of_class
+from core.road.spectrum import Road, kappa_of_class
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 HALF, FULL = EXAMPLES / "half_car.json", EXAMPLES / "full_car.json"

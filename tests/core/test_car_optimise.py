@@ -9,7 +9,7 @@ import pytest
 
 from core.car import car_from_dict, car_measures
 from core.car.optimise import optimise_car
-from core.road import Road
+from core.road.spectrum import Road
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 S1_S1 = {"car": "half", "body": {"mass": 1150, "pitch_inertia": 1850, "lf": 1.2, "lr": 1.5},

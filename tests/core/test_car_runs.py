@@ -1,7 +1,6 @@
 """The half and full car in time (issue 19): against quarter cars and against scipy's lsim."""
 
 import dataclasses
-import json
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +11,8 @@ from core.car import load_car
 from core.car.contact import simulate_contact, steady_start
 from core.car.linear import car_system
 from core.car.runs import car_contact, quarter_contact_car, simulate_car, wheel_roads
-from core.quarter_car import QuarterCar, network
-from core.road_profiles import RoadTest
+from core.quarter_car.model import QuarterCar, network
+from core.road.profiles import RoadTest
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 HALF, FULL = EXAMPLES / "half_car.json", EXAMPLES / "full_car.json"

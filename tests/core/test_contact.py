@@ -15,10 +15,10 @@ from scipy.integrate import solve_ivp
 from core.car.contact import simulate_contact
 from core.car.runs import quarter_contact_car, simulate_quarter
 from core.presets import load_preset
-from core.quarter_car import QuarterCar, network
+from core.quarter_car.model import QuarterCar, network
 from core.ride import GRAVITY
-from core.road_profiles import RoadTest
-from core.simulate import simulate
+from core.road.profiles import RoadTest
+from core.road.simulate import simulate
 
 M1, M2, K1, K2, C, B = 30.0, 350.0, 230e3, 50e3, 9019.0, 214.2  # the paper's S2, Tab. 2 row 1
 
