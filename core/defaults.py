@@ -36,6 +36,9 @@ DEFAULTS = MappingProxyType(
         "fitting.step_rel_tol": 0.05,  # cycles within this relative spread of f form one step
         "fitting.min_cycles": 2,  # cycles a stepped-sine step needs to be fitted
         "fitting.plot_points": 4000,  # samples of a fitted curve handed to a plot
+        # Largest |t| [s], |x| [m], |F| [N] a recording may hold: beyond any rig by far, and far below
+        # where the fit's sums of squares overflow (values near 1e300 made its eigensolver fail).
+        "fitting.max_abs_value": 1e12,
         # Production serving (issue 8): a 50 MB upload is ~67 MB as base64 in a JSON callback body.
         "server.max_request_bytes": 72_000_000,  # largest request body the server reads [bytes]
         # Tolerances of the exact band peak (core/response.py), all relative [-].

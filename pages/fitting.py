@@ -4,7 +4,8 @@ The page opens on the paper's own signals (Eq. 9, 12) already fitted. State live
 the uploaded files (by file name, the key of their bytes kept on the server by pages/_upload_store.py),
 what is known about them (previews, order, which are fitted) and the column/unit choice per file.
 Callbacks read those, hand the work to ``pages._fitting_model`` (pure) and ``pages._fitting_figures``,
-and return. A file or a choice that cannot be read shows an alert; the last good files and results stay.
+and return. A file that cannot be read shows an alert and the files loaded before stay; a fit that fails
+clears the results, so what is on screen is always the fit of the files ticked.
 The browser holds back files the server would refuse (assets/fitting.js) and the page names them.
 """
 
@@ -87,15 +88,21 @@ def opening_figures(example: str) -> dict:
     return {name: fig.to_plotly_json() for name, fig in figures.fit_figures(outcome).items()}
 
 
-def view(outcome: model.FitOutcome | None, drawn: dict | None = None) -> dict:
+#: What the cards and figures say when there is no fit to show: nothing ticked, or the fit failed.
+NO_FIT = "No recording fitted yet: upload one or load an example."
+FAILED_FIT = "No results: the ticked files cannot be fitted (see the message above)."
+
+
+def view(outcome: model.FitOutcome | None, drawn: dict | None = None, empty: str = NO_FIT) -> dict:
     """Every output of a fit by name: the finding, both cards, the notes, six figures, the result store.
 
-    ``drawn`` are the figures when they are at hand already (:func:`opening_figures`).
+    ``drawn`` are the figures when they are at hand already (:func:`opening_figures`); without an
+    outcome the cards and figures say ``empty``.
     """
     if outcome is None:
-        hint = html.P("No recording fitted yet: upload one or load an example.", className="text-muted small mb-0")
+        hint = html.P(empty, className="text-muted small mb-0")
         return {"finding": None, "paper": hint, "lsq": hint, "warnings": None, "result": {},
-                "figures": figures.empty_figures("Upload a recording or load an example")}
+                "figures": figures.empty_figures(empty.split(":")[0])}
     result = outcome.result
     found = model.finding(result)
     return {
@@ -408,11 +415,11 @@ def sync_pickers(meta, current, cols, units, included, settings):
     Input(Ids.INCLUDE, "value"),
     Input(Ids.CURRENT, "value"),
     State(Ids.FILES, "data"),
-    State(Ids.RESULT, "data"),
     prevent_initial_call=True,  # the layout shows the opening file's fit already
 )
-def run_fit(settings, included, current, files, last):
-    """Fit the ticked files together; on a problem the last good results stay and the alert says why."""
+def run_fit(settings, included, current, files):
+    """Fit the ticked files together; on a problem the alert says why and the results are cleared:
+    what is on screen is always the fit of the files ticked."""
     files = files or {}
     included = [n for n in (included or []) if n in files]
     if not included:
@@ -420,9 +427,8 @@ def run_fit(settings, included, current, files, last):
     try:
         shown = view(model.fit_files(files, settings or {}, included, current))
     except InerterLabError as exc:
-        names = (last or {}).get("names")
-        kept = f" The results below are still those of {', '.join(names)}." if names else ""
-        return ([html.Strong("Cannot fit: "), str(exc), kept], True) + (dash.no_update,) * 13
+        return ([html.Strong("Cannot fit: "), str(exc)], True, *_view_outputs(view(None, empty=FAILED_FIT)),
+                True, True)
     return (None, False, *_view_outputs(shown), False, False)
 
 

@@ -100,11 +100,32 @@ def fit_least_squares(recordings: Recording | Sequence[Recording]) -> FitResult:
         b [kg], c [N*s/m], f_c [N], k [N/m] or None, intervals, R2, residual RMS, per-frequency
         points and the paper's method; ``result.params()`` are the keyword arguments of
         :func:`core.fitting.model.device_force`.
+
+    Raises
+    ------
+    InerterLabError
+        No recording, or samples the fit cannot solve (``field="file"``).
     """
     if isinstance(recordings, Recording):
         recordings = [recordings]
     if not recordings:
         raise InerterLabError("no recording given; upload at least one file", field="file")
+    # read_recording refuses values this far out; arrays made by hand reach here unchecked.
+    with np.errstate(over="ignore", invalid="ignore"):
+        try:
+            result = _fit(recordings)
+        except np.linalg.LinAlgError as exc:
+            result, problem = None, str(exc)
+        else:
+            problem = "" if all(map(math.isfinite, (result.inertance, result.damping, result.friction))) \
+                else "non-finite coefficients"
+    if problem:
+        raise InerterLabError(f"the fit failed ({problem}): the samples are too large or too small to fit; "
+                              "check the units of the columns", field="file")
+    return result
+
+
+def _fit(recordings: Sequence[Recording]) -> FitResult:
     warnings: list[str] = []
     multi = len(recordings) > 1
     for rec in recordings:

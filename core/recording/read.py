@@ -128,6 +128,21 @@ def _units(layout: Layout, index: dict[str, int], overrides: dict[str, str | Non
     return units, factors
 
 
+def _check_magnitudes(layout: Layout, index: dict[str, int], values: dict[str, np.ndarray],
+                      units: dict[str, str]) -> None:
+    """Refuse a column with a value no rig records (``DEFAULTS['fitting.max_abs_value']`` in SI)."""
+    limit = DEFAULTS["fitting.max_abs_value"]
+    for role in ROLES:
+        column = values[role]
+        if column.size and float(np.max(np.abs(column))) > limit:
+            i = int(np.argmax(np.abs(column) > limit))
+            raise InerterLabError(
+                f"the {role} column {layout.columns[index[role]]!r} holds {column[i]:.4g} {SI_UNIT[role]} "
+                f"(usable sample {i + 1}, read in {units[role]}); a rig recording stays within "
+                f"±{limit:.0e} {SI_UNIT[role]}: check the {role} unit and column",
+                field=field_name(role, "col"))
+
+
 def read_recording(
     source: Source,
     *,
@@ -169,7 +184,8 @@ def read_recording(
     ------
     InerterLabError
         Empty, binary, header-only or oversized file; missing column; unknown unit; fewer than
-        ``DEFAULTS['fitting.min_samples']`` usable rows; constant displacement; time not increasing.
+        ``DEFAULTS['fitting.min_samples']`` usable rows; a value beyond ``DEFAULTS['fitting.max_abs_value']``
+        in SI units; constant displacement; time not increasing.
         ``field`` names the choice at fault (``"time_col"``, ``"force_unit"``, ``"file"``...).
     """
     inp = open_source(source, max_bytes)
@@ -208,6 +224,7 @@ def read_recording(
     t, x, force = (values[role][finite] * factors[role] if n_dropped else values[role] * factors[role]
                    for role in ROLES)
 
+    _check_magnitudes(layout, index, {"time": t, "displacement": x, "force": force}, units)
     min_samples = DEFAULTS["fitting.min_samples"]
     if t.size < min_samples:
         raise InerterLabError(

@@ -509,3 +509,14 @@ def test_one_real_process_fits_the_paper_file_and_exits_2_on_a_bad_one(tmp_path)
     proc = subprocess.run([sys.executable, "-m", "core", "fit", str(tmp_path / "bad.csv")], capture_output=True,
                           text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 2 and proc.stdout == "" and proc.stderr.startswith("error: ")
+
+
+@pytest.mark.parametrize("scale", [1e300, 1e160])
+def test_samples_too_large_to_fit_raise_the_project_error_not_linalg(scale):
+    # Arrays made by hand skip read_recording's magnitude check; before, numpy's eigensolver failed
+    # (LinAlgError: Eigenvalues did not converge) and the page answered HTTP 500.
+    t = np.arange(0, 1, 1e-3)
+    rec = recording_from_arrays(t, scale * np.sin(2 * math.pi * 5 * t), scale * np.cos(2 * math.pi * 5 * t))
+    with pytest.raises(InerterLabError, match="too large or too small to fit") as info:
+        fit_least_squares(rec)
+    assert info.value.field == "file"

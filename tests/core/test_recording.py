@@ -187,6 +187,26 @@ def test_bad_files_raise_one_clear_error(content, message):
         read_recording(content)
 
 
+@pytest.mark.parametrize(("role", "columns", "shown"), [
+    ("displacement", [T, X * 1e300, F], "1e+297 m"),  # x in m: 2e-3 * 1e300 at the sine's crest
+    ("force", [T, X, F * 1e300], "1e+302 N"),
+    ("time", [T * 1e300, X, F], "1e+297 s"),
+])
+def test_values_no_rig_records_are_refused_naming_the_column(role, columns, shown):
+    # Values near 1e300 read fine and then made the fit's eigensolver fail (HTTP 500 on /fitting).
+    with pytest.raises(InerterLabError, match=f"the {role} column") as info:
+        read_recording(table(["t [s]", "x [m]", "F [N]"], columns))
+    assert "a rig recording stays within ±1e+12" in str(info.value)
+    assert shown.split()[1] in str(info.value)
+    assert info.value.field == {"time": "time_col", "displacement": "disp_col", "force": "force_col"}[role]
+
+
+def test_a_value_at_the_limit_in_a_unit_is_still_read():
+    # 1e12 N is the limit in SI: written as 1e9 kN it is at the limit and read.
+    rec = read_recording(table(["t [s]", "x [m]", "F [kN]"], [T, X, np.r_[1e9, F[1:] * 1e-3]]))
+    assert rec.force[0] == pytest.approx(1e12)
+
+
 def test_nan_rows_leaving_too_few_samples():
     lines = table(["t", "x", "F"], [T[:25], X[:25], F[:25]]).splitlines()
     for i in range(1, 8):

@@ -117,10 +117,10 @@ class Session:
     def fit(self):
         p = self.p
         out = run_with_trigger(f"{p.Ids.SETTINGS}.data", p.run_fit, self.settings, self.included, self.current,
-                               self.files, self.result)
+                               self.files)
         self.fit_out = out
-        if out[12] is not dash.no_update:
-            self.result = out[12]
+        assert dash.no_update not in out  # every output follows the ticked files: none is left stale
+        self.result = out[12]
         return out
 
     @property
@@ -370,17 +370,66 @@ def test_files_too_large_together_for_one_request_are_named_with_their_sum():
     assert "smaller groups or one at a time" in shown
 
 
-def test_a_column_choice_that_cannot_be_fitted_keeps_the_last_good_results():
+def assert_cleared(out):
+    """The outputs of a failed fit: the alert open, no numbers, blank figures, no downloads."""
+    assert out[1] is True
+    assert out[2] is None and text_of(out[3]) == text_of(out[4]) == page().FAILED_FIT
+    assert all(not fig.data and "No results" in fig.layout.annotations[0].text for fig in out[6:12])
+    assert out[12] == {} and out[13] is True and out[14] is True
+
+
+def test_a_column_choice_that_cannot_be_fitted_clears_the_results():
+    # Before, the alert said "the results below are still those of ..." and the cards, figures and
+    # downloads kept a fit of other settings than those on screen.
     s = Session()
     s.upload_examples("paper_eq9_eq12.csv")
-    good = dict(s.result)
     out = s.pick("col", "time", "x [mm]")
-    assert out[1] is True and "the same column was chosen for two roles" in text_of(out[0])
+    assert "the same column was chosen for two roles" in text_of(out[0])
+    assert_cleared(out)
     out = s.pick("col", "displacement", "t [ms]")  # time and displacement swapped
-    assert out[1] is True and "time is not increasing" in text_of(out[0])
-    assert "still those of paper_eq9_eq12.csv" in text_of(out[0])
-    assert all(o is dash.no_update for o in out[2:])
-    assert s.result == good
+    assert "time is not increasing" in text_of(out[0])
+    assert_cleared(out)
+    s.pick("col", "time", "t [ms]")
+    s.pick("col", "displacement", "x [mm]")  # back as they were: fitted again
+    assert s.fit_out[1] is False and "34.12 kg" in text_of(s.fit_out[3])
+
+
+def huge_csv(scale: float = 1e300) -> str:
+    t = np.arange(200) * 1e-3
+    rows = [f"{a:.6g},{scale * math.sin(2 * math.pi * 5 * a):.6g},{scale * math.cos(2 * math.pi * 5 * a):.6g}"
+            for a in t]
+    return data_url(("t [s],x [m],F [N]\n" + "\n".join(rows) + "\n").encode())
+
+
+def test_values_near_1e300_are_refused_by_name_and_the_shown_fit_stays_that_of_the_ticked_files():
+    # Before: LinAlgError, HTTP 500, "Fit together" ticked the new file while the cards showed the old fit.
+    s = Session()
+    s.upload_examples("rig_realistic.csv")
+    out = s.upload([("huge.csv", huge_csv())])
+    alert, is_open, color = s.alert
+    assert is_open and "huge.csv" in text_of(alert) and "a rig recording stays within ±1e+12 m" in text_of(alert)
+    assert "(the Displacement column picker)" in text_of(alert)
+    assert s.included == ["rig_realistic.csv"]  # the refused file is not ticked
+    assert "28.49 kg" in text_of(s.fit_out[4]) and s.result["names"] == ["rig_realistic.csv"]
+    # Ticked anyway: the fit fails by name and nothing of the old fit stays on screen.
+    out = s.tick(["rig_realistic.csv", "huge.csv"])
+    assert "huge.csv" in text_of(out[0]) and "±1e+12" in text_of(out[0])
+    assert_cleared(out)
+    # A later upload fits (before, every later upload answered 500 too).
+    s.upload_examples("paper_eq9_eq12.csv")
+    assert s.included == ["paper_eq9_eq12.csv"] and "34.12 kg" in text_of(s.fit_out[3])
+
+
+def test_samples_that_break_the_fit_itself_clear_the_results(monkeypatch):
+    # Samples past read_recording's check (here: the check switched off): the fit's own refusal, not a 500.
+    import core.recording.read
+
+    monkeypatch.setattr(core.recording.read, "_check_magnitudes", lambda *args: None)
+    s = Session()
+    s.upload([("huge.csv", huge_csv())])
+    assert s.included == ["huge.csv"]
+    assert "too large or too small to fit" in text_of(s.fit_out[0])
+    assert_cleared(s.fit_out)
 
 
 def test_remove_all_files_empties_the_page():
