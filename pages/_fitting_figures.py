@@ -10,6 +10,7 @@ import numpy as np
 import plotly.graph_objects as go
 
 from core.fitting import DynamicMassCurve, FitCurves, FitResult
+from pages import _format as fmt
 from pages import _theme as theme
 from pages._figures import empty_figure
 
@@ -138,12 +139,13 @@ def loop_figure(curves: FitCurves, result: FitResult, index: int = 0) -> go.Figu
     traces = [
         _trace(acc, force, "measured F against ẍ", "markers", hover, marker={"color": MEASURED, "size": 3}),
         _trace(acc, model, "least-squares model", "lines", hover, line={"color": LEAST_SQUARES, "width": 2}),
-        _trace(ends, result.inertance * ends + offset, f"ideal inerter b ẍ, b = {result.inertance:.4g} kg", "lines",
-               hover, line={"color": INERTER, "width": 2}),
+        _trace(ends, result.inertance * ends + offset,
+               f"ideal inerter b ẍ, b = {fmt.quantity(result.inertance, 'kg')}", "lines", hover, line={"color": INERTER, "width": 2}),
     ]
     if result.paper is not None:
         traces.append(_trace(ends, result.paper.inertance * ends + offset,
-                             f"paper's ratio m_i ẍ, m_i = {result.paper.inertance:.4g} kg", "lines", hover,
+                             f"paper's ratio m_i ẍ, m_i = {fmt.quantity(result.paper.inertance, 'kg')}", "lines",
+                             hover,
                              line={"color": PAPER, "width": 2, "dash": "dash"}))
     return _figure(traces, "acceleration ẍ [m/s²]", "force F [N]")
 
@@ -165,9 +167,9 @@ def frequency_figure(result: FitResult) -> go.Figure:
     hover = "%{x:.4g} Hz<br>%{y:.5g}<extra></extra>"
     panels = (
         ("apparent inertance b − k/ω² [kg]", "b(f), per frequency", [p.inertance for p in points], LEAST_SQUARES,
-         f"joint fit b = {result.inertance:.4g} kg", result.inertance),
+         f"joint fit b = {fmt.quantity(result.inertance, 'kg')}", result.inertance),
         ("damping c [N·s/m]", "c(f), per frequency", [p.damping for p in points], PAPER,
-         f"joint fit c = {result.damping:.4g}", result.damping),
+         f"joint fit c = {fmt.quantity(result.damping)}", result.damping),
     )
     traces, shapes, annotations, layout = [], [], [], {}
     for k, ((lo, hi), (heading, name, values, color, joint, level)) in enumerate(zip(_PANELS, panels), start=1):
@@ -202,7 +204,7 @@ def dynamic_mass_figure(curve: DynamicMassCurve) -> go.Figure:
         _trace(curve.frequency, curve.dynamic_mass_model, "model |b − k/ω² − j c/ω| (friction left out)", "lines",
                hover, line={"color": LEAST_SQUARES, "width": 2}),
         _trace(curve.frequency, np.full(curve.frequency.shape, curve.ideal_inerter),
-               f"ideal inerter b = {curve.ideal_inerter:.4g} kg", "lines", hover,
+               f"ideal inerter b = {fmt.quantity(curve.ideal_inerter, 'kg')}", "lines", hover,
                line={"color": INERTER, "width": 2, "dash": "dot"}),
         _trace(curve.frequency_points, curve.dynamic_mass_points, "measured |F|/|ẍ| (the paper's m_i)", "markers",
                hover, marker={"color": PAPER, "size": 10, "symbol": "diamond"}),

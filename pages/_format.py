@@ -51,14 +51,25 @@ def superscript(n: int) -> str:
 def quantity(value: float | None, unit: str = "", digits: int = 4) -> str:
     """``value`` with ``digits`` significant digits and its unit; ``× 10ⁿ`` below 1e-3 or from 1e6.
 
-    Examples: ``quantity(28.46, "kg") == "28.46 kg"``, ``quantity(2.5e-5, "m²") == "2.500 × 10⁻⁵ m²"``.
+    Between the two it is written out, thousands grouped with a space from 10 000 (never ``e+04``);
+    the choice is made after rounding, so 999 999 to 4 digits is ``1.000 × 10⁶``.
+    Examples: ``quantity(28.46, "kg") == "28.46 kg"``, ``quantity(75990, "kg") == "75 990 kg"``,
+    ``quantity(2.5e-5, "m²") == "2.500 × 10⁻⁵ m²"``.
     """
     if not _finite(value):
         return MISSING
-    if value == 0 or 1e-3 <= abs(value) < 1e6:
-        return f"{value:.{digits}g} {unit}".rstrip()
-    mantissa, exponent = f"{value:.{digits - 1}e}".split("e")
-    return f"{mantissa} × 10{superscript(int(exponent))} {unit}".rstrip()
+    if value == 0:
+        return f"0 {unit}".rstrip()
+    rounded = float(f"{value:.{digits}g}")
+    if not 1e-3 <= abs(rounded) < 1e6:
+        mantissa, exponent = f"{value:.{digits - 1}e}".split("e")
+        return f"{mantissa} × 10{superscript(int(exponent))} {unit}".rstrip()
+    decimals = max(digits - 1 - math.floor(math.log10(abs(rounded))), 0)
+    text = f"{rounded:,.{decimals}f}"
+    if "." in text:  # as %g: no trailing zeros
+        text = text.rstrip("0").rstrip(".")
+    text = text.replace(",", " " if abs(rounded) >= 1e4 else "")
+    return f"{text} {unit}".rstrip()
 
 
 def fixed(value: float | None, digits: int = 0, unit: str = "") -> str:

@@ -26,6 +26,18 @@ def test_quantity_uses_powers_of_ten_outside_one_thousandth_to_a_million(value, 
     assert fmt.quantity(value, unit, digits) == text
 
 
+@pytest.mark.parametrize("value, unit, digits, text", [
+    (75990.0, "kg", 4, "75 990 kg"), (999999.0, "N", 4, "1.000 × 10⁶ N"), (12345.678, "N", 6, "12 345.7 N"),
+    (5000.0, "N", 3, "5000 N"), (-45678.0, "N/m", 4, "−45 680 N/m".replace("−", "-")), (999.96, "N", 4, "1000 N"),
+    (0.00123456, "m", 4, "0.001235 m"), (0.000999, "m", 4, "9.990 × 10⁻⁴ m"), (28.50, "kg", 4, "28.5 kg"),
+    (1e4, "N", 4, "10 000 N"), (9999.4, "N", 4, "9999 N"),
+])
+def test_quantity_writes_ten_thousand_to_a_million_out_never_as_e_notation(value, unit, digits, text):
+    # Before: "7.599e+04 kg" and, for 999999, "1e+06 N" (%g writes e-notation from 10**digits on).
+    assert fmt.quantity(value, unit, digits) == text
+    assert "e+" not in text and "e-" not in text
+
+
 def test_fixed_groups_thousands_with_a_space_and_percent_has_its_sign():
     assert fmt.fixed(9019.4) == "9 019"
     assert fmt.fixed(1234567.891, 2, "N") == "1 234 567.89 N"
