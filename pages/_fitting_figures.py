@@ -140,13 +140,13 @@ def loop_figure(curves: FitCurves, result: FitResult, index: int = 0) -> go.Figu
         _trace(acc, force, "measured F against ẍ", "markers", hover, marker={"color": MEASURED, "size": 3}),
         _trace(acc, model, "least-squares model", "lines", hover, line={"color": LEAST_SQUARES, "width": 2}),
         _trace(ends, result.inertance * ends + offset,
-               f"ideal inerter b ẍ, b = {fmt.quantity(result.inertance, 'kg')}", "lines", hover, line={"color": INERTER, "width": 2}),
+               f"ideal inerter b ẍ, b = {fmt.quantity(result.inertance, 'kg')}", "lines", hover,
+               line={"color": INERTER, "width": 2}),
     ]
     if result.paper is not None:
         traces.append(_trace(ends, result.paper.inertance * ends + offset,
                              f"paper's ratio m_i ẍ, m_i = {fmt.quantity(result.paper.inertance, 'kg')}", "lines",
-                             hover,
-                             line={"color": PAPER, "width": 2, "dash": "dash"}))
+                             hover, line={"color": PAPER, "width": 2, "dash": "dash"}))
     return _figure(traces, "acceleration ẍ [m/s²]", "force F [N]")
 
 
