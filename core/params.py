@@ -17,6 +17,11 @@ import numpy as np
 from core.errors import InerterLabError
 
 
+def _exact(value: float) -> str:
+    """``value`` as short as ``:g`` writes it where that is exact, else in full (2**32 - 1 is not 4.29497e+09)."""
+    return f"{value:g}" if float(f"{value:g}") == value else f"{value:.17g}"
+
+
 @dataclass(frozen=True)
 class Param:
     """One parameter of a model.
@@ -73,10 +78,10 @@ class Param:
     @property
     def range_text(self) -> str:
         """The physical range as a reader writes it, e.g. ``"> 0"`` or ``"from 1 to 1e+05"``."""
-        lo = f"{'>' if self.positive else '>='} {self.minimum:g}"
+        lo = f"{'>' if self.positive else '>='} {_exact(self.minimum)}"
         if math.isinf(self.maximum):
             return lo
-        return f"{lo} and <= {self.maximum:g}"
+        return f"{lo} and <= {_exact(self.maximum)}"
 
     def applies(self, values: Mapping[str, object]) -> bool:
         """Whether this parameter is used under the choices in ``values``."""

@@ -26,6 +26,7 @@ from core.quarter_car import VEHICLE_PARAMS
 from core.response import frequency_response
 from core.ride import ride_response, wk_weighting
 from pages._links import decode_network, encode_network  # noqa: F401  (pages import them from here too)
+from pages._links import link_query
 from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
 from pages import _format as fmt
 from pages._typed import parse_typed
@@ -97,14 +98,16 @@ def parse_state(texts: Mapping[str, object], road: object, measure: object, n: o
 
 
 def from_query(query: Mapping[str, object]) -> tuple[dict, list[str]]:
-    """Settings from a URL query (``layout(**query)``); bad values fall back to defaults, reported."""
+    """Settings from a URL query (``layout(**query)``); bad values fall back to defaults, reported
+    (a key given twice too: pages._links.link_query)."""
+    query, refused = link_query(query)
     base = default_state()
     texts = {name: query.get(name, base[name]) for name in PARAMS}
     state, problems = parse_state(texts, query.get("road", base["road"]),
                                   query.get("objective", query.get("measure", base["measure"])),
                                   query.get("n", base["n"]))
     out = {key: state.get(key, base[key]) for key in base}
-    return out, [f"link: {p}; the default is used" for p in problems]
+    return out, refused + [f"link: {p}; the default is used" for p in problems]
 
 
 def road_of(state: Mapping[str, object]) -> Road:

@@ -115,6 +115,7 @@ class TopologyIds(StrEnum):
 
 class DevicesIds(StrEnum):
     DEVICE = "devices-device"
+    LINK_ALERT = "devices-link-alert"  # what a link asked for that the page could not take
     RESET = "devices-reset"
     SCHEMATIC = "devices-schematic"
     CAPTION = "devices-caption"
@@ -149,6 +150,7 @@ class FittingIds(StrEnum):
     EXAMPLE_NOTE = "fitting-example-note"
     LOAD_EXAMPLE = "fitting-load-example"
     CLEAR = "fitting-clear"
+    LINK_ALERT = "fitting-link-alert"  # what a link asked for that the page could not take
     FILES = "fitting-files"  # {file name: key of its bytes in pages._upload_store}
     META = "fitting-meta"  # {"order", "previews", "problems", "current", "included", "fresh"}
     SETTINGS = "fitting-settings"  # {file name: {role: {"col": header, "unit": unit}}}

@@ -20,14 +20,16 @@ from core.errors import InerterLabError
 from core.network import Network
 
 
-#: Longest value a link parameter may carry [characters]. A catalogue network of five elements is
-#: about 600 characters of base64; a hand-built network of fifty branches about 5,000.
+#: Longest ``network`` a link may carry [characters]. A catalogue network of five elements is about
+#: 600 characters of base64; a hand-built network of fifty branches about 5,000.
 MAX_LINK_VALUE = 20_000
+#: Longest value of any other key [characters]: a number or a choice.
+MAX_LINK_WORD = 100
 #: Deepest nesting of a linked network's JSON: a network's own is 3 (object, branches, a branch's nodes).
 MAX_NETWORK_DEPTH = 8
 
 
-def _shown(value: str, limit: int = 40) -> str:
+def quoted(value: object, limit: int = 40) -> str:
     """``value`` quoted for a message, cut to ``limit`` characters (a crafted link may be huge)."""
     text = str(value)
     return repr(text) if len(text) <= limit else repr(text[:limit]) + f"… ({len(text):,} characters)"
@@ -37,8 +39,8 @@ def link_query(query: Mapping[str, object]) -> tuple[dict[str, str], list[str]]:
     """The keys of a link given once, as strings, and a message for each key refused.
 
     A key given twice (``?height=0.05&height=0.1``: Dash passes a list) is refused rather than read
-    one way: the page uses its default there and says so; so is a value longer than
-    :data:`MAX_LINK_VALUE`.
+    one way: the page uses its default there and says so; so is a ``network`` longer than
+    :data:`MAX_LINK_VALUE` or another value longer than :data:`MAX_LINK_WORD`.
 
     Returns
     -------
@@ -49,14 +51,15 @@ def link_query(query: Mapping[str, object]) -> tuple[dict[str, str], list[str]]:
     """
     values, problems = {}, []
     for key, value in query.items():
-        name = _shown(key)
+        name = quoted(key)
+        limit = MAX_LINK_VALUE if key == "network" else MAX_LINK_WORD
         if isinstance(value, (list, tuple)):
-            given = ", ".join(_shown(v, 20) for v in value[:4]) + (", …" if len(value) > 4 else "")
+            given = ", ".join(quoted(v, 20) for v in value[:4]) + (", …" if len(value) > 4 else "")
             problems.append(f"link: {name} is given {len(value)} times ({given}); a link gives each value once, "
                             "so none of them is used and the default stands")
-        elif len(str(key)) > 100 or len(str(value)) > MAX_LINK_VALUE:
+        elif len(str(key)) > MAX_LINK_WORD or len(str(value)) > limit:
             problems.append(f"link: {name} is {len(str(value)):,} characters long, more than the "
-                            f"{MAX_LINK_VALUE:,} a link value may have; it is not used and the default stands")
+                            f"{limit:,} it may have; it is not used and the default stands")
         else:
             values[str(key)] = "" if value is None else str(value)
     return values, problems

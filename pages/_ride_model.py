@@ -32,7 +32,7 @@ from core.ride import (MEASURES, RideMeasures, RideResponse, quarter_car_measure
                        ride_measures, ride_polynomials, ride_response)
 from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
 from pages import _format as fmt
-from pages._links import decode_network
+from pages._links import decode_network, link_query
 from pages._typed import parse_typed
 
 #: The road dropdown: an ISO 8608 class, or "kappa" to type the roughness directly.
@@ -129,7 +129,9 @@ def parse_state(texts: Mapping[str, object], road: object, preset: object, objec
 
 
 def from_query(query: Mapping[str, object]) -> tuple[dict, list[str]]:
-    """Settings from a URL query (``layout(**query)``); bad values fall back to defaults, reported."""
+    """Settings from a URL query (``layout(**query)``); bad values fall back to defaults, reported
+    (a key given twice too: pages._links.link_query)."""
+    query, refused = link_query(query)
     base = default_state()
     texts = {name: query.get(name, base[name]) for name in NAMES}
     state, problems = parse_state(texts, query.get("road", base["road"]), query.get("preset", base["preset"]),
@@ -137,7 +139,7 @@ def from_query(query: Mapping[str, object]) -> tuple[dict, list[str]]:
     out = {key: (state.get(key) if state.get(key) is not None else base[key]) for key in base}
     for name in NAMES:
         out[name] = state.get(name, base[name])
-    return out, [f"link: {p}; the default is used" for p in problems]
+    return out, refused + [f"link: {p}; the default is used" for p in problems]
 
 
 def to_query(state: Mapping[str, object]) -> str:

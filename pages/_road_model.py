@@ -24,7 +24,7 @@ from core.road_profiles import ROAD_TEST_PARAMS, RoadTest
 from core.simulate import MEASURED, Simulation, simulate
 from pages import _format as fmt
 from pages._figures import typed_array
-from pages._links import linked_network
+from pages._links import link_query, linked_network
 from pages._theme import COLOR_S1, COLOR_S2
 
 #: The conventional suspension every design is compared with (Tab. 2 row 1).
@@ -396,7 +396,8 @@ def to_query(design_id: str, test: RoadTest, classroom: bool = False, tuning: st
         param = ROAD_TEST_PARAMS[name]
         if param.applies(values):
             value = values[name]
-            items.append((name, value if isinstance(value, str) else fmt.typed(value)))
+            # An int (the seed) as it is: 6 significant digits would write another seed.
+            items.append((name, value if isinstance(value, (str, int)) else fmt.typed(value)))
     return "?" + urlencode(items)
 
 
@@ -413,9 +414,11 @@ class PageQuery(NamedTuple):
 def from_query(query: Mapping[str, str]) -> PageQuery:
     """The design, the tuning, the road-test values, classroom mode and the problems of a URL's query.
 
-    A value that does not parse or is out of range is left at its default, with a problem naming it.
+    A value that does not parse, is out of range or lies past its slider's ends is left at its
+    default, with a problem naming it and the range; none is clamped. A key given twice is refused
+    (pages._links.link_query).
     """
-    problems = []
+    query, problems = link_query(query)
     design_id = str(query.get("design", DEFAULT_DESIGN))
     if design_id not in design_ids():
         problems.append(f"design {design_id!r} is not one of {', '.join(design_ids())}; showing S2")
@@ -442,6 +445,11 @@ def from_query(query: Mapping[str, str]) -> PageQuery:
                 value = float(text)
             except ValueError:
                 problems.append(f"{param.label}: {text!r} is not a number; using {param.default}")
+                continue
+            if param.slider and not param.slider[0] <= value <= param.slider[1]:
+                lo, hi, _ = param.slider
+                problems.append(f"{param.label}: {fmt.typed(value)} {param.unit} is outside this page's range, "
+                                f"{lo:g} to {hi:g} {param.unit}; using {param.default:g}")
                 continue
         try:
             RoadTest.from_dict({**values, name: value})

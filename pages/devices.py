@@ -20,6 +20,7 @@ from pages._components import graph, sync_slider_and_text
 from pages._devices_figures import prototype_figure
 from pages._ids import AppIds
 from pages._ids import DevicesIds as Ids
+from pages._links import link_query, quoted
 
 dash.register_page(__name__, path="/devices", name="Devices", order=3, title="InerterLab · Device designer",
                    description="The eight two-terminal masses of Tab. 1, from geometry to inertance")
@@ -225,7 +226,7 @@ def _prototype_card() -> dbc.Card:
     )
 
 
-def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
+def layout(**query) -> html.Div:
     """The device designer; ``?device=<id>`` (an id of ``core.devices.DEVICES``) opens that device.
 
     The results follow the hand as the explorer's figure does, with the same classes of
@@ -233,10 +234,13 @@ def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
     view): on a wide screen the controls sit left of the results; on a narrow one the three headline
     numbers come first and stick to the top above the sliders, the rest follows the controls.
     """
-    problem = None
+    query, problems = link_query(query)
+    device = query.get("device", DEFAULT_DEVICE)
     if device not in DEVICES:
-        problem = f"link: unknown device {device!r}; choose one of {', '.join(DEVICES)}. Showing the ball screw."
+        problems.append(f"link: unknown device {quoted(device)}; choose one of {', '.join(DEVICES)}. "
+                        "Showing the ball screw.")
         device = DEFAULT_DEVICE
+    problem = " ".join(problems) or None
     kind = DEVICES[device]
     controls = [
         dbc.Card(
@@ -284,7 +288,7 @@ def layout(device: str = DEFAULT_DEVICE, **_query) -> html.Div:
                 "for every device alike.",
                 className="text-muted",
             ),
-            dbc.Alert(problem, color="warning", is_open=problem is not None, dismissable=True,
+            dbc.Alert(problem, id=Ids.LINK_ALERT, color="warning", is_open=problem is not None, dismissable=True,
                       class_name="py-2 small"),
             picker(device),
             html.Div(

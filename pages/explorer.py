@@ -21,6 +21,7 @@ from pages import _format as fmt
 from pages._components import graph, number_card, param_row, sync_slider_and_text
 from pages._explorer_figures import explorer_frame, peak_markers
 from pages._ids import AppIds, ExplorerIds as Ids
+from pages._links import link_query
 
 dash.register_page(__name__, path="/explorer", name="Explorer", order=1,
                    title="InerterLab · Explorer", description="S1 and S2 DMF curves, live")
@@ -223,9 +224,10 @@ def layout(**query) -> html.Div:
     On a wide screen the controls sit left of a figure that stays in view while the page scrolls; on
     a narrow one the figure comes first and sticks to the top above the sliders (``style.css``).
     """
+    query, refused = link_query(query)
     values, problems = model.from_query(query)
     ride, ride_problems = model.ride_from_query(query)
-    problems = problems + ride_problems
+    problems = refused + problems + ride_problems
     return html.Div(
         [
             dcc.Store(id=Ids.QUERY),

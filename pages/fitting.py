@@ -23,6 +23,7 @@ from pages import _fitting_figures as figures
 from pages import _fitting_model as model
 from pages._components import graph
 from pages._ids import FittingIds as Ids
+from pages._links import link_query, quoted
 
 dash.register_page(__name__, path="/fitting", name="Fitting", order=5, title="InerterLab · Rig-data fitting",
                    description="Identify inertance, damping and friction from test-rig recordings")
@@ -209,9 +210,14 @@ def _figure_block(name: str, figure) -> html.Div:
     return html.Div([html.H3(title, className="h6 mb-0 mt-2"), graph(graph_id, filename, figure, height="390px")])
 
 
-def layout(example: str | None = None, **_query) -> html.Div:
+def layout(**query) -> html.Div:
     """The fitting page, opened on ``?example=<file>`` or the paper's own signals, already fitted."""
-    example = example if example in model.EXAMPLES else model.DEFAULT_EXAMPLE
+    query, problems = link_query(query)
+    example = query.get("example", model.DEFAULT_EXAMPLE)
+    if example not in model.EXAMPLES:
+        problems.append(f"link: no example {quoted(example)}; choose one of {', '.join(model.EXAMPLES)}. "
+                        "Showing the paper's own signals.")
+        example = model.DEFAULT_EXAMPLE
     state = model.initial_state(example)
     meta, settings = state["meta"], state["settings"]
     pickers = model.picker_state(meta, settings, meta["current"])
@@ -243,6 +249,8 @@ def layout(example: str | None = None, **_query) -> html.Div:
         dbc.Row([
             dbc.Col([_upload_card(example, state), _picker_card(pickers)], lg=4),
             dbc.Col([
+                dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_ALERT, color="warning", is_open=bool(problems),
+                          dismissable=True, class_name="py-2 small"),
                 dbc.Alert(id=Ids.SIZE_ALERT, color="danger", is_open=False, dismissable=True, class_name="py-2 small"),
                 dbc.Alert(id=Ids.UPLOAD_ALERT, color="danger", is_open=False, dismissable=True,
                           class_name="py-2 small"),

@@ -42,10 +42,12 @@ def _control(param: Param, value) -> html.Div:
                               options=[{"label": names.get(c, c), "value": c} for c in param.choices])
     elif param.slider:
         lo, hi, step = param.slider
-        widget = dcc.Slider(id=cid, min=lo, max=hi, step=step, value=min(max(value, lo), hi), updatemode="mouseup",
+        widget = dcc.Slider(id=cid, min=lo, max=hi, step=step, value=value, updatemode="mouseup",
                             marks={lo: f"{lo:g}", hi: f"{hi:g}"}, tooltip={"placement": "bottom"})
     else:
-        widget = dbc.Input(id=cid, value=value, type="number", min=0, step=1, size="sm", debounce=True)
+        # No min or step: the browser would hold back -1 or 1.5 as invalid and the old seed would stay
+        # silently; the server refuses them with a message instead.
+        widget = dbc.Input(id=cid, value=value, type="number", step="any", size="sm", debounce=True)
     return html.Div([dbc.Label(label, class_name="small mb-0 fw-semibold"), widget],
                     id={"type": Ids.ROW, "param": param.name}, className="mb-2", title=param.help)
 
@@ -153,6 +155,10 @@ def layout(**query) -> html.Div:
     ])
 
 
+#: What the alert adds when a change cannot run: the run on screen is not of the controls on screen.
+STALE = "The run shown is still that of the last values that could run."
+
+
 def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_TUNING) -> dict:
     """Everything a control change shows, by output name; an ``"error"`` key instead on bad input.
 
@@ -169,7 +175,7 @@ def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_
     except InerterLabError as exc:
         param = ROAD_TEST_PARAMS.get(exc.field) if exc.field else None
         label = f"{param.label}: " if param else ""
-        return {"error": f"{label}{exc}", "styles": shown}
+        return {"error": f"{label}{exc}. {STALE}", "styles": shown}
     warnings = view.warnings()
     classroom = mode == "classroom"
     return {
@@ -195,7 +201,8 @@ def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_
     State({"type": Ids.CONTROL, "param": ALL}, "id"), State(Ids.MODE, "data"),
 )
 def recompute(design_id, tuning, control_values, control_ids, mode):
-    """Run both designs over the road of the controls; keep the last good run on bad input."""
+    """Run both designs over the road of the controls; on bad input the alert names it and says that
+    the run shown is the last good one."""
     values = {cid["param"]: value for cid, value in zip(control_ids, control_values)}
     out = update(design_id, values, mode, tuning)
     styles = [out["styles"][cid["param"]] for cid in control_ids]

@@ -19,6 +19,7 @@ from pages import _topology_model as model
 from pages._components import graph
 from pages._figures import graph_config
 from pages._ids import TopologyIds as Ids
+from pages._links import link_query, quoted
 from pages._topology_figures import PAPER_EQ1, PAPER_EQ13, dmf_figure, matrix_table, network_figure
 
 dash.register_page(__name__, path="/topology", name="Topology", order=4, title="InerterLab · Topology",
@@ -111,11 +112,18 @@ def paper_panel(preset_id: str, figure_label: str, equation: str, printed, graph
     )
 
 
-def layout(preset: str = model.DEFAULT_PRESET, network: str = "", **_query) -> html.Div:
+def layout(**query) -> html.Div:
     """The page; ``?preset=<id>`` starts the builder from that preset, ``?network=<base64 JSON>``
     (a catalogue link, pages._links) from that network; a bad link alerts and keeps the preset."""
-    start = preset if preset in preset_ids() else model.DEFAULT_PRESET
-    network, link_problem = model.start_network(start, network)
+    query, problems = link_query(query)
+    start = query.get("preset", model.DEFAULT_PRESET)
+    if start not in preset_ids():
+        problems.append(f"link: no preset {quoted(start)}; choose one of {', '.join(preset_ids())}. "
+                        f"Showing {model.DEFAULT_PRESET.upper()}.")
+        start = model.DEFAULT_PRESET
+    network, link_problem = model.start_network(start, query.get("network", ""))
+    problems += [link_problem] if link_problem else []
+    link_problem = " ".join(problems) or None
     return html.Div(
         [
             html.H2("Topology", className="h3"),

@@ -119,7 +119,7 @@ def test_a_preset_strut_is_tuned_for_comfort_by_the_network_optimiser():
 def test_an_unknown_tuning_is_named_and_the_last_run_stays():
     out = call(tuning="best")
     assert out[:6] == (dash.no_update,) * 6 and out[7] is True
-    assert out[6] == "unknown tuning 'best'; use one of paper, comfort"
+    assert out[6] == f"unknown tuning 'best'; use one of paper, comfort. {page.STALE}"
 
 
 def test_the_numbers_are_the_runs_peaks_and_rms():
@@ -138,7 +138,7 @@ def test_the_numbers_are_the_runs_peaks_and_rms():
 def test_a_bad_seed_is_named_and_the_last_run_stays():
     out = call(road="random", seed=2.5)
     assert out[:6] == (dash.no_update,) * 6 and out[8:11] == (dash.no_update,) * 3
-    assert out[6] == "random seed: seed must be a whole number, got 2.5" and out[7] is True
+    assert out[6] == f"random seed: seed must be a whole number, got 2.5. {page.STALE}" and out[7] is True
     assert call(road="random", seed=None)[7] is False  # an empty box: the default seed
 
 
