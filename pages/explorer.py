@@ -96,8 +96,10 @@ def _device_panel(on: bool) -> dbc.Card:
         default, lo, hi, step = DEVICE_PARAMS[key]
         inputs.append(dbc.InputGroup(
             [dbc.InputGroupText(label, class_name="small w-50"),
+             # No min: the browser would hold back -1 as invalid and nothing would say so; the
+             # device engine refuses it with a message instead.
              dbc.Input(id={"type": Ids.DEVICE_VALUE, "param": name}, value=default, type="number",
-                       step="any", min=0, size="sm"),
+                       step="any", size="sm"),
              dbc.InputGroupText(unit, class_name="small")],
             size="sm", class_name="mb-1",
         ))
@@ -390,13 +392,18 @@ def reword_cards(measure, road, speed):
 )
 def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts, measure="J", road="",
                    speed=model.RIDE_DEFAULTS["speed"]):
-    """Presets, the optimise button and the device panel move the parameters."""
+    """Presets, the optimise button and the device panel move the parameters.
+
+    The boxes' output is a pattern-matching ALL output: "no change" is a list of ``no_update``, one a
+    box (a bare ``no_update`` there is an InvalidCallbackReturnValue, and nothing else updates).
+    """
     nothing = dash.no_update
+    unchanged = [nothing] * len(texts)
     trigger = ctx.triggered_id
     device_text, device_b = _device_readout(shape, device_values)
     if trigger == Ids.PRESET:
         if preset_row is None:
-            return nothing, nothing, nothing, nothing, nothing
+            return unchanged, nothing, nothing, nothing, nothing
         values = model.preset(int(preset_row))
         status = f"Tab. 2 row {preset_row} as printed."
         return [fmt.typed(values[n]) for n in model.NAMES], status, device_text, False, None
@@ -404,11 +411,11 @@ def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts, 
         values, problems = model.parse_values(texts_by_name(texts))
         ride, ride_problems = model.parse_ride(measure, road, speed)
         if problems or ride_problems:
-            return nothing, "Fix the values marked red first.", device_text, nothing, nothing
+            return unchanged, "Fix the values marked red first.", device_text, nothing, nothing
         try:
             best = model.optimised_values(values, ride)
         except InerterLabError as exc:
-            return nothing, f"Cannot optimise: {exc}", device_text, nothing, nothing
+            return unchanged, f"Cannot optimise: {exc}", device_text, nothing, nothing
         goal = ("J (Eq. 21)" if ride["measure"] == "J"
                 else f"{ride['measure']} ({model.measure_label(ride['measure'])}, {model.road_text(ride)})")
         status = (f"Optimised for {goal}: S1 c = {fmt.fixed(best['c1'], 0, 'N·s/m')}; "
@@ -420,7 +427,11 @@ def set_parameters(preset_row, _clicks, device_on, shape, device_values, texts, 
         new = list(texts)
         new[model.NAMES.index("b")] = fmt.typed(round(device_b, 3))
         return new, nothing, device_text, nothing, nothing
-    return nothing, nothing, device_text, nothing, nothing
+    if device_on:  # m_i is the device's, and this device cannot be built: say what m_i still is
+        kept = texts[model.NAMES.index("b")]
+        device_text = html.Span([device_text, f" m_i stays at {kept} kg, from the last device that could be "
+                                 "built, until the device is fixed."], className="text-danger")
+    return unchanged, nothing, device_text, nothing, nothing
 
 
 def _device_readout(shape: str, device_values: list) -> tuple[object, float | None]:

@@ -16,6 +16,7 @@ from core.ride import quarter_car_measures
 from core.road import Road
 from pages import _explorer_model as model
 from pages import _format as fmt
+from tests.browser.helpers import text_of, walk
 from tests.pages.conftest import run_with_trigger
 
 
@@ -286,7 +287,7 @@ def test_optimise_with_a_bad_value_asks_to_fix_it():
     bad[0] = "x"
     out = run_with_trigger("explorer-optimise.n_clicks", page.set_parameters, None, 1, False, "ring",
                            [0.219, 0.029, 0.016], bad)
-    assert out[0] is dash.no_update and "Fix" in out[1]
+    assert out[0] == [dash.no_update] * len(model.NAMES) and "Fix" in out[1]
 
 
 def test_device_switch_writes_m_i_and_a_bad_device_value_is_named():
@@ -298,8 +299,41 @@ def test_device_switch_writes_m_i_and_a_bad_device_value_is_named():
     assert float(dict(zip(model.NAMES, out[0]))["b"]) == pytest.approx(expected, abs=1e-3)
     out = run_with_trigger(prop, page.set_parameters, None, None, True, "ring", [0.219, 0.029, None],
                            texts(model.default_values()))
-    assert out[0] is dash.no_update
-    assert "pitch" in out[2].children and "empty" in out[2].children
+    assert out[0] == [dash.no_update] * len(model.NAMES)
+    assert "pitch" in text_of(out[2]) and "empty" in text_of(out[2])
+
+
+def test_the_device_readout_follows_every_edit_and_a_bad_value_says_m_i_is_stale():
+    # Issue 22 item 2. Before: a bare no_update for the boxes' ALL output (InvalidCallbackReturnValue),
+    # so with the device off the readout kept "28.40 kg from 0.219 kg" after the mass became 3 kg; the
+    # box's min=0 made the browser hold back -1, so m_i, the S2 peak and the readout did not change.
+    page = explorer()
+    prop = json.dumps({"param": "mass", "type": "explorer-device-value"}, separators=(",", ":")) + ".value"
+    shown = texts(model.default_values())
+    out = run_with_trigger(prop, page.set_parameters, None, None, False, "ring", [3, 0.029, 0.016], shown)
+    assert out[0] == [dash.no_update] * len(model.NAMES)  # device off: the boxes stay
+    expected = model.device_inertance("ring", 3, 0.029, 0.016)
+    assert fmt.fixed(expected.inertance, 2, "kg") in text_of(out[2]) and "3 kg" in text_of(out[2])
+    out = run_with_trigger(prop, page.set_parameters, None, None, True, "ring", [-1, 0.029, 0.016], shown)
+    assert out[0] == [dash.no_update] * len(model.NAMES)
+    said = text_of(out[2])
+    assert "mass" in said and "-1" in said
+    assert f"m_i stays at {dict(zip(model.NAMES, shown))['b']} kg" in said
+    box = next(c for c in walk(page.layout()) if getattr(c, "id", None) == {"type": "explorer-device-value",
+                                                                                "param": "mass"})
+    assert getattr(box, "min", None) is None and box.step == "any"  # the browser sends -1 on
+
+
+@pytest.mark.parametrize("trigger, args", [
+    ("explorer-preset.value", (None, None)), ("explorer-optimise.n_clicks", (None, 1)),
+    ('{"param":"mass","type":"explorer-device-value"}.value', (None, None)),
+])
+def test_every_path_of_set_parameters_answers_the_boxes_with_a_list(trigger, args):
+    page = explorer()
+    bad = texts(model.default_values())
+    bad[0] = "x"
+    out = run_with_trigger(trigger, page.set_parameters, *args, False, "ring", [0.219, 0.029, 0.016], bad)
+    assert isinstance(out[0], list) and len(out[0]) == len(model.NAMES)
 
 
 def test_m_i_is_locked_while_it_comes_from_the_device():
