@@ -110,6 +110,30 @@ def frequency_grid(fmin: float, fmax: float, n: int) -> np.ndarray:
     return np.linspace(fmin, fmax, int(n))
 
 
+def with_frequencies(f_hz: np.ndarray, extra) -> np.ndarray:
+    """``f_hz`` with the frequencies ``extra`` inserted in order, each once [Hz].
+
+    A curve drawn on an even grid can step over a narrow resonance (the S1 band peak at 2.24 Hz
+    on a 0-10 kHz grid of 2,000 points); drawn through the reported peaks' frequencies it reaches
+    them. Values that are None, not finite or outside the grid's span are left out.
+
+    Parameters
+    ----------
+    f_hz : array_like
+        Increasing frequencies [Hz].
+    extra : iterable of float or None
+        Frequencies to pass through [Hz], e.g. ``Peak.f_peak_hz`` of each curve's band peak.
+
+    Returns
+    -------
+    numpy.ndarray
+        The sorted union of both.
+    """
+    f = np.asarray(f_hz, dtype=float)
+    add = [float(x) for x in extra if x is not None and math.isfinite(x) and f[0] <= x <= f[-1]]
+    return np.union1d(f, add) if add else f
+
+
 def evaluate(num: np.ndarray, den: np.ndarray, f_hz: np.ndarray) -> np.ndarray:
     """H(j 2 pi f) for ``num``/``den`` in descending powers of s, vectorised over ``f_hz`` [Hz]."""
     s = 1j * TWO_PI * np.asarray(f_hz, dtype=float)

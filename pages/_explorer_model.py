@@ -20,7 +20,7 @@ from core.improvement import improvement_pct
 from core.optimize import optimize
 from core.params import Param, table
 from core.quarter_car import VEHICLE_PARAMS, quarter_car_polynomials
-from core.response import BAND_PARAMS, Peak, band_peak, check_band, frequency_response
+from core.response import BAND_PARAMS, Peak, band_peak, check_band, frequency_response, with_frequencies
 from core.ride import MEASURE_LABELS, MEASURE_UNITS, MEASURES, quarter_car_measures
 from core.road import ROAD_PARAMS, Road, road_from
 from pages import _format as fmt
@@ -337,8 +337,10 @@ def explore(values: Mapping[str, float], log_x: bool = False, n: int = N_POINTS)
     """
     v = values
     (num1, den1), (num2, den2) = _polynomials(v)
-    f_hz = frequency_axis(v["fmin"], v["fmax"], log_x, n)
     both = peaks(v)
+    # Through the peaks the numbers report: an even grid may step over a narrow resonance.
+    f_hz = with_frequencies(frequency_axis(v["fmin"], v["fmax"], log_x, n),
+                            [p.f_peak_hz for p in (both.peak1, both.peak2) if not p.unbounded])
     return ExplorerView(
         f_hz=f_hz,
         dmf1=frequency_response(num1, den1, f_hz).dmf,

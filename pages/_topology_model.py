@@ -21,7 +21,7 @@ from core.errors import InerterLabError
 from core.network.polynomials import transfer_error_bounds
 from core.network import ELEMENT_UNITS, Network, branch_field, network_from_json
 from core.presets import load_preset, preset_ids
-from core.response import Peak, band_peak, frequency_response
+from core.response import Peak, band_peak, frequency_response, with_frequencies
 from core.topology import Topology, incidence
 from pages import _format as fmt
 from pages._links import linked_network
@@ -166,10 +166,11 @@ class Curve:
 
 
 def curve(label: str, network: Network) -> Curve:
-    """The DMF of ``network`` on :data:`F_HZ` and its exact band peak over :data:`BAND`."""
+    """The DMF of ``network`` on :data:`F_HZ` (and at its peak) and its exact band peak over :data:`BAND`."""
     num, den = network.transfer_polynomials()
     peak = band_peak(num, den, *BAND, coef_error=transfer_error_bounds(network))
-    return Curve(label, F_HZ, frequency_response(num, den, F_HZ).dmf, peak)
+    f_hz = with_frequencies(F_HZ, [None if peak.unbounded else peak.f_peak_hz])  # the curve reaches its peak
+    return Curve(label, f_hz, frequency_response(num, den, f_hz).dmf, peak)
 
 
 @lru_cache(maxsize=1)

@@ -32,7 +32,7 @@ def test_explorer_figure_carries_eq17_and_eq20_curves_and_the_exact_peaks():
     lines = [t for t in figure["data"] if t["mode"] == "lines"]
     assert [t["name"][:2] for t in lines] == ["S1", "S2"]
     f_hz = decode(lines[0]["x"])
-    assert len(f_hz) == model.N_POINTS
+    assert len(f_hz) == model.N_POINTS + 2  # the even grid and both peaks' frequencies
     car = dict(m1=values["m1"], m2=values["m2"], k1=values["k1"], k2=values["k2"])
     # The paper's printed closed forms, independent of the network assembly of core.
     expected1 = dmf_closed_form("S1", QuarterCar(**car, c=values["c1"]), f_hz)
@@ -46,6 +46,36 @@ def test_explorer_figure_carries_eq17_and_eq20_curves_and_the_exact_peaks():
         assert peak_y >= curve.max() * (1 - 1e-6)
         assert peak_y == pytest.approx(curve.max(), rel=1e-3)
     assert figure["layout"]["xaxis"]["type"] == "linear"
+
+
+@pytest.mark.parametrize("fmax", [50.0, 1e3, 1e4])
+def test_each_drawn_curve_reaches_the_band_peak_the_numbers_report(fmax):
+    # Issue 22: with fmax = 1e4 Hz the 2,000-point grid stepped over S1's resonance at 2.24 Hz and the
+    # drawn S1 curve peaked at 1.0 beside a reported band peak of 1.4845.
+    view = model.explore({**model.default_values(), "fmax": fmax})
+    lines = [t for t in explorer_figure(view)["data"] if t["mode"] == "lines"]
+    for line, peak in zip(lines, (view.peak1, view.peak2)):
+        assert decode(line["y"]).max() == pytest.approx(peak.J, rel=1e-6)  # float32 on the wire
+        assert peak.f_peak_hz in view.f_hz
+    assert np.all(np.diff(view.f_hz) > 0)
+
+
+def test_with_frequencies_inserts_each_frequency_once_inside_the_span():
+    from core.response import with_frequencies
+
+    grid = np.linspace(0.0, 10.0, 11)
+    assert list(with_frequencies(grid, [2.5, 3.0, None, float("nan"), 11.0, -1.0, 2.5])) == [
+        0.0, 1.0, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]
+    assert with_frequencies(grid, []) is not None and len(with_frequencies(grid, [])) == 11
+
+
+def test_topology_curves_reach_their_band_peaks():
+    from core.presets import load_preset
+    from pages import _topology_model as topology
+
+    for name in ("s1", "s2", "series_inerter_damper"):
+        curve = topology.curve(name, load_preset(name).network)
+        assert curve.dmf.max() == pytest.approx(curve.peak.J, rel=1e-9)
 
 
 def test_explorer_figure_fills_the_frame_the_browser_fills():
@@ -68,9 +98,12 @@ def test_explorer_figure_is_small_json():
 
 def test_log_axes_and_a_log_spaced_grid():
     values = model.default_values()
-    figure = explorer_figure(model.explore(values, log_x=True), log_x=True, log_y=True)
+    view = model.explore(values, log_x=True)
+    figure = explorer_figure(view, log_x=True, log_y=True)
     assert figure["layout"]["xaxis"]["type"] == "log" and figure["layout"]["yaxis"]["type"] == "log"
     f_hz = decode(figure["data"][0]["x"])
+    peaks = [view.peak1.f_peak_hz, view.peak2.f_peak_hz]
+    f_hz = f_hz[~np.isin(f_hz, np.float32(peaks))]  # the even grid, without the peaks drawn through
     assert f_hz[0] == pytest.approx(values["fmax"] * 1e-3, rel=1e-6)
     ratios = f_hz[1:] / f_hz[:-1]
     assert ratios == pytest.approx(np.full(ratios.size, ratios[0]), rel=1e-4)
