@@ -344,6 +344,10 @@ def show_applying(choices, device):
     return [SHOWN if shown[p.name] else HIDDEN for p in kind.params]
 
 
+#: What the alert adds when the boxes cannot be designed: the results on screen are not theirs.
+STALE = "The results below are still those of the last values that could be designed."
+
+
 @callback(
     Output(Ids.RESULTS, "children"),
     Output(Ids.DETAILS, "children"),
@@ -384,13 +388,16 @@ def update_design(texts, choices, velocity, angular_velocity, conversion, device
     if not messages:
         try:
             result = design(device, params, velocity=speed)
-        except InerterLabError as exc:  # a combination of values, e.g. inner radius >= radius
-            messages.append(str(exc))
+        except InerterLabError as exc:  # out of the physical range, or a combination (inner radius >= radius)
+            label = next((f"{p.label} [{p.unit}]: " for p in numbers if p.name == exc.field), "")
+            messages.append(f"{label}{exc}")
+            problems[exc.field] = str(exc)
     invalid = [p.name in problems for p in numbers]
     flags = (velocity_bad and not kind.rotary, velocity_bad and kind.rotary)
     if result is None:
         nothing = dash.no_update
-        return (nothing, nothing, nothing, [html.Div(m) for m in messages], True, invalid, *flags, nothing, typed)
+        alert = [html.Div(m) for m in messages] + [html.Div(STALE, className="fst-italic")]
+        return (nothing, nothing, nothing, alert, True, invalid, *flags, nothing, typed)
     shown = model.design_view(result, conversion, (store or {}).get("explorer"))
     conversion_bad = kind.rotary and shown.explorer.href is None
     return (headline(shown), results_panel(shown), prototype_figure(result), None, False, invalid, *flags,

@@ -155,6 +155,12 @@ def resolve_params(
     -------
     dict
         Every parameter of the device: floats, choice strings, or None where not applicable.
+
+    Raises
+    ------
+    InerterLabError
+        An unknown parameter or choice, a value that is not a finite number, or one outside its
+        Param's physical range (``field`` names it).
     """
     kind = device_type(device)
     given = dict(params or {})
@@ -179,10 +185,10 @@ def resolve_params(
             resolved[p.name] = None
         elif p.is_choice:
             resolved[p.name] = values[p.name]
-        elif p.positive:
-            resolved[p.name] = require_positive(values[p.name], p.label, p.unit)
         else:
-            resolved[p.name] = require_nonnegative(values[p.name], p.label, p.unit)
+            require = require_positive if p.positive else require_nonnegative
+            # Then the table's physical range: a 1e300 kg flywheel was designed and called usable.
+            resolved[p.name] = p.check(require(values[p.name], p.label, p.unit))
     return resolved
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -51,6 +52,12 @@ dim = st.floats(min_value=1e-3, max_value=10.0, allow_nan=False)
 extra = st.floats(min_value=0.0, max_value=1.0, allow_nan=False)
 
 
+def within(device: str, name: str, low: float = 1e-3, high: float = 10.0):
+    """Floats from ``low`` to ``high``, cut to the parameter's physical range in the registry."""
+    param = next(p for p in DEVICES[device].params if p.name == name)
+    return st.floats(min_value=max(low, param.minimum * 1.001), max_value=min(high, param.maximum))
+
+
 # --- closed forms, derived by hand ---------------------------------------------------------------
 
 @given(m=dim, a=dim, b=dim, j=extra)
@@ -75,7 +82,7 @@ def test_only_the_lever_has_a_paper_formula_of_its_own(device):
     assert res.paper_inertance is None and res.paper_note is None
 
 
-@given(rho=st.floats(500, 1500), length=dim, a1=dim, a2=dim)
+@given(rho=st.floats(500, 1500), length=dim, a1=dim, a2=within("hydraulic", "channel_area"))
 def test_hydraulic_is_rho_l_a1_squared_over_a2(rho, length, a1, a2):
     r = design("hydraulic", {"density": rho, "length": length, "piston_area": a1, "channel_area": a2})
     assert r.inertance == pytest.approx(rho * length * a1**2 / a2, rel=REL)
@@ -163,7 +170,8 @@ def test_rotary_gear_is_j_n_squared(m, r, n, jx):
     assert res.inertance == pytest.approx((m * r**2 + jx) * n**2, rel=REL)
 
 
-@given(rho=st.floats(500, 1500), length=dim, area=dim, disp=dim, jp=extra)
+@given(rho=st.floats(500, 1500), length=dim, area=within("rotary_hydraulic", "channel_area"),
+       disp=within("rotary_hydraulic", "displacement"), jp=within("rotary_hydraulic", "extra_inertia", 0.0, 1.0))
 def test_rotary_hydraulic_is_rho_l_d_squared_over_a(rho, length, area, disp, jp):
     res = design("rotary_hydraulic", {"density": rho, "channel_length": length, "channel_area": area,
                                       "displacement": disp, "extra_inertia": jp})
@@ -531,7 +539,15 @@ def test_cli_bad_input_exits_2_with_one_error_line(args):
     assert len(lines) == 1 and lines[0].startswith("error: ") and "Traceback" not in out.err
 
 
-def test_an_underflowing_design_is_refused_not_divided_by_zero():
-    # density x length = 1e-600 underflows to a zero mass (found by tests/core/test_properties.py).
-    with pytest.raises(InerterLabError, match="underflows"):
+def test_values_outside_the_physical_range_are_refused_naming_the_field_and_range():
+    # density x length = 1e-600 underflowed to a zero mass (found by tests/core/test_properties.py);
+    # a 1e300 kg flywheel was designed and called usable as the S2 inerter (issue 22). The table's
+    # range refuses both before any arithmetic.
+    with pytest.raises(InerterLabError, match=r"density .* must be > 0\.5 and <= 1\.5e\+06 \[kg/m³\]") as info:
         design("hydraulic", {"density": 1e-300, "length": 1e-300})
+    assert info.value.field == "density"
+    mass = next(p for p in DEVICES["ballscrew"].params if p.name == "mass")
+    with pytest.raises(InerterLabError, match=re.escape(f"must be {mass.range_text} [kg], got 1e+300")) as info:
+        design("ballscrew", {"mass": 1e300})
+    assert info.value.field == "mass" and mass.maximum < 1e5  # three decades past the slider's 5 kg
+    assert design("ballscrew", {"mass": mass.maximum}).inertance > 0  # the range's end is inside

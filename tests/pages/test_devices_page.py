@@ -168,6 +168,17 @@ def test_a_bad_box_is_named_and_the_last_results_kept(typed, words):
     assert out["typed"]["ballscrew"]["radius"] == typed  # what was typed is kept
 
 
+def test_a_mass_no_device_has_is_refused_by_its_range_not_called_usable():
+    # Issue 22: a 1e300 kg flywheel mass was designed and "usable as the S2 inerter".
+    out = run("ballscrew", {"mass": "1e300"})
+    assert out["alert_open"] is True and out["results"] is dash.no_update
+    message = text_of(out["alert"])
+    assert message.startswith("Flywheel mass m [kg]: mass (gravitational mass of the flywheel) must be > ")
+    assert "got 1e+300" in message and page.STALE in message
+    names = [p.name for p in view.number_params(DEVICES["ballscrew"])]
+    assert out["invalid"][names.index("mass")] is True and sum(out["invalid"]) == 1
+
+
 def test_negative_extra_inertia_is_refused_zero_is_fine():
     assert run("ballscrew", {"extra_inertia": "0"})["alert_open"] is False
     out = run("ballscrew", {"extra_inertia": "-1e-6"})
@@ -188,7 +199,7 @@ def test_bad_velocity_is_named():
 
 def test_several_problems_are_all_listed():
     out = run("hydraulic", {"density": "", "length": "-1"})
-    assert len(out["alert"]) == 2
+    assert len(out["alert"]) == 3 and text_of(out["alert"][2]) == page.STALE  # two problems, then the note
     assert sum(out["invalid"]) == 2
 
 
