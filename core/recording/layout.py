@@ -9,6 +9,7 @@ so a local file of any size is then read by pandas straight from disk.
 
 from __future__ import annotations
 
+import codecs
 import csv
 import io
 import os
@@ -70,7 +71,7 @@ class Layout:
     Attributes
     ----------
     encoding : str
-        ``"utf-8-sig"`` or ``"latin-1"``.
+        ``"utf-8-sig"``, ``"utf-16"`` (a file that starts with its BOM) or ``"latin-1"``.
     data_line : int
         Lines before the first data row (preamble, header, blank and comment lines).
     header_line : int or None
@@ -128,8 +129,20 @@ def open_source(source: Source, max_bytes: int | None = None) -> Input:
 
 
 def _decode(inp: Input) -> tuple[str, str]:
-    """The head as text and the encoding of the file (UTF-8, else Latin-1); binary data is refused."""
+    """The head as text and the encoding of the file (UTF-16 with a BOM, UTF-8, else Latin-1); binary
+    data is refused."""
     head = inp.head
+    if head.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+        # Excel's "Unicode text" and many Windows tools write UTF-16 with a BOM: every other byte is 0.
+        whole = inp.raw if inp.raw is not None else head[:len(head) - len(head) % 2]
+        try:
+            text = whole.decode("utf-16")
+        except UnicodeDecodeError:
+            raise InerterLabError("the file starts as UTF-16 text but does not decode as UTF-16; save it as "
+                                  "UTF-8 or UTF-16 CSV", field="file") from None
+        if not text.strip():
+            raise InerterLabError("the file is empty; upload a CSV with a header row and data rows", field="file")
+        return text[:HEAD_BYTES], "utf-16"
     if not head.strip():
         raise InerterLabError("the file is empty; upload a CSV with a header row and data rows", field="file")
     if b"\x00" in head[:65536]:
@@ -241,6 +254,27 @@ def find_layout(inp: Input) -> Layout:
     if delimiter != "," and any("," in ln for ln in sample) and not any("." in ln for ln in sample):
         decimal = ","
     return Layout(encoding, content[pos], header, columns, delimiter, decimal)
+
+
+def uneven_rows(inp: Input, layout: Layout, most: int = 3) -> tuple[list[tuple[int, int]], int]:
+    """The first ``most`` data lines whose number of cells differs from the header's, and how many.
+
+    Returns ``([(line number from 1, cells), ...], count)``. It reads the whole file line by line,
+    so the reader calls it only to explain a failure (a dropped row, time going back).
+    """
+    found, count, n = [], 0, len(layout.columns)
+    handle = io.BytesIO(inp.raw) if inp.raw is not None else open(inp.path, "rb")
+    with io.TextIOWrapper(handle, encoding=layout.encoding, errors="replace", newline="") as text:
+        for number, line in enumerate(text, start=1):
+            line = line.rstrip("\r\n")
+            if number <= layout.data_line or not line.strip() or line.lstrip().startswith("#"):
+                continue
+            cells = len(_cells(line, layout.delimiter))
+            if cells != n:
+                count += 1
+                if len(found) < most:
+                    found.append((number, cells))
+    return found, count
 
 
 def read_kwargs(layout: Layout) -> dict:

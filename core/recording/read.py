@@ -8,7 +8,7 @@ import pandas as pd
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
 from core.recording.data import Recording, TablePreview
-from core.recording.layout import Input, Layout, Source, find_layout, open_source, read_kwargs
+from core.recording.layout import Input, Layout, Source, find_layout, open_source, read_kwargs, uneven_rows
 from core.recording.units import ALIASES, ROLES, SI_UNIT, field_name, match_role, split_unit, unit_factor, unit_key
 
 
@@ -128,6 +128,17 @@ def _units(layout: Layout, index: dict[str, int], overrides: dict[str, str | Non
     return units, factors
 
 
+def _uneven_text(inp: Input, layout: Layout, lead: str, tail: str) -> str:
+    """``"line 22 has 4 cells where the header has 3 (and 2 more such lines)"``, or "" when none differ."""
+    found, count = uneven_rows(inp, layout)
+    if not found:
+        return ""
+    what = "the header has" if layout.has_header else "the table has"
+    lines = ", ".join(f"line {line} has {cells} cells" for line, cells in found)
+    more = f" (and {count - len(found)} more such lines)" if count > len(found) else ""
+    return f"{lead}{lines} where {what} {len(layout.columns)}{more}{tail}"
+
+
 def _check_magnitudes(layout: Layout, index: dict[str, int], values: dict[str, np.ndarray],
                       units: dict[str, str]) -> None:
     """Refuse a column with a value no rig records (``DEFAULTS['fitting.max_abs_value']`` in SI)."""
@@ -220,7 +231,8 @@ def read_recording(
     finite = np.isfinite(values["time"]) & np.isfinite(values["displacement"]) & np.isfinite(values["force"])
     n_dropped = int(finite.size - np.count_nonzero(finite))
     if n_dropped:
-        warnings.append(f"dropped {n_dropped} of {finite.size} rows with NaN, inf or non-numbers")
+        warnings.append(f"dropped {n_dropped} of {finite.size} rows with NaN, inf or non-numbers"
+                        + _uneven_text(inp, layout, "; ", ""))
     t, x, force = (values[role][finite] * factors[role] if n_dropped else values[role] * factors[role]
                    for role in ROLES)
 
@@ -232,6 +244,9 @@ def read_recording(
         )
     steps = np.diff(t)
     if np.any(steps <= 0):
+        uneven = _uneven_text(inp, layout, "", ": the columns shift there; fix or delete those rows")
+        if uneven:
+            raise InerterLabError(uneven[0].upper() + uneven[1:], field="file")
         bad = int(np.argmax(steps <= 0)) + 1
         raise InerterLabError(
             f"time is not increasing (sample {bad}: {t[bad - 1]:.6g} s then {t[bad]:.6g} s); "

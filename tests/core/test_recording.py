@@ -139,6 +139,31 @@ def test_nan_and_inf_rows_are_dropped_and_counted():
     assert any("dropped 5 of 50 rows" in w for w in rec.warnings)
 
 
+def test_rows_with_more_cells_than_the_header_are_named_not_called_time_going_back(tmp_path):
+    # Before: a cell too many at the start of two rows shifted them (t = 7 s) and the message was
+    # "time is not increasing".
+    lines = table(["t", "x", "F"], [T, X, F]).splitlines()
+    lines[20], lines[30] = "7," + lines[20], "9," + lines[30]
+    text = "\n".join(lines) + "\n"
+    path = tmp_path / "rig.csv"
+    path.write_text(text)
+    for source in (text, path):
+        with pytest.raises(InerterLabError) as info:
+            read_recording(source)
+        assert str(info.value) == ("Line 21 has 4 cells, line 31 has 4 cells where the header has 3: the columns "
+                                   "shift there; fix or delete those rows")
+        assert info.value.field == "file"
+
+
+def test_a_row_with_too_few_cells_is_dropped_by_its_line():
+    lines = table(["t", "x", "F"], [T, X, F]).splitlines()
+    lines[20] = lines[20].rsplit(",", 1)[0]
+    rec = read_recording("\n".join(lines) + "\n")
+    assert rec.n_samples == N - 1
+    assert rec.warnings[-1] == ("dropped 1 of 50 rows with NaN, inf or non-numbers; line 21 has 2 cells where the "
+                                "header has 3")
+
+
 def test_path_bytes_and_text_give_the_same_recording(tmp_path):
     text = table(["t [ms]", "x (mm)", "Force (kN)"], [T * 1e3, X * 1e3, F * 1e-3], sep=";")
     path = tmp_path / "rig.csv"
@@ -152,6 +177,18 @@ def test_path_bytes_and_text_give_the_same_recording(tmp_path):
 def test_utf8_bom_and_comment_lines():
     text = "# PLD-20 rig, run 3\n# operator: x\n\n" + table(["t [s]", "x [m]", "F [N]"], [T, X, F])
     assert_si(read_recording(b"\xef\xbb\xbf" + text.encode()))
+
+
+@pytest.mark.parametrize("codec, bom", [("utf-16-le", b"\xff\xfe"), ("utf-16-be", b"\xfe\xff")])
+def test_utf16_with_its_bom_is_read_as_text(codec, bom, tmp_path):
+    # Excel's "Unicode text" export: UTF-16 with a BOM. Before: "the file is not text (binary data)".
+    text = table(["t [s]", "x [m]", "F [N]"], [T, X, F], sep="\t")
+    raw = bom + text.encode(codec)
+    assert_si(read_recording(raw))
+    path = tmp_path / "rig.txt"
+    path.write_bytes(raw)
+    assert_si(read_recording(path))
+    assert preview_table(raw).columns == ("t [s]", "x [m]", "F [N]")
 
 
 def test_trailing_delimiter():
