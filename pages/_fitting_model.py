@@ -396,6 +396,12 @@ def finding(result: FitResult) -> Finding:
         "phase with ẍ, a damper's lags by 90°), so the ratio |F|/|ẍ| folds the damping into 'inertance'.")
 
 
+def dropped_rows(result: FitResult) -> list[str]:
+    """The fit's notes about rows left out of a file (NaN, text, a short row): shown with the result,
+    since the numbers are not those of every row the file holds."""
+    return [w for w in result.warnings if "dropped " in w]
+
+
 def rejected_items(rejected: dict) -> tuple[list[str], str | None]:
     """The files the browser held back: one line for each too large, one for a batch too large together."""
     lines = [f"{f['name']} is {mb(f['size'])}, above the limit of {mb(MAX_BYTES)}" for f in rejected.get("files", [])]

@@ -151,6 +151,7 @@ class FittingIds(StrEnum):
     LOAD_EXAMPLE = "fitting-load-example"
     CLEAR = "fitting-clear"
     LINK_ALERT = "fitting-link-alert"  # what a link asked for that the page could not take
+    DROPPED = "fitting-dropped"  # rows of a file left out of the fit, said beside the result
     FILES = "fitting-files"  # {file name: key of its bytes in pages._upload_store}
     META = "fitting-meta"  # {"order", "previews", "problems", "current", "included", "fresh"}
     SETTINGS = "fitting-settings"  # {file name: {role: {"col": header, "unit": unit}}}

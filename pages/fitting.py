@@ -106,8 +106,11 @@ def view(outcome: model.FitOutcome | None, drawn: dict | None = None, empty: str
                 "figures": figures.empty_figures(empty.split(":")[0])}
     result = outcome.result
     found = model.finding(result)
+    dropped = model.dropped_rows(result)
     return {
-        "finding": dbc.Alert([html.Strong(found.lead), found.text], color=found.color, class_name="py-2 mb-3"),
+        "finding": [dbc.Alert([html.Strong(found.lead), found.text], color=found.color, class_name="py-2 mb-3"),
+                    *([dbc.Alert([html.Strong("Not every row was fitted: "), "; ".join(dropped), "."],
+                                 id=Ids.DROPPED, color="warning", class_name="py-2 mb-3 small")] if dropped else [])],
         "paper": paper_card(result),
         "lsq": lsq_card(result),
         "warnings": html.Ul([html.Li(w) for w in result.warnings], className="small text-muted mb-0"),

@@ -591,3 +591,14 @@ def test_dynamic_mass_figure_puts_the_paper_ratio_on_the_model_curve(paper_fit):
 def test_empty_figure_carries_its_message():
     fig = figures.empty_figure("nothing yet")
     assert fig.layout.annotations[0].text == "nothing yet" and len(fig.data) == 0
+
+
+def test_rows_left_out_of_a_file_are_said_beside_the_result_not_only_in_the_notes():
+    # Issue 22: the dropped rows were mentioned only inside the collapsed "Notes of the fit".
+    s = Session()
+    s.upload_examples("rig_realistic.csv")
+    alerts = [a for a in s.fit_out[2] if getattr(a, "id", None) == s.p.Ids.DROPPED]
+    assert len(alerts) == 1 and alerts[0].color == "warning"
+    assert "Not every row was fitted: dropped 2 of 2000 rows with NaN, inf or non-numbers." == text_of(alerts[0])
+    s.upload_examples("paper_eq9_eq12.csv")  # every row read: no such alert
+    assert [getattr(a, "id", None) for a in s.fit_out[2]] == [None]
