@@ -16,7 +16,7 @@ from dash import ClientsideFunction, Dash, Input, Output, State, clientside_call
 
 from background import make_background_manager
 from pages._ids import AppIds
-from security import harden
+from security import dev_request_handler, harden
 
 
 def navbar() -> dbc.Navbar:
@@ -109,4 +109,5 @@ if __name__ == "__main__":
         host=os.environ.get("HOST", "127.0.0.1"),
         port=int(os.environ.get("PORT", "8050")),
         debug=os.environ.get("DASH_DEBUG") == "1",
+        request_handler=dev_request_handler(),  # a link too long gets a page that says so
     )

@@ -154,3 +154,34 @@ def harden(server: Flask, dash_app=None) -> Flask:
                            "The server keeps running; try again or reload the page.")
 
     return server
+
+
+#: What ``python app.py``'s server answers a request line it will not read (Python's http.server
+#: stops at 65,536 characters): a crafted or mangled link, never one the app writes.
+LINK_TOO_LONG_PAGE = """<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>InerterLab: this link is too long</title></head>
+<body style="font-family: sans-serif; max-width: 40em; margin: 3em auto">
+<h1>This link is too long to open</h1>
+<p>The address has more than 65,536 characters, so the server did not read it (%(code)d: %(message)s).
+A link InerterLab writes carries at most a few thousand, even with a network in it.</p>
+<p><a href="/">Open InerterLab's home page</a>, or go back and copy the link again.</p>
+</body></html>
+"""
+
+
+def dev_request_handler():
+    """The development server's request handler: Werkzeug's, answering a request line that is too
+    long with :data:`LINK_TOO_LONG_PAGE` instead of http.server's bare 414 page.
+
+    gunicorn (production) has its own limit, ``limit_request_line`` (docs/production.md).
+    """
+    from werkzeug.serving import WSGIRequestHandler
+
+    class DevRequestHandler(WSGIRequestHandler):
+        def send_error(self, code, message=None, explain=None):
+            if code == 414:
+                self.error_message_format = LINK_TOO_LONG_PAGE
+                self.error_content_type = "text/html;charset=utf-8"
+            super().send_error(code, message, explain)
+
+    return DevRequestHandler

@@ -56,3 +56,31 @@ def test_the_dash_apps_inline_scripts_are_allowed_by_their_hash(inerterlab_app):
     response = inerterlab_app.server.test_client().get("/explorer")
     assert response.headers["Content-Security-Policy"] == content_security_policy(inerterlab_app.csp_hashes())
     assert "'sha256-" in response.headers["Content-Security-Policy"]
+
+
+def test_the_development_server_answers_a_link_too_long_with_a_page_that_says_so():
+    # Issue 22: a 200,000-character network= got http.server's bare 414 page from `python app.py`.
+    import threading
+
+    from werkzeug.serving import make_server
+
+    from security import dev_request_handler
+    from tests.conftest import free_port
+
+    app = Flask("t")
+    app.add_url_rule("/ride", "ride", lambda: "ride")
+    server = make_server("127.0.0.1", free_port(), app, threaded=True, request_handler=dev_request_handler())
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        base = f"http://127.0.0.1:{server.port}"
+        import requests
+
+        assert requests.get(f"{base}/ride?network=AAAA", timeout=10).text == "ride"
+        response = requests.get(f"{base}/ride?network={'A' * 200_000}", timeout=10)
+        assert response.status_code == 414 and response.headers["Content-Type"].startswith("text/html")
+        assert "This link is too long to open" in response.text and 'href="/"' in response.text
+        assert requests.get(f"{base}/ride", timeout=10).text == "ride"  # the server keeps serving
+    finally:
+        server.shutdown()
+        thread.join(timeout=10)
