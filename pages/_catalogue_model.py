@@ -25,8 +25,7 @@ from core.network import Network
 from core.quarter_car import VEHICLE_PARAMS
 from core.response import frequency_response
 from core.ride import ride_response, wk_weighting
-from pages._links import decode_network, encode_network  # noqa: F401  (pages import them from here too)
-from pages._links import link_query
+from pages._links import decode_network, encode_network, link_query  # noqa: F401  (pages import them from here too)
 from core.road import ROAD_CLASSES, ROAD_PARAMS, Road
 from pages import _format as fmt
 from pages._typed import parse_typed

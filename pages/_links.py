@@ -25,7 +25,8 @@ from core.network import Network
 MAX_LINK_VALUE = 20_000
 #: Longest value of any other key [characters]: a number or a choice.
 MAX_LINK_WORD = 100
-#: Deepest nesting of a linked network's JSON: a network's own is 3 (object, branches, a branch's nodes).
+#: Deepest nesting of a linked network's JSON: a network's own is 4 (the object, its branches, a
+#: branch, the branch's nodes).
 MAX_NETWORK_DEPTH = 8
 
 
