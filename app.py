@@ -16,7 +16,7 @@ from dash import ClientsideFunction, Dash, Input, Output, State, clientside_call
 from background import make_background_manager
 from background.settings import settings
 from pages._ids import AppIds
-from security import harden
+from security import dev_request_handler, harden
 
 
 def navbar() -> dbc.Navbar:
@@ -106,4 +106,5 @@ server = harden(app.server)
 
 if __name__ == "__main__":
     env = settings()
-    app.run(host=env.host, port=env.port, debug=env.debug)
+    # A link too long gets a page that says so.
+    app.run(host=env.host, port=env.port, debug=env.debug, request_handler=dev_request_handler())

@@ -35,6 +35,9 @@ DEFAULTS = MappingProxyType(
         "fitting.step_rel_tol": 0.05,  # cycles within this relative spread of f form one step
         "fitting.min_cycles": 2,  # cycles a stepped-sine step needs to be fitted
         "fitting.plot_points": 4000,  # samples of a fitted curve handed to a plot
+        # Largest |t| [s], |x| [m], |F| [N] a recording may hold: beyond any rig by far, and far below
+        # where the fit's sums of squares overflow (values near 1e300 made its eigensolver fail).
+        "fitting.max_abs_value": 1e12,
         # Tolerances of the exact band peak (core/rational/response.py), all relative [-].
         "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise
         "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real

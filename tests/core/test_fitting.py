@@ -474,8 +474,6 @@ def test_cli_missing_file_and_bad_unit(cli, tmp_path):
 
 def test_cli_reads_a_local_file_above_the_upload_limit(cli, tmp_path):
     """The 50 MB limit is the web page's: a local file of any size is read (a comment pads it past 50 MB)."""
-    from core.defaults import DEFAULTS
-
     limit = MAX_UPLOAD_BYTES
     path = tmp_path / "big.csv"
     with path.open("wb") as out:
@@ -510,3 +508,14 @@ def test_one_real_process_fits_the_paper_file_and_exits_2_on_a_bad_one(tmp_path)
     proc = subprocess.run([sys.executable, "-m", "core", "fit", str(tmp_path / "bad.csv")], capture_output=True,
                           text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 2 and proc.stdout == "" and proc.stderr.startswith("error: ")
+
+
+@pytest.mark.parametrize("scale", [1e300, 1e160])
+def test_samples_too_large_to_fit_raise_the_project_error_not_linalg(scale):
+    # Arrays made by hand skip read_recording's magnitude check; before, numpy's eigensolver failed
+    # (LinAlgError: Eigenvalues did not converge) and the page answered HTTP 500.
+    t = np.arange(0, 1, 1e-3)
+    rec = recording_from_arrays(t, scale * np.sin(2 * math.pi * 5 * t), scale * np.cos(2 * math.pi * 5 * t))
+    with pytest.raises(InerterLabError, match="too large or too small to fit") as info:
+        fit_least_squares(rec)
+    assert info.value.field == "file"
