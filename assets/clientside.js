@@ -19,12 +19,8 @@ window.dash_clientside = Object.assign({}, window.dash_clientside, {
                 }
                 return [noUpdate, String(Number(sliderValue.toPrecision(6)))];
             }
-            const text = textValue === null || textValue === undefined ? "" : String(textValue).trim();
-            const number = Number(text.replace(",", "."));
-            if (text === "" || !Number.isFinite(number)) {
-                return [noUpdate, noUpdate];
-            }
-            return [number, noUpdate];
+            const number = window.inerterlabMath.parseNumber(textValue);  // core/numbers.py's rule
+            return Number.isFinite(number) ? [number, noUpdate] : [noUpdate, noUpdate];
         },
         // The address bar carries the last good parameters without a page reload: replaceState
         // does not notify Dash's router, so the page is not rebuilt on every slider move.

@@ -6,114 +6,8 @@
 (function () {
     "use strict";
 
-    // A decimal number as Python's float() reads it (a decimal comma is a common slip).
-    const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
-
-    function parseNumber(text) {
-        if (text === null || text === undefined) {
-            return NaN;
-        }
-        const trimmed = String(text).trim().replace(",", ".");
-        return NUMBER.test(trimmed) ? Number(trimmed) : NaN;
-    }
-
-    // The rule of pages/_explorer_model.parse_values: each value finite and in its physical range
-    // ([minimum, maximum], minimum excluded when positive), and fmin < fmax. null when one fails:
-    // the server then names the problem and the last good figure stays.
-    function parseValues(texts, frame) {
-        const values = {};
-        for (let i = 0; i < frame.names.length; i++) {
-            const name = frame.names[i];
-            const [lo, hi, positive] = frame.params[name];
-            const x = parseNumber(texts[i]);
-            if (!Number.isFinite(x) || (positive ? x <= lo : x < lo) || x > hi) {
-                return null;
-            }
-            values[name] = x;
-        }
-        return values.fmin < values.fmax ? values : null;
-    }
-
-    // pages/_explorer_model.frequency_axis: even in f, or even in log f from fmax/1000 when fmin = 0.
-    function frequencyAxis(fmin, fmax, logX, n) {
-        const f = new Float64Array(n);
-        const lo = logX ? Math.log10(Math.max(fmin, fmax * 1e-3)) : fmin;
-        const hi = logX ? Math.log10(fmax) : fmax;
-        const step = (hi - lo) / (n - 1);
-        for (let i = 0; i < n; i++) {
-            f[i] = logX ? Math.pow(10, i * step + lo) : i * step + lo;
-        }
-        f[0] = logX ? Math.max(fmin, fmax * 1e-3) : fmin;
-        f[n - 1] = fmax;
-        return f;
-    }
-
-    // Eq. (20)'s denominator D(s) = d4 s^4 + d3 s^3 + d2 s^2 + d1 s + d0 of S2 (S1 when b = 0), the
-    // coefficients of core.quarter_car.quarter_car_coefficients, as a function of w: [Re, Im] of D(j w).
-    function denominator(m1, m2, k1, k2, c, b) {
-        const mm = m1 + m2;
-        const d4 = m1 * m2 + b * mm, d3 = c * mm, d2 = k1 * m2 + k2 * mm + b * k1, d1 = c * k1, d0 = k1 * k2;
-        return function (w) {
-            const w2 = w * w;
-            return [d0 - d2 * w2 + d4 * w2 * w2, w * (d1 - d3 * w2)];
-        };
-    }
-
-    // DMF = |x2/x0| = |k1 P / D| with P = b s^2 + c s + k2 (tests/browser/test_explorer.py holds it
-    // equal to the engine's).
-    function dmf(m1, m2, k1, k2, c, b, f) {
-        const den = denominator(m1, m2, k1, k2, c, b);
-        const out = new Float64Array(f.length);
-        for (let i = 0; i < f.length; i++) {
-            const w = 2 * Math.PI * f[i];
-            const [re, im] = den(w);
-            out[i] = Math.hypot(k1 * (k2 - b * w * w), k1 * c * w) / Math.hypot(re, im);
-        }
-        return out;
-    }
-
-    // A polynomial (descending powers) at s = j w: [Re, Im], by Horner: (re + j im) (j w) + coefficient.
-    function polyAt(coefs, w) {
-        let re = 0, im = 0;
-        for (let i = 0; i < coefs.length; i++) {
-            [re, im] = [coefs[i] - im * w, re * w];
-        }
-        return [re, im];
-    }
-
-    // The curves of one design for the measure J shown (pages/_explorer_figures.MEASURE_CURVES), over
-    // the road's displacement x0, from the same quarter car: x2/x0 = k1 P / D, x1/x0 = k1 (m2 s^2 + P) / D,
-    // so the travel (x2 - x1)/x0 = -k1 m2 s^2 / D and the tyre load k1 (x1 - x0)/x0 = k1 (k1 (m2 s^2 + P)
-    // - D) / D. J1 is the RMS of s^2 x2 (its magnitude w^2 DMF), J1w the same through Wk.
-    // tests/browser/test_explorer.py holds each equal to core.ride's polynomials.
-    function measureCurve(measure, m1, m2, k1, k2, c, b, f, wk) {
-        if (measure === "J" || measure === "J1" || measure === "J1w") {
-            const out = dmf(m1, m2, k1, k2, c, b, f);
-            if (measure === "J") {
-                return out;
-            }
-            for (let i = 0; i < f.length; i++) {
-                const w = 2 * Math.PI * f[i];
-                out[i] *= w * w;
-                if (measure === "J1w") {
-                    const n = polyAt(wk.num, w), d = polyAt(wk.den, w);
-                    out[i] *= Math.hypot(n[0], n[1]) / Math.hypot(d[0], d[1]);
-                }
-            }
-            return out;
-        }
-        const den = denominator(m1, m2, k1, k2, c, b);
-        const out = new Float64Array(f.length);
-        for (let i = 0; i < f.length; i++) {
-            const w = 2 * Math.PI * f[i], w2 = w * w;
-            const [re, im] = den(w);
-            const size = Math.hypot(re, im);
-            out[i] = measure === "J5"
-                ? k1 * m2 * w2 / size
-                : k1 * Math.hypot(k1 * (k2 - (b + m2) * w2) - re, k1 * c * w - im) / size;  // J3
-        }
-        return out;
-    }
+    // The number rule, the parameter check and the curves (DOM-free, tested against core: 00-math.js).
+    const calc = window.inerterlabMath;
 
     // The band peaks' trace from the server's markers (pages/_explorer_figures.marker_trace).
     function markerTrace(peaks, frame) {
@@ -125,7 +19,7 @@
 
     function build(v, xscale, yscale, measure, peaks, frame) {
         const logX = xscale === "log", logY = yscale === "log";
-        const f = frequencyAxis(v.fmin, v.fmax, logX, frame.n);
+        const f = calc.frequencyAxis(v.fmin, v.fmax, logX, frame.n);
         const kind = frame.measures[measure] ? measure : "J";
         const look = frame.measures[kind];
         const hover = function (name) {
@@ -133,9 +27,9 @@
         };
         const data = [
             Object.assign({}, frame.curves[0], {x: f, hovertemplate: hover("S1"),
-                y: measureCurve(kind, v.m1, v.m2, v.k1, v.k2, v.c1, 0, f, frame.wk)}),
+                y: calc.measureCurve(kind, v.m1, v.m2, v.k1, v.k2, v.c1, 0, f, frame.wk)}),
             Object.assign({}, frame.curves[1], {x: f, hovertemplate: hover("S2"),
-                y: measureCurve(kind, v.m1, v.m2, v.k1, v.k2, v.c2, v.b, f, frame.wk)}),
+                y: calc.measureCurve(kind, v.m1, v.m2, v.k1, v.k2, v.c2, v.b, f, frame.wk)}),
             // The band peaks mark J only: a ride measure is an RMS over all frequencies, not a peak.
             markerTrace(kind === "J" ? peaks : null, frame),
         ];
@@ -185,7 +79,7 @@
     // The text boxes (typing, presets, the optimiser), an axis scale or the measure shown changed.
     function figure(texts, xscale, yscale, measure, peaks, frame) {
         watchSliders();
-        const values = frame && texts ? parseValues(texts, frame) : null;
+        const values = frame && texts ? calc.parseValues(texts, frame) : null;
         if (!values) {
             return window.dash_clientside.no_update;  // the server names the problem
         }
@@ -209,9 +103,7 @@
         if (shown.values && graphDiv()) {
             const values = Object.assign({}, shown.values);
             values[name] = Number(text);
-            const [lo, hi, positive] = shown.frame.params[name];
-            const ok = (positive ? values[name] > lo : values[name] >= lo) && values[name] <= hi;
-            if (ok && values.fmin < values.fmax) {
+            if (calc.inRange(values[name], shown.frame.params[name]) && values.fmin < values.fmax) {
                 show(values, shown.xscale, shown.yscale, shown.measure, shown.peaks, shown.frame);
             }
         }
@@ -287,7 +179,7 @@
                 }
                 return [noUpdate, slid(trigger.param, sliderValue)];
             }
-            const number = parseNumber(textValue);
+            const number = calc.parseNumber(textValue);
             return Number.isFinite(number) ? [number, noUpdate] : [noUpdate, noUpdate];
         },
     };

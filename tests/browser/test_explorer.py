@@ -64,7 +64,11 @@ def test_dragging_a_slider_changes_the_figure(duo):
     assert duo.get_logs() == []
 
 
-@pytest.mark.parametrize("typed, words", [("", "is empty"), ("-5", "must be greater than 0"), ("nan", "finite")])
+@pytest.mark.parametrize("typed, words", [
+    ("", "is empty"), ("-5", "must be greater than 0"), ("nan", "finite"),
+    # The server's float() read these (1000, 60, 100000) while the curves stayed: both sides refuse now.
+    ("1_000", "without '_'"), ("60,000", "reads as 60 (decimal comma) or 60000"), ("١٠٠٠٠٠", "digits 0-9"),
+])
 def test_a_bad_typed_value_is_named_and_the_last_figure_kept(duo, typed, words):
     open_explorer(duo)
     before = first_trace_y(duo)
@@ -82,6 +86,23 @@ def test_a_bad_typed_value_is_named_and_the_last_figure_kept(duo, typed, words):
     box.send_keys("80000")
     wait_until(lambda: not duo.find_elements("#explorer-alert"))  # a closed dbc.Alert leaves the DOM
     wait_until(lambda: first_trace_y(duo) != before)
+    assert duo.get_logs() == []
+
+
+def test_typing_minus_then_zero_keeps_the_zero_and_reads_it_as_zero(duo):
+    # "-0" went to the slider as -0, which the slider and the box then chased each other over
+    # (React error #185, maximum update depth) and the 0 was lost.
+    open_explorer(duo)
+    box = duo.find_element(TEXT.format("c1"))
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys(Keys.BACKSPACE)
+    box.send_keys("-")
+    duo.wait_for_contains_text("#explorer-alert", "must be a number, got '-'", timeout=10)
+    box.send_keys("0")
+    undamped = model.peaks({**model.default_values(), "c1": 0.0})
+    duo.wait_for_text_to_equal("#explorer-j1", fmt.peak_of(undamped.peak1), timeout=10)
+    assert box.get_attribute("value") == "-0"
+    wait_until(lambda: duo.find_element(SLIDER.format("c1")).get_attribute("aria-valuenow") == "0")
     assert duo.get_logs() == []
 
 

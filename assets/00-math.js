@@ -1,0 +1,191 @@
+// The browser's mathematics, without the page: the number rule of core/numbers.py, the explorer's
+// parameter check, its frequency grid and the curves of Eq. (20)'s quarter car. The explorer
+// (explorer.js) and every slider/text pair (clientside.js) take it from window.inerterlabMath; node
+// loads the same file (module.exports), and tests/js/test_browser_math.py holds it to core and to
+// the Python number rule in the quick suite. Named 00-: Dash loads assets in name order, first.
+(function (root, factory) {
+    "use strict";
+    const math = factory();
+    if (typeof module !== "undefined" && module.exports) {
+        module.exports = math;
+    } else {
+        root.inerterlabMath = math;
+    }
+}(typeof self !== "undefined" ? self : this, function () {
+    "use strict";
+
+    // ------------------------------------------------------------------ the number rule
+    // core/numbers.read_number, line for line (the same checks in the same order, the same messages).
+    const NUMBER = /^[+-]?(?:[0-9]+(?:[.,][0-9]*)?|[.,][0-9]+)(?:[eE][+-]?[0-9]+)?$/;
+    const AMBIGUOUS = /^([+-]?[1-9][0-9]{0,2}),([0-9]{3})((?:[eE][+-]?[0-9]+)?)$/;
+    const GROUPED = /^[+-]?[1-9][0-9]{0,2}(?:,[0-9]{3})+(?:\.[0-9]*)?$/;
+    const NOT_FINITE = /^[+-]?(?:nan|inf|infinity)$/i;
+    const OTHER_DIGIT = /(?![0-9])\p{Nd}/u;  // a decimal digit of another script (Python's isdecimal)
+    const SPACE = /^[ \t\n\r\f\v]+|[ \t\n\r\f\v]+$/g;
+
+    // {value} or {error}: what was typed as a number, or why it is not one (named as `named`).
+    function readNumber(text, named) {
+        const name = named === undefined ? "the value" : named;
+        const t = String(text).replace(SPACE, "");
+        const quoted = "'" + t + "'";
+        if (!t) {
+            return {error: name + " is empty: type a number"};
+        }
+        if (OTHER_DIGIT.test(t)) {
+            return {error: name + " must be written with the digits 0-9, got " + quoted};
+        }
+        if (t.includes("_")) {
+            return {error: name + " must be typed without '_' (digit grouping is not read), got " + quoted};
+        }
+        if (NOT_FINITE.test(t)) {
+            return {error: name + " must be a finite number, got " + quoted};
+        }
+        const ambiguous = AMBIGUOUS.exec(t);
+        if (ambiguous) {
+            const [, whole, part, exponent] = ambiguous;
+            const fraction = part.replace(/0+$/, "");
+            const decimal = whole + (fraction ? "." + fraction : "") + exponent;
+            const thousands = whole + part + exponent;
+            return {error: name + " is ambiguous: " + quoted + " reads as " + decimal + " (decimal comma) or "
+                    + thousands + " (thousands separator); type " + decimal + " or " + thousands};
+        }
+        if (GROUPED.test(t)) {
+            return {error: name + " must be typed without thousands separators: type " + t.replace(/,/g, "")
+                    + ", not " + quoted};
+        }
+        if (!NUMBER.test(t)) {
+            return {error: name + " must be a number, got " + quoted};
+        }
+        const value = Number(t.replace(",", "."));
+        if (!Number.isFinite(value)) {
+            return {error: name + " must be a finite number, got " + quoted};
+        }
+        return {value: value + 0};  // -0 + 0 is 0
+    }
+
+    // A typed text or a slider's number as a number, NaN when the rule refuses it.
+    function parseNumber(text) {
+        if (text === null || text === undefined) {
+            return NaN;
+        }
+        if (typeof text === "number") {
+            return Number.isFinite(text) ? text + 0 : NaN;
+        }
+        const read = readNumber(text);
+        return read.error === undefined ? read.value : NaN;
+    }
+
+    // The rule of pages/_explorer_model.parse_values: each value finite and in its physical range
+    // ([minimum, maximum], minimum excluded when positive), and fmin < fmax. null when one fails:
+    // the server then names the problem and the last good figure stays.
+    function parseValues(texts, frame) {
+        const values = {};
+        for (let i = 0; i < frame.names.length; i++) {
+            const name = frame.names[i];
+            const x = parseNumber(texts[i]);
+            if (!inRange(x, frame.params[name])) {
+                return null;
+            }
+            values[name] = x;
+        }
+        return values.fmin < values.fmax ? values : null;
+    }
+
+    // Whether x meets a frame's [minimum, maximum, positive] (core.params.Param.check's range).
+    function inRange(x, range) {
+        const [lo, hi, positive] = range;
+        return Number.isFinite(x) && (positive ? x > lo : x >= lo) && x <= (hi === null ? Infinity : hi);
+    }
+
+    // ------------------------------------------------------------------ the quarter car's curves
+    // pages/_explorer_model.frequency_axis: even in f, or even in log f from fmax/1000 when fmin = 0.
+    function frequencyAxis(fmin, fmax, logX, n) {
+        const f = new Float64Array(n);
+        const lo = logX ? Math.log10(Math.max(fmin, fmax * 1e-3)) : fmin;
+        const hi = logX ? Math.log10(fmax) : fmax;
+        const step = (hi - lo) / (n - 1);
+        for (let i = 0; i < n; i++) {
+            f[i] = logX ? Math.pow(10, i * step + lo) : i * step + lo;
+        }
+        f[0] = logX ? Math.max(fmin, fmax * 1e-3) : fmin;
+        f[n - 1] = fmax;
+        return f;
+    }
+
+    // Eq. (20)'s denominator D(s) = d4 s^4 + d3 s^3 + d2 s^2 + d1 s + d0 of S2 (S1 when b = 0), the
+    // coefficients of core.quarter_car.quarter_car_coefficients, as a function of w: [Re, Im] of D(j w).
+    function denominator(m1, m2, k1, k2, c, b) {
+        const mm = m1 + m2;
+        const d4 = m1 * m2 + b * mm, d3 = c * mm, d2 = k1 * m2 + k2 * mm + b * k1, d1 = c * k1, d0 = k1 * k2;
+        return function (w) {
+            const w2 = w * w;
+            return [d0 - d2 * w2 + d4 * w2 * w2, w * (d1 - d3 * w2)];
+        };
+    }
+
+    // DMF = |x2/x0| = |k1 P / D| with P = b s^2 + c s + k2, at each frequency of f [Hz].
+    function dmf(m1, m2, k1, k2, c, b, f) {
+        const den = denominator(m1, m2, k1, k2, c, b);
+        const out = new Float64Array(f.length);
+        for (let i = 0; i < f.length; i++) {
+            const w = 2 * Math.PI * f[i];
+            const [re, im] = den(w);
+            out[i] = Math.hypot(k1 * (k2 - b * w * w), k1 * c * w) / Math.hypot(re, im);
+        }
+        return out;
+    }
+
+    // A polynomial (descending powers) at s = j w: [Re, Im], by Horner: (re + j im) (j w) + coefficient.
+    function polyAt(coefs, w) {
+        let re = 0, im = 0;
+        for (let i = 0; i < coefs.length; i++) {
+            [re, im] = [coefs[i] - im * w, re * w];
+        }
+        return [re, im];
+    }
+
+    // The curves of one design for the measure J shown (pages/_explorer_figures.MEASURE_CURVES), over
+    // the road's displacement x0, from the same quarter car: x2/x0 = k1 P / D, x1/x0 = k1 (m2 s^2 + P) / D,
+    // so the travel (x2 - x1)/x0 = -k1 m2 s^2 / D and the tyre load k1 (x1 - x0)/x0 = k1 (k1 (m2 s^2 + P)
+    // - D) / D. J1 is the RMS of s^2 x2 (its magnitude w^2 DMF), J1w the same through Wk ({num, den}).
+    function measureCurve(measure, m1, m2, k1, k2, c, b, f, wk) {
+        if (measure === "J" || measure === "J1" || measure === "J1w") {
+            const out = dmf(m1, m2, k1, k2, c, b, f);
+            if (measure === "J") {
+                return out;
+            }
+            for (let i = 0; i < f.length; i++) {
+                const w = 2 * Math.PI * f[i];
+                out[i] *= w * w;
+                if (measure === "J1w") {
+                    const n = polyAt(wk.num, w), d = polyAt(wk.den, w);
+                    out[i] *= Math.hypot(n[0], n[1]) / Math.hypot(d[0], d[1]);
+                }
+            }
+            return out;
+        }
+        const den = denominator(m1, m2, k1, k2, c, b);
+        const out = new Float64Array(f.length);
+        for (let i = 0; i < f.length; i++) {
+            const w = 2 * Math.PI * f[i], w2 = w * w;
+            const [re, im] = den(w);
+            const size = Math.hypot(re, im);
+            out[i] = measure === "J5"
+                ? k1 * m2 * w2 / size
+                : k1 * Math.hypot(k1 * (k2 - (b + m2) * w2) - re, k1 * c * w - im) / size;  // J3
+        }
+        return out;
+    }
+
+    return {
+        readNumber: readNumber,
+        parseNumber: parseNumber,
+        parseValues: parseValues,
+        inRange: inRange,
+        frequencyAxis: frequencyAxis,
+        denominator: denominator,
+        dmf: dmf,
+        polyAt: polyAt,
+        measureCurve: measureCurve,
+    };
+}));

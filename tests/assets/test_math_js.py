@@ -1,0 +1,132 @@
+"""assets/00-math.js, the browser's mathematics, run by node and held to ``core`` (quick suite).
+
+The curves the explorer draws, its frequency grid, its parameter check and the number rule: each
+compared with the engine's own implementation over many parameter sets, to 1e-9. The browser
+tests then only check that the page wires these functions to its controls.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from core.errors import InerterLabError
+from core.numbers import read_number
+from core.quarter_car import quarter_car_polynomials
+from core.response import frequency_response
+from core.ride import quarter_car_ride_polynomials
+from core.ride.h2 import wk_weighting
+from pages import _explorer_model as model
+from pages import _format as fmt
+from pages._explorer_figures import explorer_frame
+from tests.number_cases import READ, REFUSED
+
+MODULE = "assets/00-math.js"
+OUTPUT = {"J1": "body_acc", "J1w": "body_acc", "J3": "tyre_load", "J5": "travel"}
+
+
+def python_reading(text):
+    """What core.numbers reads: {"value": x} or {"error": message}, as readNumber answers."""
+    try:
+        return {"value": read_number(text, "x")}
+    except InerterLabError as exc:
+        return {"error": str(exc)}
+
+
+def test_the_browser_reads_every_text_of_the_table_as_the_server_does(run_js):
+    texts = [text for text, _ in READ + REFUSED]
+    got = run_js(MODULE, [["readNumber", text, "x"] for text in texts])
+    for text, browser in zip(texts, got):
+        assert browser == python_reading(text), text  # the same value, or the same message word for word
+    for (text, value), browser in zip(READ, got):
+        assert browser == {"value": value}, text
+    for (text, words), browser in zip(REFUSED, got[len(READ):]):
+        assert words in browser["error"], text
+
+
+def test_parse_number_takes_a_sliders_number_and_never_gives_minus_zero(run_js):
+    got = run_js(MODULE, [["parseNumber", x] for x in (-0.0, 5, 2.5, "-0", "-0,0", "1_000", "60,000", None)])
+    assert got == [0, 5, 2.5, 0, 0, "NaN", "NaN", "NaN"]
+
+
+def random_values(rng, n):
+    """``n`` parameter sets over the explorer's slider ranges (c > 0: an undamped mode is infinite)."""
+    sliders = explorer_frame()["sliders"]
+    sets = []
+    for _ in range(n):
+        v = {name: float(rng.uniform(lo, hi)) for name, (lo, hi, _) in sliders.items()}
+        v["c1"], v["c2"] = (float(rng.uniform(50.0, hi)) for hi in (sliders["c1"][1], sliders["c2"][1]))
+        v["fmin"], v["fmax"] = sorted((v["fmin"], v["fmax"] + 0.5))
+        sets.append(v)
+    return sets
+
+
+def engine_curve(measure, v, c, b, f_hz):
+    """One curve of ``measure`` from core: frequency_response's DMF, or core.ride's polynomials."""
+    if measure == "J":
+        return frequency_response(*quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], c, b), f_hz).dmf
+    polys = quarter_car_ride_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], c, b)
+    num, den = polys.displacement_transfer(OUTPUT[measure])
+    s = 2j * np.pi * f_hz
+    y = np.abs(np.polyval(num, s) / np.polyval(den, s))
+    return y * wk_weighting(f_hz) if measure == "J1w" else y
+
+
+@pytest.mark.parametrize("measure", ["J", "J1", "J1w", "J3", "J5"])
+def test_the_curves_are_the_engines_over_many_parameter_sets(run_js, measure):
+    frame = explorer_frame()
+    rng = np.random.default_rng(20)
+    cases = []
+    for v in random_values(rng, 60):
+        f_hz = np.concatenate([model.frequency_axis(v["fmin"], v["fmax"], log_x, 150) for log_x in (False, True)])
+        for c, b in ((v["c1"], 0.0), (v["c2"], v["b"])):
+            cases.append((v, c, b, f_hz))
+    got = run_js(MODULE, [["measureCurve", measure, v["m1"], v["m2"], v["k1"], v["k2"], c, b, list(f_hz), frame["wk"]]
+                          for v, c, b, f_hz in cases])
+    for (v, c, b, f_hz), curve in zip(cases, got):
+        np.testing.assert_allclose(curve, engine_curve(measure, v, c, b, f_hz), rtol=1e-9, atol=0, err_msg=str((v, c, b)))
+
+
+def test_the_dmf_is_the_engines_at_the_ends_of_the_physical_ranges(run_js):
+    # Log-uniform over every parameter's physical range, not only the sliders'.
+    params = explorer_frame()["params"]
+    rng = np.random.default_rng(7)
+    cases = []
+    for _ in range(200):
+        v = {n: float(np.exp(rng.uniform(math.log(max(lo, 1e-3) * 1.001), math.log(hi))))
+             for n, (lo, hi, _) in params.items()}
+        f_hz = np.geomspace(0.01, 1e3, 120)
+        cases.append((v, f_hz))
+    got = run_js(MODULE, [["dmf", v["m1"], v["m2"], v["k1"], v["k2"], v["c2"], v["b"], list(f_hz)] for v, f_hz in cases])
+    for (v, f_hz), curve in zip(cases, got):
+        np.testing.assert_allclose(curve, engine_curve("J", v, v["c2"], v["b"], f_hz), rtol=1e-9, atol=0, err_msg=str(v))
+
+
+@pytest.mark.parametrize("log_x", [False, True])
+def test_the_frequency_grid_is_the_pages(run_js, log_x):
+    bands = [(0.0, 50.0), (0.5, 30.0), (0.0, 0.5), (1.0, 1.5), (3.0, 200.0), (0.0, 1e4)]
+    got = run_js(MODULE, [["frequencyAxis", lo, hi, log_x, model.N_POINTS] for lo, hi in bands])
+    for (lo, hi), f_hz in zip(bands, got):
+        want = model.frequency_axis(lo, hi, log_x)
+        assert f_hz[0] == want[0] and f_hz[-1] == hi and len(f_hz) == model.N_POINTS
+        np.testing.assert_allclose(f_hz, want, rtol=1e-12, atol=0)
+
+
+def test_the_browser_refuses_exactly_the_parameter_sets_the_server_refuses(run_js):
+    frame = explorer_frame()
+    good = [fmt.typed(model.default_values()[n]) for n in model.NAMES]
+    rows = [good]
+    for i, name in enumerate(model.NAMES):
+        lo, hi, positive = frame["params"][name]
+        for text in ("-0", "0", "-1", repr(lo), repr(hi), repr(hi * 1.000001), "1,000", "1_000", "١", "nan", "", "2,5"):
+            rows.append(good[:i] + [text] + good[i + 1:])
+    got = run_js(MODULE, [["parseValues", row, frame] for row in rows])
+    agree = 0
+    for row, browser in zip(rows, got):
+        values, problems = model.parse_values(dict(zip(model.NAMES, row)))
+        if problems:
+            assert browser is None, (row, problems)
+        else:
+            assert browser == values, row
+            agree += 1
+    assert 0 < agree < len(rows)  # both kinds of row were tried
