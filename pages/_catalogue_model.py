@@ -22,6 +22,7 @@ from core.catalogue.run import S1_ID
 from core.catalogue.structures import MAX_ELEMENTS, Strut, canonical_trees
 from core.errors import InerterLabError
 from core.network import Network
+from core.numbers import read_number
 from core.quarter_car import VEHICLE_PARAMS
 from core.response import frequency_response
 from core.ride import ride_response, wk_weighting
@@ -87,10 +88,10 @@ def parse_state(texts: Mapping[str, object], road: object, measure: object, n: o
     else:
         problems.append(f"measure must be one of {', '.join(MEASURES)}, got {measure!r}")
     try:
-        count = int(n)
-        if isinstance(n, bool) or not 1 <= count <= MAX_ELEMENTS:
+        number = read_number(n) if isinstance(n, str) else n  # a link's text: the one number rule
+        if isinstance(number, bool) or not float(number).is_integer() or not 1 <= number <= MAX_ELEMENTS:
             raise ValueError
-        state["n"] = count
+        state["n"] = int(number)
     except (TypeError, ValueError):
         problems.append(f"the number of elements must be 1 to {MAX_ELEMENTS}, got {n!r}")
     return state, problems

@@ -16,6 +16,7 @@ import numpy as np
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
 from core.network_optimize import optimize_network
+from core.numbers import read_number
 from core.optimize import OptimResult, optimize
 from core.presets import load_preset, preset_ids
 from core.ride import RidePolynomials, quarter_car_ride_polynomials, ride_polynomials
@@ -439,9 +440,9 @@ def from_query(query: Mapping[str, str]) -> PageQuery:
         value: object = text
         if not param.is_choice:
             try:
-                value = float(text)
-            except ValueError:
-                problems.append(f"{param.label}: {text!r} is not a number; using {param.default}")
+                value = read_number(str(text), param.label)  # the one number rule (core.numbers)
+            except InerterLabError as exc:
+                problems.append(f"{exc}; using {param.default}")
                 continue
         try:
             RoadTest.from_dict({**values, name: value})

@@ -14,6 +14,7 @@ from dash import ALL, Input, Output, State, callback, ctx, dcc, html
 
 from core.devices import DEVICES, DeviceType, Param, design, device_type, prototype_ratio
 from core.errors import InerterLabError
+from core.numbers import read_number
 from pages import _devices_model as model
 from pages import _format as fmt
 from pages._components import graph, sync_slider_and_text
@@ -57,7 +58,7 @@ def picker(device: str) -> dbc.RadioItems:
 def _number_row(p: Param, text: object, shown: bool) -> html.Div:
     lo, hi, step = p.slider
     try:
-        at = min(max(float(text), lo), hi)
+        at = min(max(read_number(str(text)), lo), hi)  # the browser's rule too (core.numbers)
     except (TypeError, ValueError):
         at = min(max(float(p.default), lo), hi)  # a bad text keeps the slider at the default
     return html.Div(

@@ -176,6 +176,13 @@ def test_query_presets_the_question_and_reports_bad_values():
     assert model.from_query(link) == ({**state, "road": "B", "n": 5}, [])
 
 
+@pytest.mark.parametrize("n", ["٤", "4.5", "1_0", "4,000"])
+def test_a_link_number_of_elements_is_read_by_the_one_number_rule(n):
+    # int() read "٤" as 4 (a browser does not); 4,000 could be 4 or 4000.
+    state, problems = model.from_query({"n": n})
+    assert state["n"] == model.default_state()["n"] and len(problems) == 1 and "number of elements" in problems[0]
+
+
 def test_question_of_a_class_road():
     q = model.question_of({**model.default_state(), "road": "C", "speed": 20.0})
     assert q.road.road_class == "C" and q.road.speed == 20.0 and math.isclose(q.road.kappa, 256e-6 * 0.01 / 2)

@@ -78,6 +78,18 @@ def test_a_bad_link_opens_with_defaults_and_says_why():
     assert any("preset" in e for e in errors) and any("k2" in e for e in errors)
 
 
+@pytest.mark.parametrize("text, words", [
+    ("60,000", "reads as 60 (decimal comma) or 60000 (thousands separator)"),
+    ("1_000", "without '_'"), ("١٠٠٠٠٠", "the digits 0-9"),
+])
+def test_a_link_value_read_two_ways_or_not_by_the_browser_is_refused(text, words):
+    # Python's float() read 1_000 and ١٠٠٠٠٠, and 60,000 was read as 60: the link opened another car.
+    values, errors = model.from_query({"k2": text})
+    assert values == model.default_values()
+    assert len(errors) == 1 and errors[0].startswith("link: k2") and words in errors[0]
+    assert model.from_query({"k2": "60000,5"}) == ({**model.default_values(), "k2": 60000.5}, [])
+
+
 def test_preset_in_a_link_is_overridden_by_named_values():
     values, errors = model.from_query({"preset": "2", "m2": "400"})
     assert errors == [] and values == {**model.preset(2), "m2": 400.0}

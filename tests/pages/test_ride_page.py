@@ -43,6 +43,12 @@ def test_layout_takes_the_query_and_reports_a_bad_link():
     assert len(problems) == 1 and "speed" in problems[0].lower() or "V speed" in problems[0]
 
 
+def test_a_link_speed_read_two_ways_is_refused_with_both_readings():
+    state, problems = model.from_query({"road": "C", "speed": "1,000"})  # float() of "1.000": 1 m/s
+    assert state["speed"] == model.default_state()["speed"] and len(problems) == 1
+    assert "reads as 1 (decimal comma) or 1000 (thousands separator)" in problems[0]
+
+
 def test_query_round_trips():
     state = {**model.default_state(), "road": "D", "speed": 18.0, "preset": "series_inerter_damper",
              "objective": "J1w", "b": 300.0}

@@ -175,6 +175,14 @@ def test_the_query_round_trips_and_bad_values_are_named():
     assert model.from_query({}).tuning == "paper"  # a link from before the choice existed
 
 
+def test_a_link_reads_its_numbers_by_the_one_number_rule():
+    # float() refused a decimal comma and read 0.0_5; the rule of core.numbers does the opposite.
+    assert model.from_query({"height": "0,05"}).values == {"height": 0.05}
+    asked = model.from_query({"height": "0.0_5", "length": "1,000"})
+    assert asked.values == {} and len(asked.problems) == 2
+    assert "without '_'" in asked.problems[0] and "reads as 1 (decimal comma) or 1000" in asked.problems[1]
+
+
 def test_classroom_layout_has_one_plot_one_stage_and_hidden_controls():
     tree = page.layout(classroom="1", road="kerb", height="0.03", tuning="comfort")
     found = {}
