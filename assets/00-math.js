@@ -23,11 +23,23 @@
     const OTHER_DIGIT = /(?![0-9])\p{Nd}/u;  // a decimal digit of another script (Python's isdecimal)
     const SPACE = /^[ \t\n\r\f\v]+|[ \t\n\r\f\v]+$/g;
 
+    // The text quoted for a message, as core/numbers._shown: 40 characters, control characters and
+    // line breaks as \uXXXX.
+    function shown(text) {
+        const chars = Array.from(text);
+        const cut = chars.slice(0, 40).map(function (ch) {
+            const n = ch.codePointAt(0);
+            const hidden = n < 0x20 || (n >= 0x7f && n <= 0x9f) || n === 0x2028 || n === 0x2029;
+            return hidden ? "\\u" + n.toString(16).padStart(4, "0") : ch;
+        });
+        return "'" + cut.join("") + (chars.length > 40 ? "…" : "") + "'";
+    }
+
     // {value} or {error}: what was typed as a number, or why it is not one (named as `named`).
     function readNumber(text, named) {
         const name = named === undefined ? "the value" : named;
         const t = String(text).replace(SPACE, "");
-        const quoted = "'" + t + "'";
+        const quoted = shown(t);
         if (!t) {
             return {error: name + " is empty: type a number"};
         }

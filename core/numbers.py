@@ -30,6 +30,14 @@ _NOT_FINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
 _SPACE = " \t\n\r\f\v"
 
 
+def _shown(text: str) -> str:
+    """The text quoted for a message: its first 40 characters, control characters and line breaks
+    written as ``\\uXXXX`` (so a message stays on one line)."""
+    cut = "".join(f"\\u{ord(ch):04x}" if ord(ch) < 0x20 or 0x7F <= ord(ch) <= 0x9F or ch in "\u2028\u2029" else ch
+                  for ch in text[:40])
+    return f"'{cut}{'…' if len(text) > 40 else ''}'"
+
+
 def _readings(match: re.Match) -> tuple[str, str]:
     """The two readings of an ambiguous text, written as a user would type them."""
     whole, part, exponent = match.groups()
@@ -53,7 +61,7 @@ def read_number(text: str, named: str = "the value") -> float:
         The value [the text's unit]; ``-0`` is 0.
     """
     t = text.strip(_SPACE)
-    quoted = f"'{t}'"
+    quoted = _shown(t)
     if not t:
         raise InerterLabError(f"{named} is empty: type a number")
     if any(ch.isdecimal() and not ch.isascii() for ch in t):

@@ -47,6 +47,9 @@ REFUSED: list[tuple[str, str]] = [
     # Other scripts' digits: Python's float() reads them, a browser's Number() does not.
     ("١٠", "the digits 0-9"), ("۱۲۳", "the digits 0-9"), ("１２", "the digits 0-9"), ("५", "the digits 0-9"),
     ("1٢", "the digits 0-9"), ("٣,٥", "the digits 0-9"),
+    # The text in the message: on one line, and at most 40 characters of it.
+    ("0\r0", "got '0\\u000d0'"), ("1\u20282", "got '1\\u20282'"), ("1\x852", "got '1\\u00852'"),
+    ("1" * 50 + "x", "got '" + "1" * 40 + "…'"),
     ("nan", "finite"), ("NaN", "finite"), ("inf", "finite"), ("-Infinity", "finite"), ("+inf", "finite"),
     ("1e400", "finite"), ("-1e309", "finite"), ("1" + "0" * 400, "finite"),
 ]

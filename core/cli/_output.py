@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import argparse
+import re
 import sys
 from collections.abc import Callable, Iterable
 from typing import Any
 
 from core.errors import InerterLabError
+from core.numbers import read_number
 from core.serialize import dumps, json_ready
 
 
@@ -33,6 +36,24 @@ def emit(payload: dict, as_json: bool, render: Callable[[dict], str] | None = No
     sys.stdout.write(text + "\n")
 
 
+def number(text: str) -> float:
+    """An option's number (argparse's ``type``), read by the pages' rule: ``core.numbers.read_number``."""
+    try:
+        return read_number(text)
+    except InerterLabError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def integer(text: str) -> int:
+    """An option's whole number (argparse's ``type``): digits, or a number by the same rule that is whole."""
+    if re.fullmatch(r"[+-]?[0-9]+", text.strip(" \t\n\r\f\v")):
+        return int(text)  # exact beyond 2**53, where a float is not
+    value = number(text)
+    if not value.is_integer():
+        raise argparse.ArgumentTypeError(f"the value must be a whole number, got '{text.strip()}'")
+    return int(value)
+
+
 def add_param_args(parser, params: Iterable) -> None:
     """One ``--flag`` a :class:`core.params.Param` (default None: the model's default applies).
 
@@ -43,7 +64,7 @@ def add_param_args(parser, params: Iterable) -> None:
             parser.add_argument(p.flag, dest=p.name, choices=p.choices, default=None,
                                 help=f"{p.label}; default {p.default}")
         else:
-            parser.add_argument(p.flag, dest=p.name, type=float, default=None,
+            parser.add_argument(p.flag, dest=p.name, type=number, default=None,
                                 help=f"{p.label} [{p.unit}], {p.range_text}; default {p.default:g}")
 
 
@@ -58,7 +79,7 @@ def parse_bounds(text: str | None) -> dict[str, tuple[float, float]]:
         try:
             if not (sep and colon):
                 raise ValueError
-            out[name.strip()] = (float(low), float(high))
+            out[name.strip()] = (read_number(low), read_number(high))
         except ValueError:
             raise InerterLabError(
                 f"--bounds entry {item.strip()!r} is not NAME=LOW:HIGH (e.g. --bounds B=0:20000,G=0:1000)"

@@ -8,7 +8,7 @@ import sys
 from core.catalogue.optimise import DEFAULT_BOUNDS, MEASURES, Question
 from core.catalogue.run import WORKER_KINDS, run_catalogue
 from core.catalogue.structures import MAX_ELEMENTS
-from core.cli._output import add_param_args, parse_bounds
+from core.cli._output import add_param_args, integer, number, parse_bounds
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
 from core.quarter_car import VEHICLE_PARAMS
@@ -62,24 +62,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "catalogue",
         help="every series-parallel strut of springs, dampers and inerters of up to N elements in parallel "
              "with k2, each optimised for a measure, ranked against the optimised S1")
-    p.add_argument("--max-elements", dest="max_elements", type=int, default=None, metavar="N",
+    p.add_argument("--max-elements", dest="max_elements", type=integer, default=None, metavar="N",
                    help=f"most elements of a strut, 1 to {MAX_ELEMENTS} (2, 6, 20, 83, 388 networks)")
     p.add_argument("--objective", choices=MEASURES, default="J1",
                    help="J (band peak of the DMF, Eq. 21), J1 (RMS body acceleration, default), J1w (Wk "
                         "weighted), J3 (RMS dynamic tyre load), J5 (RMS suspension travel)")
     add_param_args(p, [VEHICLE_PARAMS[name] for name in CAR_FLAGS])
     add_param_args(p, ROAD_PARAMS.values())
-    p.add_argument("--fmin", type=float, default=DEFAULTS["band.fmin"], help="band start of J [Hz]")
-    p.add_argument("--fmax", type=float, default=DEFAULTS["band.fmax"], help="band end of J [Hz]")
+    p.add_argument("--fmin", type=number, default=DEFAULTS["band.fmin"], help="band start of J [Hz]")
+    p.add_argument("--fmax", type=number, default=DEFAULTS["band.fmax"], help="band end of J [Hz]")
     p.add_argument("--bounds", default=None, metavar="ELEMENT=LOW:HIGH,...",
                    help="search bounds by element, log scale; defaults " +
                         ", ".join(f"{k} {lo:g}:{hi:g}" for k, (lo, hi) in DEFAULT_BOUNDS.items()))
-    p.add_argument("--starts", type=int, default=None, help="local searches per network (default 4 + 2 per value)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the starting points")
+    p.add_argument("--starts", type=integer, default=None, help="local searches per network (default 4 + 2 per value)")
+    p.add_argument("--seed", type=integer, default=0, help="seed of the starting points")
     p.add_argument("--workers", choices=WORKER_KINDS, default="local",
                    help="local: a process pool on this machine's cores; celery: one task per network on the "
                         "Celery workers of REDIS_URL")
-    p.add_argument("--jobs", type=int, default=None, help="processes of the local pool (default: the cores)")
+    p.add_argument("--jobs", type=integer, default=None, help="processes of the local pool (default: the cores)")
     p.add_argument("--no-store", dest="no_store", action="store_true",
                    help="compute everything and keep nothing (default: answers are kept and reused)")
     p.add_argument("--progress", action="store_true", help="show progress on stderr")

@@ -10,7 +10,7 @@ import argparse
 
 import numpy as np
 
-from core.cli._output import default_render
+from core.cli._output import default_render, number
 from core.defaults import DEFAULTS
 from core.devices import DEVICES, DeviceType, design, prototype_pitch
 from core.devices.flywheel import SHAPES
@@ -43,11 +43,11 @@ def _add_device(kinds: argparse._SubParsersAction, kind: DeviceType) -> None:
             sub.add_argument(flag, choices=p.choices, default=None, help=f"{p.help} (default {p.default})")
         else:
             sub.add_argument(
-                flag, type=float, default=None, metavar=p.unit.upper() if p.unit != "-" else "N",
+                flag, type=number, default=None, metavar=p.unit.upper() if p.unit != "-" else "N",
                 help=f"{p.label} [{p.unit}]: {p.help} (default {p.default:g})",
             )
     default_v = DEFAULTS["device.rig_angular_velocity" if kind.rotary else "device.rig_velocity"]
-    sub.add_argument("--velocity", type=float, default=None,
+    sub.add_argument("--velocity", type=number, default=None,
                      help=f"relative terminal velocity for speed and energy [{unit}] (default {default_v:g})")
     sub.add_argument("--json", action="store_true", help="print one JSON document")
     sub.set_defaults(func=_design, render=_render_design, device=kind.id)
@@ -72,15 +72,15 @@ def _add_pitch(kinds: argparse._SubParsersAction) -> None:
     sub = kinds.add_parser(
         "pitch", help="screw pitch p against flywheel radius r for a target inertance (prototype, Fig. 5b)"
     )
-    sub.add_argument("--radius", type=float, nargs="+", default=[0.02, 0.025, 0.03, 0.04, 0.05],
+    sub.add_argument("--radius", type=number, nargs="+", default=[0.02, 0.025, 0.03, 0.04, 0.05],
                      metavar="M", help="flywheel radii [m]")
     sub.add_argument("--shape", choices=SHAPES, default="ring", help="flywheel shape (default ring)")
-    sub.add_argument("--inertance", type=float, default=DEFAULTS["device.prototype_inertance"],
+    sub.add_argument("--inertance", type=number, default=DEFAULTS["device.prototype_inertance"],
                      help="target inertance [kg] (default the prototype's 28.5)")
-    sub.add_argument("--mass", type=float, default=DEFAULTS["device.prototype_core_mass"],
+    sub.add_argument("--mass", type=number, default=DEFAULTS["device.prototype_core_mass"],
                      help="flywheel mass [kg] (default the prototype's 0.219)")
-    sub.add_argument("--inner-ratio", type=float, default=0.0, help="ri/r of an annulus [-]")
-    sub.add_argument("--extra-inertia", type=float, default=0.0, help="nut, bearing, screw [kg*m2]")
+    sub.add_argument("--inner-ratio", type=number, default=0.0, help="ri/r of an annulus [-]")
+    sub.add_argument("--extra-inertia", type=number, default=0.0, help="nut, bearing, screw [kg*m2]")
     sub.add_argument("--json", action="store_true", help="print one JSON document")
     sub.set_defaults(func=_pitch, render=_render_pitch)
 

@@ -6,7 +6,7 @@ import argparse
 
 from core import defaults
 from core.errors import InerterLabError
-from core.cli._output import parse_bounds
+from core.cli._output import integer, number, parse_bounds
 from core.cli.ride import add_limit_args, add_road_args, limits_from_args, road_from_args
 from core.network_optimize import optimize_network
 from core.ride import MEASURES
@@ -87,9 +87,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--free", required=True, metavar="NAMES", help="branches to optimise, e.g. B,G")
     p.add_argument("--bounds", default=None, metavar="NAME=LOW:HIGH,...",
                    help="search bounds in the branch's units; else the file's 'free' entry, else defaults")
-    p.add_argument("--fmin", type=float, default=defaults.DEFAULTS["band.fmin"], help="band start [Hz]")
-    p.add_argument("--fmax", type=float, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
-    p.add_argument("--seed", type=int, default=defaults.DEFAULTS["network_optimize.seed"],
+    p.add_argument("--fmin", type=number, default=defaults.DEFAULTS["band.fmin"], help="band start [Hz]")
+    p.add_argument("--fmax", type=number, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
+    p.add_argument("--seed", type=integer, default=defaults.DEFAULTS["network_optimize.seed"],
                    help="seed of the global search")
     p.add_argument("--objective", default=None, choices=("J", *MEASURES),
                    help="J: the band peak (the default); J1, J1w, J3, J5: a ride measure on the road")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from core import defaults
+from core.cli._output import number
 from core.cli.ride import add_limit_args, add_road_args, limits_from_args, road_from_args
 from core.optimize import optimize, table2
 from core.ride import MEASURES
@@ -64,11 +65,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--layout", default="S2", help="S1 (optimise c) or S2 (optimise c and b); default S2")
     for name, text in (("m1", "wheel mass [kg]"), ("m2", "body mass [kg]"),
                        ("k1", "tyre stiffness [N/m]"), ("k2", "suspension stiffness [N/m]")):
-        p.add_argument(f"--{name}", type=float, default=None, help=text)
-    p.add_argument("--fmin", type=float, default=defaults.DEFAULTS["band.fmin"], help="band start [Hz]")
-    p.add_argument("--fmax", type=float, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
-    p.add_argument("--c-max", dest="c_max", type=float, default=None, help="largest damping [N*s/m]")
-    p.add_argument("--b-max", dest="b_max", type=float, default=None, help="largest inertance [kg], S2")
+        p.add_argument(f"--{name}", type=number, default=None, help=text)
+    p.add_argument("--fmin", type=number, default=defaults.DEFAULTS["band.fmin"], help="band start [Hz]")
+    p.add_argument("--fmax", type=number, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
+    p.add_argument("--c-max", dest="c_max", type=number, default=None, help="largest damping [N*s/m]")
+    p.add_argument("--b-max", dest="b_max", type=number, default=None, help="largest inertance [kg], S2")
     p.add_argument("--objective", default=None, choices=("J", *MEASURES),
                    help="J: the band peak (Eq. 21, the default); J1, J1w, J3, J5: a ride measure on the road")
     add_road_args(p)

@@ -9,7 +9,7 @@ from core.errors import InerterLabError
 from core.network import Network, load_network
 from core.network.polynomials import transfer_error_bounds
 from core.quarter_car import VEHICLE_PARAMS, QuarterCar, check_layout, network
-from core.cli._output import add_param_args
+from core.cli._output import add_param_args, integer, number
 from core.response import Peak, band_peak, frequency_grid, frequency_response
 from core.topology import incidence
 
@@ -28,10 +28,10 @@ def add_layout_args(parser: argparse.ArgumentParser, band: bool = True, points: 
     add_source_args(parser)
     add_param_args(parser, VEHICLE_PARAMS.values())
     if band:
-        parser.add_argument("--fmin", type=float, default=defaults.DEFAULTS["band.fmin"], help="band start [Hz]")
-        parser.add_argument("--fmax", type=float, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
+        parser.add_argument("--fmin", type=number, default=defaults.DEFAULTS["band.fmin"], help="band start [Hz]")
+        parser.add_argument("--fmax", type=number, default=defaults.DEFAULTS["band.fmax"], help="band end [Hz]")
     if points:
-        parser.add_argument("--n", type=int, default=defaults.DEFAULTS["response.n"], help="grid points")
+        parser.add_argument("--n", type=integer, default=defaults.DEFAULTS["response.n"], help="grid points")
     parser.add_argument("--json", action="store_true", help="print one JSON document")
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from core.cli._output import add_param_args
+from core.cli._output import add_param_args, integer, number
 from core.cli.response import add_source_args, car_from_args
 from core.errors import InerterLabError
 from core.layouts import compare_layouts, k2_grid
@@ -37,7 +37,7 @@ def add_limit_args(parser: argparse.ArgumentParser) -> None:
     """--j1-max ... --j5-max: limits on the ride measures (the constrained optimisation)."""
     for name in MEASURES:
         flag = "--" + constraint_field(name).replace("_", "-")
-        parser.add_argument(flag, dest=constraint_field(name), type=float, default=None,
+        parser.add_argument(flag, dest=constraint_field(name), type=number, default=None,
                             help=f"minimise the objective subject to {name} <= this [{MEASURE_UNITS[name]}]")
 
 
@@ -147,21 +147,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--free", default=None, metavar="NAMES", help="with --network: branches to optimise, e.g. B,G")
     p.add_argument("--x", default="J1", choices=PARETO_X, help="comfort measure; default J1")
     p.add_argument("--y", default="J3", choices=PARETO_Y, help="road-holding measure; default J3")
-    p.add_argument("--n", type=int, default=30, help="points of the front; default 30")
-    p.add_argument("--seed", type=int, default=0, help="seed of the network searches' samples")
+    p.add_argument("--n", type=integer, default=30, help="points of the front; default 30")
+    p.add_argument("--seed", type=integer, default=0, help="seed of the network searches' samples")
     add_road_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.set_defaults(func=_pareto, render=_render_pareto)
 
     p = subparsers.add_parser("compare-layouts",
                               help="every layout optimised per k2, and its improvement over the optimised S1")
-    p.add_argument("--k2-min", dest="k2_min", type=float, default=10e3, help="first k2 [N/m]; default 10e3")
-    p.add_argument("--k2-max", dest="k2_max", type=float, default=120e3, help="last k2 [N/m]; default 120e3")
-    p.add_argument("--n", type=int, default=6, help="values of k2, evenly spaced; default 6")
+    p.add_argument("--k2-min", dest="k2_min", type=number, default=10e3, help="first k2 [N/m]; default 10e3")
+    p.add_argument("--k2-max", dest="k2_max", type=number, default=120e3, help="last k2 [N/m]; default 120e3")
+    p.add_argument("--n", type=integer, default=6, help="values of k2, evenly spaced; default 6")
     p.add_argument("--objective", default="J1", choices=MEASURES, help="the measure optimised; default J1")
     for name, text in (("m1", "wheel mass [kg]; default 35"), ("m2", "body mass [kg]; default 250"),
                        ("k1", "tyre stiffness [N/m]; default 150e3")):
-        p.add_argument(f"--{name}", type=float, default=None, help=f"{text} (Smith & Wang's car)")
+        p.add_argument(f"--{name}", type=number, default=None, help=f"{text} (Smith & Wang's car)")
     add_road_args(p)
     add_limit_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON document")

@@ -92,7 +92,12 @@ def test_readable_output_without_json(capsys):
     "args, words",
     [
         (["dmf", "--m1", "-3", "--json"], "m1"),
-        (["dmf", "--m2", "abc"], "invalid float"),
+        (["dmf", "--m2", "abc"], "--m2: the value must be a number, got 'abc'"),
+        # The pages' number rule (core.numbers): float() read 1_000 and took 1,000 for nothing.
+        (["dmf", "--m2", "1_000"], "without '_'"),
+        (["peak", "--k2", "60,000"], "reads as 60 (decimal comma) or 60000 (thousands separator)"),
+        (["peak", "--k2", "٦٠٠٠٠"], "the digits 0-9"),
+        (["dmf", "--n", "2.5"], "--n: the value must be a whole number"),
         (["dmf", "--fmin", "5", "--fmax", "1"], "fmin must be below fmax"),
         (["dmf", "--n", "1"], "n must be"),
         (["peak", "--k2", "nan"], "finite"),
