@@ -57,6 +57,17 @@ def pytest_collection_modifyitems(config, items):
         item.add_marker(skip)
 
 
+def require_program(path: str | None, what: str, package: str) -> str:
+    """``path`` of a program some tests need; without it a skip on a developer machine, an error
+    under CI (``CI=true``), where a test must never pass by not running."""
+    if path:
+        return path
+    if os.environ.get("CI", "").lower() == "true":
+        pytest.fail(f"CI=true but {what} is missing: apt-get install {package} (.ci/run does); "
+                    "its tests must not be skipped in CI")
+    pytest.skip(f"{what} not installed (apt-get install {package})")
+
+
 def free_port() -> int:
     """A TCP port nobody listens on (never 8050: the developer's app may be there)."""
     with socket.socket() as sock:

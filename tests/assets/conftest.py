@@ -4,12 +4,13 @@ error under CI (``CI=true``), as a missing Chromium is (tests/conftest.py)."""
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import subprocess
 from pathlib import Path
 
 import pytest
+
+from tests.conftest import require_program
 
 ROOT = Path(__file__).resolve().parents[2]
 DRIVER = Path(__file__).with_name("driver.js")
@@ -18,13 +19,7 @@ DRIVER = Path(__file__).with_name("driver.js")
 @pytest.fixture(scope="session")
 def node() -> str:
     """The node interpreter's path (skip without one; fail under CI)."""
-    path = os.environ.get("INERTERLAB_NODE") or shutil.which("node") or shutil.which("nodejs")
-    if path:
-        return path
-    if os.environ.get("CI", "").lower() == "true":
-        pytest.fail("CI=true but node is missing: install nodejs (.ci/run does) -- the browser's "
-                    "mathematics must not go untested in CI")
-    pytest.skip("node is not installed (apt-get install nodejs)")
+    return require_program(shutil.which("node") or shutil.which("nodejs"), "node", "nodejs")
 
 
 @pytest.fixture(scope="session")

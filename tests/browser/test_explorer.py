@@ -339,8 +339,9 @@ def engine_curves(values, measure, f_hz):
     return out
 
 
-@pytest.mark.parametrize("measure", ["J1", "J1w", "J3", "J5"])
-def test_a_ride_measure_draws_the_output_it_is_the_rms_of_without_band_peak_markers(duo, measure):
+def test_each_ride_measure_draws_the_output_it_is_the_rms_of_without_band_peak_markers(duo):
+    # The wiring of the measure selector, on one page: the numbers of each curve are held to core
+    # for many designs by tests/assets/test_math_js.py.
     from selenium.webdriver.support.select import Select
 
     from pages._explorer_figures import MEASURE_CURVES
@@ -348,21 +349,22 @@ def test_a_ride_measure_draws_the_output_it_is_the_rms_of_without_band_peak_mark
     values = {**model.preset(2), "fmin": 0.0, "fmax": 50.0}
     open_explorer(duo, model.to_query(values))
     wait_until(lambda: len(curves_in_browser(duo)[2]["x"]) == 2)  # J: the band peaks are marked
-    Select(duo.find_element("#explorer-measure")).select_by_value(measure)
-    wait_until(lambda: duo.driver.execute_script(
-        "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
-        "return gd._fullLayout.yaxis.title.text;") == MEASURE_CURVES[measure]["y"])
-    traces = curves_in_browser(duo)
-    expected = engine_curves(values, measure, traces[0]["x"])
-    for trace, want in zip(traces[:2], expected):
-        assert trace["y"] == pytest.approx(want, rel=1e-9, abs=0)
-    assert traces[2]["x"] == []  # an RMS has no band peak to mark
+    for measure in ("J1", "J1w", "J3", "J5"):
+        Select(duo.find_element("#explorer-measure")).select_by_value(measure)
+        wait_until(lambda: duo.driver.execute_script(
+            "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
+            "return gd._fullLayout.yaxis.title.text;") == MEASURE_CURVES[measure]["y"])
+        traces = curves_in_browser(duo)
+        expected = engine_curves(values, measure, traces[0]["x"])
+        for trace, want in zip(traces[:2], expected):
+            assert trace["y"] == pytest.approx(want, rel=1e-9, abs=0), measure
+        assert traces[2]["x"] == []  # an RMS has no band peak to mark
     # A key on a slider redraws the same output at the new value, in the browser.
     duo.find_element(SLIDER.format("c2")).send_keys(Keys.ARROW_RIGHT)
     moved = wait_until(lambda: float(duo.find_element(TEXT.format("c2")).get_attribute("value")) != values["c2"]
                        and float(duo.find_element(TEXT.format("c2")).get_attribute("value")))
     wait_until(lambda: curves_in_browser(duo)[1]["y"][100] == pytest.approx(
-        engine_curves({**values, "c2": moved}, measure, [curves_in_browser(duo)[1]["x"][100]])[1][0], rel=1e-9))
+        engine_curves({**values, "c2": moved}, "J5", [curves_in_browser(duo)[1]["x"][100]])[1][0], rel=1e-9))
     # Back to J: the DMF and its markers.
     Select(duo.find_element("#explorer-measure")).select_by_value("J")
     wait_until(lambda: len(curves_in_browser(duo)[2]["x"]) == 2, timeout=10)

@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 import requests
 
-from tests.conftest import free_port
+from tests.conftest import free_port, require_program
 
 ROOT = Path(__file__).resolve().parents[2]
 REDIS_SERVER = shutil.which("redis-server")
@@ -79,12 +79,7 @@ def wait_until(ready, process: Process, what: str, timeout: float = 60.0) -> Non
 
 def require_redis_server() -> str:
     """Path of redis-server; a skip on a developer machine, an error under CI."""
-    if REDIS_SERVER:
-        return REDIS_SERVER
-    if os.environ.get("CI", "").lower() == "true":
-        pytest.fail("CI=true but redis-server is missing: apt-get install redis-server (.ci/run does); "
-                    "the Celery test must not be skipped in CI")
-    pytest.skip("redis-server not installed (apt-get install redis-server)")
+    return require_program(REDIS_SERVER, "redis-server", "redis-server")
 
 
 class RedisServer:
