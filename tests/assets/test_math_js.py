@@ -117,7 +117,7 @@ def test_the_browser_refuses_exactly_the_parameter_sets_the_server_refuses(run_j
     good = [fmt.typed(model.default_values()[n]) for n in model.NAMES]
     rows = [good]
     for i, name in enumerate(model.NAMES):
-        lo, hi, positive = frame["params"][name]
+        lo, hi, _ = frame["params"][name]
         for text in ("-0", "0", "-1", repr(lo), repr(hi), repr(hi * 1.000001), "1,000", "1_000", "١", "nan", "", "2,5"):
             rows.append(good[:i] + [text] + good[i + 1:])
     got = run_js(MODULE, [["parseValues", row, frame] for row in rows])

@@ -351,9 +351,10 @@ def test_each_ride_measure_draws_the_output_it_is_the_rms_of_without_band_peak_m
     wait_until(lambda: len(curves_in_browser(duo)[2]["x"]) == 2)  # J: the band peaks are marked
     for measure in ("J1", "J1w", "J3", "J5"):
         Select(duo.find_element("#explorer-measure")).select_by_value(measure)
+        title = MEASURE_CURVES[measure]["y"]
         wait_until(lambda: duo.driver.execute_script(
             "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
-            "return gd._fullLayout.yaxis.title.text;") == MEASURE_CURVES[measure]["y"])
+            "return gd._fullLayout.yaxis.title.text;") == title)  # noqa: B023 (called at once)
         traces = curves_in_browser(duo)
         expected = engine_curves(values, measure, traces[0]["x"])
         for trace, want in zip(traces[:2], expected):
