@@ -5,9 +5,13 @@ headless Chromium, and presses ArrowRight / ArrowLeft on a slider ``--n`` times.
 the time of each keydown (a capturing listener on the document) and of each ``plotly_afterplot``
 of the explorer's graph; one sample is the time from a keydown (its event timeStamp) to the first
 afterplot after it. Between presses the script waits until the page is quiet (the numbers' server
-callback answered, no redraw for ``--settle-ms``), so presses do not overlap. Prints median and p90.
+callback answered, no redraw for ``--settle-ms``), so presses do not overlap. Prints median and p90,
+and, for issue 18, the time from the key to the settled figure (its last redraw or the numbers'
+change, whichever is later), the redraws a key press causes, and the redraws a second while the
+thumb is dragged for about 3 s.
 
 Issue 12's goal: median <= 25 ms (73 ms, p90 83 ms before the curves were drawn in the browser).
+Issue 18's: settled <= 40 ms median, one redraw a key, >= 30 redraws/s in a drag.
 
     python benchmarks/bench_explorer_browser.py [--n 60] [--param k2] [--repo PATH] [--url URL]
 
@@ -34,15 +38,21 @@ CHROMEDRIVER = "/usr/bin/chromedriver"
 FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--disable-background-networking",
          "--window-size=1400,1000")
 GOAL_MS = 25.0
+#: Issue 18's goals: key -> settled figure (curves, markers, numbers), and redraws a second in a drag.
+SETTLED_GOAL_MS = 40.0
+DRAG_GOAL_PER_S = 30.0
 
 # Recorded in the page: keydown times (the event's own timeStamp: when the browser took the key, so
 # neither the listeners' order nor work done before this listener runs can hide time) and afterplot
 # times (performance.now(); the same clock), in ms.
 PROBE = """
-window.__bench = {keys: [], plots: []};
+window.__bench = {keys: [], plots: [], numbers: []};
 document.addEventListener('keydown', (e) => window.__bench.keys.push(e.timeStamp), true);
 const gd = document.querySelector('#explorer-graph .js-plotly-plot');
 gd.on('plotly_afterplot', () => window.__bench.plots.push(performance.now()));
+// The server's numbers: J1's card changes its text.
+new MutationObserver(() => window.__bench.numbers.push(performance.now())).observe(
+    document.querySelector('#explorer-j1'), {subtree: true, childList: true, characterData: true});
 """
 
 
@@ -95,8 +105,11 @@ def wait_for(predicate, timeout: float = 10.0):
     raise SystemExit("the page did not get there in time")
 
 
-def measure(url: str, n: int, param: str, settle_ms: float, query: str = "") -> list[float]:
-    """``n`` keydown -> afterplot latencies [ms] on slider ``param`` of ``/explorer<query>``."""
+def measure(url: str, n: int, param: str, settle_ms: float, query: str = "") -> dict[str, list[float]]:
+    """For ``n`` key presses on slider ``param`` of ``/explorer<query>``: ``first`` (keydown -> first
+    afterplot [ms]), ``settled`` (keydown -> the last afterplot or numbers' change before the page is
+    quiet [ms]), ``redraws`` (afterplots a key), and ``drag_rate`` (afterplots per second while the
+    slider's thumb is dragged back and forth for about 3 s)."""
     from selenium.webdriver.common.keys import Keys
 
     browser = driver()
@@ -109,7 +122,7 @@ def measure(url: str, n: int, param: str, settle_ms: float, query: str = "") -> 
         browser.execute_script(PROBE)
         thumb = browser.find_element("css selector", f'.param-row[data-param="{param}"] [role=slider]')
         browser.execute_script("arguments[0].scrollIntoView({block: 'center'}); arguments[0].focus();", thumb)
-        samples = []
+        samples: dict[str, list[float]] = {"first": [], "settled": [], "redraws": []}
         for i in range(n + 5):
             # Back and forth, so the slider never sticks at an end.
             key = Keys.ARROW_RIGHT if (i // 10) % 2 == 0 else Keys.ARROW_LEFT
@@ -124,12 +137,47 @@ def measure(url: str, n: int, param: str, settle_ms: float, query: str = "") -> 
                 "const busy = document.querySelector('[data-dash-is-loading=\"true\"]');"
                 "return !busy && performance.now() - last > arguments[0];", settle_ms))
             if i >= 5:  # the first presses warm the JIT and the server
-                key_t, plots = browser.execute_script(
-                    "const b = window.__bench; return [b.keys[b.keys.length - 1], b.plots];")
-                samples.append(min(t for t in plots if t > key_t) - key_t)
+                key_t, plots, numbers = browser.execute_script(
+                    "const b = window.__bench; return [b.keys[b.keys.length - 1], b.plots, b.numbers];")
+                after = [t for t in plots if t > key_t]
+                samples["first"].append(min(after) - key_t)
+                samples["settled"].append(max(after + [t for t in numbers if t > key_t]) - key_t)
+                samples["redraws"].append(float(len(after)))
+        samples["drag_rate"] = [drag_rate(browser, thumb)]
         return samples
     finally:
         browser.quit()
+
+
+def drag_rate(browser, thumb, seconds: float = 3.0) -> float:
+    """Redraws per second while the thumb is dragged back and forth for ``seconds`` (real mouse
+    events through the DevTools protocol, 4 px a step, as fast as they go through; selenium's
+    action chains take about 0.1 s a step here)."""
+    x, y = browser.execute_script(
+        "const r = arguments[0].getBoundingClientRect(); return [r.left + r.width / 2, r.top + r.height / 2];", thumb)
+    before = browser.execute_script("return window.__bench.plots.length;")
+
+    def mouse(kind: str, at: float, **extra) -> None:
+        browser.execute_cdp_cmd("Input.dispatchMouseEvent", {"type": kind, "x": at, "y": y, "button": "left",
+                                                             "buttons": 1, **extra})
+
+    mouse("mousePressed", x, clickCount=1)
+    end, step, i = time.time() + seconds, 0, 0
+    while time.time() < end:
+        step += 4 if (i // 25) % 2 == 0 else -4
+        mouse("mouseMoved", x + step)
+        i += 1
+    mouse("mouseReleased", x + step, clickCount=1)
+    plots = browser.execute_script("return window.__bench.plots.slice(arguments[0]);", before)
+    if len(plots) < 2:
+        return 0.0
+    return (len(plots) - 1) / ((plots[-1] - plots[0]) / 1e3)  # between the drag's first and last redraw
+
+
+def _spread(values: list[float]) -> str:
+    values = sorted(values)
+    p90 = values[min(len(values) - 1, int(round(0.9 * (len(values) - 1))))]
+    return f"median {statistics.median(values):.1f} ms, p90 {p90:.1f} ms, min {values[0]:.1f}, max {values[-1]:.1f}"
 
 
 def main() -> None:
@@ -154,13 +202,18 @@ def main() -> None:
         if proc is not None:
             proc.terminate()
             proc.wait(timeout=10)
-    samples.sort()
-    median = statistics.median(samples)
-    p90 = samples[min(len(samples) - 1, int(round(0.9 * (len(samples) - 1))))]
     load = os.getloadavg()[0]
-    print(f"explorer ({args.measure}) keydown -> plotly_afterplot over {len(samples)} presses on {args.param} "
-          f"(load {load:.1f}): median {median:.1f} ms, p90 {p90:.1f} ms, min {samples[0]:.1f}, "
-          f"max {samples[-1]:.1f}; goal median <= {GOAL_MS:.0f} ms: {'met' if median <= GOAL_MS else 'NOT met'}")
+    first, settled = statistics.median(samples["first"]), statistics.median(samples["settled"])
+    rate = samples["drag_rate"][0]
+    print(f"explorer ({args.measure}), {len(samples['first'])} presses on {args.param}, load {load:.1f}")
+    print(f"  keydown -> first plotly_afterplot: {_spread(samples['first'])}; "
+          f"goal median <= {GOAL_MS:.0f} ms: {'met' if first <= GOAL_MS else 'NOT met'}")
+    print(f"  keydown -> settled (last redraw or numbers): {_spread(samples['settled'])}; "
+          f"goal median <= {SETTLED_GOAL_MS:.0f} ms: {'met' if settled <= SETTLED_GOAL_MS else 'NOT met'}")
+    print(f"  redraws a key press: median {statistics.median(samples['redraws']):.0f}, "
+          f"max {max(samples['redraws']):.0f}; goal 1")
+    print(f"  while dragging: {rate:.1f} redraws/s; goal >= {DRAG_GOAL_PER_S:.0f}: "
+          f"{'met' if rate >= DRAG_GOAL_PER_S else 'NOT met'}")
 
 
 if __name__ == "__main__":
