@@ -120,6 +120,11 @@ def test_the_browser_refuses_exactly_the_parameter_sets_the_server_refuses(run_j
         lo, hi, _ = frame["params"][name]
         for text in ("-0", "0", "-1", repr(lo), repr(hi), repr(hi * 1.000001), "1,000", "1_000", "١", "nan", "", "2,5"):
             rows.append(good[:i] + [text] + good[i + 1:])
+    band = {name: i for i, name in enumerate(model.NAMES) if name in ("fmin", "fmax")}
+    for fmin, fmax in (("50", "50"), ("60", "50"), ("49,5", "50")):
+        row = list(good)
+        row[band["fmin"]], row[band["fmax"]] = fmin, fmax
+        rows.append(row)
     got = run_js(MODULE, [["parseValues", row, frame] for row in rows])
     agree = 0
     for row, browser in zip(rows, got):
