@@ -16,6 +16,7 @@ import numpy as np
 from core.errors import InerterLabError
 from core.improvement import improvement_pct
 from core.optimise.network import optimise_network
+from core.numbers import read_number
 from core.optimise.paper import OptimResult, optimise
 from core.presets import load_preset, preset_ids
 from core.quarter_car.frame import CAR_SYMBOLS, car_of
@@ -434,9 +435,9 @@ def from_query(query: Mapping[str, str]) -> PageQuery:
         value: object = text
         if not param.is_choice:
             try:
-                value = float(text)
-            except ValueError:
-                problems.append(f"{param.label}: {text!r} is not a number; using {param.default}")
+                value = read_number(str(text), param.label)  # the one number rule (core.numbers)
+            except InerterLabError as exc:
+                problems.append(f"{exc}; using {param.default}")
                 continue
             if param.slider and not param.slider[0] <= value <= param.slider[1]:
                 lo, hi, _ = param.slider
