@@ -33,6 +33,8 @@ COMMANDS = {
     "ride": "core.cli.ride",
     "pareto": "core.cli.ride",
     "compare-layouts": "core.cli.ride",
+    "pr": "core.cli.synthesis",
+    "realise": "core.cli.synthesis",
 }
 COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 

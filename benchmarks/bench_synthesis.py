@@ -1,0 +1,69 @@
+"""Speed of synthesis (issue 20): the exact PR test and a realisation.
+
+Prints the median (and the best) of repeated runs beside each goal:
+
+- the PR test of a degree-4 admittance, parsing and normalising included (``Admittance`` then
+  ``pr_test``): goal <= 1 ms;
+- the realisation of a degree-3 PR admittance (``realise``), with and without the search for a
+  smaller catalogue strut: goal <= 1 s.
+
+    python benchmarks/bench_synthesis.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from core.synthesis.admittance import Admittance  # noqa: E402
+from core.synthesis.pr import pr_test  # noqa: E402
+
+#: Degree 4, PR (checked below): c 2 || (k 3 -- b 1) || (k 5 -- (c 1 || b 0.5)).
+PR_CASE = ("90,57,42,12,2", "30,6,13,2,1")
+#: Degree 3, PR: the minimum function (4 + s + s^2)/(1 + s + s^2) in series with a spring of 5 N/m.
+REALISE_CASE = ((20.0, 5.0, 5.0), (5.0, 9.0, 6.0, 1.0))
+
+
+def timed(fn, n: int) -> list[float]:
+    """Wall times [s] of ``n`` calls of ``fn`` after one warm-up call."""
+    fn()
+    out = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - t0)
+    return out
+
+
+def report(what: str, times: list[float], goal: float, unit: str = "ms") -> None:
+    scale = {"ms": 1e3, "s": 1.0}[unit]
+    med = statistics.median(times)
+    print(f"{what:<58} median {med * scale:8.3f} {unit}, best {min(times) * scale:8.3f} {unit}  "
+          f"(goal <= {goal:g} {unit}: {'met' if med * scale <= goal else 'NOT met'})")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true", help="fewer repeats")
+    args = parser.parse_args()
+    n = 50 if args.quick else 500
+    assert pr_test(Admittance.parse(*PR_CASE)).positive_real
+    report("PR test, degree 4 (parse, normalise, decide)", timed(lambda: pr_test(Admittance.parse(*PR_CASE)), n), 1.0)
+    try:
+        from core.synthesis.realise import realise
+    except ImportError:
+        return
+    y = Admittance(*REALISE_CASE)
+    reps = 3 if args.quick else 10
+    report(f"realisation, degree {y.degree}, no catalogue search", timed(lambda: realise(y, search=False), reps),
+           1.0, "s")
+    report(f"realisation, degree {y.degree}, with the catalogue search", timed(lambda: realise(y), reps), 1.0, "s")
+
+
+if __name__ == "__main__":
+    main()
