@@ -60,9 +60,9 @@ def main() -> None:
         return
     y = Admittance(*REALISE_CASE)
     reps = 3 if args.quick else 10
-    report(f"realisation, degree {y.degree}, no catalogue search", timed(lambda: realise(y, search=False), reps),
+    report(f"realisation, degree {y.degree} (Foster, Cauer, Bott-Duffin)", timed(lambda: realise(y), reps),
            1.0, "s")
-    report(f"realisation, degree {y.degree}, with the catalogue search", timed(lambda: realise(y), reps), 1.0, "s")
+    report(f"the same and the catalogue search (--search)", timed(lambda: realise(y, search=True), 1), 60.0, "s")
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ def _pr(args: argparse.Namespace) -> dict:
 def _realise(args: argparse.Namespace) -> dict:
     from core.synthesis.realise import realise
 
-    return realise(admittance_from_args(args), search=not args.no_search).to_dict()
+    return realise(admittance_from_args(args), search=args.search).to_dict()
 
 
 def _render_pr(payload: dict) -> str:
@@ -59,6 +59,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_pr, render=_render_pr)
     p = subparsers.add_parser("realise", help="a strut of springs, dampers and inerters whose admittance is num/den")
     _coefficients(p)
-    p.add_argument("--no-search", dest="no_search", action="store_true",
-                   help="skip the search for a smaller equivalent among the catalogue's struts")
+    p.add_argument("--search", action="store_true",
+                   help="then search the catalogue's series-parallel trees (up to five elements) for a smaller "
+                        "strut of the same admittance (seconds to a minute)")
     p.set_defaults(func=_realise, render=_render_realise)

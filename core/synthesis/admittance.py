@@ -25,8 +25,9 @@ from core.response import companion_roots
 
 #: Highest degree of a numerator or denominator the engine accepts.
 MAX_DEGREE = 8
-#: Two roots of n and d closer than this (relative to their size) are one common factor, cancelled.
-CANCEL_TOL = 1e-7
+#: Two roots of n and d closer than this (relative to their size) are one common factor, cancelled
+#: (a simple root common to both comes out of the eigenvalue solver alike to about 1e-13).
+CANCEL_TOL = 1e-10
 
 
 def trim(p: Sequence[float]) -> np.ndarray:

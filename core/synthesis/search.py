@@ -1,0 +1,139 @@
+"""A smaller strut with the same admittance: a search over the catalogue's series-parallel trees.
+
+The candidates are every canonical series-parallel tree of up to five springs, dampers and
+inerters with no two like elements directly in series or in parallel (the catalogue's rule,
+``core.catalogue.structures``, without its static-stiffness rule: a Y with a pole at 0 needs a
+path of springs). A tree is tried only when, at generic values, its admittance has Y's McMillan
+degree and Y's orders of pole or zero at 0 and at infinity (a tree that matches only by a
+cancellation at special values is not tried). Its values are fitted on a log scale to Y at 12
+frequencies over four decades about Y's own scale, from a few seeded starts (scipy's
+``least_squares``); a fit is kept when it matches to 1e-9 there and the strut then passes the
+realisation's check (``realise.MATCH_TOL`` at 60 frequencies over six decades).
+
+The search is numerical: finding nothing does not prove that no smaller series-parallel strut
+exists, only that none was found from these starts.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from core.catalogue.structures import ELEMENT_OF, _trees, is_reducible, leaf_count, text
+from core.synthesis.admittance import Admittance
+
+#: Most elements of a candidate (the catalogue's five).
+MAX_SEARCH_ELEMENTS = 5
+STARTS = 3
+#: Function evaluations a fit may take per value (a matching fit converges in about 20 a value).
+EVALUATIONS = 60
+
+
+def _evaluate(tree, values: np.ndarray, s: np.ndarray, pos: list[int]) -> np.ndarray:
+    """Y of a catalogue tree at ``s`` with ``values`` in depth-first leaf order (pos: the next leaf)."""
+    if isinstance(tree, str):  # spring k / s, damper c, inerter b s
+        v = values[pos[0]]
+        pos[0] += 1
+        return {"k": v / s, "c": v + 0 * s, "b": v * s}[tree]
+    op, children = tree
+    parts = [_evaluate(c, values, s, pos) for c in children]
+    if op == "p":
+        return sum(parts)
+    return 1.0 / sum(1.0 / p for p in parts)
+
+
+@lru_cache(maxsize=None)
+def _signature(tree) -> tuple[int, int, int]:
+    """(McMillan degree, pole order at 0, pole order at infinity) of a tree at generic values."""
+    from core.catalogue.measures import strut_stiffness
+
+    rng = np.random.default_rng(7)
+    values = 10 ** rng.uniform(-0.5, 0.5, leaf_count(tree))
+    n, d = strut_stiffness(tree, values)
+    y = Admittance(tuple(n), (0.0, *d))
+    return y.degree, y.pole_order_at_zero, y.pole_order_at_infinity
+
+
+def candidates(max_elements: int) -> list:
+    """The trees searched, by size then text (see the module docstring)."""
+    out = []
+    for size in range(1, min(max_elements, MAX_SEARCH_ELEMENTS) + 1):
+        out += [t for t in _trees(size, "") if not is_reducible(t)]
+    return out
+
+
+def to_tree(tree, values) -> tuple:
+    """A catalogue tree with values as :mod:`core.synthesis.realise`'s tree (leaves ``(element, value)``)."""
+    it = iter(values)
+
+    def walk(t):
+        if isinstance(t, str):
+            return ELEMENT_OF[t], float(next(it))
+        return t[0], tuple(walk(c) for c in t[1])
+
+    return walk(tree)
+
+
+def smaller_equivalent(y: Admittance, max_elements: int, trees: list | None = None):
+    """The smallest catalogue-tree strut with admittance ``y`` and at most ``max_elements`` elements.
+
+    Parameters
+    ----------
+    y : Admittance
+        Positive real [N*s/m].
+    max_elements : int
+        Most elements of a candidate (capped at five).
+    trees : list, optional
+        The catalogue trees to try (default :func:`candidates`), e.g. only those of two reactive elements.
+
+    Returns
+    -------
+    Realisation or None
+        ``method`` ``"catalogue:<tree id>"``; None when no candidate matches.
+    """
+    from core.synthesis.realise import MATCH_TOL, Realisation, _scale_of, match_error, tree_strut
+
+    if max_elements < 1:
+        return None
+    scale = _scale_of(y)
+    sig = (y.degree, y.pole_order_at_zero, y.pole_order_at_infinity)
+    sigma = 1j * np.logspace(-2, 2, 12)
+    target = y(sigma * scale.omega) / scale.mag
+    weight = 1.0 / np.abs(target)
+    unit = {"k": scale.mag * scale.omega, "c": scale.mag, "b": scale.mag / scale.omega}
+    rng = np.random.default_rng(0)
+    for tree in candidates(max_elements) if trees is None else trees:
+        if _signature(tree) != sig:
+            continue
+        count = leaf_count(tree)
+
+        def residual(u, tree=tree):
+            with np.errstate(all="ignore"):  # a start far off may overflow; it then fails to fit
+                diff = (_evaluate(tree, np.exp(np.clip(u, -30, 30)), sigma, [0]) - target) * weight
+            diff = np.nan_to_num(diff, nan=1e6, posinf=1e6, neginf=-1e6)
+            return np.concatenate((diff.real, diff.imag))
+
+        for start in range(STARTS):  # every value at Y's own scale first, then scattered about it
+            fit = least_squares(residual, rng.normal(0.0, 1.5, count) if start else np.zeros(count), method="lm", xtol=1e-15, ftol=1e-15,
+                                gtol=1e-15, max_nfev=EVALUATIONS * count)
+            if np.max(np.abs(fit.fun)) > 1e-9:
+                continue
+            leaves = []
+            _collect(tree, leaves)
+            values = [float(np.exp(u)) * unit[letter] for u, letter in zip(fit.x, leaves)]
+            strut = tree_strut(to_tree(tree, values))
+            error = match_error(strut, y)
+            if error <= MATCH_TOL:
+                return Realisation(strut, f"catalogue:{text(tree)}", y, error)
+    return None
+
+
+def _collect(tree, out: list) -> None:
+    """The leaf letters of a tree in depth-first order."""
+    if isinstance(tree, str):
+        out.append(tree)
+    else:
+        for child in tree[1]:
+            _collect(child, out)
