@@ -4,8 +4,9 @@ Prints the median (and the best) of repeated runs beside each goal:
 
 - the PR test of a degree-4 admittance, parsing and normalising included (``Admittance`` then
   ``pr_test``): goal <= 1 ms;
-- the realisation of a degree-3 PR admittance (``realise``), with and without the search for a
-  smaller catalogue strut: goal <= 1 s.
+- the realisation of a degree-3 PR admittance (``realise``): goal <= 1 s; and with the search for
+  a smaller catalogue strut (``--search``);
+- the degree-2 ceiling for J1 (``ceiling(2)``), CPU seconds of this one process: goal <= 30 s.
 
     python benchmarks/bench_synthesis.py [--quick]
 """
@@ -63,6 +64,14 @@ def main() -> None:
     report(f"realisation, degree {y.degree} (Foster, Cauer, Bott-Duffin)", timed(lambda: realise(y), reps),
            1.0, "s")
     report(f"the same and the catalogue search (--search)", timed(lambda: realise(y, search=True), 1), 60.0, "s")
+    from core.catalogue.optimise import Question
+    from core.synthesis.ceiling import ceiling
+
+    t0, c0 = time.perf_counter(), time.process_time()
+    ceiling(2, Question(measure="J1"))
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    print(f"{'degree-2 ceiling for J1, the paper car (CPU of this process)':<58} {cpu:8.2f} s CPU, {wall:8.2f} s wall  "
+          f"(goal <= 30 s on one core: {'met' if cpu <= 30 else 'NOT met'})")
 
 
 if __name__ == "__main__":

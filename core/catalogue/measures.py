@@ -111,6 +111,11 @@ def quarter_car_polys(strut: Strut, values: Sequence[float], m1: float, m2: floa
         the suspension travel over road velocity [s].
     """
     n, d = strut_stiffness(strut.tree, values)
+    return stiffness_polys(n, d, m1, m2, k1, k2)
+
+
+def stiffness_polys(n: Poly, d: Poly, m1: float, m2: float, k1: float, k2: float) -> dict[str, Poly]:
+    """:func:`quarter_car_polys` of any strut given by its dynamic stiffness Z = n/d [N/m] (ascending)."""
     p = _add(_scale(d, k2), n)
     m2s2d = _shift(_scale(d, m2), 2)
     wheel_side = _add(m2s2d, p)  # m2 s^2 d + p

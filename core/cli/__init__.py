@@ -35,6 +35,7 @@ COMMANDS = {
     "compare-layouts": "core.cli.ride",
     "pr": "core.cli.synthesis",
     "realise": "core.cli.synthesis",
+    "ceiling": "core.cli.synthesis",
 }
 COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 

@@ -1,4 +1,5 @@
-"""``pr``, ``realise``: the positive-real test of an admittance and a network that realises it (issue 20).
+"""``pr``, ``realise``, ``ceiling``: the positive-real test of an admittance, a network that realises it,
+and the best PR strut of a degree for a measure of the quarter car (issue 20).
 
 Coefficients are ascending (``--num "n0,n1,..."`` is n0 + n1 s + ...), force per relative velocity;
 a list that starts with a minus sign is written ``--num=-1,2``.
@@ -32,6 +33,24 @@ def _realise(args: argparse.Namespace) -> dict:
     return realise(admittance_from_args(args), search=args.search).to_dict()
 
 
+def _ceiling(args: argparse.Namespace) -> dict:
+    from core.cli.catalogue import question_from_args
+    from core.synthesis.ceiling import ceiling
+
+    if args.degree is None:
+        raise InerterLabError("give the McMillan degree of the strut admittances (--degree N)", field="degree")
+    # The catalogue's question (car, road, band, measure); its bounds and starts are the catalogue's own.
+    question = question_from_args(argparse.Namespace(**{**vars(args), "starts": None, "bounds": None}))
+    return ceiling(args.degree, question, starts=args.starts, seed=args.seed).to_dict()
+
+
+def _render_ceiling(payload: dict) -> str:
+    strut = payload["strut"]
+    return "\n".join([f"ceiling of degree {payload['degree']}: {payload['value']:.6g}",
+                      f"  Y num {payload['num']}", f"  Y den {payload['den']}",
+                      f"  realised: {strut['expression'] if strut else '(not realised)'}"])
+
+
 def _render_pr(payload: dict) -> str:
     if payload["positive_real"]:
         return "positive real: a passive strut of springs, dampers and inerters realises it"
@@ -63,3 +82,29 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="then search the catalogue's series-parallel trees (up to five elements) for a smaller "
                         "strut of the same admittance (seconds to a minute)")
     p.set_defaults(func=_realise, render=_render_realise)
+    register_ceiling(subparsers)
+
+
+def register_ceiling(subparsers: argparse._SubParsersAction) -> None:
+    """Add ``ceiling``: its car, road and band flags are the catalogue's."""
+    from core.catalogue.optimise import MEASURES
+    from core.cli._output import add_param_args
+    from core.cli.catalogue import CAR_FLAGS
+    from core.defaults import DEFAULTS
+    from core.quarter_car import VEHICLE_PARAMS
+    from core.road import ROAD_PARAMS
+    from core.synthesis.ceiling import MAX_CEILING_DEGREE
+
+    p = subparsers.add_parser("ceiling", help="the least measure of the quarter car over every PR strut "
+                                              "admittance of McMillan degree <= N beside k2, and a strut")
+    p.add_argument("--degree", type=int, default=None, metavar="N", help=f"1 to {MAX_CEILING_DEGREE}")
+    p.add_argument("--objective", choices=MEASURES, default="J1",
+                   help="J (band peak of the DMF), J1 (RMS body acceleration, default), J1w, J3, J5")
+    add_param_args(p, [VEHICLE_PARAMS[name] for name in CAR_FLAGS])
+    add_param_args(p, ROAD_PARAMS.values())
+    p.add_argument("--fmin", type=float, default=DEFAULTS["band.fmin"], help="band start of J [Hz]")
+    p.add_argument("--fmax", type=float, default=DEFAULTS["band.fmax"], help="band end of J [Hz]")
+    p.add_argument("--starts", type=int, default=None, help="local searches per family (default 6 + 3 per parameter)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the starting points")
+    p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.set_defaults(func=_ceiling, render=_render_ceiling)

@@ -192,8 +192,9 @@ def _bott_duffin(n: np.ndarray, d: np.ndarray, dual: bool, scale: _Scale, w0: fl
 def _scale_of(y: Admittance) -> _Scale:
     """Omega from the geometric mean of the roots of n and d, M from |Y(j Omega)|."""
     n, d = np.array(y.num), np.array(y.den)
-    rts = np.concatenate([companion_roots(p[np.flatnonzero(p)[0]:]) for p in (n, d)])
-    omega = float(np.exp(np.mean(np.log(np.abs(rts))))) if rts.size else 1.0
+    rts = np.abs(np.concatenate([companion_roots(p[np.flatnonzero(p)[0]:]) for p in (n, d)]))
+    rts = rts[(rts > 0) & np.isfinite(rts)]
+    omega = float(np.exp(np.mean(np.log(rts)))) if rts.size else 1.0
     mag = float(abs(y(1j * omega)))
     return _Scale(omega, mag if mag > 0 else 1.0)
 

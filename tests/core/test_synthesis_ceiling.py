@@ -1,0 +1,72 @@
+"""The ceiling (issue 20): never above a catalogue strut of its degree; its parameterisation is PR;
+the ``ceiling`` CLI."""
+
+import numpy as np
+import pytest
+
+from core.catalogue.optimise import Question, optimise_strut
+from core.catalogue.structures import struts
+from core.road import Road
+from core.synthesis.admittance import Admittance, catalogue_admittance
+from core.synthesis.ceiling import admittance_of, ceiling, parameter_count
+from core.synthesis.pr import even_part, pr_test
+from core.synthesis.strut import Strut
+
+SW = {"m1": 35.0, "m2": 250.0, "k1": 150e3, "k2": 120e3}  # Smith & Wang's car, as docs/catalogue.md
+
+
+def degree_of(strut) -> int:
+    return catalogue_admittance(strut, 10 ** np.random.default_rng(1).uniform(2, 4, strut.elements)).degree
+
+
+@pytest.mark.parametrize("degree, family", [(1, "A"), (2, "A"), (3, "A"), (4, "A"), (1, "B"), (2, "B"), (3, "B")])
+def test_every_parameter_gives_a_pr_admittance_of_at_most_the_degree(degree, family):
+    rng = np.random.default_rng(degree)
+    for _ in range(200):
+        theta = rng.normal(0.0, 1.5, parameter_count(degree, family))
+        num, den = admittance_of(theta, degree, family)
+        y = Admittance(tuple(num), tuple(den))
+        assert y.degree <= degree and y.pole_order_at_zero <= 0
+        assert pr_test(y).positive_real, (theta, num, den)
+        if family == "A":  # Re Y(jw) |d(jw)|^2 is the p^2 + x q^2 the parameters chose
+            e, _ = even_part(num, den)
+            x = rng.uniform(0, 5)
+            half = degree // 2 + 1
+            p, q = theta[degree % 2 + 2 * (degree // 2):][:half], theta[degree % 2 + 2 * (degree // 2) + half:]
+            want = np.polyval(p[::-1], x) ** 2 + x * (np.polyval(q[::-1], x) ** 2 if q.size else 0.0)
+            assert np.polyval(e[::-1], x) == pytest.approx(want, rel=1e-8, abs=1e-10)
+
+
+@pytest.mark.parametrize("degree", [1, pytest.param(2, marks=pytest.mark.slow)])
+def test_the_ceiling_is_never_above_a_catalogue_strut_of_its_degree(degree):
+    q = Question(measure="J1", car=SW, road=Road(5e-7, 25.0))
+    top = ceiling(degree, q)
+    assert pr_test(top.admittance).positive_real and top.admittance.degree <= degree
+    damped = [s for s in struts(3) if s.damped and degree_of(s) <= degree]
+    assert len(damped) >= (4 if degree == 1 else 10)
+    for strut in damped:
+        assert top.value <= optimise_strut(strut, q).value * (1 + 1e-9), strut.id
+    if degree == 1:  # Smith & Wang's series inerter-damper is the degree-1 optimum (docs/catalogue.md)
+        assert top.value == pytest.approx(2.0827, abs=1e-4)
+    # the reported strut is realised and has the ceiling's admittance
+    strut = Strut.from_dict(top.strut["strut"])
+    s = 1j * np.logspace(-1, 3, 20)
+    assert np.allclose(strut.admittance_at(s), top.admittance(s), rtol=1e-6)
+
+
+@pytest.mark.slow
+def test_band_peak_ceiling_of_degree_one():
+    q = Question(measure="J")
+    top = ceiling(1, q, starts=6)
+    for strut_id in ("c", "s(b,c)"):
+        assert top.value <= optimise_strut(struts(2)[0].parse(strut_id), q).value * (1 + 1e-6)
+
+
+def test_ceiling_cli(cli):
+    doc = cli("ceiling", "--degree", "1", "--objective", "J5", "--starts", "4", "--json").json()
+    assert set(doc) == {"value", "num", "den", "degree", "strut"} and doc["degree"] == 1
+    assert pr_test(Admittance(tuple(doc["num"]), tuple(doc["den"]))).positive_real
+    run = cli("ceiling", "--degree", "7", "--json")
+    assert run.code == 2 and "degree must be an integer from 1 to 4" in run.err
+    run = cli("ceiling", "--json")
+    assert run.code == 2 and "--degree" in run.err
