@@ -36,6 +36,7 @@ COMMANDS = {
     "pr": "core.cli.synthesis",
     "realise": "core.cli.synthesis",
     "ceiling": "core.cli.synthesis",
+    "networks": "core.cli.synthesis",
 }
 COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 

@@ -51,6 +51,21 @@ def _render_ceiling(payload: dict) -> str:
                       f"  realised: {strut['expression'] if strut else '(not realised)'}"])
 
 
+def _networks(args: argparse.Namespace) -> dict:
+    from core.synthesis.networks import counts, enumerate_networks
+
+    if args.max_elements is None:
+        raise InerterLabError("give the most elements of a network (--max-elements N)", field="max_elements")
+    found = enumerate_networks(args.max_elements, args.max_reactive, args.bridges)
+    return {"counts": counts(found, args.max_elements), "networks": [n.to_dict() for n in found]}
+
+
+def _render_networks(payload: dict) -> str:
+    bridges = sum(n["bridge"] for n in payload["networks"])
+    return "\n".join([f"{len(payload['networks'])} networks ({bridges} bridges)"]
+                     + [f"  {size} elements: {count}" for size, count in payload["counts"].items()])
+
+
 def _render_pr(payload: dict) -> str:
     if payload["positive_real"]:
         return "positive real: a passive strut of springs, dampers and inerters realises it"
@@ -83,6 +98,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "strut of the same admittance (seconds to a minute)")
     p.set_defaults(func=_realise, render=_render_realise)
     register_ceiling(subparsers)
+    p = subparsers.add_parser("networks", help="every two-terminal network of up to N springs, dampers and "
+                                               "inerters, no two like ones in series or parallel; bridges too")
+    p.add_argument("--max-elements", dest="max_elements", type=int, default=None, metavar="N", help="1 to 5")
+    p.add_argument("--max-reactive", dest="max_reactive", type=int, default=None, metavar="R",
+                   help="most springs + inerters")
+    p.add_argument("--bridges", action="store_true", help="also the networks that are not series-parallel")
+    p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.set_defaults(func=_networks, render=_render_networks)
 
 
 def register_ceiling(subparsers: argparse._SubParsersAction) -> None:
