@@ -65,13 +65,17 @@ class CatalogueEntry:
         return strut_network(self.strut, self.optimum.params, car)
 
     def to_dict(self, car: dict) -> dict:
-        """The CLI's entry: ``id, expression, elements, network, params, value, improvement_pct,
-        on_bound, worker`` and ``unbounded, from_store, same_as, bounds``."""
+        """The CLI's entry: ``id, expression, elements, degree, network, params, value, improvement_pct,
+        on_bound, worker`` and ``unbounded, from_store, same_as, bounds``; ``degree`` is the McMillan
+        degree of the strut's admittance at generic values (docs/synthesis.md)."""
+        from core.synthesis.search import structural_degree  # synthesis builds on the catalogue
+
         network = self.network(car)
         return {
             "id": self.strut.id,
             "expression": self.strut.expression,
             "elements": self.strut.elements,
+            "degree": structural_degree(self.strut.tree),
             "network": None if network is None else network.to_dict(),
             "params": dict(self.optimum.params),
             "value": None if self.optimum.unbounded else self.optimum.value,

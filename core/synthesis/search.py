@@ -56,6 +56,11 @@ def _signature(tree) -> tuple[int, int, int]:
     return y.degree, y.pole_order_at_zero, y.pole_order_at_infinity
 
 
+def structural_degree(tree) -> int:
+    """McMillan degree of a catalogue tree's admittance at generic values (the catalogue's ``degree``)."""
+    return _signature(tree)[0]
+
+
 def candidates(max_elements: int) -> list:
     """The trees searched, by size then text (see the module docstring)."""
     out = []

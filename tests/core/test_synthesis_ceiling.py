@@ -70,3 +70,16 @@ def test_ceiling_cli(cli):
     assert run.code == 2 and "degree must be an integer from 1 to 4" in run.err
     run = cli("ceiling", "--json")
     assert run.code == 2 and "--degree" in run.err
+
+
+def test_catalogue_entries_carry_their_admittance_degree():
+    from core.catalogue.run import run_catalogue
+
+    doc = run_catalogue(2, Question(measure="J1", starts=2), jobs=1, store=False).to_dict()
+    assert {n["id"]: n["degree"] for n in doc["networks"]} == {
+        "c": 0, "b": 1, "s(b,c)": 1, "p(b,c)": 1, "s(c,k)": 1, "s(b,k)": 2}
+    for n in doc["networks"]:
+        if n["params"]:
+            strut = struts(2)[0].parse(n["id"])
+            values = [n["params"][leaf.symbol] for leaf in strut.leaves]
+            assert catalogue_admittance(strut, values).degree == n["degree"]
