@@ -249,8 +249,8 @@ class Realisation:
     strut : Strut
         Springs [N/m], dampers [N*s/m], inerters [kg] between terminals 2 and 3.
     method : str
-        ``"foster-cauer"`` (steps 1-3 only), ``"bott-duffin"`` (step 4 was needed) or
-        ``"catalogue:<id>"`` (a smaller series-parallel strut found by the search).
+        ``"foster-cauer"`` (steps 1-3 only), ``"bott-duffin"`` (step 4 was needed),
+        ``"catalogue:<id>"`` or ``"bridge:<id>"`` (a smaller strut found by the search).
     admittance : Admittance
         The input.
     max_error : float

@@ -1,21 +1,22 @@
-"""A smaller strut with the same admittance: a search over the catalogue's series-parallel trees.
+"""A smaller strut with the same admittance: a search over the catalogue's trees and the bridges.
 
 The candidates are every canonical series-parallel tree of up to five springs, dampers and
 inerters with no two like elements directly in series or in parallel (the catalogue's rule,
 ``core.catalogue.structures``, without its static-stiffness rule: a Y with a pole at 0 needs a
-path of springs). A tree is tried only when, at generic values, its admittance has Y's McMillan
-degree and Y's orders of pole or zero at 0 and at infinity (a tree that matches only by a
-cancellation at special values is not tried). Its values are fitted on a log scale to Y at 12
-frequencies over four decades about Y's own scale, from a few seeded starts (scipy's
-``least_squares``); a fit is kept when it matches to 1e-9 there and the strut then passes the
-realisation's check (``realise.MATCH_TOL`` at 60 frequencies over six decades).
+path of springs), then the 81 five-element bridges of :mod:`core.synthesis.networks`. A
+candidate is tried only when, at generic values, its admittance has Y's McMillan degree and Y's
+orders of pole or zero at 0 and at infinity (one that matches only by a cancellation at special
+values is not tried). Its values are fitted on a log scale to Y at 12 frequencies over six
+decades about Y's own scale, from eight seeded starts (each candidate its own) (scipy's ``least_squares``); a fit is kept
+when it matches to 1e-9 there and the strut then passes the realisation's check
+(``realise.MATCH_TOL`` at 60 points over six decades).
 
-The search is numerical: finding nothing does not prove that no smaller series-parallel strut
-exists, only that none was found from these starts.
-"""
+The search is numerical: finding nothing does not prove that no smaller strut exists, only that
+none was found from these starts."""
 
 from __future__ import annotations
 
+import zlib
 from functools import lru_cache
 
 import numpy as np
@@ -23,16 +24,17 @@ from scipy.optimize import least_squares
 
 from core.catalogue.structures import ELEMENT_OF, _trees, is_reducible, leaf_count, text
 from core.synthesis.admittance import Admittance
+from core.synthesis.strut import Strut, StrutBranch
 
 #: Most elements of a candidate (the catalogue's five).
 MAX_SEARCH_ELEMENTS = 5
-STARTS = 3
+STARTS = 8
 #: Function evaluations a fit may take per value (a matching fit converges in about 20 a value).
 EVALUATIONS = 60
 
 
 def _evaluate(tree, values: np.ndarray, s: np.ndarray, pos: list[int]) -> np.ndarray:
-    """Y of a catalogue tree at ``s`` with ``values`` in depth-first leaf order (pos: the next leaf)."""
+    """Y of a catalogue tree or a bridge at ``s`` with ``values`` in depth-first leaf order (pos: the next leaf)."""
     if isinstance(tree, str):  # spring k / s, damper c, inerter b s
         v = values[pos[0]]
         pos[0] += 1
@@ -41,7 +43,23 @@ def _evaluate(tree, values: np.ndarray, s: np.ndarray, pos: list[int]) -> np.nda
     parts = [_evaluate(c, values, s, pos) for c in children]
     if op == "p":
         return sum(parts)
+    if op == "w":  # arms AP, AQ, PB, QB, PQ; A at unit velocity, B at rest: the nodal equations of P, Q
+        y1, y2, y3, y4, y5 = parts
+        det = (y1 + y3 + y5) * (y2 + y4 + y5) - y5 * y5
+        vp = (y1 * (y2 + y4 + y5) + y5 * y2) / det
+        vq = ((y1 + y3 + y5) * y2 + y5 * y1) / det
+        return y1 * (1 - vp) + y2 * (1 - vq)
     return 1.0 / sum(1.0 / p for p in parts)
+
+
+#: The nodes of a bridge's arms AP, AQ, PB, QB, PQ in a strut from 2 (A) to 3 (B) with joints P = 4, Q = 5.
+BRIDGE_NODES = ((2, 4), (2, 5), (4, 3), (5, 3), (4, 5))
+
+
+def bridge_strut(letters, values) -> Strut:
+    """The strut of a bridge (arm letters in the order of :data:`BRIDGE_NODES`) with ``values``."""
+    return Strut((2, 3), tuple(StrutBranch(ELEMENT_OF[e], nodes, float(v))
+                               for e, nodes, v in zip(letters, BRIDGE_NODES, values)))
 
 
 @lru_cache(maxsize=None)
@@ -50,9 +68,12 @@ def _signature(tree) -> tuple[int, int, int]:
     from core.catalogue.measures import strut_stiffness
 
     rng = np.random.default_rng(7)
-    values = 10 ** rng.uniform(-0.5, 0.5, leaf_count(tree))
-    n, d = strut_stiffness(tree, values)
-    y = Admittance(tuple(n), (0.0, *d))
+    if tree[0] == "w":
+        y = bridge_strut(tree[1], 10 ** rng.uniform(-0.5, 0.5, 5)).admittance()
+    else:
+        values = 10 ** rng.uniform(-0.5, 0.5, leaf_count(tree))
+        n, d = strut_stiffness(tree, values)
+        y = Admittance(tuple(n), (0.0, *d))
     return y.degree, y.pole_order_at_zero, y.pole_order_at_infinity
 
 
@@ -62,11 +83,23 @@ def structural_degree(tree) -> int:
 
 
 def candidates(max_elements: int) -> list:
-    """The trees searched, by size then text (see the module docstring)."""
+    """The trees searched, by size then text, the 81 bridges after the trees of five (see the module docstring)."""
+    from core.synthesis.networks import bridges
+
     out = []
     for size in range(1, min(max_elements, MAX_SEARCH_ELEMENTS) + 1):
         out += [t for t in _trees(size, "") if not is_reducible(t)]
+    if max_elements >= 5:
+        out += [("w", tuple(b[2:-1].split(","))) for b in bridges()]
     return out
+
+
+def _count(tree) -> int:
+    return 5 if tree[0] == "w" else leaf_count(tree)
+
+
+def _name(tree) -> str:
+    return f"w({','.join(tree[1])})" if tree[0] == "w" else text(tree)
 
 
 def to_tree(tree, values) -> tuple:
@@ -104,15 +137,15 @@ def smaller_equivalent(y: Admittance, max_elements: int, trees: list | None = No
         return None
     scale = _scale_of(y)
     sig = (y.degree, y.pole_order_at_zero, y.pole_order_at_infinity)
-    sigma = 1j * np.logspace(-2, 2, 12)
+    sigma = 1j * np.logspace(-3, 3, 12)
     target = y(sigma * scale.omega) / scale.mag
     weight = 1.0 / np.abs(target)
     unit = {"k": scale.mag * scale.omega, "c": scale.mag, "b": scale.mag / scale.omega}
-    rng = np.random.default_rng(0)
     for tree in candidates(max_elements) if trees is None else trees:
         if _signature(tree) != sig:
             continue
-        count = leaf_count(tree)
+        count = _count(tree)
+        rng = np.random.default_rng(zlib.crc32(_name(tree).encode()))  # each candidate its own starts
 
         def residual(u, tree=tree):
             with np.errstate(all="ignore"):  # a start far off may overflow; it then fails to fit
@@ -125,13 +158,14 @@ def smaller_equivalent(y: Admittance, max_elements: int, trees: list | None = No
                                 gtol=1e-15, max_nfev=EVALUATIONS * count)
             if np.max(np.abs(fit.fun)) > 1e-9:
                 continue
-            leaves = []
-            _collect(tree, leaves)
+            leaves = list(tree[1]) if tree[0] == "w" else []
+            if not leaves:
+                _collect(tree, leaves)
             values = [float(np.exp(u)) * unit[letter] for u, letter in zip(fit.x, leaves)]
-            strut = tree_strut(to_tree(tree, values))
+            strut = bridge_strut(leaves, values) if tree[0] == "w" else tree_strut(to_tree(tree, values))
             error = match_error(strut, y)
             if error <= MATCH_TOL:
-                return Realisation(strut, f"catalogue:{text(tree)}", y, error)
+                return Realisation(strut, f"{'bridge' if tree[0] == 'w' else 'catalogue'}:{_name(tree)}", y, error)
     return None
 
 

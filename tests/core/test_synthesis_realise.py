@@ -14,7 +14,7 @@ from core.road import Road
 from core.synthesis.admittance import Admittance, catalogue_admittance
 from core.synthesis.pr import pr_test
 from core.synthesis.realise import MATCH_TOL, realise
-from core.synthesis.search import _signature, candidates, smaller_equivalent
+from core.synthesis.search import _signature, bridge_strut, candidates, smaller_equivalent
 from core.synthesis.strut import STRUT_ELEMENTS, Strut, linked_network, network_strut
 
 #: The biquadratic minimum function (4 + s + s^2)/(1 + s + s^2): Re Y(jw) = (w^2 - 2)^2 / |d|^2, zero at w = sqrt 2.
@@ -110,6 +110,17 @@ def test_search_finds_the_five_element_strut_behind_a_bott_duffin():
     found = smaller_equivalent(y, plain.elements - 1, trees=[*decoys, tree.tree])
     assert found is not None and found.elements <= 5 and found.method.startswith("catalogue:")
     assert independent_error(found.strut, y) < 1e-6
+
+
+def test_search_finds_a_bridge():
+    bridge = ("w", ("k", "c", "c", "b", "b"))
+    y = bridge_strut(bridge[1], [5e4, 3e3, 8e3, 200.0, 50.0]).admittance()
+    plain = realise(y)
+    assert plain.elements > 5 and pr_test(y).positive_real
+    decoys = [t for t in candidates(5) if t[0] == "w" and _signature(t) == _signature(bridge) and t != bridge][:3]
+    found = smaller_equivalent(y, plain.elements - 1, trees=[*decoys, bridge])
+    assert found is not None and found.method.startswith("bridge:w(") and found.strut.expression is None
+    assert independent_error(found.strut, y) < 1e-5
 
 
 def test_foster_forms_of_lossless_admittances():
