@@ -63,7 +63,10 @@ def main() -> None:
     reps = 3 if args.quick else 10
     report(f"realisation, degree {y.degree} (Foster, Cauer, Bott-Duffin)", timed(lambda: realise(y), reps),
            1.0, "s")
-    report(f"the same and the catalogue search (--search)", timed(lambda: realise(y, search=True), 1), 60.0, "s")
+    t0, c0 = time.perf_counter(), time.process_time()
+    realise(y, search=True)
+    print(f"{'the same and the search for a smaller strut (--search)':<58} {time.process_time() - c0:8.2f} s CPU, "
+          f"{time.perf_counter() - t0:8.2f} s wall  (no goal)")
     from core.catalogue.optimise import Question
     from core.synthesis.ceiling import ceiling
 

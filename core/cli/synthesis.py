@@ -38,7 +38,7 @@ def _ceiling(args: argparse.Namespace) -> dict:
     from core.synthesis.ceiling import ceiling
 
     if args.degree is None:
-        raise InerterLabError("give the McMillan degree of the strut admittances (--degree N)", field="degree")
+        raise InerterLabError("give the McMillan degree of the strut admittances", field="degree")
     # The catalogue's question (car, road, band, measure); its bounds and starts are the catalogue's own.
     question = question_from_args(argparse.Namespace(**{**vars(args), "starts": None, "bounds": None}))
     return ceiling(args.degree, question, starts=args.starts, seed=args.seed).to_dict()
@@ -55,7 +55,7 @@ def _networks(args: argparse.Namespace) -> dict:
     from core.synthesis.networks import counts, enumerate_networks
 
     if args.max_elements is None:
-        raise InerterLabError("give the most elements of a network (--max-elements N)", field="max_elements")
+        raise InerterLabError("give the most elements of a network", field="max_elements")
     found = enumerate_networks(args.max_elements, args.max_reactive, args.bridges)
     return {"counts": counts(found, args.max_elements), "networks": [n.to_dict() for n in found]}
 

@@ -158,6 +158,8 @@ def ceiling(degree: int, question: Question | None = None, starts: int | None = 
     if isinstance(degree, bool) or not isinstance(degree, int) or not 1 <= degree <= MAX_CEILING_DEGREE:
         raise InerterLabError(f"the degree must be an integer from 1 to {MAX_CEILING_DEGREE}, got {degree!r}",
                               field="degree")
+    if starts is not None and (isinstance(starts, bool) or not isinstance(starts, int) or not 1 <= starts <= 500):
+        raise InerterLabError(f"starts must be an integer from 1 to 500, got {starts!r}", field="starts")
     question = question or Question()
     car = question.car
     omega, mag = math.sqrt(car["k2"] / car["m2"]), math.sqrt(car["k2"] * car["m2"])

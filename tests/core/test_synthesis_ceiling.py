@@ -69,7 +69,9 @@ def test_ceiling_cli(cli):
     run = cli("ceiling", "--degree", "7", "--json")
     assert run.code == 2 and "degree must be an integer from 1 to 4" in run.err
     run = cli("ceiling", "--json")
-    assert run.code == 2 and "--degree" in run.err
+    assert run.code == 2 and "McMillan degree" in run.err and run.err.count("--degree") == 1
+    run = cli("ceiling", "--degree", "1", "--starts", "0", "--json")
+    assert run.code == 2 and "starts must be an integer from 1 to 500, got 0 (--starts)" in run.err
 
 
 def test_catalogue_entries_carry_their_admittance_degree():
