@@ -7,7 +7,7 @@ path of springs), then the 81 five-element bridges of :mod:`core.synthesis.netwo
 candidate is tried only when, at generic values, its admittance has Y's McMillan degree and Y's
 orders of pole or zero at 0 and at infinity (one that matches only by a cancellation at special
 values is not tried). Its values are fitted on a log scale to Y at 12 frequencies over six
-decades about Y's own scale, from eight seeded starts (each candidate its own) (scipy's ``least_squares``); a fit is kept
+decades about Y's own scale, from six seeded starts (each candidate its own) (scipy's ``least_squares``); a fit is kept
 when it matches to 1e-9 there and the strut then passes the realisation's check
 (``realise.MATCH_TOL`` at 60 points over six decades).
 
@@ -28,9 +28,9 @@ from core.synthesis.strut import Strut, StrutBranch
 
 #: Most elements of a candidate (the catalogue's five).
 MAX_SEARCH_ELEMENTS = 5
-STARTS = 8
-#: Function evaluations a fit may take per value (a matching fit converges in about 20 a value).
-EVALUATIONS = 60
+STARTS = 6
+#: Function evaluations a fit may take per value (with exact derivatives a matching fit needs fewer).
+EVALUATIONS = 20
 
 
 def _evaluate(tree, values: np.ndarray, s: np.ndarray, pos: list[int]) -> np.ndarray:
@@ -50,6 +50,23 @@ def _evaluate(tree, values: np.ndarray, s: np.ndarray, pos: list[int]) -> np.nda
         vq = ((y1 + y3 + y5) * y2 + y5 * y1) / det
         return y1 * (1 - vp) + y2 * (1 - vq)
     return 1.0 / sum(1.0 / p for p in parts)
+
+
+def _evaluate_jac(tree, values: np.ndarray, s: np.ndarray, pos: list[int], count: int):
+    """(Y, dY/du) of a catalogue tree at ``s``, u the log values: forward derivatives through the joins."""
+    if isinstance(tree, str):
+        v = values[pos[0]]
+        y = {"k": v / s, "c": v + 0 * s, "b": v * s}[tree]
+        jac = np.zeros((s.size, count), dtype=complex)
+        jac[:, pos[0]] = y  # d/du of v e(s) with v = exp(u) is the leaf itself
+        pos[0] += 1
+        return y, jac
+    op, children = tree
+    parts = [_evaluate_jac(c, values, s, pos, count) for c in children]
+    if op == "p":
+        return sum(p[0] for p in parts), sum(p[1] for p in parts)
+    y = 1.0 / sum(1.0 / p[0] for p in parts)  # series: d(1/Y) = sum d(1/Y_i)
+    return y, (y * y)[:, None] * sum(p[1] / (p[0] * p[0])[:, None] for p in parts)
 
 
 #: The nodes of a bridge's arms AP, AQ, PB, QB, PQ in a strut from 2 (A) to 3 (B) with joints P = 4, Q = 5.
@@ -153,9 +170,15 @@ def smaller_equivalent(y: Admittance, max_elements: int, trees: list | None = No
             diff = np.nan_to_num(diff, nan=1e6, posinf=1e6, neginf=-1e6)
             return np.concatenate((diff.real, diff.imag))
 
+        def jacobian(u, tree=tree, count=count):
+            with np.errstate(all="ignore"):
+                jac = _evaluate_jac(tree, np.exp(np.clip(u, -30, 30)), sigma, [0], count)[1] * weight[:, None]
+            return np.nan_to_num(np.concatenate((jac.real, jac.imag)), nan=0.0, posinf=1e6, neginf=-1e6)
+
         for start in range(STARTS):  # every value at Y's own scale first, then scattered about it
-            fit = least_squares(residual, rng.normal(0.0, 1.5, count) if start else np.zeros(count), method="lm", xtol=1e-15, ftol=1e-15,
-                                gtol=1e-15, max_nfev=EVALUATIONS * count)
+            u0 = rng.normal(0.0, 1.5, count) if start else np.zeros(count)
+            fit = least_squares(residual, u0, jac="2-point" if tree[0] == "w" else jacobian, method="lm",
+                                xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=EVALUATIONS * count)
             if np.max(np.abs(fit.fun)) > 1e-9:
                 continue
             leaves = list(tree[1]) if tree[0] == "w" else []

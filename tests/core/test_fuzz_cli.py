@@ -87,6 +87,10 @@ BASE = {
     "optimize-network": ["--network", str(ROOT / "core" / "presets" / "s2.json"), "--free", "B,G"],
     "catalogue": ["--max-elements", "1"],
     "device": ["ballscrew", "--pitch"],  # a value follows: the fuzz's
+    "pr": ["--num", "4,1,1", "--den", "1,1,1"],
+    "realise": ["--num", "4,1,1", "--den", "1,1,1"],
+    "ceiling": ["--degree", "1", "--starts", "1"],
+    "networks": ["--max-elements", "3"],
 }
 
 
@@ -207,7 +211,7 @@ def private_store(tmp_path, monkeypatch):
 
 
 #: Commands whose well-formed calls run optimisations (seconds each): fewer examples in the suite.
-HEAVY = {"optimize-network", "compare-layouts", "table2", "pareto", "catalogue"}
+HEAVY = {"optimize-network", "compare-layouts", "table2", "pareto", "catalogue", "ceiling"}
 
 
 @pytest.mark.parametrize("command", FUZZED)
