@@ -95,7 +95,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _coefficients(p)
     p.add_argument("--search", action="store_true",
                    help="then search the catalogue's series-parallel trees (up to five elements) for a smaller "
-                        "strut of the same admittance (seconds to a minute)")
+                        "strut of the same admittance (seconds of CPU)")
     p.set_defaults(func=_realise, render=_render_realise)
     register_ceiling(subparsers)
     p = subparsers.add_parser("networks", help="every two-terminal network of up to N springs, dampers and "

@@ -301,7 +301,7 @@ def realise(y: Admittance, search: bool = False) -> Realisation:
         Positive real, force per relative velocity [N*s/m].
     search : bool
         Also look for a series-parallel strut of fewer elements (:func:`core.synthesis.search.smaller_equivalent`;
-        seconds to a minute, so off by default).
+        seconds of CPU, so off by default).
 
     Returns
     -------

@@ -75,7 +75,8 @@ def test_random_pr_biquadratics_including_minimum_functions():
 
 
 def two_reactive(max_elements: int) -> list:
-    """Every searched series-parallel tree of up to ``max_elements`` elements with exactly two reactive ones."""
+    """Every searched candidate (trees, and bridges at five) of up to ``max_elements`` elements with exactly
+    two reactive ones."""
     return [t for t in candidates(max_elements) if sum(ch in "kb" for ch in text(t)) == 2]
 
 
@@ -95,9 +96,10 @@ def test_bott_duffin_on_a_biquadratic_two_reactive_elements_cannot_realise():
 
 
 @pytest.mark.slow
-def test_no_series_parallel_strut_of_five_with_two_reactive_elements_is_a_minimum_biquadratic():
-    two = two_reactive(5)
-    assert sum(_signature(t) == (2, 0, 0) for t in two) == 56
+def test_no_strut_of_five_with_two_reactive_elements_is_a_minimum_biquadratic():
+    two = two_reactive(5)  # the series-parallel trees and the bridges
+    assert sum(_signature(t) == (2, 0, 0) and t[0] != "w" for t in two) == 56
+    assert sum(_signature(t) == (2, 0, 0) and t[0] == "w" for t in two) == 9
     assert smaller_equivalent(MINIMUM, 5, trees=two) is None
 
 
