@@ -34,6 +34,10 @@ COMMANDS = {
     "pareto": "core.cli.ride",
     "compare-layouts": "core.cli.ride",
     "optimize-car": "core.cli.car",
+    "pr": "core.cli.synthesis",
+    "realise": "core.cli.synthesis",
+    "ceiling": "core.cli.synthesis",
+    "networks": "core.cli.synthesis",
 }
 COMMAND_MODULES = tuple(dict.fromkeys(COMMANDS.values()))
 
