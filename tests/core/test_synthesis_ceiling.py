@@ -77,7 +77,7 @@ def test_ceiling_cli(cli):
 def test_catalogue_entries_carry_their_admittance_degree():
     from core.catalogue.run import run_catalogue
 
-    doc = run_catalogue(2, Question(measure="J1", starts=2), jobs=1, store=False).to_dict()
+    doc = run_catalogue(2, Question(measure="J1", starts=2)).to_dict()
     assert {n["id"]: n["degree"] for n in doc["networks"]} == {
         "c": 0, "b": 1, "s(b,c)": 1, "p(b,c)": 1, "s(c,k)": 1, "s(b,k)": 2}
     for n in doc["networks"]:
