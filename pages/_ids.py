@@ -75,7 +75,7 @@ class OptimizerIds(StrEnum):
     SWEEP_CANCEL = "optimizer-sweep-cancel"
     SWEEP_PROGRESS = "optimizer-sweep-progress"
     SWEEP_STATUS = "optimizer-sweep-status"
-    SWEEP_RESULT = "optimizer-sweep-result"
+    SWEEP_SHOWN = "optimizer-sweep-shown"  # the sweep run shown (its result is the shell's, pages/_jobs.py)
     SWEEP_GRAPH = "optimizer-sweep-graph"
     SWEEP_TABLE = "optimizer-sweep-table"
     SWEEP_CSV = "optimizer-sweep-csv-button"
