@@ -160,7 +160,12 @@ def ask(clicks, texts, text_ids, road, measure, n):
 )
 def run(set_progress, request):
     """The catalogue in the background: a local process pool, or Celery tasks when REDIS_URL is set."""
-    run_id, state = request["run"], request["question"]
+    asked = request.get("question") or {}
+    state, problems = model.parse_state(asked, asked.get("road"), asked.get("measure"), asked.get("n"))
+    if problems:  # a request that did not come from ask (the store is the browser's)
+        jobs.refuse(JOB, "; ".join(problems))
+        return
+    run_id = request["run"]
     set_progress(jobs.progress(run_id, state, 0, model.COUNTS[state["n"]], "starting"))
     try:
         result = run_catalogue(state["n"], model.question_of(state),

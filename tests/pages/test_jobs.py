@@ -160,3 +160,11 @@ def test_opening_the_page_again_does_not_start_a_run():
     with pytest.raises(dash.exceptions.PreventUpdate):
         page.cancelled(None, at("r1", {}, 1, 3))
     assert page.cancelled(1, at("r1", {}, 1, 3)) == "r1"
+
+
+def test_a_request_not_made_by_ask_is_checked_again():
+    page = catalogue()
+    steps = []
+    _, written = in_callback(page.run, steps.append, {"run": "r9", "question": catalogue_question(n=9, m2=-1.0)})
+    notice = written[stringify_id(page.JOB.progress)]["data"]["notice"]
+    assert "number of elements must be 1 to 5" in notice and "m₂ body mass" in notice and steps == []
