@@ -13,6 +13,8 @@ Each kind of run (:data:`JOBS`) has these stores, JSON only:
   of the page, which checks the question first; the background callback takes it as its Input.
   (A background callback whose Input were the page's Run button would fire whenever the page
   is opened again: Dash calls a callback whose inputs enter the layout without its outputs.)
+  Memory storage: an empty session store sets its data to null as the app loads, which would
+  start every kind of run, on every page, at once;
 - ``progress``: the job's ``set_progress`` ``{"run", "question", "done", "total", "label"}``;
   or ``{"notice": message}`` when the job failed or was refused (``on_error``);
 - ``running``: Dash's ``running`` output, True while the job runs; memory storage, so it is
@@ -41,7 +43,7 @@ from background import job_message
 #: The background runs of the pages: the catalogue, Tab. 2 again, a custom sweep.
 JOBS = ("catalogue", "table2", "sweep")
 
-_PARTS = {"request": "session", "progress": "session", "running": "memory", "outcome": "session", "result": "session",
+_PARTS = {"request": "memory", "progress": "session", "running": "memory", "outcome": "session", "result": "session",
           "cancelled": "session"}
 
 

@@ -160,6 +160,8 @@ def ask(clicks, texts, text_ids, road, measure, n):
 )
 def run(set_progress, request):
     """The catalogue in the background: a local process pool, or Celery tasks when REDIS_URL is set."""
+    if not request:  # the store emptied (it is the browser's): nothing was asked
+        return
     asked = request.get("question") or {}
     state, problems = model.parse_state(asked, asked.get("road"), asked.get("measure"), asked.get("n"))
     if problems:  # a request that did not come from ask (the store is the browser's)

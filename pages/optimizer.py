@@ -210,6 +210,8 @@ def ask_table2(clicks):
 )
 def run_table2(set_progress, request):
     """Tab. 2 in the background; the bar moves after each row."""
+    if not request:  # the store emptied (it is the browser's): nothing was asked
+        return
     run_id = request["run"]
     set_progress(jobs.progress(run_id, {}, 0, len(defaults.PAPER_TABLE2), "starting"))
     result = table2(progress=lambda done, total: set_progress(jobs.progress(run_id, {}, done, total,
@@ -335,6 +337,8 @@ def ask_sweep(clicks, param, start, stop, n, store):
 )
 def run_sweep(set_progress, request):
     """A custom sweep in the background."""
+    if not request:  # the store emptied (it is the browser's): nothing was asked
+        return
     run_id, asked = request["run"], request["question"]
     values = model.sweep_values(asked["param"], asked["start"], asked["stop"], asked["n"])
     set_progress(jobs.progress(run_id, asked, 0, len(values), "starting"))

@@ -102,6 +102,8 @@ def test_a_running_sweep_says_it_runs_and_a_cancelled_one_says_so(duo):
     type_into(duo, "#optimizer-sweep-n", "3")
     duo.find_element("#optimizer-sweep-run").click()
     duo.wait_for_contains_text("#optimizer-sweep-status", "Done: 3 points", timeout=60)
+    # Nothing else was started, as the app loaded or since (a second run would have been refused).
+    assert duo.find_element("#optimizer-status").text == ""
 
     type_into(duo, "#optimizer-sweep-n", "60")
     duo.find_element("#optimizer-sweep-run").click()

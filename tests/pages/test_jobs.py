@@ -59,13 +59,17 @@ def test_view_of_a_run(progress, running, outcome, cancelled, state, question, s
     assert view.tone == {"failed": "danger", "cancelled": "warning", "orphaned": "warning"}.get(state, "muted")
 
 
-def test_the_shell_has_every_runs_stores_and_only_the_running_flag_forgets_a_reload():
-    stores = {stringify_id(s.id): s.storage_type for s in jobs.shell_stores()}
+def test_the_shell_has_every_runs_stores_and_the_trigger_and_the_running_flag_forget_a_reload():
+    stores = {stringify_id(s.id): s for s in jobs.shell_stores()}
     for name in jobs.JOBS:
         job = jobs.Job(name)
-        for part in ("request", "progress", "outcome", "result", "cancelled"):
-            assert stores[stringify_id(getattr(job, part))] == "session"
-        assert stores[stringify_id(job.running)] == "memory"
+        for part in ("progress", "outcome", "result", "cancelled"):
+            assert stores[stringify_id(getattr(job, part))].storage_type == "session"
+        # An empty session store sets its data to null as the app loads: the background
+        # callback's Input must not, or every run would start on every page.
+        request = stores[stringify_id(job.request)]
+        assert request.storage_type == "memory" and getattr(request, "data", None) is None
+        assert stores[stringify_id(job.running)].storage_type == "memory"
     assert len(stores) == 6 * len(jobs.JOBS)
 
 
