@@ -35,6 +35,15 @@ DEFAULTS = MappingProxyType(
         "fitting.step_rel_tol": 0.05,  # cycles within this relative spread of f form one step
         "fitting.min_cycles": 2,  # cycles a stepped-sine step needs to be fitted
         "fitting.plot_points": 4000,  # samples of a fitted curve handed to a plot
+        # Identification from broadband tests (issue 21, core/identify).
+        "identify.min_averages": 4,  # Welch averages an FRF needs (fewer: too short to average)
+        "identify.averages": 32,  # Welch segments aimed at when no resolution is asked for
+        "identify.excited_db": 40.0,  # a bin is excited within this many dB of the input's peak
+        "identify.min_coherence": 0.5,  # a Welch bin with less is not in the excited band
+        "identify.clip_fraction": 0.02,  # this share of samples at the extreme value: clipped
+        "identify.lowpass_factor": 3.0,  # time-domain fits low-pass both sides at this times f_hi
+        "identify.search_samples": 60_000,  # samples a nonlinear (omega_n, gap) search runs on
+        "identify.confidence": 0.95,  # level of the FRF confidence band
         # Tolerances of the exact band peak (core/rational/response.py), all relative [-].
         "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise
         "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real
