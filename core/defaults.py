@@ -42,7 +42,8 @@ DEFAULTS = MappingProxyType(
         "identify.min_coherence": 0.5,  # a Welch bin with less is not in the excited band
         "identify.clip_fraction": 0.02,  # this share of samples at the extreme value: clipped
         "identify.lowpass_factor": 3.0,  # time-domain fits low-pass both sides at this times f_hi
-        "identify.search_samples": 60_000,  # samples a nonlinear (omega_n, gap) search runs on
+        "identify.search_samples": 20_000,  # samples a nonlinear (omega_n, gap) search runs on
+        "identify.fit_samples": 200_000,  # samples of each recording a time-domain fit uses (a centred stretch)
         "identify.confidence": 0.95,  # level of the FRF confidence band
         # Tolerances of the exact band peak (core/rational/response.py), all relative [-].
         "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise

@@ -26,6 +26,7 @@ COMMANDS = {
     "table2": "core.cli.optimise",
     "device": "core.cli.device",
     "fit": "core.cli.fit",
+    "identify": "core.cli.identify",
     "optimize-network": "core.cli.network",
     "presets": "core.cli.network",
     "simulate": "core.cli.simulate",

@@ -1,0 +1,150 @@
+"""Identification end to end: files -> frequency response -> the physical models -> the one the data support."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from core.errors import InerterLabError
+from core.identify.fit import ModelFit, fit_frequency_response, fit_time_domain
+from core.identify.frf import FrequencyResponse, measure_frequency_response
+from core.identify.models import LINEAR, MODELS, model_of
+from core.identify.table import is_frf_table, read_frf_table
+from core.recording import Source, preview_table, read_recording
+
+#: A model this much worse (relative) than the best, plus this many points, still counts as as good.
+_AS_GOOD_REL, _AS_GOOD_ABS = 0.10, 0.1
+
+#: Models a single frequency cannot identify.
+_NEED_TWO = ("inerter-spring", "inerter-spring-damper")
+
+UNCERTAINTY_METHOD = (
+    "residual-based standard errors: sigma^2 (A^T A)^-1 for the parameters linear in the force, the curvature "
+    "of the profiled residual sum for the searched ones (omega_n, zeta, gap), scaled for the low-passed "
+    "residual's correlation; correlations between parameters left out of derived values (k, c, gap)")
+
+
+@dataclass(frozen=True)
+class Identification:
+    """What the recordings (or a table) say about the device.
+
+    Attributes
+    ----------
+    frf : FrequencyResponse
+        The measured dynamic stiffness F/X.
+    fits : tuple of ModelFit
+        Every model fitted, in the order of ``core.identify.models.MODELS``.
+    chosen : str
+        The model reported: the one asked for, or the simplest whose error is within 10 % (+0.1
+        point) of the smallest.
+    sources : tuple of str
+        File names.
+    warnings : tuple of str
+        From reading, the FRF and the fits.
+    """
+
+    frf: FrequencyResponse
+    fits: tuple[ModelFit, ...]
+    chosen: str
+    sources: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = field(default=())
+
+    @property
+    def best(self) -> ModelFit:
+        """The fit of :attr:`chosen`."""
+        return next(f for f in self.fits if f.model == self.chosen)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every attribute, JSON-ready (SI units)."""
+        return {"chosen": self.chosen, "best": self.best.to_dict(), "fits": [f.to_dict() for f in self.fits],
+                "frf": self.frf.to_dict(), "sources": list(self.sources), "warnings": list(self.warnings),
+                "uncertainty_method": UNCERTAINTY_METHOD}
+
+
+def choose(fits: Sequence[ModelFit]) -> str:
+    """The simplest model (fewest parameters) whose error is within 10 % (+0.1 point) of the smallest."""
+    finite = [f for f in fits if math.isfinite(f.fit_error_pct)]
+    if not finite:
+        return fits[0].model
+    least = min(f.fit_error_pct for f in finite)
+    good = [f for f in finite if f.fit_error_pct <= least * (1 + _AS_GOOD_REL) + _AS_GOOD_ABS]
+    return min(good, key=lambda f: (len(f.params), f.fit_error_pct)).model
+
+
+def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple[float, float] | None = None,
+             resolution: float | None = None, quantity: str | None = None, time_col: str | int | None = None,
+             disp_col: str | int | None = None, force_col: str | int | None = None, time_unit: str | None = None,
+             disp_unit: str | None = None, force_unit: str | None = None,
+             max_bytes: int | None = None) -> Identification:
+    """Identify a device from rig recordings of x(t), F(t), or from one frequency-response table.
+
+    Parameters
+    ----------
+    sources : sequence of path, bytes or str
+        Recordings (``core.recording.read_recording`` reads each), or one table of f [Hz] with
+        Re/Im or magnitude/phase (``core.identify.table.read_frf_table``).
+    model : str, optional
+        One model of ``core.identify.models.MODELS``; default: every model, the simplest adequate
+        one reported (see :func:`choose`).
+    band : (float, float), optional
+        Band to use [Hz]; default: the excited band.
+    resolution : float, optional
+        Welch resolution [Hz] for broadband recordings.
+    quantity : {"stiffness", "admittance"}, optional
+        What a table holds (F/X or F/V), when its header does not say.
+    time_col, disp_col, force_col, time_unit, disp_unit, force_unit : optional
+        Column and unit choices of the recordings, as ``read_recording`` takes them.
+    max_bytes : int, optional
+        Size limit of each file [bytes].
+
+    Returns
+    -------
+    Identification
+    """
+    if model is not None and model == "rational":
+        raise InerterLabError("the rational model is not available yet; choose one of "
+                              f"{', '.join(MODELS)}", field="model")
+    if model is not None:
+        model_of(model)
+    if not sources:
+        raise InerterLabError("no file given; give one or more recordings or one table", field="file")
+    tables = [is_frf_table(preview_table(s, n_rows=1, max_bytes=max_bytes).columns) for s in sources]
+    warnings: list[str] = []
+    if any(tables):
+        if len(sources) > 1:
+            raise InerterLabError("give one frequency-response table alone (not with other files)", field="file")
+        frf = read_frf_table(sources[0], quantity=quantity, max_bytes=max_bytes)
+        if band is not None:
+            keep = (frf.f >= band[0]) & (frf.f <= band[1])
+            if not keep.any():
+                raise InerterLabError(f"the table has no frequency in [{band[0]:g}, {band[1]:g}] Hz; ask for the "
+                                      "band it covers", field="band")
+            frf = FrequencyResponse(frf.f, frf.h1, frf.h2, frf.coherence, frf.radius, keep, frf.n_averages,
+                                    frf.method, frf.warnings)
+        names = [model] if model is not None else list(LINEAR)
+        fits = tuple(fit_frequency_response(n, frf) for n in names)
+        names_used = (preview_table(sources[0], n_rows=1, max_bytes=max_bytes).name,)
+    else:
+        recordings = [read_recording(s, time_col=time_col, disp_col=disp_col, force_col=force_col,
+                                     time_unit=time_unit, disp_unit=disp_unit, force_unit=force_unit,
+                                     max_bytes=max_bytes) for s in sources]
+        for rec in recordings:
+            warnings += [f"{rec.name}: {w}" for w in rec.warnings]
+        frf = measure_frequency_response(recordings, band=band, resolution=resolution)
+        names = [model] if model is not None else list(MODELS)
+        lo, hi = frf.band
+        if hi <= lo * (1 + 1e-6):  # one frequency: k and b of a series spring are one apparent inertance
+            if model in _NEED_TWO:
+                raise InerterLabError(f"the {model} model needs two or more frequencies (one sinusoid gives one "
+                                      "apparent inertance); record a stepped sine, a multisine or broadband "
+                                      "motion", field="model")
+            names = [n for n in names if n not in _NEED_TWO]
+            warnings.append(f"one frequency ({lo:.4g} Hz): {', '.join(_NEED_TWO)} not identifiable, left out")
+        fits = tuple(fit_time_domain(n, recordings, frf.band) for n in names)
+        names_used = tuple(r.name for r in recordings)
+    warnings += list(frf.warnings)
+    for fit in fits:
+        warnings += list(fit.warnings)
+    return Identification(frf, fits, model or choose(fits), names_used, tuple(dict.fromkeys(warnings)))
