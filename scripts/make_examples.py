@@ -25,6 +25,20 @@ write elsewhere). The parameters that made each file, which a fit should give ba
     steps at 2, 3, 5, 8, 12 Hz, 5 cycles each at constant velocity amplitude 0.1 m/s,
     noise sigma_x = 0.005 mm, sigma_F = 2 N, 500 Hz sampling; tab-delimited,
     ``time [s]	displacement [mm]	force [N]``.
+
+Broadband recordings (issue 21, ``python -m core identify FILE``), from their own generator (seed 21,
+so the files above do not change). The motion is a random-phase multisine of 240 tones spread at
+random (off the DFT bins: broadband to Welch) over 0.5-25 Hz at equal velocity amplitude, 0.1 m/s
+RMS in all, 24 s at 250 Hz; noise sigma_x = 0.005 mm, sigma_F = 2 N; ``t [s],x [mm],F [N]``:
+
+``broadband_compliant.csv`` -- a spring k = 1e5 N/m in series with an inerter b = 25 kg and its
+    parallel damping c = 200 N*s/m (strut ``s(k,p(b,c))``; resonance 10.07 Hz, damping ratio 0.063);
+    the force is exact, F = Re(Z(jw) X) tone by tone with 1/Z = 1/k + 1/(b s^2 + c s).
+``broadband_friction.csv`` -- b = 28.5 kg, c = 600 N*s/m, Coulomb friction f_c = 30 N in parallel
+    (force exact from the analytic xd, xdd).
+``broadband_backlash.csv`` -- b = 28.5 kg behind a backlash of total play 0.4 mm
+    (``core.identify.models.backlash_response`` at 2.5 kHz from the analytic x, xd, xdd, averaged over
+    each 0.004 s sample: the impacts keep their momentum).
 """
 
 from __future__ import annotations
@@ -46,6 +60,11 @@ PAPER = {"n1": 0.9152, "n2": 0.0999, "n3": -5.5103, "n4": 14.3425, "A": -311.686
          "delta1": 0.0358, "delta2": 41.5706}
 RIG = {"b": 28.5, "c": 1200.0, "f_c": 35.0, "f": 4.0, "v": 0.123, "x0": 14.3e-3, "F0": 12.0,
        "sigma_x": 0.01e-3, "sigma_F": 3.0, "fs": 1000.0, "duration": 2.0}
+BROADBAND = {"seed": 21, "tones": 240, "fmin": 0.5, "fmax": 25.0, "v_rms": 0.1, "fs": 250.0, "duration": 24.0,
+             "sigma_x": 0.005e-3, "sigma_F": 2.0, "oversample": 10}
+COMPLIANT = {"b": 25.0, "k": 1e5, "c": 200.0}
+FRICTION = {"b": 28.5, "c": 600.0, "f_c": 30.0}
+BACKLASH = {"b": 28.5, "gap": 0.4e-3}
 STEPPED = {"b": 30.0, "c": 800.0, "k": 20e3, "F0": -5.0, "freqs": (2.0, 3.0, 5.0, 8.0, 12.0),
            "cycles": 5, "v": 0.1, "sigma_x": 0.005e-3, "sigma_F": 2.0, "fs": 500.0}
 
@@ -115,6 +134,51 @@ def stepped_sine(rng: np.random.Generator) -> str:
                   ["{:.4f}", "{:.5f}", "{:.3f}"], "\t")
 
 
+def broadband_motion(t: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
+    """x, xd, xdd [m, m/s, m/s^2] of the random-phase multisine, and its tones (f [Hz], complex amplitude [m])."""
+    p = BROADBAND
+    f = np.sort(rng.uniform(p["fmin"], p["fmax"], p["tones"]))
+    w = 2 * math.pi * f
+    amp = p["v_rms"] * math.sqrt(2.0 / p["tones"]) / w  # equal velocity amplitude a tone
+    phasor = amp * np.exp(1j * rng.uniform(0.0, 2 * math.pi, f.size))
+    x, v, a = np.zeros(t.size), np.zeros(t.size), np.zeros(t.size)
+    for wi, ph in zip(w, phasor):
+        e = ph * np.exp(1j * wi * t)
+        x += e.imag
+        v += (1j * wi * e).imag
+        a += (-wi * wi * e).imag
+    return x, v, a, f, phasor
+
+
+def broadband_recordings() -> dict[str, str]:
+    """The three broadband example files, by name (their own generator: the files above stay as they are)."""
+    from core.identify.models import backlash_response
+
+    p = BROADBAND
+    rng = np.random.default_rng(p["seed"])
+    t = np.arange(0.0, p["duration"], 1.0 / p["fs"])
+    x, v, a, f, phasor = broadband_motion(t, rng)
+    b, k, c = COMPLIANT["b"], COMPLIANT["k"], COMPLIANT["c"]
+    force = {"broadband_compliant.csv": np.zeros(t.size)}
+    for fi, ph in zip(f, phasor):
+        s_ = 2j * math.pi * fi
+        z = 1.0 / (1.0 / k + 1.0 / (b * s_ * s_ + c * s_))
+        force["broadband_compliant.csv"] += (z * ph * np.exp(s_ * t)).imag
+    force["broadband_friction.csv"] = device_force(x, v, a, b=FRICTION["b"], c=FRICTION["c"], f_c=FRICTION["f_c"])
+    q = p["oversample"]
+    fine = np.arange(t.size * q) / (p["fs"] * q) - 0.5 / p["fs"] + 0.5 / (p["fs"] * q)
+    xf, vf, af, _, _ = broadband_motion(fine, np.random.default_rng(p["seed"]))
+    g = backlash_response(xf, vf, af, 1.0 / (p["fs"] * q), BACKLASH["gap"])
+    force["broadband_backlash.csv"] = BACKLASH["b"] * g.reshape(t.size, q).mean(axis=1)
+    out = {}
+    for name, values in force.items():
+        x_meas = x + rng.normal(0.0, p["sigma_x"], t.size)
+        f_meas = values + rng.normal(0.0, p["sigma_F"], t.size)
+        out[name] = _table(["t [s]", "x [mm]", "F [N]"], [t, x_meas * 1e3, f_meas], ["{:.3f}", "{:.5f}", "{:.2f}"],
+                           ",")
+    return out
+
+
 def main(argv: list[str] | None = None) -> None:
     """Write the example recordings into ``examples/`` (or ``--out``)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -127,6 +191,7 @@ def main(argv: list[str] | None = None) -> None:
         "paper_eq9_eq12_noisy.csv": paper_signals(periods=20, noisy=True, rng=rng),
         "rig_realistic.csv": rig_recording(rng),
         "stepped_sine.tsv": stepped_sine(rng),
+        **broadband_recordings(),
     }
     for name, text in files.items():
         (out / name).write_text(text, encoding="utf-8", newline="\n")

@@ -153,7 +153,8 @@ def _columns(name: str, prep: _Prepared, theta: tuple[float, ...] | None) -> tup
         free = [decay * np.cos(omega_d * prep.t[k]), decay * np.sin(omega_d * prep.t[k])] if omega_d > 0 else []
         return [g[k]], free
     if name == "backlash":
-        return [prep.lowpass(backlash_response(prep.x, prep.v, prep.a, prep.dt, 2 * theta[0]))[k]], []
+        g = backlash_response(prep.x, prep.v, prep.a, prep.dt, 2 * theta[0])
+        return [prep.lowpass(g)[k]], []
     cols = [prep.a[k]]
     if name in ("inerter-damper", "friction"):
         cols.append(prep.v[k])

@@ -170,28 +170,42 @@ def backlash_response(x: np.ndarray, v: np.ndarray, a: np.ndarray, dt: float, ga
     """The backlash model's force per unit inertance ``F/b`` [m/s^2] from x [m], xd [m/s], xdd [m/s^2].
 
     Starts engaged at the upper end when ``xdd >= 0`` (else the lower); see the module docstring.
+    Events fall between samples: a separation at the zero of xdd and an impact at the closing of the
+    play are timed by linear interpolation, and an impact's impulse is shared between the two samples
+    around it in proportion (its momentum kept, its time kept to first order).
     """
     h = 0.5 * float(gap)
-    out = np.zeros(x.size)
     if h <= 0.0:
         return np.array(a, dtype=float)
     xs, vs, acc = x.tolist(), v.tolist(), a.tolist()
+    ev = acc  # the sign that parts the contact
+    g = [0.0] * len(xs)
     mode = 1 if acc[0] >= 0 else -1
     u, w = xs[0] - mode * h, vs[0]
-    g = out.tolist()
-    for i in range(len(xs)):
+    g[0] = acc[0]
+    for i in range(1, len(xs)):
         if mode:
-            if mode * acc[i] < 0.0:  # the contact would have to pull: the inerter coasts
-                u, w, mode = xs[i] - mode * h, vs[i], 0
-            else:
+            if mode * ev[i] >= 0.0:
                 u, w, g[i] = xs[i] - mode * h, vs[i], acc[i]
+                continue
+            # The contact would have to pull: it lets go where xdd crosses zero, and the inerter coasts.
+            beta = ev[i - 1] / (ev[i - 1] - ev[i]) if ev[i - 1] != ev[i] else 1.0
+            w = vs[i - 1] + beta * (vs[i] - vs[i - 1])
+            u = xs[i - 1] + beta * (xs[i] - xs[i - 1]) - mode * h + w * (1.0 - beta) * dt
+            mode = 0
             continue
+        r_prev = xs[i - 1] - u
         u += w * dt
         r = xs[i] - u
         if r >= h or r <= -h:
             mode = 1 if r >= h else -1
-            g[i] = (vs[i] - w) / dt  # plastic impact: the momentum b (xd - u_d) in one sample
-            u, w = xs[i] - mode * h, vs[i]
+            edge = mode * h
+            alpha = (edge - r_prev) / (r - r_prev) if r != r_prev else 1.0
+            alpha = min(max(alpha, 0.0), 1.0)
+            impulse = vs[i - 1] + alpha * (vs[i] - vs[i - 1]) - w  # plastic: the inerter takes xd's speed
+            g[i - 1] += (1.0 - alpha) * impulse / dt
+            g[i] = alpha * impulse / dt + (1.0 - alpha) * acc[i]
+            u, w = xs[i] - edge, vs[i]
     return np.asarray(g)
 
 
