@@ -88,7 +88,7 @@ def read_frf_table(source: Source, quantity: str | None = None, max_bytes: int |
         raise InerterLabError("a frequency-response table needs a header naming its columns, e.g. "
                               "'f [Hz], re [N/m], im [N/m]'", field="file")
     i_f = _column(columns, "frequency")
-    polar = _column(columns, "re") is None or _column(columns, "im") is None
+    polar = _column(columns, "re") is None and _column(columns, "im") is None
     pair = ("mag", "phase") if polar else ("re", "im")
     index = [i_f] + [_column(columns, r) for r in pair]
     names = ["frequency", *pair]
