@@ -227,6 +227,14 @@ def _multisine(recording: Recording, bins: np.ndarray):
     return bins / (x.size / recording.sample_rate), xs, fs_, blocks, whole
 
 
+def _one_peak(x: np.ndarray) -> bool:
+    """Whether 90 % of the Hann-windowed power of x is within 4 bins of its peak (worth a sinusoid fit)."""
+    power = np.abs(sfft.rfft((x - x.mean()) * np.hanning(x.size))) ** 2
+    power[0] = 0.0
+    k = int(np.argmax(power))
+    return float(power[max(k - 4, 0):k + 5].sum()) >= 0.9 * float(power.sum())
+
+
 def _lines(recording: Recording, uniform: bool):
     """``(method, f, X, F, blocks, H1)`` of periodic excitation (X, F: blocks x lines), or None for broadband.
 
@@ -234,8 +242,8 @@ def _lines(recording: Recording, uniform: bool):
     the blocks give the coherence, H2 and the band.
     """
     t, x, force = recording.t, recording.x, recording.force
-    sine, _ = fit_sine_basis(t, x)
-    if sine.r2 >= DEFAULTS["fitting.sine_r2_min"]:
+    sine = fit_sine_basis(t, x)[0] if _one_peak(x) else None
+    if sine is not None and sine.r2 >= DEFAULTS["fitting.sine_r2_min"]:
         method, stretches = "sine", [(slice(0, t.size), sine.omega)]
     else:
         bins = _line_bins(x) if uniform else None
@@ -271,6 +279,9 @@ def _welch(recording: Recording, fs: float, resolution: float | None):
 
     n = recording.n_samples
     min_avg = DEFAULTS["identify.min_averages"]
+    if resolution is not None and not (math.isfinite(resolution) and 0 < resolution < fs / 8):
+        raise InerterLabError(f"the resolution must be a frequency above 0 and below fs/8 = {fs / 8:.4g} Hz, got "
+                              f"{resolution!r}", field="resolution")
     if resolution is None:
         nperseg = 2 ** int(math.floor(math.log2(max(2 * n / (DEFAULTS["identify.averages"] + 1), 8))))
     else:
@@ -294,6 +305,11 @@ def _check_band(fs: float, band: tuple[float, float] | None, name: str) -> None:
     if band is None:
         return
     lo, hi = band
+    if not (math.isfinite(lo) and not math.isnan(hi)):
+        raise InerterLabError(f"the band [{lo:g}, {hi:g}] Hz is not a pair of numbers; give finite fmin, fmax",
+                              field="band")
+    if math.isinf(hi):
+        hi = fs / 2
     if not (0 <= lo < hi):
         raise InerterLabError(f"the band [{lo:g}, {hi:g}] Hz is empty; give fmin < fmax", field="band")
     if hi > fs / 2:
