@@ -213,7 +213,7 @@ def _solve(name: str, preps: list[_Prepared], theta: tuple[float, ...] | None) -
 
 
 def _search(objective: Callable[[tuple[float, ...]], float], ranges: list[tuple[float, float]],
-            points: int = 16) -> tuple[float, ...]:
+            points: int = 16, maxfev: int = 40) -> tuple[float, ...]:
     """The minimiser of ``objective`` over the box ``ranges`` (each > 0): a log grid, then Nelder-Mead.
 
     The grid has ``points`` values for one dimension, ``points // 2`` a dimension for two.
@@ -231,7 +231,7 @@ def _search(objective: Callable[[tuple[float, ...]], float], ranges: list[tuple[
             best, best_value = trial, value
     logs = [(math.log(lo), math.log(hi)) for lo, hi in ranges]
     res = minimize(lambda z: objective(tuple(np.exp(z))), np.log(best), method="Nelder-Mead", bounds=logs,
-                   options={"xatol": 1e-4, "fatol": 1e-12 * best_value, "maxfev": 80})
+                   options={"xatol": 1e-4, "fatol": 1e-12 * best_value, "maxfev": maxfev * len(ranges)})
     return tuple(float(v) for v in np.exp(res.x)) if res.fun <= best_value else tuple(float(v) for v in best)
 
 
@@ -369,7 +369,7 @@ def fit_frequency_response(name: str, frf: FrequencyResponse) -> ModelFit:
     if name in ("inerter-spring", "inerter-spring-damper"):
         omega = 2 * math.pi * f
         ranges = [(omega[0] / 4, omega[-1] * 20)] + ([_ZETA_RANGE] if name == "inerter-spring-damper" else [])
-        theta = _search(lambda th: solve(th)[1], ranges, 24)
+        theta = _search(lambda th: solve(th)[1], ranges, 36, 200)
     coef, rss, a = solve(theta)
     sigma2 = rss / max(2 * f.size - a.shape[1], 1)
     se = np.sqrt(np.diag(np.linalg.pinv(a.T @ a)) * sigma2)
