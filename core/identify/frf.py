@@ -5,9 +5,10 @@ Two readings of a recording, chosen from the signal:
 - **periodic excitation** -- one sinusoid (the paper's), a stepped sine, or a multisine recorded over
   whole periods -- is read at its own lines: the sinusoids are fitted by least squares at their
   frequencies (``core.fitting.sine``) or read at their DFT bins, so nothing leaks between lines;
-- anything else (a sweep, random motion) by **Welch averaging**: ``scipy.signal.csd`` and
-  ``scipy.signal.welch`` over Hann segments with half overlap give ``H1 = Gxf/Gxx``,
-  ``H2 = Gff/Gfx`` and the coherence ``|Gxf|^2/(Gxx Gff)``.
+- anything else (a sweep, random motion) by **Welch averaging**: Hann segments with half overlap
+  (each segment's spectrum taken once for x and F: the estimate of ``scipy.signal.welch`` and
+  ``scipy.signal.csd`` in half their passes) give ``H1 = Gxf/Gxx``, ``H2 = Gff/Gfx`` and the
+  coherence ``|Gxf|^2/(Gxx Gff)``.
 
 The confidence band is the radius of the region that holds the true H with probability
 ``DEFAULTS['identify.confidence']`` (Bendat & Piersol, *Random Data*, 4th ed., 2010, Sec. 9.2.4, for
@@ -292,12 +293,21 @@ def _welch(recording: Recording, fs: float, resolution: float | None):
         raise InerterLabError(
             f"{recording.name}: {recording.duration:.3g} s is too short to average {min_avg} Welch segments at "
             f"{asked}; record longer or ask for a coarser resolution", field="resolution")
-    x = recording.x - recording.x.mean()
-    force = recording.force - recording.force.mean()
-    opts = {"fs": fs, "nperseg": nperseg, "window": "hann", "detrend": "constant"}
-    f, gxx = signal.welch(x, **opts)
-    _, gff = signal.welch(force, **opts)
-    _, gxf = signal.csd(x, force, **opts)  # conj(X) F: H1 = Gxf / Gxx is F/X
+    # Each segment's spectrum once for x and F (scipy's welch and csd would take four passes): Hann
+    # window, half overlap, constant detrend, one-sided; the same H1, H2 and coherence (a test checks).
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    window = signal.get_window("hann", nperseg)
+    spectra = []
+    for y in (recording.x, recording.force):
+        segments = sliding_window_view(y, nperseg)[::nperseg // 2][:averages]
+        segments = (segments - segments.mean(axis=1, keepdims=True)) * window
+        spectra.append(sfft.rfft(segments, axis=1))
+    sx, sf = spectra
+    f = sfft.rfftfreq(nperseg, 1.0 / fs)
+    gxx = np.mean(np.abs(sx) ** 2, axis=0)
+    gff = np.mean(np.abs(sf) ** 2, axis=0)
+    gxf = np.mean(np.conj(sx) * sf, axis=0)  # conj(X) F: H1 = Gxf / Gxx is F/X
     return f, gxx, gff, gxf, averages
 
 

@@ -135,6 +135,24 @@ def test_welch_h1_h2_coherence_of_a_known_device():
     assert np.median(np.abs(frf.h2[good] / frf.h1[good] - 1)) < 0.01
 
 
+def test_welch_is_scipys_welch_and_csd():
+    rng = np.random.default_rng(7)
+    n, fs = 20_000, 400.0
+    x = signal.lfilter([1.0], [1.0, -0.9], rng.normal(size=n))
+    force = signal.lfilter([2.0, 1.0], [1.0, -0.5], x) + rng.normal(size=n)
+    frf = measure_frequency_response([recording_from_arrays(np.arange(n) / fs, x, force)], resolution=2.0)
+    opts = {"fs": fs, "nperseg": 200, "window": "hann", "detrend": "constant"}
+    f, gxx = signal.welch(x, **opts)
+    _, gff = signal.welch(force, **opts)
+    _, gxf = signal.csd(x, force, **opts)
+    keep = (f > 0) & (f < fs / 2)
+    lookup = np.searchsorted(frf.f, f[keep])
+    assert frf.f[lookup] == pytest.approx(f[keep])
+    assert frf.h1[lookup] == pytest.approx(gxf[keep] / gxx[keep], rel=1e-9)
+    assert frf.h2[lookup] == pytest.approx(gff[keep] / np.conj(gxf[keep]), rel=1e-9)
+    assert frf.coherence[lookup] == pytest.approx(np.abs(gxf[keep]) ** 2 / (gxx[keep] * gff[keep]), rel=1e-9)
+
+
 def test_multisine_over_whole_periods_is_read_without_leakage():
     z = lambda s: 12.0 * s * s + 90.0 * s  # noqa: E731
     rec = _tones_recording(z, duration=20.0, on_bins=True)
