@@ -38,6 +38,16 @@ DEFAULTS = MappingProxyType(
         # Largest |t| [s], |x| [m], |F| [N] a recording may hold: beyond any rig by far, and far below
         # where the fit's sums of squares overflow (values near 1e300 made its eigensolver fail).
         "fitting.max_abs_value": 1e12,
+        # Identification from broadband tests (issue 21, core/identify).
+        "identify.min_averages": 4,  # Welch averages an FRF needs (fewer: too short to average)
+        "identify.averages": 32,  # Welch segments aimed at when no resolution is asked for
+        "identify.excited_db": 40.0,  # a bin is excited within this many dB of the input's peak
+        "identify.min_coherence": 0.5,  # a Welch bin with less is not in the excited band
+        "identify.clip_fraction": 0.02,  # this share of samples at the extreme value: clipped
+        "identify.lowpass_factor": 3.0,  # time-domain fits low-pass both sides at this times f_hi
+        "identify.search_samples": 20_000,  # samples a nonlinear (omega_n, gap) search runs on
+        "identify.fit_samples": 200_000,  # samples of each recording a time-domain fit uses (a centred stretch)
+        "identify.confidence": 0.95,  # level of the FRF confidence band
         # Tolerances of the exact band peak (core/rational/response.py), all relative [-].
         "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise
         "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real
