@@ -16,6 +16,8 @@ from core.cli._output import default_render
 from core.errors import InerterLabError
 from core.identify import MODELS, identify
 from core.identify.run import UNCERTAINTY_METHOD
+from core.synthesis.admittance import Admittance
+from core.synthesis.pr import pr_test
 
 MODEL_CHOICES = ("rational", *MODELS)
 
@@ -58,7 +60,8 @@ def document(full: dict) -> dict:
         "model": best["model"],
         "num": best["num"],
         "den": best["den"],
-        "positive_real": all(v >= 0 for v in best["params"].values()),
+        # The exact test of issue 20, not the models' construction: a fitted Y is checked as any other.
+        "positive_real": pr_test(Admittance(best["num"], best["den"])).positive_real,
         "band_hz": frf["band_hz"],
         "fit_error_pct": best["fit_error_pct"],
         "params": best["params"],
