@@ -31,12 +31,12 @@ so the files above do not change). The motion is a random-phase multisine of 240
 random (off the DFT bins: broadband to Welch) over 0.5-25 Hz at equal velocity amplitude, 0.1 m/s
 RMS in all, 24 s at 250 Hz; noise sigma_x = 0.005 mm, sigma_F = 2 N; ``t [s],x [mm],F [N]``:
 
-``broadband_compliant.csv`` -- a spring k = 1e5 N/m in series with an inerter b = 25 kg and its
+``broadband/compliant.csv`` -- a spring k = 1e5 N/m in series with an inerter b = 25 kg and its
     parallel damping c = 200 N*s/m (strut ``s(k,p(b,c))``; resonance 10.07 Hz, damping ratio 0.063);
     the force is exact, F = Re(Z(jw) X) tone by tone with 1/Z = 1/k + 1/(b s^2 + c s).
-``broadband_friction.csv`` -- b = 28.5 kg, c = 600 N*s/m, Coulomb friction f_c = 30 N in parallel
+``broadband/friction.csv`` -- b = 28.5 kg, c = 600 N*s/m, Coulomb friction f_c = 30 N in parallel
     (force exact from the analytic xd, xdd).
-``broadband_backlash.csv`` -- b = 28.5 kg behind a backlash of total play 0.4 mm
+``broadband/backlash.csv`` -- b = 28.5 kg behind a backlash of total play 0.4 mm
     (``core.identify.models.backlash_response`` at 2.5 kHz from the analytic x, xd, xdd, averaged over
     each 0.004 s sample: the impacts keep their momentum).
 """
@@ -191,9 +191,11 @@ def main(argv: list[str] | None = None) -> None:
         "paper_eq9_eq12_noisy.csv": paper_signals(periods=20, noisy=True, rng=rng),
         "rig_realistic.csv": rig_recording(rng),
         "stepped_sine.tsv": stepped_sine(rng),
-        **broadband_recordings(),
+        # The broadband tests are identify's (no sinusoid): a folder of their own, apart from the fitting page's.
+        **{f"broadband/{name.removeprefix('broadband_')}": text for name, text in broadband_recordings().items()},
     }
     for name, text in files.items():
+        (out / name).parent.mkdir(parents=True, exist_ok=True)
         (out / name).write_text(text, encoding="utf-8", newline="\n")
         print(f"{out / name}  {len(text.encode()) / 1e3:.1f} kB")
 

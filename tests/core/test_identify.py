@@ -172,14 +172,14 @@ def test_confidence_radius_formula():
 
 
 def test_compliant_example_is_identified():
-    result = identify([EXAMPLES / "broadband_compliant.csv"])
+    result = identify([EXAMPLES / "broadband" / "compliant.csv"])
     assert result.chosen == "inerter-spring-damper"
     # Tolerance 2 %: noise, the five-point derivatives and the filter's ends.
     assert result.best.params == pytest.approx(GEN.COMPLIANT, rel=0.02)
 
 
 def test_friction_example_is_identified():
-    result = identify([EXAMPLES / "broadband_friction.csv"])
+    result = identify([EXAMPLES / "broadband" / "friction.csv"])
     assert result.chosen == "friction"
     assert result.best.params == pytest.approx(GEN.FRICTION, rel=0.03)
     errors = {f.model: f.fit_error_pct for f in result.fits}
@@ -187,11 +187,11 @@ def test_friction_example_is_identified():
 
 
 def test_backlash_example_is_identified():
-    result = identify([EXAMPLES / "broadband_backlash.csv"], model="backlash")
+    result = identify([EXAMPLES / "broadband" / "backlash.csv"], model="backlash")
     # Looser: the contact's timing follows a noisy acceleration (docs/identify.md).
     assert result.best.params["gap"] == pytest.approx(GEN.BACKLASH["gap"], rel=0.15)
     assert result.best.params["b"] == pytest.approx(GEN.BACKLASH["b"], rel=0.2)
-    others = fit_time_domain("inerter-damper", [read_recording(EXAMPLES / "broadband_backlash.csv")], result.frf.band)
+    others = fit_time_domain("inerter-damper", [read_recording(EXAMPLES / "broadband" / "backlash.csv")], result.frf.band)
     assert result.best.fit_error_pct < 0.7 * others.fit_error_pct
 
 
@@ -205,7 +205,7 @@ def test_paper_recordings_give_todays_inertance():
 
 
 def test_table_path_equals_time_path(tmp_path):
-    rec_path = EXAMPLES / "broadband_compliant.csv"
+    rec_path = EXAMPLES / "broadband" / "compliant.csv"
     # 0.25 Hz resolution: the resonance (half-power width 1.3 Hz) is resolved by the table.
     time_path = identify([rec_path], model="inerter-spring-damper", resolution=0.25)
     frf = time_path.frf
@@ -290,7 +290,7 @@ def test_bad_tables_are_named(tmp_path):
 
 
 def test_cli_json_contract(cli):
-    out = cli("identify", EXAMPLES / "broadband_friction.csv", "--model", "friction", "--json").json()
+    out = cli("identify", EXAMPLES / "broadband" / "friction.csv", "--model", "friction", "--json").json()
     assert list(out)[:11] == ["model", "num", "den", "positive_real", "band_hz", "fit_error_pct", "params",
                               "uncertainty", "strut", "frf", "models"]
     assert out["model"] == "friction" and out["positive_real"] is True
