@@ -367,8 +367,11 @@ def test_examples_are_regenerated_byte_for_byte(tmp_path):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     module.main(["--out", str(tmp_path)])
-    for path in tmp_path.iterdir():
-        assert path.read_bytes() == (EXAMPLES / path.name).read_bytes(), path.name
+    written = sorted(p for p in tmp_path.rglob("*") if p.is_file())
+    assert len(written) >= 7  # the four sinusoid files and the three broadband ones (examples/broadband/)
+    for path in written:
+        name = path.relative_to(tmp_path)
+        assert path.read_bytes() == (EXAMPLES / name).read_bytes(), str(name)
         assert path.stat().st_size < 200_000
 
 

@@ -30,8 +30,11 @@ from tests.conftest import run_cli
 ROOT = Path(__file__).resolve().parents[2]
 PRESETS = sorted((ROOT / "core" / "presets").glob("*.json")) + sorted((ROOT / "examples").glob("*_car.json"))
 RECORDINGS = sorted((ROOT / "examples").glob("*.[ct]sv"))
+#: The commands whose fuzzing takes seconds (their calls optimise or realise): in the whole suite,
+#: not the quick part (README; .ci/run's --durations shows the figures).
+SLOW_FUZZ = {"realise", "compare-layouts", "optimize-network", "table2"}
 #: The commands of issues 11, 12 and 14 and the readers' commands; ``COMMANDS`` grows, this follows.
-FUZZED = sorted(COMMANDS)
+FUZZED = [pytest.param(c, marks=pytest.mark.slow) if c in SLOW_FUZZ else c for c in sorted(COMMANDS)]
 #: Seconds one call may take: a value that makes the engine run for ever must be refused instead.
 TIME_LIMIT_S = int(os.environ.get("INERTERLAB_FUZZ_TIME_LIMIT_S", "60"))
 

@@ -27,6 +27,7 @@ def grid_minimum(network, names, axes, fmin, fmax):
     return best, where
 
 
+@pytest.mark.slow  # seconds on this machine: in the whole suite, not the quick part (README)
 def test_one_parameter_matches_a_dense_grid():
     s1 = load_preset("s1").network
     axis = np.linspace(2000.0, 20000.0, 1801)  # 10 N*s/m steps
@@ -36,6 +37,7 @@ def test_one_parameter_matches_a_dense_grid():
     assert abs(result.values["B"] - c_grid) <= 10.0  # within one grid step of the grid's best
 
 
+@pytest.mark.slow  # seconds on this machine: in the whole suite, not the quick part (README)
 def test_two_parameters_beat_a_grid_on_the_series_inerter_damper():
     strut = load_preset("series_inerter_damper").network
     c_axis, b_axis = np.linspace(2000.0, 15000.0, 41), np.linspace(100.0, 3000.0, 41)
@@ -55,6 +57,7 @@ def test_equal_bounds_fix_a_parameter_at_its_generating_value():
     assert 0.0 <= result.values["G"] <= 1000.0
 
 
+@pytest.mark.slow  # seconds on this machine: in the whole suite, not the quick part (README)
 def test_s2_reaches_the_paper_tab2_row1():
     # Tab. 2 row 1: c = 9019 N*s/m, m_i = 214.2 kg minimise the 0-50 Hz peak of S2 at k2 = 50 kN/m.
     preset = load_preset("s2")

@@ -143,6 +143,7 @@ def peak_or_refusal(car: dict, fmin: float, fmax: float, via_network: bool = Fal
         return None
 
 
+@pytest.mark.slow  # seconds on this machine: in the whole suite, not the quick part (README)
 @PROPERTY
 @given(cars, bands)
 @example({"m1": 0.1, "m2": 1.0, "k1": 1e8, "k2": 5e4, "c": 0.0159, "b": 1e5}, (0.0, 50.0))  # gave J = 1.001, not 44.6
@@ -163,6 +164,7 @@ def test_the_network_path_is_right_or_refused_too(car):
         check_peak(car, peak.J, peak.f_peak_hz, 0.0, 50.0, peak.unbounded)
 
 
+@pytest.mark.slow  # seconds on this machine: in the whole suite, not the quick part (README)
 @settings(PROPERTY, max_examples=max(10, PROPERTY.max_examples // 3))
 @given(st.fixed_dictionaries({name: ends(name) for name in ("m1", "m2", "k1", "k2")}), st.sampled_from(["S1", "S2"]))
 @example({"m1": 30.0, "m2": 350.0, "k1": 200e3, "k2": 1e7}, "S2")  # the rigid suspension, at the range end

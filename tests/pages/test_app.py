@@ -125,6 +125,7 @@ def test_home_sentence_states_the_benefit_of_each_row():
         assert len(figure["data"]) == 3 and figure["data"][2]["y"] == [view.peak1.J, view.peak2.J]
 
 
+@pytest.mark.slow  # seconds on this machine: in the whole suite, not the quick part (README)
 def test_python_app_py_serves_on_port_from_the_environment(tmp_path):
     port = free_port()
     env = {**os.environ, "PORT": str(port), "HOST": "127.0.0.1", "INERTERLAB_CACHE_DIR": str(tmp_path)}

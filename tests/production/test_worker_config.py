@@ -9,6 +9,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from tests.production.conftest import ROOT
 
 PROBE = """
@@ -23,6 +25,7 @@ print(json.dumps({"catalogue": TASK_NAME in tasks, "prefetch": app.conf.worker_p
 """
 
 
+@pytest.mark.slow  # seconds on this machine: in the whole suite, not the quick part (README)
 def test_every_worker_task_acks_late_and_is_given_back_when_its_process_dies():
     # Importing the worker module connects to nothing: a port no server listens on will do.
     env = {**os.environ, "REDIS_URL": "redis://127.0.0.1:1/0"}
