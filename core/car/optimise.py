@@ -18,7 +18,7 @@ import numpy as np
 
 from core.car.measures import BODY_MEASURES, WHEEL_MEASURES, CarMeasures, car_measures
 from core.car.model import Axle, Car, StrutSpec
-from core.catalogue.optimise import DEFAULT_BOUNDS, PENALTY
+from core.catalogue.optimise import DEFAULT_BOUNDS, MAX_STARTS, PENALTY
 from core.catalogue.structures import ELEMENT_OF
 from core.errors import InerterLabError
 from core.road.spectrum import Road
@@ -117,6 +117,9 @@ def optimise_car(car: Car, objective: str, limits: Mapping[str, float] | None = 
     begin = time.perf_counter()
     road = road or Road()
     objective = check_measure(objective, "objective")
+    if isinstance(starts, bool) or not isinstance(starts, (int, np.integer)) or not 0 <= starts <= MAX_STARTS:
+        # each start is a whole constrained search (a second or so): a count past this never ends
+        raise InerterLabError(f"starts must be a whole number from 0 to {MAX_STARTS}, got {starts!r}", field="starts")
     limits = {check_measure(k, "limit"): float(v) for k, v in (limits or {}).items()}
     for name, limit in limits.items():
         if not limit > 0:

@@ -9,6 +9,7 @@ import pytest
 
 from core.car import car_from_dict, car_measures
 from core.car.optimise import optimise_car
+from core.errors import InerterLabError
 from core.road.spectrum import Road
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -75,3 +76,11 @@ def test_axles_alone_in_the_cli(cli):
     alone = doc["axles_alone"]
     assert alone["quarter_measure"] == "J1w" and alone["front"]["strut"] == "p(b,c)"
     assert alone["value"] == alone["measures"]["seat_acc_w"]
+
+
+@pytest.mark.parametrize("starts", [-1, 65, 180283, 2.5, True])
+def test_a_count_of_starts_past_the_range_is_refused_not_run_for_ever(starts):
+    # the CLI fuzz found --starts 180283 running for minutes: each start is a whole constrained search
+    with pytest.raises(InerterLabError, match="starts must be a whole number from 0 to 64") as err:
+        optimise_car(car_from_dict(json.loads((EXAMPLES / "half_car.json").read_text())), "seat_acc_w", starts=starts)
+    assert err.value.field == "starts"
