@@ -7,6 +7,7 @@ Pareto fronts, the layout table and the preset's optimum. The URL carries the se
 """
 
 import dash
+from dash.exceptions import PreventUpdate
 import dash_bootstrap_components as dbc
 from dash import ALL, ClientsideFunction, Input, Output, State, callback, clientside_callback, dcc, html
 
@@ -189,11 +190,18 @@ def settings(texts: list, kappa, road, preset, objective, network="") -> tuple[d
     Input(Ids.ROAD, "value"),
     Input(Ids.PRESET, "value"),
     Input(Ids.OBJECTIVE, "value"),
-    Input(Ids.STUDY, "data"),
+    # A State, not an Input: Dash holds back a callback whose input a running callback will write, so
+    # with the fronts' background job as an input the measures waited for the fronts (seconds).
+    State(Ids.STUDY, "data"),
     State(Ids.NETWORK, "data"),
 )
 def update(texts, kappa, road, preset, objective, study, network=""):
     """Settings to measures, figures and tables: the hot path (benchmarks/bench_ride.py times it)."""
+    return _outputs(texts, kappa, road, preset, objective, study, network)
+
+
+def _outputs(texts, kappa, road, preset, objective, study, network=""):
+    """What :func:`update` shows for these settings and the fronts' study (None until it is computed)."""
     state, problems = settings(texts, kappa, road, preset, objective, network)
     invalid = [name not in state for name in SLIDERS]
     bad_kappa = "kappa" not in state
@@ -242,6 +250,27 @@ def optimise(_clicks, texts, kappa, road, preset, objective):
     status = (f"Optimised for {state['objective']}: S1 c = {fmt.fixed(best['c1'], 0, 'N·s/m')}; "
               f"S2 c = {fmt.fixed(best['c2'], 0, 'N·s/m')}, m_i = {fmt.fixed(best['b'], 1, 'kg')}.")
     return [fmt.typed(best[n]) for n in SLIDERS], status
+
+
+@callback(
+    Output(Ids.PARETO, "figure", allow_duplicate=True),
+    Output(Ids.COMPARISON, "children", allow_duplicate=True),
+    Output(Ids.STALE, "children", allow_duplicate=True),
+    Input(Ids.STUDY, "data"),
+    State({"type": Ids.TEXT, "param": ALL}, "value"),
+    State(Ids.KAPPA, "value"),
+    State(Ids.ROAD, "value"),
+    State(Ids.PRESET, "value"),
+    State(Ids.OBJECTIVE, "value"),
+    State(Ids.NETWORK, "data"),
+    prevent_initial_call=True,
+)
+def show_study(study, texts, kappa, road, preset, objective, network=""):
+    """The fronts and the layout table when the background job delivers them, for the settings shown."""
+    out = _outputs(texts, kappa, road, preset, objective, study, network)
+    if out[0] is dash.no_update:  # the settings on screen are bad: their message is already shown
+        raise PreventUpdate
+    return out[2], out[3], out[4]
 
 
 @callback(

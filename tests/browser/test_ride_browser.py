@@ -56,7 +56,9 @@ def test_ride_page_follows_the_hand_and_keeps_bad_input(duo):
     duo.select_dcc_dropdown("#ride-road", value="ISO 8608 class D (Gd(n₀) = 1024·10⁻⁶ m³)")
     wait_until(lambda: parse_qs(urlparse(duo.driver.current_url).query).get("road") == ["D"])
 
-    # The fronts arrive from the background study; the page's designs are marked on them.
+    # The fronts arrive from the background study; the page's designs are marked on them. The
+    # measures no longer wait for the page's first study, so a person waits for its button here.
+    wait_until(lambda: duo.find_element("#ride-update").is_enabled(), timeout=120)
     duo.find_element("#ride-update").click()
     wait_until(lambda: "S2: Pareto front" in traces(duo, "ride-pareto"), timeout=120)
     assert "S1: this design" in traces(duo, "ride-pareto")

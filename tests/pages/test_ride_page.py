@@ -147,6 +147,27 @@ def test_studies_draw_fronts_marks_and_the_table_rescaled_to_the_road():
     assert "another car" in moved[4]
 
 
+def test_the_measures_do_not_wait_for_the_fronts_and_the_fronts_arrive_on_their_own():
+    # The study is a State of update (Dash holds back a callback whose input a running background
+    # job will write): the measures come at once; show_study draws the fronts when they arrive.
+    from dash._callback import GLOBAL_CALLBACK_MAP
+
+    state = {**model.default_state(), "k2": 60e3}
+    ride = page()
+    wiring = next(c for key, c in GLOBAL_CALLBACK_MAP.items() if key.startswith("..ride-measures.children"))
+    assert ride.Ids.STUDY in [i["id"] for i in wiring["state"]]
+    assert ride.Ids.STUDY not in [i["id"] for i in wiring["inputs"]]
+    study = model.studies(state)
+    figure, table, stale = ride.show_study(study, texts(state), state["kappa"], state["road"], state["preset"],
+                                           state["objective"])
+    assert [t["name"] for t in figure["data"]][:2] == ["S1: Pareto front", "S2: Pareto front"]
+    assert stale == "" and _update(state, study)[2] == figure
+    bad = texts(state)
+    bad[0] = "heavy"
+    with pytest.raises(dash.exceptions.PreventUpdate):
+        ride.show_study(study, bad, state["kappa"], state["road"], state["preset"], state["objective"])
+
+
 def test_run_studies_returns_a_study_or_says_what_to_fix():
     state = model.default_state()
     fn = getattr(page().run_studies, "__wrapped__", page().run_studies)
