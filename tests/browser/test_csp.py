@@ -63,7 +63,7 @@ def test_a_page_runs_under_the_policy_with_no_violation(duo, path):
     duo.driver.execute_cdp_cmd("Page.addScriptToEvaluateOnNewDocument", {"source": RECORD_VIOLATIONS})
     duo.open(path)
     state = wait_until(lambda: (lambda s: s if s["drawn"] and not s["loading"] and s["text"] else None)(
-        duo.driver.execute_script(SETTLED)), timeout=20)
+        duo.driver.execute_script(SETTLED)), timeout=90)  # /ride's first fronts job: seconds under load
     if state["graphs"]:
         duo.driver.set_script_timeout(20)
         assert duo.driver.execute_async_script(EXPORT_PNG) == "data:image/png;base64,"

@@ -36,7 +36,9 @@ def open_page(duo, path: str) -> None:
     duo.open(path)
     heading = expected_heading(path)
     wait_until(lambda: heading in duo.find_element("#_pages_content").text)
-    wait_until(lambda: settled(duo))
+    # Settled includes a page's first background job (/ride computes its fronts, seconds on a busy
+    # machine); its content is there long before, and this test checks content, not speed.
+    wait_until(lambda: settled(duo), timeout=90)
 
 
 def phone(duo) -> None:

@@ -152,9 +152,13 @@ def test_the_measures_do_not_wait_for_the_fronts_and_the_fronts_arrive_on_their_
     # job will write): the measures come at once; show_study draws the fronts when they arrive.
     from dash._callback import GLOBAL_CALLBACK_MAP
 
+    from app import app
+
     state = {**model.default_state(), "k2": 60e3}
     ride = page()
-    wiring = next(c for key, c in GLOBAL_CALLBACK_MAP.items() if key.startswith("..ride-measures.children"))
+    # Dash moves the callbacks into the app's map once it serves (the browser tests in this process).
+    wiring = next(c for key, c in {**GLOBAL_CALLBACK_MAP, **app.callback_map}.items()
+                  if key.startswith("..ride-measures.children"))
     assert ride.Ids.STUDY in [i["id"] for i in wiring["state"]]
     assert ride.Ids.STUDY not in [i["id"] for i in wiring["inputs"]]
     study = model.studies(state)
