@@ -85,3 +85,14 @@ def parse_bounds(text: str | None) -> dict[str, tuple[float, float]]:
                 f"--bounds entry {item.strip()!r} is not NAME=LOW:HIGH (e.g. --bounds B=0:20000,G=0:1000)"
             ) from None
     return out
+
+
+def add_column_args(parser: argparse.ArgumentParser) -> None:
+    """``--time-col/--disp-col/--force-col`` and their ``--*-unit``: how a rig recording's columns are
+    read (``fit`` and ``identify`` read recordings alike)."""
+    for role, flag, units in (("time", "time", "s, ms, us"), ("displacement", "disp", "m, mm, um"),
+                              ("force", "force", "N, kN")):
+        parser.add_argument(f"--{flag}-unit", default=None, metavar="UNIT",
+                            help=f"unit of the {role} column ({units}); overrides the header")
+        parser.add_argument(f"--{flag}-col", default=None, metavar="NAME",
+                            help=f"{role} column, by header name or 0-based index")

@@ -14,7 +14,7 @@ import argparse
 import math
 import sys
 
-from core.cli._output import default_render
+from core.cli._output import add_column_args, default_render
 from core.fitting import fit_least_squares
 from core.recording import read_recording
 
@@ -35,12 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("file", metavar="FILE",
                         help="CSV of time, displacement, force (a preamble before the header is skipped; "
                              "without a header give the three columns by index)")
-    for role, flag, units in (("time", "time", "s, ms, us"), ("displacement", "disp", "m, mm, um"),
-                              ("force", "force", "N, kN")):
-        parser.add_argument(f"--{flag}-unit", default=None, metavar="UNIT",
-                            help=f"unit of the {role} column ({units}); overrides the header")
-        parser.add_argument(f"--{flag}-col", default=None, metavar="NAME",
-                            help=f"{role} column, by header name or 0-based index")
+    add_column_args(parser)
     parser.add_argument("--per-frequency", action="store_true",
                         help="add 'per_frequency': b, c, f_c and dynamic mass at each frequency")
     parser.add_argument("--json", action="store_true", help="print one JSON document")

@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from core.cli._output import default_render
+from core.cli._output import add_column_args, default_render
 from core.errors import InerterLabError
 from core.identify import MODELS, identify
 from core.identify.run import UNCERTAINTY_METHOD
@@ -38,12 +38,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--resolution", type=float, default=None, help="Welch frequency resolution [Hz]")
     parser.add_argument("--quantity", choices=("stiffness", "admittance"), default=None,
                         help="what a table holds, F/X or F/V, when its header does not say")
-    for role, flag, units in (("time", "time", "s, ms, us"), ("displacement", "disp", "m, mm, um"),
-                              ("force", "force", "N, kN")):
-        parser.add_argument(f"--{flag}-unit", default=None, metavar="UNIT",
-                            help=f"unit of the {role} column ({units}); overrides the header")
-        parser.add_argument(f"--{flag}-col", default=None, metavar="NAME",
-                            help=f"{role} column, by header name or 0-based index")
+    add_column_args(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON document")
     parser.set_defaults(func=_identify, render=_render)
 
