@@ -31,6 +31,11 @@ GROUPS = (
 )
 
 
+#: The page's settings, in the order every callback takes them: the boxes, kappa, road, preset, objective.
+SETTINGS = (({"type": Ids.TEXT, "param": ALL}, "value"), (Ids.KAPPA, "value"), (Ids.ROAD, "value"),
+            (Ids.PRESET, "value"), (Ids.OBJECTIVE, "value"))
+
+
 def _param_row(name: str, value: float) -> html.Div:
     """A parameter's label, its slider (unless typed only) and a text box taking any value in range."""
     param = model.PARAMS[name]
@@ -185,11 +190,7 @@ def settings(texts: list, kappa, road, preset, objective, network="") -> tuple[d
     Output({"type": Ids.TEXT, "param": ALL}, "invalid"),
     Output(Ids.KAPPA, "invalid"),
     Output(Ids.KAPPA, "disabled"),
-    Input({"type": Ids.TEXT, "param": ALL}, "value"),
-    Input(Ids.KAPPA, "value"),
-    Input(Ids.ROAD, "value"),
-    Input(Ids.PRESET, "value"),
-    Input(Ids.OBJECTIVE, "value"),
+    *(Input(*setting) for setting in SETTINGS),
     # A State, not an Input: Dash holds back a callback whose input a running callback will write, so
     # with the fronts' background job as an input the measures waited for the fronts (seconds).
     State(Ids.STUDY, "data"),
@@ -231,11 +232,7 @@ def _outputs(texts, kappa, road, preset, objective, study, network=""):
     Output({"type": Ids.TEXT, "param": ALL}, "value", allow_duplicate=True),
     Output(Ids.OPTIMISE_STATUS, "children"),
     Input(Ids.OPTIMISE, "n_clicks"),
-    State({"type": Ids.TEXT, "param": ALL}, "value"),
-    State(Ids.KAPPA, "value"),
-    State(Ids.ROAD, "value"),
-    State(Ids.PRESET, "value"),
-    State(Ids.OBJECTIVE, "value"),
+    *(State(*setting) for setting in SETTINGS),
     prevent_initial_call=True,
 )
 def optimise(_clicks, texts, kappa, road, preset, objective):
@@ -257,11 +254,7 @@ def optimise(_clicks, texts, kappa, road, preset, objective):
     Output(Ids.COMPARISON, "children", allow_duplicate=True),
     Output(Ids.STALE, "children", allow_duplicate=True),
     Input(Ids.STUDY, "data"),
-    State({"type": Ids.TEXT, "param": ALL}, "value"),
-    State(Ids.KAPPA, "value"),
-    State(Ids.ROAD, "value"),
-    State(Ids.PRESET, "value"),
-    State(Ids.OBJECTIVE, "value"),
+    *(State(*setting) for setting in SETTINGS),
     State(Ids.NETWORK, "data"),
     prevent_initial_call=True,
 )
@@ -277,11 +270,7 @@ def show_study(study, texts, kappa, road, preset, objective, network=""):
     Output(Ids.STUDY, "data"),
     Output(Ids.UPDATE_STATUS, "children"),
     Input(Ids.UPDATE, "n_clicks"),
-    State({"type": Ids.TEXT, "param": ALL}, "value"),
-    State(Ids.KAPPA, "value"),
-    State(Ids.ROAD, "value"),
-    State(Ids.PRESET, "value"),
-    State(Ids.OBJECTIVE, "value"),
+    *(State(*setting) for setting in SETTINGS),
     background=True,
     running=[(Output(Ids.UPDATE, "disabled"), True, False),
              (Output(Ids.UPDATE, "children"), "Computing…", "Update fronts and layout table")],
