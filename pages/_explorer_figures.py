@@ -90,8 +90,9 @@ def explorer_frame() -> dict:
         "narrow": _NARROW,
         "narrow_px": NARROW_PX,
         "measures": MEASURE_CURVES,
-        # ISO 2631-1's Wk as a rational filter (core.rational.h2), descending powers of s.
-        "wk": {"num": [float(v) for v in WK_NUM], "den": [float(v) for v in WK_DEN]},
+        # ISO 2631-1's Wk as a rational filter (core.rational.h2's, ascending), highest power first for
+        # 00-math.js's Horner loop.
+        "wk": {"num": [float(v) for v in WK_NUM[::-1]], "den": [float(v) for v in WK_DEN[::-1]]},
     }
 
 

@@ -20,7 +20,7 @@ from core.car.model import Car
 from core.errors import InerterLabError
 from core.network import Network
 from core.ride import GRAVITY, ride_polynomials, wheel_node
-from core.rational.h2 import psub
+from core.rational import poly
 from core.road.profiles import MAX_DURATION, SAMPLES_PER_PERIOD, RoadTest
 from core.road.simulate import Simulation, simulate
 
@@ -30,10 +30,8 @@ MEASURED_WHEEL = ("body_acc", "travel", "tyre_force")
 MEASURED_BODY = ("heave_acc", "pitch_acc", "roll_acc", "seat_acc")
 
 
-def _trim(p: np.ndarray) -> np.ndarray:
-    """Descending coefficients without the leading ones that are rounding beside the largest."""
-    big = np.abs(p) > 1e-12 * np.abs(p).max()
-    return p[int(np.argmax(big)):]
+# A coefficient this small beside a polynomial's largest is rounding of an exact zero [-].
+_ROUNDING = 1e-12
 
 
 def quarter_contact_car(network: Network) -> ContactCar:
@@ -53,21 +51,21 @@ def quarter_contact_car(network: Network) -> ContactCar:
     if not (m1 > 0 and math.isclose(m1 + m2, polys.mass, rel_tol=1e-12)):
         raise InerterLabError("non-linear contact needs a quarter car whose only masses are the wheel and the "
                               "body (a mass at another node, or none at the wheel); run it linear", field="network")
-    diff = np.array(psub(polys.wheel, polys.body))  # k1 m2 s^2 d g: divide the s^2 out
+    diff = poly.sub(polys.wheel, polys.body)  # k1 m2 s^2 d g: divide the s^2 out
     scale = np.abs(diff).max()
-    if np.any(np.abs(diff[-2:]) > 1e-9 * scale):
+    if np.any(np.abs(diff[:2]) > 1e-9 * scale):
         raise InerterLabError("the network's suspension is not a two-terminal element between wheel and body; "
                               "run it linear", field="network")
-    pd = _trim(diff[:-2])
-    pn = _trim(m2 * np.array(polys.body))
-    k2 = pn[-1] / pd[-1]
-    zn = np.array(psub(pn, k2 * pd))
-    zn[-1] = 0.0  # Z(0) = P(0) - k2 = 0
-    zn = _trim(zn) if np.any(zn) else np.zeros(1)
+    pd = poly.trim(diff[2:], _ROUNDING)
+    pn = poly.trim(m2 * np.array(polys.body), _ROUNDING)
+    k2 = pn[0] / pd[0]
+    zn = poly.sub(pn, k2 * pd)
+    zn[0] = 0.0  # Z(0) = P(0) - k2 = 0
+    zn = poly.trim(zn, _ROUNDING)
     mech = Mechanics((m2, m1))
     e = np.array([1.0, -1.0])
     mech.spring(e, k2)
-    mech.element(e, impedance(list(zn[::-1]), list(pd[::-1])))
+    mech.element(e, impedance(zn.tolist(), pd.tolist()))
     outputs = {"wheel_wheel": ("pos", np.array([0.0, 1.0])), "travel_wheel": ("pos", e),
                "body": ("pos", np.array([1.0, 0.0])), "body_acc": ("acc", np.array([1.0, 0.0]))}
     system = mech.state_space(outputs, ("tyre_wheel", "stop_wheel"), forces=(np.array([0.0, 1.0]), e))

@@ -26,37 +26,11 @@ import math
 from collections.abc import Sequence
 
 from core.catalogue.structures import Strut, Tree
-from core.ride import h2_norm_squared, wk_polynomials
+from core.rational.h2 import WK_DEN, WK_NUM, h2_norm_squared
+from core.rational.poly import list_add, list_mul, list_scale, list_shift
 from core.road.spectrum import Road
 
-Poly = list  # ascending coefficients, plain floats: degree <= 12 here, so lists beat numpy
-
-
-def _mul(a: Poly, b: Poly) -> Poly:
-    out = [0.0] * (len(a) + len(b) - 1)
-    for i, x in enumerate(a):
-        if x:
-            for j, y in enumerate(b):
-                out[i + j] += x * y
-    return out
-
-
-def _add(a: Poly, b: Poly) -> Poly:
-    if len(a) < len(b):
-        a, b = b, a
-    out = list(a)
-    for i, y in enumerate(b):
-        out[i] += y
-    return out
-
-
-def _scale(a: Poly, k: float) -> Poly:
-    return [k * x for x in a]
-
-
-def _shift(a: Poly, power: int) -> Poly:
-    """a(s) * s**power."""
-    return [0.0] * power + list(a)
+Poly = list  # ascending coefficients, plain floats: degree <= 12 here, so lists beat numpy (core.rational.poly)
 
 
 def _cancel_s(n: Poly, d: Poly) -> tuple[Poly, Poly]:
@@ -84,15 +58,15 @@ def strut_stiffness(tree: Tree, values: Sequence[float]) -> tuple[Poly, Poly]:
 
     def walk(t: Tree) -> tuple[Poly, Poly]:
         if isinstance(t, str):
-            return _shift([float(next(it))], _LEAF[t][0]), [1.0]
+            return list_shift([float(next(it))], _LEAF[t][0]), [1.0]
         op, children = t
         n, d = walk(children[0])
         for child in children[1:]:
             n2, d2 = walk(child)
             if op == "p":
-                n, d = _add(_mul(n, d2), _mul(n2, d)), _mul(d, d2)
+                n, d = list_add(list_mul(n, d2), list_mul(n2, d)), list_mul(d, d2)
             else:
-                n, d = _mul(n, n2), _add(_mul(n, d2), _mul(n2, d))
+                n, d = list_mul(n, n2), list_add(list_mul(n, d2), list_mul(n2, d))
             n, d = _cancel_s(n, d)
         return n, d
 
@@ -116,22 +90,21 @@ def quarter_car_polys(strut: Strut, values: Sequence[float], m1: float, m2: floa
 
 def stiffness_polys(n: Poly, d: Poly, m1: float, m2: float, k1: float, k2: float) -> dict[str, Poly]:
     """:func:`quarter_car_polys` of any strut given by its dynamic stiffness Z = n/d [N/m] (ascending)."""
-    p = _add(_scale(d, k2), n)
-    m2s2d = _shift(_scale(d, m2), 2)
-    wheel_side = _add(m2s2d, p)  # m2 s^2 d + p
-    den = _add(_mul([k1, 0.0, m1], wheel_side), _shift(_scale(p, m2), 2))
+    p = list_add(list_scale(d, k2), n)
+    m2s2d = list_shift(list_scale(d, m2), 2)
+    wheel_side = list_add(m2s2d, p)  # m2 s^2 d + p
+    den = list_add(list_mul([k1, 0.0, m1], wheel_side), list_shift(list_scale(p, m2), 2))
     return {
         "den": den,
-        "x2": _scale(p, k1),
-        "acc": _shift(_scale(p, k1), 1),
-        "tyre": _shift(_scale(_add(_scale(wheel_side, m1), _scale(p, m2)), -k1), 1),
-        "travel": _shift(_scale(d, -k1 * m2), 1),
+        "x2": list_scale(p, k1),
+        "acc": list_shift(list_scale(p, k1), 1),
+        "tyre": list_shift(list_scale(list_add(list_scale(wheel_side, m1), list_scale(p, m2)), -k1), 1),
+        "travel": list_shift(list_scale(d, -k1 * m2), 1),
     }
 
 
 #: The polynomial whose ratio to D is each ride measure's transfer function from road velocity.
 H2_OUTPUT = {"J1": "acc", "J1w": "acc", "J3": "tyre", "J5": "travel"}
-_WK_NUM, _WK_DEN = (list(p[::-1]) for p in wk_polynomials())  # ascending
 
 
 def ride_value(polys: dict[str, Poly], measure: str, road: Road) -> float:
@@ -142,6 +115,6 @@ def ride_value(polys: dict[str, Poly], measure: str, road: Road) -> float:
     """
     num, den = polys[H2_OUTPUT[measure]], polys["den"]
     if measure == "J1w":
-        num, den = _mul(num, _WK_NUM), _mul(den, _WK_DEN)
-    sq = h2_norm_squared(num[::-1], den[::-1])
+        num, den = list_mul(num, WK_NUM), list_mul(den, WK_DEN)
+    sq = h2_norm_squared(num, den)
     return road.rms_factor * math.sqrt(sq) if math.isfinite(sq) else math.inf

@@ -11,33 +11,9 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.polynomial import polynomial as P
 
-def pmul(p: Sequence[float], q: Sequence[float]) -> tuple[float, ...]:
-    """Product of two polynomials (descending coefficients)."""
-    out = [0.0] * (len(p) + len(q) - 1)
-    for i, a in enumerate(p):
-        for j, c in enumerate(q):
-            out[i + j] += a * c
-    return tuple(out)
-
-
-def psub(p: Sequence[float], q: Sequence[float]) -> list[float]:
-    """p - q (descending coefficients, aligned at the constant term)."""
-    n = max(len(p), len(q))
-    p = [0.0] * (n - len(p)) + list(p)
-    q = [0.0] * (n - len(q)) + list(q)
-    return [a - c for a, c in zip(p, q)]
-
-
-# A constant term this small beside the polynomials' own is rounding of an exact zero.
-_ZERO_RTOL = 1e-9
-
-
-def divide_by_s(p: Sequence[float], scale: float) -> list[float] | None:
-    """p / s when p's constant term is zero to rounding (relative to ``scale``), else None."""
-    if abs(p[-1]) > _ZERO_RTOL * scale:
-        return None
-    return list(p[:-1]) or [0.0]
+from core.rational.poly import list_mul
 
 
 # ISO 2631-1 Annex A, Wk: band limits f1, f2 (Butterworth, Q = 1/sqrt 2), a-v transition f3, f4, Q4,
@@ -48,7 +24,7 @@ WK_CONSTANTS = {"f1": 0.4, "f2": 100.0, "f3": 12.5, "f4": 12.5, "Q4": 0.63,
 
 
 def wk_polynomials() -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """ISO 2631-1 Wk (vertical, seated) as one rational filter, descending powers of s [rad/s].
+    """ISO 2631-1 Wk (vertical, seated) as one rational filter, ascending powers of s [rad/s].
 
     Wk = Hh Hl Ht Hs: high-pass s^2/(s^2 + sqrt2 w1 s + w1^2), low-pass w2^2/(s^2 + sqrt2 w2 s + w2^2),
     a-v transition (1 + s/w3)/(1 + s/(Q4 w4) + s^2/w4^2) and upward step
@@ -63,20 +39,21 @@ def wk_polynomials() -> tuple[tuple[float, ...], tuple[float, ...]]:
     q4, q5, q6 = WK_CONSTANTS["Q4"], WK_CONSTANTS["Q5"], WK_CONSTANTS["Q6"]
     r2 = math.sqrt(2.0)
     w1, w2, w3, w4, w5, w6 = (w[f"f{i}"] for i in range(1, 7))
-    num = pmul(pmul(pmul((1.0, 0.0, 0.0), (w2 * w2,)), (w4 * w4 / w3, w4 * w4)), (1.0, w5 / q5, w5 * w5))
-    den = pmul(pmul(pmul((1.0, r2 * w1, w1 * w1), (1.0, r2 * w2, w2 * w2)),
-                      (1.0, w4 / q4, w4 * w4)), (1.0, w6 / q6, w6 * w6))
-    return num, den
+    num = list_mul(list_mul(list_mul([0.0, 0.0, 1.0], [w2 * w2]), [w4 * w4, w4 * w4 / w3]),
+                   [w5 * w5, w5 / q5, 1.0])
+    den = list_mul(list_mul(list_mul([w1 * w1, r2 * w1, 1.0], [w2 * w2, r2 * w2, 1.0]),
+                            [w4 * w4, w4 / q4, 1.0]), [w6 * w6, w6 / q6, 1.0])
+    return tuple(num), tuple(den)
 
 
-#: Wk's numerator and denominator, descending powers of s.
+#: Wk's numerator and denominator, ascending powers of s.
 WK_NUM, WK_DEN = wk_polynomials()
 
 
 def wk_weighting(f_hz: np.ndarray) -> np.ndarray:
     """|Wk| of ISO 2631-1 at ``f_hz`` [Hz] [-]."""
     s = 2j * np.pi * np.asarray(f_hz, dtype=float)
-    return np.abs(np.polyval(WK_NUM, s) / np.polyval(WK_DEN, s))
+    return np.abs(P.polyval(s, WK_NUM) / P.polyval(s, WK_DEN))
 
 
 def h2_norm_squared(num: Sequence[float], den: Sequence[float]) -> float:
@@ -90,7 +67,8 @@ def h2_norm_squared(num: Sequence[float], den: Sequence[float]) -> float:
     Parameters
     ----------
     num, den : sequence of float
-        Descending powers of s.
+        Ascending powers of s, as everywhere in the engine (Åström's table runs from the highest
+        power, so they are reversed on entry).
 
     Returns
     -------
@@ -98,10 +76,10 @@ def h2_norm_squared(num: Sequence[float], den: Sequence[float]) -> float:
         The squared norm [unit^2 * rad/s]; ``inf`` when D is not Hurwitz (an undamped or unstable
         mode, e.g. c = 0) or N/D is not strictly proper; 0 for N = 0.
     """
-    den = list(den)
+    den = list(den)[::-1]
     while den and den[0] == 0.0:
         den.pop(0)
-    num = list(num)
+    num = list(num)[::-1]
     while num and num[0] == 0.0:
         num.pop(0)
     n = len(den) - 1

@@ -63,3 +63,53 @@ def lowest_power(p: ArrayLike) -> int:
     """The power of s that divides p: the index of its first non-zero coefficient (len(p) for 0)."""
     nz = np.flatnonzero(np.asarray(p))
     return int(nz[0]) if nz.size else len(p)
+
+
+# Plain lists, for the optimisers' inner loops: a quarter car's polynomials have degree <= 12, where
+# list arithmetic beats numpy's call overhead about tenfold (benchmarks/bench_catalogue.py). The same
+# operations as above, ascending too; tests/core/test_poly.py holds each equal to its numpy twin.
+
+def list_mul(p: Sequence[float], q: Sequence[float]) -> list[float]:
+    """p q, as a list."""
+    out = [0.0] * (len(p) + len(q) - 1)
+    for i, x in enumerate(p):
+        if x:
+            for j, y in enumerate(q):
+                out[i + j] += x * y
+    return out
+
+
+def list_add(p: Sequence[float], q: Sequence[float]) -> list[float]:
+    """p + q, as a list."""
+    if len(p) < len(q):
+        p, q = q, p
+    out = list(p)
+    for i, y in enumerate(q):
+        out[i] += y
+    return out
+
+
+def list_sub(p: Sequence[float], q: Sequence[float]) -> list[float]:
+    """p - q, as a list."""
+    return list_add(p, [-y for y in q])
+
+
+def list_scale(p: Sequence[float], k: float) -> list[float]:
+    """k p, as a list."""
+    return [k * x for x in p]
+
+
+def list_shift(p: Sequence[float], power: int) -> list[float]:
+    """p(s) s**power, as a list."""
+    return [0.0] * power + list(p)
+
+
+# A constant term this small beside the polynomial's own size is rounding of an exact zero.
+ZERO_RTOL = 1e-9
+
+
+def divide_by_s(p: Sequence[float], scale: float) -> list[float] | None:
+    """p / s when p's constant term is zero to rounding (at most ``ZERO_RTOL * scale``), else None."""
+    if abs(p[0]) > ZERO_RTOL * scale:
+        return None
+    return list(p[1:]) or [0.0]

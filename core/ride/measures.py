@@ -9,7 +9,8 @@ from dataclasses import dataclass
 from core.errors import InerterLabError
 from core.network import Network
 from core.quarter_car.model import quarter_car_coefficients, validate
-from core.rational.h2 import WK_DEN, WK_NUM, h2_norm_squared, h2_quartic, pmul
+from core.rational.h2 import WK_DEN, WK_NUM, h2_norm_squared, h2_quartic
+from core.rational.poly import list_mul
 from core.ride.polynomials import RidePolynomials, polynomials_of
 from core.road.spectrum import Road
 
@@ -90,7 +91,7 @@ def _norm(polys: RidePolynomials, output: str, weight: tuple | None = None) -> f
         return math.inf
     num, den = tf
     if weight is not None:
-        num, den = pmul(num, weight[0]), pmul(den, weight[1])
+        num, den = list_mul(num, weight[0]), list_mul(den, weight[1])
     return math.sqrt(h2_norm_squared(num, den))
 
 
@@ -153,7 +154,7 @@ def quarter_car_measure(measure: str, m1: float, m2: float, k1: float, k2: float
     elif measure == "J1w":
         if not (d3 > 0.0 and d1 > 0.0):
             return math.inf
-        sq = h2_norm_squared(pmul((k1 * b, k1 * c, k1 * k2, 0.0), WK_NUM), pmul((d4, d3, d2, d1, d0), WK_DEN))
+        sq = h2_norm_squared(list_mul((0.0, k1 * k2, k1 * c, k1 * b), WK_NUM), list_mul((d0, d1, d2, d3, d4), WK_DEN))
     else:
         raise InerterLabError(f"unknown ride measure {measure!r}; use one of {', '.join(MEASURES)}",
                               field="objective")

@@ -63,7 +63,7 @@ class NetworkRideModel:
         table = np.zeros((1 << n, 3, width))
         for k, r in enumerate(rows):
             for j, p in enumerate((r.den, r.body, r.wheel)):
-                table[k, j, width - len(p):] = p  # aligned at the constant term
+                table[k, j, :len(p)] = p  # ascending: aligned at the constant term
         # Möbius inversion over the subset lattice, one coordinate at a time.
         for i in range(n):
             bit = 1 << i
@@ -93,13 +93,13 @@ class NetworkRideModel:
         for p, q in ((exact.den, model.den), (exact.body, model.body), (exact.wheel, model.wheel)):
             p, q = np.asarray(p), np.asarray(q)
             width = max(len(p), len(q))
-            p = np.pad(p, (width - len(p), 0))
-            q = np.pad(q, (width - len(q), 0))
+            p = np.pad(p, (0, width - len(p)))
+            q = np.pad(q, (0, width - len(q)))
             if np.max(np.abs(p - q)) > _AGREE_RTOL * np.max(np.abs(p)):
                 return False
         return True
 
 
 def _trim(p: np.ndarray) -> tuple[float, ...]:
-    """Descending coefficients as floats without the leading zeros a zero value leaves (e.g. b = 0)."""
-    return tuple(poly.trim(np.asarray(p)[::-1], 1e-13)[::-1].tolist())
+    """Ascending coefficients as floats without the highest-power zeros a zero value leaves (e.g. b = 0)."""
+    return tuple(poly.trim(p, 1e-13).tolist())

@@ -9,11 +9,12 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.polynomial import polynomial as P
 
 from core.errors import InerterLabError
 from core.network import Network
 from core.quarter_car.model import quarter_car_coefficients
-from core.rational.h2 import divide_by_s, psub
+from core.rational.poly import divide_by_s, list_sub
 
 OUTPUTS = ("body", "wheel", "body_acc", "travel", "tyre_load")
 OUTPUT_UNITS = {"body": "-", "wheel": "-", "body_acc": "1/s²", "travel": "-", "tyre_load": "N/m"}
@@ -21,7 +22,7 @@ OUTPUT_UNITS = {"body": "-", "wheel": "-", "body_acc": "1/s²", "travel": "-", "
 
 @dataclass(frozen=True)
 class RidePolynomials:
-    """The body and wheel displacements over the road's, on one denominator (descending powers of s).
+    """The body and wheel displacements over the road's, on one denominator (ascending powers of s).
 
     Attributes
     ----------
@@ -56,11 +57,11 @@ class RidePolynomials:
         if output == "wheel":
             return list(self.wheel), d
         if output == "body_acc":
-            return [*self.body, 0.0, 0.0], d
+            return [0.0, 0.0, *self.body], d
         if output == "travel":
-            return psub(self.body, self.wheel), d
+            return list_sub(self.body, self.wheel), d
         if output == "tyre_load":
-            return [self.k1 * v for v in psub(self.wheel, self.den)], d
+            return [self.k1 * v for v in list_sub(self.wheel, self.den)], d
         raise InerterLabError(f"unknown output {output!r}; use one of {', '.join(OUTPUTS)}", field="output")
 
     def velocity_transfer(self, output: str) -> tuple[list[float], list[float]] | None:
@@ -71,11 +72,11 @@ class RidePolynomials:
         scale = max(abs(v) for part in parts for v in part) * (self.k1 if output == "tyre_load" else 1.0)
         reduced = divide_by_s(num, scale)
         if reduced is None:
-            if den[-1] == 0.0:  # s divides D too: cancel it
-                return num, den[:-1]
+            if den[0] == 0.0:  # s divides D too: cancel it
+                return num, den[1:]
             return None
-        while len(reduced) > 1 and den[-1] == 0.0 and reduced[-1] == 0.0:
-            reduced, den = reduced[:-1], den[:-1]
+        while len(reduced) > 1 and den[0] == 0.0 and reduced[0] == 0.0:
+            reduced, den = reduced[1:], den[1:]
         return reduced, den
 
 
@@ -93,8 +94,9 @@ def quarter_car_ride_polynomials(m1: float, m2: float, k1: float, k2: float, c: 
     b : float
         Inertance [kg].
     """
-    body, den = quarter_car_coefficients(m1, m2, k1, k2, c, b)
-    return RidePolynomials(den, body, (k1 * (m2 + b), k1 * c, k1 * k2), float(k1), float(m1 + m2))
+    body, den = quarter_car_coefficients(m1, m2, k1, k2, c, b)  # Eq. (20)'s, highest power first
+    return RidePolynomials(tuple(den[::-1]), tuple(body[::-1]), (k1 * k2, k1 * c, k1 * (m2 + b)), float(k1),
+                           float(m1 + m2))
 
 
 def wheel_node(network: Network) -> tuple[int, float]:
@@ -135,9 +137,10 @@ def ride_polynomials(network: Network) -> RidePolynomials:
             f"the ride measures need a body mass: the output node {network.output} has no mass branch",
             field="network")
     mass = sum(b.value for b in network.branches if b.element == "mass")
-    nodes = network.node_transfers()  # x1 and x2 over one denominator
-    return RidePolynomials(tuple(nodes.denominator.tolist()), tuple(nodes.numerator(network.output).tolist()),
-                           tuple(nodes.numerator(wheel).tolist()), k1, float(mass))
+    nodes = network.node_transfers()  # x1 and x2 over one denominator, np.polyval's order: reversed
+    return RidePolynomials(tuple(nodes.denominator[::-1].tolist()),
+                           tuple(nodes.numerator(network.output)[::-1].tolist()),
+                           tuple(nodes.numerator(wheel)[::-1].tolist()), k1, float(mass))
 
 
 def polynomials_of(design: Network | RidePolynomials) -> RidePolynomials:
@@ -194,11 +197,11 @@ def ride_response(design: Network | RidePolynomials, f_hz: np.ndarray,
     polys = polynomials_of(design)
     f_hz = np.asarray(f_hz, dtype=float)
     s = 2j * np.pi * f_hz
-    d = np.polyval(polys.den, s)
+    d = P.polyval(s, polys.den)
     values = {}
     for name in outputs:
         num, _ = polys.displacement_transfer(name)
-        values[name] = np.polyval(num, s) / d
+        values[name] = P.polyval(s, num) / d
     return RideResponse(f_hz, values)
 
 

@@ -92,27 +92,28 @@ class ChainForm:
 
 
 def _trim(p) -> np.ndarray:
-    """Coefficients without exactly-zero leading terms (descending powers)."""
+    """Descending coefficients (the synthetic division's order, inside :func:`chain_form`) without
+    exactly-zero leading terms."""
     p = np.atleast_1d(np.asarray(p, dtype=float))
     nz = np.flatnonzero(p)
     return p[nz[0]:] if nz.size else p[-1:]
 
 
 def chain_form(den, nums: Mapping[str, object]) -> ChainForm:
-    """The outputs ``nums`` (numerators over ``den``, descending powers of s) as a chain of lags.
+    """The outputs ``nums`` (numerators over ``den``, ascending powers of s) as a chain of lags.
 
     Parameters
     ----------
     den : array_like
-        D(s), descending powers, degree >= 1.
+        D(s), ascending powers, degree >= 1.
     nums : mapping of str to array_like
-        Numerators, each of degree <= deg D.
+        Numerators (ascending), each of degree <= deg D.
 
     Returns
     -------
     ChainForm
     """
-    den = _trim(den)
+    den = _trim(np.asarray(den, dtype=float)[::-1])  # synthetic division runs from the highest power
     if den.size < 2:
         raise InerterLabError("the network has no dynamics (its denominator is a constant)", field="network")
     lead = den[0]
@@ -124,7 +125,7 @@ def chain_form(den, nums: Mapping[str, object]) -> ChainForm:
     coefficients = np.zeros((len(names), n), dtype=complex)
     direct = np.zeros(len(names))
     for j, name in enumerate(names):
-        num = _trim(np.asarray(nums[name], dtype=float) / lead)
+        num = _trim(np.asarray(nums[name], dtype=float)[::-1] / lead)
         if num.size > den.size:
             raise InerterLabError(
                 f"the output {name!r} is improper (numerator degree {num.size - 1} above the denominator's "

@@ -66,7 +66,7 @@ def engine_curve(measure, v, c, b, f_hz):
     if measure == "J":
         return frequency_response(*quarter_car_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], c, b), f_hz).dmf
     polys = quarter_car_ride_polynomials(v["m1"], v["m2"], v["k1"], v["k2"], c, b)
-    num, den = polys.displacement_transfer(OUTPUT[measure])
+    num, den = (p[::-1] for p in polys.displacement_transfer(OUTPUT[measure]))  # highest power first for np.polyval
     s = 2j * np.pi * f_hz
     y = np.abs(np.polyval(num, s) / np.polyval(den, s))
     return y * wk_weighting(f_hz) if measure == "J1w" else y

@@ -332,7 +332,7 @@ def engine_curves(values, measure, f_hz):
     out = []
     for c, b in ((values["c1"], 0.0), (values["c2"], values["b"])):
         polys = quarter_car_ride_polynomials(values["m1"], values["m2"], values["k1"], values["k2"], c, b)
-        num, den = polys.displacement_transfer(output)
+        num, den = (p[::-1] for p in polys.displacement_transfer(output))  # ascending: highest power first for np.polyval
         s = 2j * np.pi * f_hz
         y = np.abs(np.polyval(num, s) / np.polyval(den, s))
         out.append(y * wk_weighting(f_hz) if measure == "J1w" else y)

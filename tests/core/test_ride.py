@@ -23,7 +23,7 @@ EDGES = (0.0, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 1000.0, np.inf)
 
 def _quadrature_rms(polys, output, road, weight=None):
     """RMS by adaptive quadrature of the road-velocity PSD through |H|^2 (two-sided: 2 x 0..inf)."""
-    num, den = polys.displacement_transfer(output)
+    num, den = (p[::-1] for p in polys.displacement_transfer(output))  # ascending: highest power first for np.polyval
 
     def g(f):
         s = 2j * np.pi * f
@@ -121,10 +121,11 @@ def test_undamped_design_is_unbounded_not_a_number():
 
 
 def test_h2_norm_small_cases():
-    assert h2_norm_squared([1.0], [1.0, 2.0]) == pytest.approx(1 / 4)  # 1/(s+2): 1/(2*2)
-    assert h2_norm_squared([3.0, 0.0], [1.0, 2.0, 5.0]) == pytest.approx(9 / 4)  # b^2/(2 a1)
-    assert h2_norm_squared([1.0], [1.0, -1.0]) == math.inf  # unstable
-    assert h2_norm_squared([1.0, 0.0], [1.0, 0.0, 1.0]) == math.inf  # undamped
+    # Ascending coefficients (p[k] of s**k).
+    assert h2_norm_squared([1.0], [2.0, 1.0]) == pytest.approx(1 / 4)  # 1/(s+2): 1/(2*2)
+    assert h2_norm_squared([0.0, 3.0], [5.0, 2.0, 1.0]) == pytest.approx(9 / 4)  # b^2/(2 a1)
+    assert h2_norm_squared([1.0], [-1.0, 1.0]) == math.inf  # unstable
+    assert h2_norm_squared([0.0, 1.0], [1.0, 0.0, 1.0]) == math.inf  # undamped
     assert h2_norm_squared([1.0, 1.0], [1.0, 1.0]) == math.inf  # not strictly proper
     assert h2_norm_squared([0.0], [1.0, 1.0]) == 0.0
 

@@ -146,7 +146,7 @@ def test_multi_affine_model_matches_the_network_everywhere():
         exact = ride_polynomials(net.with_values(values))
         fast = model.polynomials(values)
         for p, q in ((exact.den, fast.den), (exact.body, fast.body), (exact.wheel, fast.wheel)):
-            p = np.trim_zeros(np.asarray(p), "f")
+            p = np.trim_zeros(np.asarray(p), "b")  # ascending: drop the highest-power zeros
             q = np.asarray(q)
             assert len(p) == len(q)
             assert np.max(np.abs(p - q)) <= 1e-9 * np.max(np.abs(p))

@@ -78,7 +78,7 @@ def test_every_output_equals_lsim_of_its_transfer_function_on_the_same_grid(pres
     sim = simulate(net, RoadTest(road="sweep", freq=0.5, freq_end=12.0, height=0.02, duration=4.0, dt=5e-4))
     for name, ride_name in (("body", "body"), ("wheel", "wheel"), ("body_acc", "body_acc"),
                             ("travel", "travel"), ("tyre_force", "tyre_load")):
-        num, den = polys.displacement_transfer(ride_name)
+        num, den = (p[::-1] for p in polys.displacement_transfer(ride_name))  # ascending: highest power first for np.polyval
         num = np.trim_zeros(np.asarray(num) / den[0], "f")
         den = np.asarray(den) / den[0]
         if len(num) == len(den):  # lsim wants a strictly proper system here
@@ -123,7 +123,7 @@ def test_a_random_road_starts_in_its_steady_state():
     polys = ride_polynomials(net)
     phase = np.exp(1j * np.outer(sim.t, omega))
     for name, ride_name in (("body", "body"), ("tyre_force", "tyre_load")):
-        num, den = polys.displacement_transfer(ride_name)
+        num, den = (p[::-1] for p in polys.displacement_transfer(ride_name))  # ascending: highest power first for np.polyval
         h = np.polyval(num, 1j * omega) / np.polyval(den, 1j * omega)
         exact = (phase @ (h * amp)).real
         assert np.abs(getattr(sim, name) - exact).max() < 2e-3 * np.abs(exact).max(), name
@@ -148,7 +148,7 @@ def _band_rms(polys, ride_name, exact_rms, road_psd, lo, hi):
     """The H2 RMS less what lies outside the road's band lo..hi [Hz], by quadrature of |H|^2."""
     from scipy.integrate import quad
 
-    num, den = polys.velocity_transfer(ride_name)
+    num, den = (p[::-1] for p in polys.velocity_transfer(ride_name))  # ascending: highest power first for np.polyval
 
     def g(f):
         s = 2j * np.pi * f
@@ -184,7 +184,7 @@ def test_a_long_random_road_run_has_the_exact_h2_rms(layout):
 def test_coincident_poles_are_exact():
     # Partial fractions blow up at a double pole; the chain of lags does not. Critically damped
     # 25 / (s + 5)^2: the step response is 1 - e^{-5t} (1 + 5t).
-    form = chain_form([1.0, 10.0, 25.0], {"y": [25.0]})
+    form = chain_form([25.0, 10.0, 1.0], {"y": [25.0]})  # ascending: 25 + 10 s + s^2
     t = np.arange(0.0, 3.0, 1e-3)
     q = chain_states(form, np.ones_like(t), 1e-3)
     y = (form.coefficients @ q).real[0]
