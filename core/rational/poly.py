@@ -1,9 +1,13 @@
 """The engine's polynomial toolkit: ascending coefficients (p[k] is the coefficient of s**k), as
 numpy.polynomial and the admittance contracts (``pr``, ``realise``, ``identify``) write them.
 
-One trim, one sum, one derivative for every module; a caller that holds descending coefficients
-(python-control's order, which the transfer-function API of :mod:`core.rational.response` keeps)
-reverses at its edge.
+One trim, one sum, one derivative for every module, and one order: the ride polynomials
+(:mod:`core.ride`), the H2 norm and Wk (:mod:`core.rational.h2`), the chain of lags
+(:mod:`core.road.simulate`), the catalogue's closed forms and every admittance are ascending.
+Descending coefficients remain only where a library or the paper fixes them, and are reversed at
+that edge: python-control's and ``np.polyval``'s transfer functions (:mod:`core.rational.response`,
+``Network.node_transfers``, Eq. (20)'s coefficients in ``core.quarter_car.model``) and the
+browser's Horner loop (``assets/00-math.js``, fed by ``pages/_explorer_figures``).
 """
 
 from __future__ import annotations
