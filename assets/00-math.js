@@ -189,6 +189,164 @@
         return out;
     }
 
+    // ------------------------------------------------------------------ the band peak
+    // Ascending polynomials (p[k] of u**k), for the band peak below.
+    function polyValue(p, u) {
+        let v = 0;
+        for (let i = p.length - 1; i >= 0; i--) {
+            v = v * u + p[i];
+        }
+        return v;
+    }
+
+    function polyDerivative(p) {
+        return p.slice(1).map(function (a, i) { return a * (i + 1); });
+    }
+
+    function polyMulSub(a, b, c, d) {  // a b - c d
+        const out = new Array(Math.max(a.length + b.length, c.length + d.length) - 1).fill(0);
+        a.forEach(function (x, i) { b.forEach(function (y, j) { out[i + j] += x * y; }); });
+        c.forEach(function (x, i) { d.forEach(function (y, j) { out[i + j] -= x * y; }); });
+        return out;
+    }
+
+    // Every real root of p in (lo, hi), exactly to rounding: the roots of p' split the interval into
+    // pieces on which p is monotone, and a piece whose ends differ in sign holds one root, found by
+    // bisection to the last bit. (What companion_roots does in core, without an eigenvalue solver.)
+    function realRoots(p, lo, hi) {
+        if (p.length < 2) {
+            return [];
+        }
+        if (p.length === 2) {
+            const x = -p[0] / p[1];
+            return lo < x && x < hi ? [x] : [];
+        }
+        const ends = [lo].concat(realRoots(polyDerivative(p), lo, hi), [hi]);
+        const roots = [];
+        for (let i = 0; i + 1 < ends.length; i++) {
+            let a = ends[i], b = ends[i + 1], fa = polyValue(p, a);
+            const fb = polyValue(p, b);
+            if (fa === 0 && i > 0) {
+                roots.push(a);
+            } else if (fa * fb < 0) {
+                for (let k = 0; k < 1100; k++) {  // halves until a and b are neighbouring doubles
+                    const m = 0.5 * (a + b);
+                    if (m <= a || m >= b) {
+                        break;
+                    }
+                    const fm = polyValue(p, m);
+                    if (fm * fa > 0) {
+                        a = m;
+                        fa = fm;
+                    } else {
+                        b = m;
+                    }
+                }
+                roots.push(0.5 * (a + b));
+            }
+        }
+        return roots;
+    }
+
+    // core.quarter_car.model.quarter_car_band_peak, step for step: the exact max of the DMF of S2 (S1
+    // when b = 0) over [fmin, fmax] [Hz], {J, f} (J = Infinity, f = null when an undamped resonance
+    // lies in the band: c = 0, or a mode the damper barely reaches, judged as core.rational.response
+    // judges it). In u = omega^2 / W, W = sqrt(d0/d4): DMF^2 = p(u)/q(u), and the peak is at an end of
+    // the band or at a root of p' q - p q'. rtol: core's {leading, undamped} thresholds.
+    function bandPeak(m1, m2, k1, k2, c, b, fmin, fmax, rtol) {
+        const mm = m1 + m2;
+        const d4 = m1 * m2 + b * mm, d3 = c * mm, d2 = k1 * m2 + k2 * mm + b * k1, d1 = c * k1, d0 = k1 * k2;
+        const bigW = Math.sqrt(d0 / d4), rootW = Math.sqrt(bigW);
+        const e1 = -d2 * bigW / d0, o0 = d1 * rootW / d0, o1 = -d3 * bigW * rootW / d0;
+        const beta = b * bigW / k2, gamma = c * c * bigW / (k2 * k2);
+        const p = [1, gamma - 2 * beta, beta * beta];
+        const q = [1, 2 * e1 + o0 * o0, e1 * e1 + 2 + 2 * o0 * o1, 2 * e1 + o1 * o1, 1];
+        const uLo = Math.pow(2 * Math.PI * fmin, 2) / bigW, uHi = Math.pow(2 * Math.PI * fmax, 2) / bigW;
+        if (c === 0) {  // |D|^2 = e(u)^2, e = 1 + e1 u + u^2: an undamped resonance where e = 0
+            const disc = e1 * e1 - 4;
+            const modes = disc >= 0 ? [(-e1 - Math.sqrt(disc)) / 2, (-e1 + Math.sqrt(disc)) / 2] : [];
+            if (modes.some(function (u) { return uLo <= u && u <= uHi; })) {
+                return {J: Infinity, f: null};
+            }
+        }
+        const r = polyMulSub(polyDerivative(p), q, p, polyDerivative(q));
+        const size = Math.max.apply(null, r.map(Math.abs));
+        while (r.length > 1 && Math.abs(r[r.length - 1]) <= rtol.leading * size) {
+            r.pop();
+        }
+        const candidates = [uLo, uHi].concat(realRoots(r, uLo, uHi));
+        let bestU = uLo, bestG = -1;
+        candidates.forEach(function (u) {
+            const e = 1 + u * (e1 + u), o = o0 + o1 * u;  // |D|^2 as E^2 + u O^2, as core
+            const g = (p[0] + u * (p[1] + u * p[2])) / (e * e + u * o * o);
+            if (g > bestG) {
+                bestU = u;
+                bestG = g;
+            }
+        });
+        const omega = Math.sqrt(bestU * bigW);
+        const [re, im] = denominator(m1, m2, k1, k2, c, b)(omega);
+        const reach = d0 + omega * (d1 + omega * (d2 + omega * (d3 + omega * d4)));  // sum |d_k| omega^k
+        if (Math.hypot(re, im) <= rtol.undamped * reach) {
+            return {J: Infinity, f: null};
+        }
+        return {J: Math.sqrt(bestG), f: Math.min(Math.max(omega / (2 * Math.PI), fmin), fmax)};
+    }
+
+    // core.rational.response.with_frequencies: the grid f with the points xs put in, in order, each
+    // once (none that is not finite or outside the grid's span), so a curve drawn on it passes through
+    // its markers.
+    function withPoints(f, xs) {
+        const out = Array.from(f);
+        xs.forEach(function (x) {
+            if (x === null || !Number.isFinite(x) || x < out[0] || x > out[out.length - 1]) {
+                return;
+            }
+            let i = 0;
+            while (i < out.length && out[i] < x) {
+                i++;
+            }
+            if (out[i] !== x) {
+                out.splice(i, 0, x);
+            }
+        });
+        return Float64Array.from(out);
+    }
+
+    // Python's format(x, ".Ng") (pages/_format.peak's "at 1.23 Hz"): N significant digits, no trailing
+    // zeros, exponent form below 1e-4 and from 10^N, written e+03 / e-05 as Python writes it.
+    function formatG(x, digits) {
+        if (x === 0) {
+            return "0";
+        }
+        const exponent = Math.floor(Math.log10(Math.abs(Number(x.toPrecision(digits)))));
+        if (exponent < -4 || exponent >= digits) {
+            const [mantissa, power] = x.toExponential(digits - 1).split("e");
+            const m = mantissa.includes(".") ? mantissa.replace(/0+$/, "").replace(/\.$/, "") : mantissa;
+            const n = Math.abs(Number(power));
+            return m + "e" + (Number(power) < 0 ? "-" : "+") + (n < 10 ? "0" : "") + n;
+        }
+        const fixed = x.toFixed(Math.max(digits - 1 - exponent, 0));
+        return fixed.includes(".") ? fixed.replace(/0+$/, "").replace(/\.$/, "") : fixed;
+    }
+
+    // pages/_explorer_figures.peak_markers from the browser's own band peaks: the S1 and S2 markers
+    // (an unbounded peak has none), their hover text as pages/_format.peak writes it.
+    function peakMarkers(v, colors, rtol) {
+        const out = {x: [], y: [], text: [], color: []};
+        [["S1", v.c1, 0, colors[0]], ["S2", v.c2, v.b, colors[1]]].forEach(function (design) {
+            const peak = bandPeak(v.m1, v.m2, v.k1, v.k2, design[1], design[2], v.fmin, v.fmax, rtol);
+            if (Number.isFinite(peak.J)) {
+                out.x.push(peak.f);
+                out.y.push(peak.J);
+                out.text.push("band peak J of " + design[0] + " = " + peak.J.toFixed(4) + " at "
+                              + formatG(peak.f, 3) + " Hz");
+                out.color.push(design[3]);
+            }
+        });
+        return out;
+    }
+
     return {
         readNumber: readNumber,
         parseNumber: parseNumber,
@@ -199,5 +357,10 @@
         dmf: dmf,
         polyAt: polyAt,
         measureCurve: measureCurve,
+        realRoots: realRoots,
+        bandPeak: bandPeak,
+        withPoints: withPoints,
+        formatG: formatG,
+        peakMarkers: peakMarkers,
     };
 }));

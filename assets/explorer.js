@@ -1,15 +1,17 @@
 // The explorer in the browser (pages/explorer.py): slider/text sync, the address bar, and the DMF
 // curves of S1 and S2 (or, for a ride measure, the output it is the RMS of) evaluated from the
 // parameters on every move, so the figure follows the hand without a server round trip. The exact
-// band peaks J1, J2 come from the server and are drawn as markers; the look (traces, axes, template)
-// comes from pages/_explorer_figures.explorer_frame().
+// band peaks (the J of S1 and of S2) are computed here too (00-math.js's bandPeak, held to core's by
+// the quick suite) and drawn as markers that the curves pass through: one redraw per change, the
+// server's answer brings the numbers only. The look (traces, axes, template) comes from
+// pages/_explorer_figures.explorer_frame().
 (function () {
     "use strict";
 
     // The number rule, the parameter check and the curves (DOM-free, tested against core: 00-math.js).
     const calc = window.inerterlabMath;
 
-    // The band peaks' trace from the server's markers (pages/_explorer_figures.marker_trace).
+    // The band peaks' trace (pages/_explorer_figures.marker_trace) from calc.peakMarkers.
     function markerTrace(peaks, frame) {
         const m = peaks || {x: [], y: [], text: [], color: []};
         return Object.assign({}, frame.markers, {
@@ -17,10 +19,13 @@
         });
     }
 
-    function build(v, xscale, yscale, measure, peaks, frame) {
+    function build(v, xscale, yscale, measure, frame) {
         const logX = xscale === "log", logY = yscale === "log";
-        const f = calc.frequencyAxis(v.fmin, v.fmax, logX, frame.n);
         const kind = frame.measures[measure] ? measure : "J";
+        const peaks = calc.peakMarkers(v, frame.peak_colors, frame.peak_rtol);
+        // The grid with the peaks' frequencies in it (pages/_explorer_model.with_frequencies), so that
+        // a curve passes through its marker however coarse the grid is beside a sharp resonance.
+        const f = calc.withPoints(calc.frequencyAxis(v.fmin, v.fmax, logX, frame.n), peaks.x);
         const look = frame.measures[kind];
         const hover = function (name) {
             return name + "<br>%{x:.3f} Hz<br>" + look.hover + " %{y:.4g}<extra></extra>";
@@ -52,23 +57,23 @@
         return gd && gd._fullLayout && window.Plotly ? gd : null;
     }
 
-    // What the figure shows: the parameters, scales, peaks and frame it was drawn from.
-    const shown = {key: null, values: null, xscale: "linear", yscale: "linear", measure: "J", peaks: null,
-                   frame: null, gd: null};
+    // What the figure shows: the parameters, scales and frame it was drawn from.
+    const shown = {key: null, values: null, xscale: "linear", yscale: "linear", measure: "J", frame: null,
+                   gd: null};
 
     // Draw unless the figure shows exactly this already. Once the graph is on the page plotly.js
     // redraws it directly (handing a figure to Dash would go through a React render of the
     // dcc.Graph first); before that the figure goes to Dash as the graph's prop.
-    function show(values, xscale, yscale, measure, peaks, frame) {
-        const key = JSON.stringify([values, xscale, yscale, measure, peaks]);
+    function show(values, xscale, yscale, measure, frame) {
+        const key = JSON.stringify([values, xscale, yscale, measure]);
         const gd = graphDiv();
         // The same picture on the same plot: nothing to do. A page visited again has a new plot.
         if (key === shown.key && gd && gd === shown.gd) {
             return window.dash_clientside.no_update;
         }
         Object.assign(shown, {key: key, values: values, xscale: xscale, yscale: yscale, measure: measure,
-                              peaks: peaks, frame: frame, gd: gd});
-        const fig = build(values, xscale, yscale, measure, peaks, frame);
+                              frame: frame, gd: gd});
+        const fig = build(values, xscale, yscale, measure, frame);
         if (gd) {
             window.Plotly.react(gd, fig.data, fig.layout, gd._context);
             return window.dash_clientside.no_update;
@@ -77,21 +82,13 @@
     }
 
     // The text boxes (typing, presets, the optimiser), an axis scale or the measure shown changed.
-    function figure(texts, xscale, yscale, measure, peaks, frame) {
+    function figure(texts, xscale, yscale, measure, frame) {
         watchSliders();
         const values = frame && texts ? calc.parseValues(texts, frame) : null;
         if (!values) {
             return window.dash_clientside.no_update;  // the server names the problem
         }
-        return show(values, xscale, yscale, measure || "J", shown.peaks || peaks, frame);
-    }
-
-    // The server's exact peaks arrived: the same curves, the markers where the peaks are.
-    function markers(peaks, frame) {
-        if (!shown.values) {
-            return window.dash_clientside.no_update;
-        }
-        return show(shown.values, shown.xscale, shown.yscale, shown.measure, peaks, frame);
+        return show(values, xscale, yscale, measure || "J", frame);
     }
 
     // A slider moved: the curves are redrawn at once from its value and the other parameters shown.
@@ -104,7 +101,7 @@
             const values = Object.assign({}, shown.values);
             values[name] = Number(text);
             if (calc.inRange(values[name], shown.frame.params[name]) && values.fmin < values.fmax) {
-                show(values, shown.xscale, shown.yscale, shown.measure, shown.peaks, shown.frame);
+                show(values, shown.xscale, shown.yscale, shown.measure, shown.frame);
             }
         }
         return text;
@@ -167,7 +164,6 @@
     window.dash_clientside = Object.assign({}, window.dash_clientside);
     window.dash_clientside.explorer = {
         figure: figure,
-        markers: markers,
         // One parameter's slider and text box follow each other. A text that does not parse leaves
         // the slider where it is; the server names the problem.
         syncSliderText: function (sliderValue, textValue) {

@@ -84,11 +84,10 @@ def main() -> None:
             times_ms.append(elapsed)
             sizes.append(len(response.data))
     answer = json.loads(response.data)["response"]
-    markers = len(answer[ExplorerIds.PEAKS]["data"]["x"])
     median = statistics.median(times_ms)
     p95 = statistics.quantiles(times_ms, n=20)[-1]
     kb = max(sizes) / 1e3
-    print(f"explorer slider -> numbers callback (J1 {answer[ExplorerIds.J1]['children']}, {markers} peak markers), "
+    print(f"explorer slider -> numbers callback (J of S1 {answer[ExplorerIds.J1]['children']}), "
           f"{len(times_ms)} moves")
     print(f"  server time   median {median:.2f} ms   p95 {p95:.2f} ms   (goal median <= {GOAL_MS:g} ms)")
     print(f"  response size {kb:.1f} kB (goal <= {GOAL_KB:g} kB)")

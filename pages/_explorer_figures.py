@@ -13,6 +13,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from core.rational.h2 import WK_DEN, WK_NUM
+from core.defaults import DEFAULTS
+from core.rational.response import LEADING_RTOL
 from pages import _format as fmt
 from pages import _theme as theme
 from pages._explorer_model import N_POINTS, PARAMS, ExplorerPeaks, ExplorerView
@@ -90,6 +92,11 @@ def explorer_frame() -> dict:
         "narrow": _NARROW,
         "narrow_px": NARROW_PX,
         "measures": MEASURE_CURVES,
+        # The band peaks' markers (00-math.js peakMarkers, as peak_markers below): S1's and S2's colour
+        # and core.rational.response's thresholds: a leading coefficient that is rounding, a mode the
+        # dampers do not reach.
+        "peak_colors": [COLOR_S1, COLOR_S2],
+        "peak_rtol": {"leading": LEADING_RTOL, "undamped": DEFAULTS["peak.undamped_rtol"]},
         # ISO 2631-1's Wk as a rational filter (core.rational.h2's, ascending), highest power first for
         # 00-math.js's Horner loop.
         "wk": {"num": [float(v) for v in WK_NUM[::-1]], "den": [float(v) for v in WK_DEN[::-1]]},

@@ -34,7 +34,6 @@ class ExplorerIds(StrEnum):
     IMPROVEMENT_J2 = "explorer-improvement-j2"
     QUERY = "explorer-query"  # the canonical query string of the last good state
     FRAME = "explorer-frame"  # the figure's look and the parameter ranges, for assets/explorer.js
-    PEAKS = "explorer-peaks"  # the exact band peaks as markers, from the server
     URL_SINK = "explorer-url-sink"
     PRESET = "explorer-preset"
     OPTIMISE = "explorer-optimise"

@@ -19,7 +19,7 @@ from core.road.spectrum import ROAD_CLASSES, ROAD_PARAMS
 from pages import _explorer_model as model
 from pages import _format as fmt
 from pages._components import graph, number_card, param_row, sync_slider_and_text
-from pages._explorer_figures import explorer_frame, peak_markers
+from pages._explorer_figures import explorer_frame
 from pages._ids import AppIds, ExplorerIds as Ids
 from pages._links import link_query
 
@@ -35,13 +35,13 @@ GROUPS = (
 
 @dataclass(frozen=True)
 class Readout:
-    """What the server shows for one good set of parameters: the numbers, the peak markers, the link."""
+    """What the server shows for one good set of parameters: the numbers and the link (the browser draws
+    the figure and its peak markers itself, ``assets/00-math.js``)."""
 
     s1: str
     s2: str
     improvement: str
     improvement_s2: str
-    markers: dict
     query: str
 
 
@@ -54,8 +54,8 @@ def _value(comparison: model.Comparison, value: float) -> str:
 
 
 def readout(values: dict, ride: dict = model.RIDE_DEFAULTS) -> Readout:
-    """The chosen measure of S1 and S2, the improvements, the exact band peaks as markers and the
-    query string for parsed ``values`` and ride settings ``ride``."""
+    """The chosen measure of S1 and S2, the improvements and the query string for parsed ``values``
+    and ride settings ``ride``."""
     band = model.peaks(values)
     comparison = model.compare(values, ride, band)
     return Readout(
@@ -63,7 +63,6 @@ def readout(values: dict, ride: dict = model.RIDE_DEFAULTS) -> Readout:
         s2=_value(comparison, comparison.s2),
         improvement=fmt.percent(comparison.improvement_pct),
         improvement_s2=fmt.percent(comparison.improvement_vs_s2_pct),
-        markers=peak_markers(band),
         query=model.to_query(values, ride),
     )
 
@@ -222,7 +221,7 @@ def layout(**query) -> html.Div:
     ``measure=J1&road=C&speed=20`` for a ride measure).
 
     The figure is drawn in the browser (``assets/explorer.js``) from the text boxes and the frame in
-    the store; the numbers and the exact peak markers arrive with the first server callback.
+    the store, the exact band peaks marked; the numbers arrive with the first server callback.
     On a wide screen the controls sit left of a figure that stays in view while the page scrolls; on
     a narrow one the figure comes first and sticks to the top above the sliders (``style.css``).
     """
@@ -234,7 +233,6 @@ def layout(**query) -> html.Div:
         [
             dcc.Store(id=Ids.QUERY),
             dcc.Store(id=Ids.FRAME, data=explorer_frame()),
-            dcc.Store(id=Ids.PEAKS),
             html.H2("Explorer", className="h3"),
             html.P(
                 "Move a slider or type a value: the body's displacement magnification factor "
@@ -289,10 +287,9 @@ clientside_callback(
     Input(Ids.QUERY, "data"),
 )
 
-# The curves follow every text box in the browser (a slider's move redraws them from the sync
-# callback above): no round trip between a key press and the redrawn curves. The peaks are a State
-# here, not an Input: an input written by the server callback would make the renderer hold the
-# redraw until the server answers.
+# The curves and the band peaks' markers follow every text box in the browser (a slider's move
+# redraws them from the sync callback above): no round trip between a key press and the figure, and
+# one redraw per change (the server's answer writes the numbers only).
 clientside_callback(
     ClientsideFunction(namespace="explorer", function_name="figure"),
     Output(Ids.GRAPH, "figure"),
@@ -300,17 +297,7 @@ clientside_callback(
     Input(Ids.XSCALE, "value"),
     Input(Ids.YSCALE, "value"),
     Input(Ids.MEASURE, "value"),
-    State(Ids.PEAKS, "data"),
     State(Ids.FRAME, "data"),
-)
-
-# The server's exact peaks move the markers when they arrive.
-clientside_callback(
-    ClientsideFunction(namespace="explorer", function_name="markers"),
-    Output(Ids.GRAPH, "figure", allow_duplicate=True),
-    Input(Ids.PEAKS, "data"),
-    State(Ids.FRAME, "data"),
-    prevent_initial_call=True,
 )
 
 
@@ -324,7 +311,6 @@ def texts_by_name(texts: list) -> dict:
     Output(Ids.J2, "children"),
     Output(Ids.IMPROVEMENT, "children"),
     Output(Ids.IMPROVEMENT_J2, "children"),
-    Output(Ids.PEAKS, "data"),
     Output(Ids.QUERY, "data"),
     Output(Ids.ALERT, "children"),
     Output(Ids.ALERT, "is_open"),
@@ -339,18 +325,18 @@ def texts_by_name(texts: list) -> dict:
 )
 def update_numbers(texts, measure, road, speed, store):
     """Slider or text to the exact numbers of the chosen J and the band peaks: the hot path's server
-    part (benchmarks/bench_explorer.py times it); the browser redraws the curves meanwhile."""
+    part (benchmarks/bench_explorer.py times it); the browser has redrawn the figure meanwhile."""
     values, problems = model.parse_values(texts_by_name(texts))
     ride, ride_problems = model.parse_ride(measure, road, speed)
     invalid = [name not in values for name in model.NAMES]
     if problems or ride_problems:
         # The last good figure and numbers stay; the message names what to fix.
         nothing = dash.no_update
-        return ((nothing,) * 6 + ([html.Div(p) for p in problems + ride_problems], True, invalid,
+        return ((nothing,) * 5 + ([html.Div(p) for p in problems + ride_problems], True, invalid,
                                   bool(ride_problems), nothing))
     out = readout(values, ride)
     store = {**(store or {}), "explorer": values}
-    return (out.s1, out.s2, out.improvement, out.improvement_s2, out.markers, out.query,
+    return (out.s1, out.s2, out.improvement, out.improvement_s2, out.query,
             None, False, invalid, False, store)
 
 

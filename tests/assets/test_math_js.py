@@ -13,12 +13,12 @@ import pytest
 from core.errors import InerterLabError
 from core.numbers import read_number
 from core.quarter_car.model import quarter_car_polynomials
-from core.rational.response import frequency_response
+from core.rational.response import band_peak, frequency_response, with_frequencies
 from core.ride import quarter_car_ride_polynomials
 from core.rational.h2 import wk_weighting
 from pages import _explorer_model as model
 from pages import _format as fmt
-from pages._explorer_figures import explorer_frame
+from pages._explorer_figures import explorer_frame, peak_markers
 from tests.number_cases import READ, REFUSED
 
 MODULE = "assets/00-math.js"
@@ -135,3 +135,68 @@ def test_the_browser_refuses_exactly_the_parameter_sets_the_server_refuses(run_j
             assert browser == values, row
             agree += 1
     assert 0 < agree < len(rows)  # both kinds of row were tried
+
+
+def band_peak_cases(rng):
+    """Explorer parameter sets (random over the sliders, and log-uniform over the physical ranges) with
+    each design's (c, b), and a few undamped ones (c = 0) whose resonances lie in the band or out of it."""
+    params = explorer_frame()["params"]
+    sets = random_values(rng, 60)
+    for _ in range(60):
+        v = {n: float(np.exp(rng.uniform(math.log(max(lo, 1e-3) * 1.001), math.log(hi))))
+             for n, (lo, hi, _) in params.items()}
+        v["fmin"], v["fmax"] = sorted((v["fmin"], v["fmax"]))
+        sets.append(v)
+    undamped = dict(model.default_values(), c1=0.0)
+    sets += [undamped, dict(undamped, fmin=20.0, fmax=21.0), dict(undamped, fmin=0.0, fmax=0.1)]
+    return sets
+
+
+def test_the_browsers_band_peaks_are_the_engines(run_js):
+    frame = explorer_frame()
+    cases = band_peak_cases(np.random.default_rng(31))
+    calls = [["bandPeak", v["m1"], v["m2"], v["k1"], v["k2"], c, b, v["fmin"], v["fmax"], frame["peak_rtol"]]
+             for v in cases for c, b in ((v["c1"], 0.0), (v["c2"], v["b"]))]
+    got = run_js(MODULE, calls)
+    undamped_in_band = 0
+    for call, browser in zip(calls, got):
+        m1, m2, k1, k2, c, b, fmin, fmax = call[1:9]
+        try:
+            want = band_peak(*quarter_car_polynomials(m1, m2, k1, k2, c, b), fmin, fmax)
+        except InerterLabError:  # core refuses a peak it cannot vouch for (the page says so)
+            continue
+        if want.unbounded:
+            assert browser == {"J": "Infinity", "f": None}, call
+            undamped_in_band += 1
+            continue
+        # 1e-7: a peak of 8e6 at the physical ranges' ends (c = 0.4 N s/m on 16 t) is as sharp as double
+        # precision allows (the text test below holds the sliders' ranges to 4 decimals of J).
+        assert browser["J"] == pytest.approx(want.J, rel=1e-7), call
+        # Where a peak is flat the frequency is less well defined than its height: compare the DMF there.
+        at = frequency_response(*quarter_car_polynomials(m1, m2, k1, k2, c, b), np.array([browser["f"]])).dmf[0]
+        assert at == pytest.approx(want.J, rel=1e-7), call
+    assert undamped_in_band >= 1
+
+
+def test_the_browsers_peak_markers_are_the_servers_word_for_word(run_js):
+    frame = explorer_frame()
+    # Over the sliders' ranges: the text gives J to 4 decimals, which the physical ranges' extremes
+    # (a peak of 6e6 at c = 0.01 N s/m) would hold to 1e-10, beyond what two root finders agree on.
+    cases = random_values(np.random.default_rng(5), 80) + band_peak_cases(np.random.default_rng(5))[-3:]
+    got = run_js(MODULE, [["peakMarkers", v, frame["peak_colors"], frame["peak_rtol"]] for v in cases])
+    for v, browser in zip(cases, got):
+        want = peak_markers(model.peaks(v))
+        assert browser["text"] == want["text"] and browser["color"] == want["color"], v
+        np.testing.assert_allclose(browser["y"], want["y"], rtol=1e-9)
+
+
+def test_python_and_the_browser_write_a_frequency_alike(run_js):
+    xs = [0.0, 1.0, 1.5, 2.2449, 9.996, 99.96, 999.6, 1234.5, 1e4, 0.0012345, 0.00012345, 0.000012345, 12.0]
+    assert run_js(MODULE, [["formatG", x, 3] for x in xs]) == [format(x, ".3g") for x in xs]
+
+
+def test_the_grid_passes_through_the_peaks_as_the_engines(run_js):
+    grid = model.frequency_axis(0.0, 50.0, True, 40)
+    for extra in ([2.24, 1e-3, 60.0, 0.05], [grid[3], None], []):
+        got = run_js(MODULE, [["withPoints", list(grid), [x for x in extra]]])[0]
+        np.testing.assert_array_equal(got, with_frequencies(grid, extra))

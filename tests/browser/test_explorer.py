@@ -176,10 +176,16 @@ def engine_dmf(values, f_hz):
 def assert_browser_equals_engine(duo, values, log_x=False):
     import numpy as np
 
+    from core.rational.response import with_frequencies
+
     traces = wait_until(lambda: curves_in_browser(duo))
     f_hz = np.array(traces[0]["x"])
-    assert len(f_hz) == model.N_POINTS and f_hz[-1] == values["fmax"]
-    assert f_hz == pytest.approx(model.frequency_axis(values["fmin"], values["fmax"], log_x), rel=1e-12)
+    # The page's grid with the band peaks' frequencies put in: the curves pass through the markers.
+    peaks = model.peaks(values)
+    grid = with_frequencies(model.frequency_axis(values["fmin"], values["fmax"], log_x),
+                            [p.f_peak_hz for p in (peaks.peak1, peaks.peak2) if not p.unbounded])
+    assert len(f_hz) == len(grid) and f_hz[-1] == values["fmax"]
+    assert f_hz == pytest.approx(grid, rel=1e-9)
     dmf1, dmf2 = engine_dmf(values, f_hz)
     assert np.array(traces[0]["y"]) == pytest.approx(dmf1, rel=1e-9, abs=0)
     assert np.array(traces[1]["y"]) == pytest.approx(dmf2, rel=1e-9, abs=0)
@@ -194,7 +200,9 @@ def test_the_curves_drawn_in_the_browser_are_the_engines_dmf(duo):
     peaks = model.peaks(values)
     wait_until(lambda: len(curves_in_browser(duo)[2]["x"]) == 2)
     marked = curves_in_browser(duo)[2]
-    assert marked["x"] == [peaks.peak1.f_peak_hz, peaks.peak2.f_peak_hz] and marked["y"] == [peaks.peak1.J, peaks.peak2.J]
+    # Drawn by the browser's own band peak (assets/00-math.js), the engine's to rounding.
+    assert marked["x"] == pytest.approx([peaks.peak1.f_peak_hz, peaks.peak2.f_peak_hz], rel=1e-9)
+    assert marked["y"] == pytest.approx([peaks.peak1.J, peaks.peak2.J], rel=1e-12)
     assert duo.find_element("#explorer-j1").text == fmt.peak_of(peaks.peak1)
     # A log frequency axis spaces the grid in log f, still the engine's numbers.
     duo.driver.execute_script("arguments[0].click();", duo.find_element("#explorer-xscale input[value=log]"))
@@ -216,7 +224,7 @@ def test_keys_on_a_slider_redraw_in_the_browser_and_the_numbers_follow_exactly(d
     peaks = model.peaks(values)
     duo.wait_for_text_to_equal("#explorer-j2", fmt.peak_of(peaks.peak2), timeout=10)
     duo.wait_for_text_to_equal("#explorer-improvement", fmt.percent(peaks.improvement_pct), timeout=10)
-    wait_until(lambda: curves_in_browser(duo)[2]["y"] == [peaks.peak1.J, peaks.peak2.J])
+    wait_until(lambda: curves_in_browser(duo)[2]["y"] == pytest.approx([peaks.peak1.J, peaks.peak2.J], rel=1e-12))
     assert duo.get_logs() == []
 
 
@@ -228,7 +236,7 @@ def test_a_value_typed_beyond_the_slider_is_drawn_as_typed(duo):
     values = {**model.default_values(), "k2": 300e3}
     peaks = model.peaks(values)
     duo.wait_for_text_to_equal("#explorer-j1", fmt.peak_of(peaks.peak1), timeout=10)
-    wait_until(lambda: curves_in_browser(duo)[2]["y"] == [peaks.peak1.J, peaks.peak2.J])
+    wait_until(lambda: curves_in_browser(duo)[2]["y"] == pytest.approx([peaks.peak1.J, peaks.peak2.J], rel=1e-12))
     assert_browser_equals_engine(duo, values)
     # Then keys on the same slider bring it back into its range, and the curves follow the box.
     thumb = duo.find_element(SLIDER.format("k2"))

@@ -93,7 +93,7 @@ def test_a_bad_typed_value_shows_a_message_and_keeps_the_last_figure(gunicorn_se
     response = post(gunicorn_server.url, explorer_body(gunicorn_server.url, {**default_texts(), **texts}))
     assert response.status_code == 200
     out = response.json()["response"]
-    assert "explorer-peaks" not in out and "explorer-j1" not in out  # no_update: the last good ones stay
+    assert "explorer-j1" not in out and "explorer-j2" not in out  # no_update: the last good ones stay
     assert out["explorer-alert"]["is_open"] is True
     assert words in json.dumps(out["explorer-alert"]["children"], ensure_ascii=False)
 
