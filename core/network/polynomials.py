@@ -22,6 +22,7 @@ from numpy.polynomial import polynomial as P
 
 from core.errors import InerterLabError
 from core.rational import poly
+from core.rational.poly import list_add, list_mul
 
 if TYPE_CHECKING:
     from core.network.model import Network
@@ -89,11 +90,11 @@ def nodal_polynomials(network: Network) -> tuple[list[list[np.ndarray]], list[np
         for here, there in ((a, b), (b, a)):
             if here in pos:
                 i = pos[here]
-                k_ff[i][i] = P.polyadd(k_ff[i][i], z)
+                k_ff[i][i] = poly.add(k_ff[i][i], z)
                 if there in pos:
-                    k_ff[i][pos[there]] = P.polyadd(k_ff[i][pos[there]], -z)
+                    k_ff[i][pos[there]] = poly.add(k_ff[i][pos[there]], -z)
                 elif there == network.input:
-                    rhs[i] = P.polyadd(rhs[i], z)  # -K_fi = +Z for a branch to the input
+                    rhs[i] = poly.add(rhs[i], z)  # -K_fi = +Z for a branch to the input
     return k_ff, rhs
 
 
@@ -262,29 +263,33 @@ def transfer_error_bounds(network: Network, node: int | None = None,
 
 def _poly_det(matrix: Sequence[Sequence[np.ndarray]], positive: bool = False) -> np.ndarray:
     """Determinant of a matrix of polynomials (ascending coefficients), Laplace expansion with memo;
-    ``positive``: every term added (the permanent), for error bounds."""
+    ``positive``: every term added (the permanent), for error bounds.
+
+    The arithmetic runs on plain lists (core.rational.poly's fast path): the entries have degree <= 2
+    and the minors a few more, where numpy's per-call overhead was 4/5 of a network's solve.
+    """
     n = len(matrix)
     if n == 0:
         return np.ones(1)
-    memo: dict[int, np.ndarray] = {}
+    entries = [[[float(v) for v in np.asarray(e).ravel()] for e in row] for row in matrix]
+    memo: dict[int, list[float]] = {}
 
-    def minor(row: int, cols: int) -> np.ndarray:
+    def minor(row: int, cols: int) -> list[float]:
         # det of rows row..n-1 over the column set ``cols`` (a bitmask).
         if row == n:
-            return np.ones(1)
+            return [1.0]
         if cols in memo:
             return memo[cols]
-        total = np.zeros(1)
+        total = [0.0]
         sign = 1.0
         for col in range(n):
             if cols >> col & 1:
-                entry = matrix[row][col]
-                if np.any(entry):
-                    term = P.polymul(entry, minor(row + 1, cols & ~(1 << col)))
-                    total = P.polyadd(total, term if positive else sign * term)
+                entry = entries[row][col]
+                if any(entry):
+                    term = list_mul(entry, minor(row + 1, cols & ~(1 << col)))
+                    total = list_add(total, term if positive or sign > 0 else [-v for v in term])
                 sign = -sign
         memo[cols] = total
         return total
 
-    return minor(0, (1 << n) - 1)
-
+    return poly.trim(minor(0, (1 << n) - 1))

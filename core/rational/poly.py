@@ -56,11 +56,16 @@ def trim(p: ArrayLike, rtol: float = 0.0) -> np.ndarray:
     rtol : float
         Relative size [-] below which a leading coefficient is rounding noise (0: exact zeros only).
     """
-    p = np.asarray(p, dtype=float)
-    if not np.any(p):
+    # Plain floats: these polynomials have a few coefficients, where numpy's calls cost more than the work.
+    values = np.asarray(p, dtype=float).ravel().tolist()
+    size = max(map(abs, values), default=0.0)
+    if not size > 0.0:
         return np.zeros(1)
-    kept = np.flatnonzero(np.abs(p) > rtol * np.abs(p).max())
-    return p[: kept[-1] + 1]
+    limit = rtol * size
+    end = len(values)
+    while end > 1 and not abs(values[end - 1]) > limit:
+        end -= 1
+    return np.array(values[:end])
 
 
 def lowest_power(p: ArrayLike) -> int:
