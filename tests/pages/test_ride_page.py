@@ -124,9 +124,18 @@ def test_optimise_sets_the_optima_of_the_chosen_measure():
     assert page().optimise(1, bad, "5e-07", "kappa", None, "J1")[0] is dash.no_update
 
 
-def test_studies_draw_fronts_marks_and_the_table_rescaled_to_the_road():
-    state = {**model.default_state(), "k2": 60e3, "m1": 35.0, "m2": 250.0, "k1": 150e3}
-    study = model.studies(state)
+STUDIED = {"k2": 60e3, "m1": 35.0, "m2": 250.0, "k1": 150e3}
+
+
+@pytest.fixture(scope="module")
+def studied():
+    """One car's studies (Pareto fronts and the layout comparison: seconds), shared by this module's tests."""
+    state = {**model.default_state(), **STUDIED}
+    return state, model.studies(state)
+
+
+def test_studies_draw_fronts_marks_and_the_table_rescaled_to_the_road(studied):
+    state, study = studied
     assert json.loads(json.dumps(study)) == study  # JSON-ready for a dcc.Store
     s2_front = study["fronts"]["S2"]
     assert s2_front[0]["J1"] <= study["fronts"]["S1"][0]["J1"]
@@ -147,21 +156,20 @@ def test_studies_draw_fronts_marks_and_the_table_rescaled_to_the_road():
     assert "another car" in moved[4]
 
 
-def test_the_measures_do_not_wait_for_the_fronts_and_the_fronts_arrive_on_their_own():
+def test_the_measures_do_not_wait_for_the_fronts_and_the_fronts_arrive_on_their_own(studied):
     # The study is a State of update (Dash holds back a callback whose input a running background
     # job will write): the measures come at once; show_study draws the fronts when they arrive.
     from dash._callback import GLOBAL_CALLBACK_MAP
 
     from app import app
 
-    state = {**model.default_state(), "k2": 60e3}
+    state, study = studied
     ride = page()
     # Dash moves the callbacks into the app's map once it serves (the browser tests in this process).
     wiring = next(c for key, c in {**GLOBAL_CALLBACK_MAP, **app.callback_map}.items()
                   if key.startswith("..ride-measures.children"))
     assert ride.Ids.STUDY in [i["id"] for i in wiring["state"]]
     assert ride.Ids.STUDY not in [i["id"] for i in wiring["inputs"]]
-    study = model.studies(state)
     figure, table, stale = ride.show_study(study, texts(state), state["kappa"], state["road"], state["preset"],
                                            state["objective"])
     assert [t["name"] for t in figure["data"]][:2] == ["S1: Pareto front", "S2: Pareto front"]
