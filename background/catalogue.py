@@ -112,13 +112,14 @@ def run_catalogue(
     progress: Progress | None = None,
     cancelled: Cancelled | None = None,
     redis_url: str | None = None,
+    bridges: bool = False,
 ) -> Catalogue:
     """Optimise every strut of up to ``max_elements`` elements for ``question`` and rank them.
 
     Parameters
     ----------
     max_elements : int
-        1 to 5 (2, 6, 20, 83, 388 struts).
+        1 to 6 (2, 6, 20, 83, 388, 1953 struts).
     question : Question
         Measure, car, road, bounds, starts, seed.
     workers : {"local", "celery"}
@@ -131,6 +132,8 @@ def run_catalogue(
         is computed, nothing kept).
     progress, cancelled : callable, optional
         As :func:`core.catalogue.run.run_catalogue`.
+    bridges : bool
+        Also the 60 five-element bridges (N >= 5), as :func:`core.catalogue.run.run_catalogue`.
     """
     if workers not in WORKER_KINDS:
         raise InerterLabError(f"workers must be one of {', '.join(WORKER_KINDS)}, got {workers!r}", field="workers")
@@ -138,12 +141,12 @@ def run_catalogue(
     if workers == "celery":
         from background.catalogue_celery import OnCelery
 
-        return rank_catalogue(max_elements, question, OnCelery(redis_url), store, progress, cancelled)
+        return rank_catalogue(max_elements, question, OnCelery(redis_url), store, progress, cancelled, bridges)
     jobs = local_jobs() if jobs is None else int(jobs)
     if jobs < 1:
         raise InerterLabError(f"jobs must be at least 1, got {jobs}", field="jobs")
     if jobs == 1:
-        return rank_catalogue(max_elements, question, InProcess(), store, progress, cancelled)
+        return rank_catalogue(max_elements, question, InProcess(), store, progress, cancelled, bridges)
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         return rank_catalogue(max_elements, question, OnExecutor(pool, f"local ({jobs} jobs)"), store, progress,
-                              cancelled)
+                              cancelled, bridges)

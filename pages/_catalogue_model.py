@@ -19,7 +19,7 @@ import numpy as np
 from core.catalogue.build import strut_network
 from core.catalogue.optimise import MEASURE_TEXT, MEASURES, Question, optimise_strut
 from core.catalogue.run import S1_ID
-from core.catalogue.structures import MAX_ELEMENTS, Strut, canonical_trees
+from core.catalogue.structures import Strut, canonical_trees
 from core.errors import InerterLabError
 from core.network import Network
 from core.numbers import read_number
@@ -39,6 +39,9 @@ CUSTOM_ROAD = "kappa"
 ROAD_CHOICES = (CUSTOM_ROAD, *ROAD_CLASSES)
 S2_ID = "p(b,c)"
 DEFAULT_N = 3
+#: The page's largest N: six (1953 networks, about 30 min of one core's search) is for the CLI on
+#: Celery workers (docs/catalogue.md), not for a page that waits for it.
+MAX_ELEMENTS = 5
 #: Networks of each N, for the N selector (2, 6, 20, 83, 388).
 COUNTS = {n: sum(len(canonical_trees(m)) for m in range(1, n + 1)) for n in range(1, MAX_ELEMENTS + 1)}
 SORTS = {"rank": "rank (best first)", "elements": "fewest elements", "expression": "expression"}

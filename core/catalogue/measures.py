@@ -86,6 +86,8 @@ def strut_stiffness(tree: Tree, values: Sequence[float]) -> tuple[Poly, Poly]:
         if isinstance(t, str):
             return _shift([float(next(it))], _LEAF[t][0]), [1.0]
         op, children = t
+        if op == "w":
+            return _bridge(*(walk(c) for c in children))
         n, d = walk(children[0])
         for child in children[1:]:
             n2, d2 = walk(child)
@@ -97,6 +99,21 @@ def strut_stiffness(tree: Tree, values: Sequence[float]) -> tuple[Poly, Poly]:
         return n, d
 
     return walk(tree)
+
+
+def _bridge(*arms: tuple[Poly, Poly]) -> tuple[Poly, Poly]:
+    """Z = n/d of a Wheatstone bridge of arms AP, AQ, PB, QB, PQ, each Z_i = n_i/d_i.
+
+    From the nodal equations of P and Q (A moved, B at rest):
+    Z = [Z1 Z3 (Z2 + Z4) + Z2 Z4 (Z1 + Z3) + Z5 (Z1 + Z2)(Z3 + Z4)] / [(Z1 + Z3)(Z2 + Z4) + Z5 (Z1 + Z2 + Z3 + Z4)],
+    here over the product of the d_i (Z5 = 0: two series pairs in parallel; Z5 -> inf: P and Q one node).
+    """
+    (n1, d1), (n2, d2), (n3, d3), (n4, d4), (n5, d5) = arms
+    s13, s24 = _add(_mul(n1, d3), _mul(n3, d1)), _add(_mul(n2, d4), _mul(n4, d2))  # (Z1 + Z3) d1 d3, ...
+    s12, s34 = _add(_mul(n1, d2), _mul(n2, d1)), _add(_mul(n3, d4), _mul(n4, d3))
+    num = _add(_mul(_add(_mul(_mul(n1, n3), s24), _mul(_mul(n2, n4), s13)), d5), _mul(n5, _mul(s12, s34)))
+    den = _add(_mul(_mul(s13, s24), d5), _mul(n5, _add(_mul(s12, _mul(d3, d4)), _mul(s34, _mul(d1, d2)))))
+    return _cancel_s(num, den)
 
 
 def quarter_car_polys(strut: Strut, values: Sequence[float], m1: float, m2: float, k1: float,

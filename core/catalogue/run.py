@@ -68,8 +68,9 @@ class CatalogueEntry:
 
     def to_dict(self, car: dict) -> dict:
         """The CLI's entry: ``id, expression, elements, degree, network, params, value, improvement_pct,
-        on_bound, worker`` and ``unbounded, from_store, same_as, bounds``; ``degree`` is the McMillan
-        degree of the strut's admittance at generic values (docs/synthesis.md)."""
+        on_bound, worker`` and ``unbounded, from_store, same_as, bounds, bridge``; ``degree`` is the
+        McMillan degree of the strut's admittance at generic values (docs/synthesis.md), ``bridge``
+        whether the strut is a bridge (not series-parallel)."""
         from core.synthesis.search import structural_degree  # synthesis builds on the catalogue
 
         network = self.network(car)
@@ -89,6 +90,7 @@ class CatalogueEntry:
             "same_as": list(self.same_as),
             "note": self.optimum.note,
             "bounds": {k: list(v) for k, v in self.optimum.bounds.items()},
+            "bridge": self.strut.bridge,
         }
 
 
@@ -112,6 +114,8 @@ class Catalogue:
         ``local`` or ``celery``, with the number of processes where known.
     cancelled : bool
         True when the run was stopped before every strut was done.
+    bridges : bool
+        Whether the five-element bridges were included.
     """
 
     question: Question
@@ -123,6 +127,7 @@ class Catalogue:
     stored: int
     workers: str
     cancelled: bool = False
+    bridges: bool = False
 
     @property
     def best(self) -> CatalogueEntry:
@@ -156,6 +161,7 @@ class Catalogue:
             "stored": self.stored,
             "workers": self.workers,
             "cancelled": self.cancelled,
+            "bridges": self.bridges,
         }
 
 
@@ -269,13 +275,14 @@ def run_catalogue(
     store=None,
     progress: Progress | None = None,
     cancelled: Cancelled | None = None,
+    bridges: bool = False,
 ) -> Catalogue:
     """Optimise every strut of up to ``max_elements`` elements for ``question`` and rank them.
 
     Parameters
     ----------
     max_elements : int
-        1 to 5 (2, 6, 20, 83, 388 struts).
+        1 to 6 (2, 6, 20, 83, 388, 1953 struts).
     question : Question
         Measure, car, road, bounds, starts, seed.
     runner : Runner, optional
@@ -288,13 +295,15 @@ def run_catalogue(
         ``progress(done, total)`` after each strut (stored ones count as done at once).
     cancelled : callable, optional
         Polled between struts; when it returns True the run stops and returns what is done.
+    bridges : bool
+        Also the 60 five-element bridges (:func:`core.catalogue.structures.struts`), when N >= 5.
 
     Returns
     -------
     Catalogue
     """
     start = time.perf_counter()
-    every = struts(max_elements)
+    every = struts(max_elements, bridges)
     runner = InProcess() if runner is None else runner
     store = MemoryStore() if store is None else store
     keys = {s.id: question.key(s) for s in every}
@@ -323,4 +332,4 @@ def run_catalogue(
     entries = rank(found, reference, from_store)
     return Catalogue(question, max_elements, tuple(entries), reference, time.perf_counter() - start,
                      computed=len(found) - len(from_store), stored=len(from_store), workers=runner.label,
-                     cancelled=not finished)
+                     cancelled=not finished, bridges=bridges)

@@ -18,9 +18,17 @@ Canonical form (one tree per network):
 
 The canonical text is the strut's id, e.g. ``s(b,c)`` for an inerter in series with a damper
 (Smith & Wang's layout); :attr:`Strut.expression` writes the whole suspension as
-``"k2 || (b -- c)"``. Counted this way there are 2, 4, 14, 63 and 305 struts of exactly 1, 2, 3, 4
-and 5 elements. No two of them are merged for having the same admittance family: the catalogue is
-structural (see docs/catalogue.md for why).
+``"k2 || (b -- c)"``. Counted this way there are 2, 4, 14, 63, 305 and 1565 struts of exactly 1,
+2, 3, 4, 5 and 6 elements. No two of them are merged for having the same admittance family: the
+catalogue is structural (see docs/catalogue.md for why).
+
+Bridges. The one two-terminal network of at most five elements that is not series-parallel is the
+Wheatstone bridge (core.synthesis.networks): a tree ``("w", (AP, AQ, PB, QB, PQ))`` of five leaves,
+its arms from terminal A (the wheel, node 2) to the joints P (4) and Q (5), from them to B (the
+body, node 3), and the bridge arm P-Q; canonical as the least of its four symmetric images, id
+``w(b,c,k,c,b)``. A bridge is a whole strut, never a part of a series or parallel join; its arms
+are single elements, so it is never reducible, and it has a spring path when springs alone join A
+to B along one of its four paths. ``struts(N, bridges=True)`` adds the 60 of them without one.
 """
 
 from __future__ import annotations
@@ -36,15 +44,23 @@ from core.errors import InerterLabError
 #: Element letters of a strut and their network elements.
 ELEMENT_OF = {"k": "spring", "c": "damper", "b": "inerter"}
 LEAVES = ("b", "c", "k")
-#: Most elements a catalogue enumerates (305 struts of five; six would be 1,600 and more).
-MAX_ELEMENTS = 5
+#: Most elements a catalogue enumerates (1565 struts of six, 1953 of up to six).
+MAX_ELEMENTS = 6
+#: The op of a bridge's tree.
+BRIDGE = "w"
+#: The nodes of a bridge's arms AP, AQ, PB, QB, PQ: A the wheel (2), B the body (3), P 4, Q 5.
+BRIDGE_NODES = ((2, 4), (2, 5), (4, 3), (5, 3), (4, 5))
+#: The bridge's symmetries as permutations of its arms (P <-> Q, A <-> B, both).
+BRIDGE_SYMMETRIES = ((0, 1, 2, 3, 4), (1, 0, 3, 2, 4), (2, 3, 0, 1, 4), (3, 2, 1, 0, 4))
+#: Names of a bridge's arms, in the order of its id.
+BRIDGE_ARMS = ("AP", "AQ", "PB", "QB", "PQ")
 #: Base symbol of each element in expressions and params (the presets' ``c``, ``b``, ``kb``).
 SYMBOL_BASE = {"c": "c", "b": "b", "k": "kb"}
 #: Branch names of the first damper, inerter and spring (as in the presets), then the rest in order.
 FIRST_NAME = {"c": "B", "b": "G", "k": "H"}
 SPARE_NAMES = "IJKLMNOPQRSTUVWXYZ"
 
-Tree = str | tuple  # a leaf letter, or (op, (child, ...)) with op "s" or "p"
+Tree = str | tuple  # a leaf letter, or (op, (child, ...)) with op "s", "p" or "w" (a bridge)
 
 
 def text(tree: Tree) -> str:
@@ -69,8 +85,13 @@ def canonical(tree: Tree) -> Tree:
                                   field="network")
         return tree
     op, children = tree
+    if op == BRIDGE:
+        return bridge_tree(children)
     flat = []
     for child in (canonical(c) for c in children):
+        if not isinstance(child, str) and child[0] == BRIDGE:
+            raise InerterLabError("a bridge w(...) is a whole strut; it cannot be part of a series or parallel "
+                                  "join", field="network")
         if not isinstance(child, str) and child[0] == op:
             flat.extend(child[1])
         else:
@@ -80,9 +101,18 @@ def canonical(tree: Tree) -> Tree:
     return op, tuple(sorted(flat, key=text))
 
 
+def bridge_tree(arms) -> Tree:
+    """The canonical bridge of five arm letters (AP, AQ, PB, QB, PQ): the least of its four images."""
+    arms = tuple(arms)
+    if len(arms) != 5 or any(not isinstance(a, str) or a not in ELEMENT_OF for a in arms):
+        raise InerterLabError(f"a bridge w(AP,AQ,PB,QB,PQ) has five arms, each k, c or b; got {arms!r}",
+                              field="network")
+    return BRIDGE, min(tuple(arms[i] for i in sym) for sym in BRIDGE_SYMMETRIES)
+
+
 def is_reducible(tree: Tree) -> bool:
     """Whether two like elements sit directly in series or in parallel somewhere in the tree."""
-    if isinstance(tree, str):
+    if isinstance(tree, str) or tree[0] == BRIDGE:  # a bridge's arms are in neither
         return False
     leaves = [c for c in tree[1] if isinstance(c, str)]
     return len(leaves) != len(set(leaves)) or any(is_reducible(c) for c in tree[1])
@@ -93,6 +123,10 @@ def has_spring_path(tree: Tree) -> bool:
     if isinstance(tree, str):
         return tree == "k"
     op, children = tree
+    if op == BRIDGE:
+        from core.synthesis.networks import bridge_has_spring_path  # its rule, written once
+
+        return bridge_has_spring_path(text(tree))
     paths = (has_spring_path(c) for c in children)
     return all(paths) if op == "s" else any(paths)
 
@@ -147,6 +181,13 @@ def canonical_trees(n: int) -> tuple[Tree, ...]:
     return tuple(t for t in _trees(n, "") if admissible(t))
 
 
+def bridge_trees() -> tuple[Tree, ...]:
+    """The 60 admissible bridges (of the 81, those without a spring path), sorted by text."""
+    from core.synthesis.networks import bridges
+
+    return tuple(t for t in (canonical(_parse(b)) for b in bridges()) if admissible(t))
+
+
 @dataclass(frozen=True)
 class Leaf:
     """One element of a strut: its letter, network element, symbol, branch name and nodes."""
@@ -192,8 +233,13 @@ class Strut:
 
     @cached_property
     def id(self) -> str:
-        """The canonical text, e.g. ``"s(b,c)"``."""
+        """The canonical text, e.g. ``"s(b,c)"``, ``"w(b,c,c,k,b)"`` for a bridge."""
         return text(self.tree)
+
+    @property
+    def bridge(self) -> bool:
+        """Whether the strut is a bridge (not series-parallel)."""
+        return not isinstance(self.tree, str) and self.tree[0] == BRIDGE
 
     @cached_property
     def elements(self) -> int:
@@ -217,6 +263,10 @@ class Strut:
                 placed.append((tree, (a, b)))
                 return
             op, children = tree
+            if op == BRIDGE:  # a whole strut: a = 2, b = 3
+                placed.extend(zip(children, BRIDGE_NODES))
+                next_node[0] = 6
+                return
             if op == "p":
                 for child in children:
                     place(child, a, b)
@@ -254,8 +304,11 @@ class Strut:
 
     @cached_property
     def strut_expression(self) -> str:
-        """The strut alone, e.g. ``"b -- c"`` (series ``--``, parallel ``||``)."""
+        """The strut alone, e.g. ``"b -- c"`` (series ``--``, parallel ``||``); a bridge's arms by
+        name, ``"bridge(AP b1, AQ c, PB kb, QB b2, PQ c2)"``."""
         symbols = iter(self.symbols)
+        if self.bridge:
+            return f"bridge({', '.join(f'{arm} {next(symbols)}' for arm in BRIDGE_ARMS)})"
 
         def render(tree: Tree, top: bool) -> str:
             if isinstance(tree, str):
@@ -289,7 +342,7 @@ def _parse(source: str) -> Tree:
         if pos >= len(s):
             raise fail("it ends too early")
         ch = s[pos]
-        if ch in ("s", "p") and pos + 1 < len(s) and s[pos + 1] == "(":
+        if ch in ("s", "p", BRIDGE) and pos + 1 < len(s) and s[pos + 1] == "(":
             pos += 2
             children = [node()]
             while pos < len(s) and s[pos] == ",":
@@ -312,20 +365,28 @@ def _parse(source: str) -> Tree:
     return tree
 
 
-def struts(max_elements: int) -> tuple[Strut, ...]:
-    """Every catalogue strut of 1 to ``max_elements`` elements, by size then id.
+def struts(max_elements: int, bridges: bool = False) -> tuple[Strut, ...]:
+    """Every catalogue strut of 1 to ``max_elements`` elements, by size then id (bridges after the
+    series-parallel struts of five).
 
     Parameters
     ----------
     max_elements : int
-        1 to 5.
+        1 to 6.
+    bridges : bool
+        Also the 60 bridges (five elements, so only when ``max_elements`` >= 5).
 
     Returns
     -------
     tuple of Strut
-        2, 6, 20, 83, 388 struts for N = 1 ... 5.
+        2, 6, 20, 83, 388, 1953 struts for N = 1 ... 6; with bridges 448 for N = 5, 2013 for N = 6.
     """
     if isinstance(max_elements, bool) or not isinstance(max_elements, int) or not 1 <= max_elements <= MAX_ELEMENTS:
         raise InerterLabError(f"max_elements must be an integer from 1 to {MAX_ELEMENTS}, got {max_elements!r}",
                               field="max_elements")
-    return tuple(Strut(t) for n in range(1, max_elements + 1) for t in canonical_trees(n))
+    out = []
+    for n in range(1, max_elements + 1):
+        out += [Strut(t) for t in canonical_trees(n)]
+        if bridges and n == 5:
+            out += [Strut(t) for t in bridge_trees()]
+    return tuple(out)

@@ -1,4 +1,5 @@
-"""``catalogue``: every series-parallel strut of up to N elements, optimised for one measure, ranked."""
+"""``catalogue``: every series-parallel strut of up to N elements (and the bridges of five), optimised
+for one measure, ranked."""
 
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ def _catalogue(args: argparse.Namespace) -> dict:
         def progress(done: int, total: int) -> None:
             print(f"\r{done}/{total} networks", end="" if done < total else "\n", file=sys.stderr, flush=True)
     result = run_catalogue(args.max_elements, question_from_args(args), workers=args.workers, jobs=args.jobs,
-                           store=False if args.no_store else None, progress=progress)
+                           store=False if args.no_store else None, progress=progress, bridges=args.bridges)
     return result.to_dict()
 
 
@@ -63,7 +64,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="every series-parallel strut of springs, dampers and inerters of up to N elements in parallel "
              "with k2, each optimised for a measure, ranked against the optimised S1")
     p.add_argument("--max-elements", dest="max_elements", type=integer, default=None, metavar="N",
-                   help=f"most elements of a strut, 1 to {MAX_ELEMENTS} (2, 6, 20, 83, 388 networks)")
+                   help=f"most elements of a strut, 1 to {MAX_ELEMENTS} (2, 6, 20, 83, 388, 1953 networks)")
+    p.add_argument("--bridges", action="store_true",
+                   help="also the 60 bridge (non-series-parallel) networks of five elements without a path of "
+                        "springs alone, when N >= 5")
     p.add_argument("--objective", choices=MEASURES, default="J1",
                    help="J (band peak of the DMF, Eq. 21), J1 (RMS body acceleration, default), J1w (Wk "
                         "weighted), J3 (RMS dynamic tyre load), J5 (RMS suspension travel)")

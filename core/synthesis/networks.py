@@ -25,13 +25,11 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 
-from core.catalogue.structures import LEAVES, _trees, is_reducible, text
+from core.catalogue.structures import BRIDGE_SYMMETRIES, LEAVES, _trees, is_reducible, text
 from core.errors import InerterLabError
 
 #: Most elements enumerated.
 MAX_NETWORK_ELEMENTS = 5
-#: The bridge's symmetries as permutations of its arms (AP, AQ, PB, QB, PQ).
-BRIDGE_SYMMETRIES = ((0, 1, 2, 3, 4), (1, 0, 3, 2, 4), (2, 3, 0, 1, 4), (3, 2, 1, 0, 4))
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import least_squares
 
-from core.catalogue.structures import ELEMENT_OF, _trees, is_reducible, leaf_count, text
+from core.catalogue.structures import BRIDGE_NODES, ELEMENT_OF, _trees, is_reducible, leaf_count, text
 from core.synthesis.admittance import Admittance
 from core.synthesis.strut import Strut, StrutBranch
 
@@ -67,10 +67,6 @@ def _evaluate_jac(tree, values: np.ndarray, s: np.ndarray, pos: list[int], count
         return sum(p[0] for p in parts), sum(p[1] for p in parts)
     y = 1.0 / sum(1.0 / p[0] for p in parts)  # series: d(1/Y) = sum d(1/Y_i)
     return y, (y * y)[:, None] * sum(p[1] / (p[0] * p[0])[:, None] for p in parts)
-
-
-#: The nodes of a bridge's arms AP, AQ, PB, QB, PQ in a strut from 2 (A) to 3 (B) with joints P = 4, Q = 5.
-BRIDGE_NODES = ((2, 4), (2, 5), (4, 3), (5, 3), (4, 5))
 
 
 def bridge_strut(letters, values) -> Strut:

@@ -134,7 +134,7 @@ def test_progress_and_cancel():
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--max-elements", "6"], "(--max-elements)"),
+    (["--max-elements", "7"], "(--max-elements)"),
     ([], "(--max-elements)"),
     (["--max-elements", "2", "--road", "Z"], "argument --road: invalid choice"),
     (["--max-elements", "2", "--road", "C", "--kappa", "1e-6"], "not both"),

@@ -79,7 +79,7 @@ def _spring_path(tree) -> bool:
     return join(_spring_path(t) for t in tree[1:])
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 4, 5])
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 5, pytest.param(6, marks=pytest.mark.slow)])
 def test_counts_match_an_independent_brute_force(n):
     assert len(canonical_trees(n)) == brute_force_count(n)
 
@@ -89,6 +89,10 @@ def test_counts_are_the_issues_and_305_of_five_elements():
     assert len(struts(4)) == 83
     assert len(canonical_trees(5)) == 305
     assert len(struts(5)) == 388
+    assert len(canonical_trees(6)) == 1565  # the brute force's (979,776 labelled trees), in the slow test
+    assert len(struts(6)) == 1953
+    assert len(struts(5, bridges=True)) == 448 and len(struts(6, bridges=True)) == 2013
+    assert len(struts(4, bridges=True)) == 83  # bridges have five elements
 
 
 def test_small_catalogues_by_hand():
@@ -114,7 +118,8 @@ def test_ids_round_trip_and_are_unique():
 @pytest.mark.parametrize("text, why", [
     ("s(c,c)", "two like elements"), ("p(b,p(b,c))", "two like elements"), ("k", "springs alone"),
     ("p(c,k)", "springs alone"), ("s(b,x)", "not a tree"), ("s(b)", "two or more"), ("s(b,c", "expected"),
-    ("p(b,c,s(b,c,p(b,c,k)))", "more than 5"),
+    ("p(b,c,s(b,c,p(b,c,s(b,k))))", "more than 6"), ("s(c,w(b,c,k,c,b))", "whole strut"),
+    ("w(b,c,k)", "five arms"), ("w(b,c,s(b,c),c,b)", "five arms"), ("w(k,c,k,c,b)", "springs alone"),
 ])
 def test_parse_refuses_what_is_not_a_catalogue_strut(text, why):
     with pytest.raises(InerterLabError, match=why):
@@ -160,6 +165,46 @@ def test_series_inerter_damper_is_the_presets_layout():
 
 
 def test_max_elements_is_checked():
-    for bad in (0, 6, 2.0, True):
+    for bad in (0, 7, 2.0, True):
         with pytest.raises(InerterLabError, match="max_elements"):
             struts(bad)
+
+
+def bridge_edges(arms) -> list:
+    """The bridge's arms AP, AQ, PB, QB, PQ as graph edges, A = 0, B = 1, P = 2, Q = 3 (as the graph test)."""
+    return [(u, v, kind) for (u, v), kind in zip(((0, 2), (0, 3), (2, 1), (3, 1), (2, 3)), arms)]
+
+
+def test_the_catalogues_bridges_are_every_labelled_bridge_without_a_spring_path():
+    """Against the graph brute force's keys (tests/core/test_synthesis_networks.py): every labelling
+    of the bridge's five edges, keyed by the least edge list over node relabellings, kept when no path
+    of springs joins the terminals (a graph search) -- none of the catalogue's symmetry tables."""
+    from tests.core.test_synthesis_networks import graph_key, spring_path
+
+    brute = {graph_key(edges, [2, 3]) for arms in itertools.product("kcb", repeat=5)
+             if not spring_path(edges := bridge_edges(arms))}
+    ours = [s for s in struts(5, bridges=True) if s.bridge]
+    assert len(ours) == len(brute) == 60
+    assert {graph_key(bridge_edges(s.tree[1]), [2, 3]) for s in ours} == brute
+    for s in ours:
+        assert Strut.parse(s.id) == s and s.elements == 5 and s.expression.startswith("k2 || bridge(AP ")
+        for image in ((1, 0, 3, 2, 4), (2, 3, 0, 1, 4)):  # P <-> Q, A <-> B: the same bridge
+            assert Strut.parse(f"w({','.join(s.tree[1][i] for i in image)})") == s
+
+
+def test_a_bridges_stiffness_is_its_nodal_solve_and_its_network_has_its_joints():
+    """Z = n/d of the bridge formula against an independent complex nodal solve of the strut."""
+    from core.synthesis.strut import Strut as Graph, StrutBranch
+
+    rng = np.random.default_rng(5)
+    car = {"m1": 30.0, "m2": 350.0, "k1": 230e3, "k2": 50e3}
+    s_axis = 1j * np.logspace(-1, 3, 40)
+    for s in (s for s in struts(5, bridges=True) if s.bridge):
+        values = 10 ** rng.uniform(2, 4, 5)
+        n, d = strut_stiffness(s.tree, values)
+        z = np.polyval(n[::-1], s_axis) / np.polyval(d[::-1], s_axis)
+        net = strut_network(s, dict(zip(s.symbols, values)), car)
+        graph = Graph((2, 3), tuple(StrutBranch(b.element, b.nodes, b.value) for b in net.branches
+                                    if b.name not in "ACDEF"))
+        assert graph.joints == (4, 5)
+        np.testing.assert_allclose(z, s_axis * graph.admittance_at(s_axis), rtol=1e-8)
