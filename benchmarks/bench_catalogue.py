@@ -1,9 +1,13 @@
 """The catalogue of issue 14: N = 4 for J1 (83 networks) on one core, on two, on Celery workers, and
-a repeated question answered from the store.
+a repeated question answered from the store; and N = 6 on Celery workers (issue 20).
 
-Goals: <= 60 s on one core; about half with two workers on two cores; <= 1 s from the store.
+Goals: <= 60 s on one core; about half with two workers on two cores; <= 1 s from the store;
+N = 6 for J1 on two Celery workers <= 0.55 of one worker's time.
 Run: ``python benchmarks/bench_catalogue.py [--celery] [--repeat 3] [--n 4] [--objective J1]``. ``--celery``
 starts a private redis-server and one, then two Celery workers (worker.py, one process each).
+``--six K`` instead times the six-element struts of N = 6 on one, then two Celery workers: every K-th
+of the 1565 (K = 1: all, the whole catalogue's work but the 388 of N <= 5), through the catalogue's
+Celery runner (background/catalogue_celery.OnCelery), each answer kept in the Redis store.
 """
 
 from __future__ import annotations
@@ -89,7 +93,40 @@ def wait_for(text: str, log: Path, timeout: float = 120.0) -> None:
     raise SystemExit(f"timed out waiting for {text!r} in {log}")
 
 
-def celery_runs(n: int, question: Question, tmp: Path, repeat: int) -> None:
+def six_runs(every: int, question: Question, url: str, workers: list) -> dict[int, float]:
+    """Every ``every``-th six-element strut on the Celery workers, once with one worker, once with two
+    (``workers``: a callable that starts the next worker); wall time by number of workers [s]."""
+    from background.catalogue_celery import OnCelery
+    from core.catalogue.structures import Strut, canonical_trees
+
+    ids = [Strut(t).id for t in canonical_trees(6)][::every]
+    store = RedisStore(url)
+    times = {}
+    for count in (1, 2):
+        workers(count)
+        store.clear()
+        docs: list = []
+        start, cpu = time.perf_counter(), cpu_s()
+        OnCelery(url)(ids, question, docs.append, None)
+        times[count] = elapsed = time.perf_counter() - start
+        kept = store.get_many(question.key(Strut.parse(i)) for i in ids)
+        by: dict = {}
+        for doc in docs:
+            by.setdefault(doc["worker"], [0, 0.0])
+            by[doc["worker"]][0] += 1
+            by[doc["worker"]][1] += doc["cpu_s"]
+        print(f"N = 6, every {every}th of 1565: {len(ids)} struts on {count} worker(s): {elapsed:7.2f} s wall, "
+              f"{cpu_s() - cpu:.2f} s CPU here; {len(kept)} answers in the store; search CPU by worker: "
+              + ", ".join(f"{w}: {t:.1f} s ({c} tasks)" for w, (c, t) in sorted(by.items())) + f"   {load()}",
+              flush=True)
+        if count == 1:
+            print(f"    one worker's search CPU for all 1565 six-element struts, extrapolated: "
+                  f"{sum(t for _, t in by.values()) * len(canonical_trees(6)) / len(ids):.0f} s")
+    print(f"N = 6 (every {every}th): two workers take {times[2] / times[1]:.2f} of one worker's time")
+    return times
+
+
+def celery_runs(n: int, question: Question, tmp: Path, repeat: int, six: int = 0) -> None:
     """One, then two Celery workers (one process each) on a private redis-server."""
     binary = shutil.which("redis-server")
     if not binary:
@@ -103,14 +140,21 @@ def celery_runs(n: int, question: Question, tmp: Path, repeat: int) -> None:
     try:
         wait_for("Ready to accept connections", tmp / "redis.log", 20)
         env = {"REDIS_URL": url, "INERTERLAB_CACHE_DIR": str(tmp / "cache"), "DASH_SECRET_KEY": "bench"}
-        times: dict[int, list[float]] = {1: [], 2: []}
-        for count in (1, 2):
+
+        def add_worker(count: int) -> None:
             name = f"w{count}"
             log = tmp / f"{name}.log"
             workers.append(start([sys.executable, "-m", "celery", "-A", "worker", "worker", "-n", f"{name}@%h",
                                   "--concurrency", "1", "--pool", "prefork", "--without-mingle", "--without-gossip",
                                   "--loglevel", "info"], log, env))
             wait_for(" ready.", log)
+
+        if six:
+            six_runs(six, question, url, add_worker)
+            return
+        times: dict[int, list[float]] = {1: [], 2: []}
+        for count in (1, 2):
+            add_worker(count)
             for _ in range(repeat):
                 RedisStore(url).clear()
                 times[count].append(timed(f"celery, {count} worker{'s' if count > 1 else ''} x 1 process", n,
@@ -131,8 +175,15 @@ def main() -> None:
     parser.add_argument("--objective", default="J1")
     parser.add_argument("--celery", action="store_true")
     parser.add_argument("--repeat", type=int, default=1, help="runs of each timing; the best is compared")
+    parser.add_argument("--six", type=int, default=0, metavar="K",
+                        help="only N = 6 on Celery: every K-th six-element strut, one then two workers")
     args = parser.parse_args()
     question = Question(measure=args.objective)  # the paper's vehicle, Smith & Wang's road
+    if args.six:
+        print(f"N = 6, {args.objective}, {os.cpu_count()} cores, {load()}")
+        with tempfile.TemporaryDirectory() as folder:
+            celery_runs(6, question, Path(folder), 1, six=args.six)
+        return
     print(f"N = {args.n}, {args.objective}, {os.cpu_count()} cores, {load()}")
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)

@@ -16,7 +16,8 @@ from core.ride import ride_measures
 from core.road.spectrum import Road
 
 SW = ["--m1", "35", "--m2", "250", "--k1", "150e3", "--k2", "120e3", "--kappa", "5e-7", "--speed", "25"]
-ENTRY_KEYS = {"id", "expression", "elements", "network", "params", "value", "improvement_pct", "on_bound", "worker"}
+ENTRY_KEYS = {"id", "expression", "elements", "network", "params", "value", "improvement_pct", "on_bound", "worker",
+              "degree", "bridge"}
 
 
 @pytest.fixture
@@ -36,7 +37,7 @@ def sw_catalogue():
 
 def test_cli_document_is_the_contract(cli, cache_dir):
     doc = cli("catalogue", "--max-elements", "2", *SW, "--starts", "3", "--json").json()
-    assert doc["count"] == len(doc["networks"]) == 6
+    assert doc["count"] == len(doc["networks"]) == 6 and doc["bridges"] is False
     assert doc["best"] == doc["networks"][0]["id"] == "s(b,c)"
     for entry in doc["networks"]:
         assert ENTRY_KEYS <= set(entry)
