@@ -64,7 +64,8 @@ def test_cli_bridges_rank_all_448_networks_of_up_to_five_elements(cli, tmp_path,
             continue
         network = Network.from_dict(e["network"])
         assert ride_measures(network, Question().road).J1 == pytest.approx(e["value"], rel=1e-9), e["id"]
-        assert e["degree"] in (2, 3, 4), e["id"]
+        reactive = sum(letter in "kb" for letter in e["id"][2:-1].split(","))
+        assert e["degree"] <= reactive and (e["degree"] > 0) == (reactive > 0), e["id"]  # a state per k or b at most
         checked += 1
     assert checked > 30
     values = [e["value"] for e in doc["networks"] if e["value"] is not None]
