@@ -121,6 +121,24 @@ def client(redis_url: str):
     return Celery("inerterlab", broker=redis_url, backend=redis_url)
 
 
+def _ready(app, children: list) -> list[bool]:
+    """Which of ``children`` (AsyncResults) have finished, in one round trip to the result backend.
+
+    Asking each (one GET a task, every POLL_S) cost the caller 6 % of a core with 98 tasks, and
+    would cost it most of one with N = 6's 1565, on the cores the workers need.
+    """
+    from celery import states
+
+    backend = app.backend
+    if not children:
+        return []
+    try:
+        values = backend.mget([backend.get_key_for_task(child.id) for child in children])
+    except (AttributeError, NotImplementedError):  # a backend without a multi-get
+        return [child.ready() for child in children]
+    return [v is not None and backend.decode_result(v)["status"] in states.READY_STATES for v in values]
+
+
 def run_on_celery(ids: Sequence[str], question: Question, on_done: Callable[[dict], None],
                   cancelled: Callable[[], bool] | None = None, redis_url: str | None = None) -> bool:
     """Solve ``ids`` as a Celery group; ``on_done(doc)`` for each finished one; False when cancelled.
@@ -153,8 +171,9 @@ def run_on_celery(ids: Sequence[str], question: Question, on_done: Callable[[dic
     next_look = 0.0
     try:
         while len(done) < len(ids):
-            for strut_id, child in zip(ids, result.results):
-                if strut_id not in done and child.ready():
+            waiting = [(sid, child) for sid, child in zip(ids, result.results) if sid not in done]
+            for (strut_id, child), ready in zip(waiting, _ready(app, [child for _, child in waiting])):
+                if ready:
                     answer = child.get(disable_sync_subtasks=False, propagate=True)
                     if not answer.get("claimed"):
                         done.add(strut_id)

@@ -133,11 +133,12 @@ def redis_url(redis_server):
     return redis_server.url
 
 
-def start_worker(tmp: Path, env: dict[str, str | None], name: str = "worker", concurrency: int = 1) -> Process:
-    """A Celery worker (``celery -A worker worker``, prefork pool) named ``name``, once it is ready."""
+def start_worker(tmp: Path, env: dict[str, str | None], name: str = "worker", concurrency: int = 1,
+                 host: str = "%h") -> Process:
+    """A Celery worker (``celery -A worker worker``, prefork pool) named ``name@host``, once it is ready."""
     proc = start([sys.executable, "-m", "celery", "-A", "worker", "worker", "--loglevel", "info",
                   "--concurrency", str(concurrency), "--pool", "prefork", "--without-mingle",
-                  "--without-gossip", "--hostname", f"{name}@%h"], tmp / f"{name}.log", env)
+                  "--without-gossip", "--hostname", f"{name}@{host}"], tmp / f"{name}.log", env)
     try:
         wait_until(lambda: " ready." in proc.log_text(), proc, f"celery {name}", timeout=90)
     except BaseException:

@@ -7,8 +7,6 @@ benchmarks/bench_catalogue.py ``--six``, not run here)."""
 
 from __future__ import annotations
 
-import sys
-
 import pytest
 
 from background.catalogue import RedisStore, run_catalogue
@@ -16,7 +14,7 @@ from background.catalogue_celery import OnCelery
 from core.catalogue.optimise import Question
 from core.catalogue.run import solve
 from core.catalogue.structures import Strut, canonical_trees, struts
-from tests.production.conftest import app_env, start, wait_until
+from tests.production.conftest import app_env, start_worker
 
 pytestmark = [pytest.mark.slow]
 
@@ -31,12 +29,8 @@ def two_hosts(redis_url, tmp_path_factory):
     try:
         for host in HOSTS:
             tmp = tmp_path_factory.mktemp(host)
-            env = app_env(tmp, REDIS_URL=redis_url, DASH_SECRET_KEY=SECRET)
-            workers.append(start([sys.executable, "-m", "celery", "-A", "worker", "worker", "--hostname", f"cat@{host}",
-                                  "--loglevel", "info", "--concurrency", "1", "--pool", "prefork",
-                                  "--without-mingle", "--without-gossip"], tmp / "worker.log", env))
-        for worker in workers:
-            wait_until(lambda w=worker: " ready." in w.log_text(), worker, "celery worker", timeout=120)
+            workers.append(start_worker(tmp, app_env(tmp, REDIS_URL=redis_url, DASH_SECRET_KEY=SECRET), "cat",
+                                        host=host))
         yield workers
     finally:
         for worker in workers:
