@@ -192,12 +192,16 @@ class Network:
     def _check_nonsingular(self) -> None:
         # K_ff(s) must be invertible for generic s; test at a point off every axis. With every node
         # joined to the input this fails only where the joining branches have zero values.
+        # Scaled by its diagonal (D^-1/2 K D^-1/2) first: values spread over decades (a 1e7 N/m
+        # spring beside a 0.1 kg inerter) make det(K / max|K|) tiny for a network that is not singular.
         s = 0.731 + 1.173j
         k_ff = self.stiffness_matrix(np.array([s]))[0][np.ix_(self._free_idx, self._free_idx)]
         if not k_ff.size:
             return
-        scale = np.abs(k_ff).max()
-        if scale == 0 or abs(np.linalg.det(k_ff / scale)) < 1e-12:
+        diag = np.sqrt(np.abs(np.diag(k_ff)))
+        scaled = k_ff / np.outer(diag, diag) if np.all(diag > 0) else None
+        if scaled is None or abs(np.linalg.det(scaled)) < 1e-12:
+            scale = np.abs(k_ff).max()
             floating = self._floating_nodes(k_ff / (scale or 1.0))
             raise InerterLabError(
                 f"the network is singular: node(s) {floating} float -- no branch with a non-zero "

@@ -73,3 +73,23 @@ def test_cli_bridges_rank_all_448_networks_of_up_to_five_elements(cli, tmp_path,
     plain = cli("catalogue", "--max-elements", "5", "--starts", "1", "--json").json()  # the store answers
     assert plain["count"] == 388 and plain["stored"] == 388 and plain["bridges"] is False
     assert not any(e["bridge"] for e in plain["networks"])
+
+
+def test_struts_at_the_corners_of_their_bounds_are_networks_of_their_own_stiffness():
+    """Values spread over the whole search box (a 1e7 N/m spring beside a 0.1 kg inerter) once made
+    Network's singularity check refuse 6 % of such struts of five and six elements, and so a whole
+    catalogue's document; each is a valid network, whose strut has the tree's Z(j omega) by a nodal solve."""
+    from core.catalogue.measures import strut_stiffness
+    from core.catalogue.optimise import DEFAULT_BOUNDS
+
+    rng = np.random.default_rng(2)
+    car = Question().car
+    s_axis = np.logspace(-1, 3, 9) * np.exp(0.44j * np.pi)  # 10 degrees off the axis: clear of lossless poles
+    big = [s for s in struts(6, bridges=True) if s.elements >= 5]
+    for s in (big[i] for i in rng.choice(len(big), 300, replace=False)):
+        values = [DEFAULT_BOUNDS[leaf.element][rng.integers(2)] for leaf in s.leaves]
+        network = strut_network(s, dict(zip(s.symbols, values)), car)
+        n, d = strut_stiffness(s.tree, values)
+        z = np.polyval(n[::-1], s_axis) / np.polyval(d[::-1], s_axis)
+        np.testing.assert_allclose(s_axis * network_strut(network).admittance_at(s_axis), z, rtol=1e-7,
+                                   atol=1e-12 * np.abs(z).max(), err_msg=s.id)
