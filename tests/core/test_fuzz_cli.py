@@ -128,7 +128,7 @@ def argvs(draw, command: str, tmp: Path) -> list[str]:
     if extra:
         argv.append(extra)
     if command == "catalogue" and not any(a.startswith("--max-elements") for a in argv):
-        argv += ["--max-elements", draw(st.sampled_from(["1", "2", "0", "6", "x"]))]  # N = 5 takes minutes
+        argv += ["--max-elements", draw(st.sampled_from(["1", "2", "0", "7", "x"]))]  # N = 5, 6 take minutes
     return argv
 
 
