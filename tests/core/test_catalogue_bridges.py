@@ -1,5 +1,6 @@
 """The catalogue's bridges and N = 6 (issue 20): an optimised bridge's value through its own network
-and core.ride, the entries' degrees against the exact nodal determinant, the CLI's --bridges."""
+and core.ride, the entries' degrees against the exact nodal determinant, struts at the corners of
+their bounds as networks, the CLI's --bridges."""
 
 from __future__ import annotations
 
