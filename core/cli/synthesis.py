@@ -46,9 +46,12 @@ def _ceiling(args: argparse.Namespace) -> dict:
 
 def _render_ceiling(payload: dict) -> str:
     strut = payload["strut"]
-    return "\n".join([f"ceiling of degree {payload['degree']}: {payload['value']:.6g}",
-                      f"  Y num {payload['num']}", f"  Y den {payload['den']}",
-                      f"  realised: {strut['expression'] if strut else '(not realised)'}"])
+    lines = [f"ceiling of degree {payload['degree']}: {payload['value']:.6g}",
+             f"  Y num {payload['num']}", f"  Y den {payload['den']}",
+             f"  realised by {len(strut['branches'])} elements:" if strut else "  (not realised)"]
+    lines += [f"  {b['element']:<8} {b['nodes'][0]:>3} - {b['nodes'][1]:<3} {b['value']:.6g}"
+              for b in (strut or {}).get("branches", [])]
+    return "\n".join(lines)
 
 
 def _networks(args: argparse.Namespace) -> dict:

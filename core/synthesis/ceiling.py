@@ -35,6 +35,7 @@ from core.errors import InerterLabError
 from core.rational.response import band_peak
 from core.synthesis.admittance import Admittance
 from core.synthesis.pr import even_part
+from core.synthesis.realise import Realisation, realise
 
 #: Degrees the ceiling is computed for.
 MAX_CEILING_DEGREE = 4
@@ -104,20 +105,25 @@ class Ceiling:
     degree : int
     question : Question
         Measure, car and road (the catalogue's).
-    strut : dict or None
-        A realisation (``realise`` document) of the admittance, None when it could not be checked.
+    realisation : Realisation or None
+        A strut realising the admittance (``core.synthesis.realise``), None when it could not be checked.
     """
 
     value: float
     admittance: Admittance
     degree: int
     question: Question
-    strut: dict | None
+    realisation: Realisation | None
 
     def to_dict(self) -> dict:
-        """``{"value", "num", "den", "degree", "strut"}`` (the ``ceiling`` command's document)."""
+        """``{"value", "num", "den", "degree", "strut"}`` (the ``ceiling`` command's document).
+
+        ``strut`` is the realised network itself, ``{"terminals", "branches"}`` (null when not realised);
+        its method and element count are the ``realise`` command's to give.
+        """
+        strut = self.realisation.strut.to_dict() if self.realisation else None
         return {"value": self.value, "num": list(self.admittance.num), "den": list(self.admittance.den),
-                "degree": self.degree, "strut": self.strut}
+                "degree": self.degree, "strut": strut}
 
 
 def _measure(num: np.ndarray, den: np.ndarray, question: Question, omega: float, mag: float) -> float:
@@ -152,8 +158,6 @@ def ceiling(degree: int, question: Question | None = None, starts: int | None = 
     Ceiling
     """
     from scipy import optimize
-
-    from core.synthesis.realise import realise
 
     if isinstance(degree, bool) or not isinstance(degree, int) or not 1 <= degree <= MAX_CEILING_DEGREE:
         raise InerterLabError(f"the degree must be an integer from 1 to {MAX_CEILING_DEGREE}, got {degree!r}",
@@ -201,7 +205,7 @@ def ceiling(degree: int, question: Question | None = None, starts: int | None = 
     else:
         value = ride_value(polys, question.measure, question.road)
     try:
-        strut = realise(y).to_dict()
+        realisation = realise(y)
     except InerterLabError:
-        strut = None
-    return Ceiling(float(value), y, degree, question, strut)
+        realisation = None
+    return Ceiling(float(value), y, degree, question, realisation)

@@ -49,7 +49,8 @@ def test_the_ceiling_is_never_above_a_catalogue_strut_of_its_degree(degree):
     if degree == 1:  # Smith & Wang's series inerter-damper is the degree-1 optimum (docs/catalogue.md)
         assert top.value == pytest.approx(2.0827, abs=1e-4)
     # the reported strut is realised and has the ceiling's admittance
-    strut = Strut.from_dict(top.strut["strut"])
+    strut = top.realisation.strut
+    assert Strut.from_dict(top.to_dict()["strut"]) == Strut(strut.terminals, strut.branches)
     s = 1j * np.logspace(-1, 3, 20)
     assert np.allclose(strut.admittance_at(s), top.admittance(s), rtol=1e-6)
 
@@ -65,6 +66,12 @@ def test_band_peak_ceiling_of_degree_one():
 def test_ceiling_cli(cli):
     doc = cli("ceiling", "--degree", "1", "--objective", "J5", "--starts", "4", "--json").json()
     assert set(doc) == {"value", "num", "den", "degree", "strut"} and doc["degree"] == 1
+    # "strut" is the realised network itself, and its admittance is the ceiling's (a nodal solve)
+    assert set(doc["strut"]) == {"terminals", "branches"}
+    s = 1j * np.logspace(-1, 3, 30)
+    y = Admittance(tuple(doc["num"]), tuple(doc["den"]))
+    assert np.allclose(Strut.from_dict(doc["strut"]).admittance_at(s), y(s), rtol=1e-6)
+    assert "realised by" in cli("ceiling", "--degree", "1", "--objective", "J5", "--starts", "4").out
     assert pr_test(Admittance(tuple(doc["num"]), tuple(doc["den"]))).positive_real
     run = cli("ceiling", "--degree", "7", "--json")
     assert run.code == 2 and "degree must be an integer from 1 to 4" in run.err
