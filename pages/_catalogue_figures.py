@@ -94,10 +94,16 @@ def _draw(tree, x: float, y: float, w: float, labels, ink: str) -> list[str]:
 def strut_svg(strut_id: str) -> str:
     """The suspension k2 || strut drawn small, as SVG text (the strut's symbols as labels)."""
     strut = Strut.parse(strut_id)
-    parts = strut.tree[1] if not isinstance(strut.tree, str) and strut.tree[0] == "p" else (strut.tree,)
+    return tree_svg(strut.tree, tuple(strut.symbols))
+
+
+def tree_svg(tree, labels: tuple[str, ...]) -> str:
+    """k2 || the strut of a tree (``("s", ("b", "c"))``, leaves ``"k"``, ``"c"``, ``"b"``) as SVG text,
+    its leaves labelled ``labels`` in order (any size; /synthesis draws its realisations so)."""
+    parts = tree[1] if not isinstance(tree, str) and tree[0] == "p" else (tree,)
     whole = ("p", ("k", *parts))  # k2 first, then the strut's parallel parts (one pair of bars)
     w, h = _size(whole)
-    labels = iter(("k2", *strut.symbols))
+    labels = iter(("k2", *labels))
     pad = 10.0
     body = _draw(whole, pad, pad + h / 2 + 4, w, labels, INK)
     # k2 (the first leaf drawn) in grey: it is the car's, not the catalogue's.
@@ -110,9 +116,14 @@ def strut_svg(strut_id: str) -> str:
             f'stroke-width="1.3" stroke-linecap="round">{"".join(body)}{dots}</svg>')
 
 
+def svg_image(svg: str) -> str:
+    """SVG text as a ``data:image/svg+xml;base64,...`` URL for an ``html.Img``."""
+    return "data:image/svg+xml;base64," + base64.b64encode(svg.encode()).decode("ascii")
+
+
 def strut_image(strut_id: str) -> str:
     """:func:`strut_svg` as a ``data:image/svg+xml;base64,...`` URL for an ``html.Img``."""
-    return "data:image/svg+xml;base64," + base64.b64encode(strut_svg(strut_id).encode()).decode("ascii")
+    return svg_image(strut_svg(strut_id))
 
 
 #: Dash style of each curve: the picked strut, S1 and S2.

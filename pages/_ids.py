@@ -259,3 +259,30 @@ class RideIds(StrEnum):
     QUERY = "ride-query"  # the canonical query string of the last good state
     URL_SINK = "ride-url-sink"
     COPY = "ride-copy"
+
+
+class SynthesisIds(StrEnum):
+    # Pattern-matching type: {"type": TEXT, "param": "k2"} (the car and road boxes, the catalogue's).
+    TEXT = "synthesis-text"
+    NUM = "synthesis-num"
+    DEN = "synthesis-den"
+    ROAD = "synthesis-road"
+    OBJECTIVE = "synthesis-objective"
+    INPUT_ALERT = "synthesis-input-alert"
+    LINK_PROBLEMS = "synthesis-link-problems"
+    STRUT = "synthesis-strut"  # a catalogue strut's id
+    VALUES = "synthesis-values"  # its values
+    USE_STRUT = "synthesis-use-strut"
+    NETWORK = "synthesis-network"  # a link's network= value, or the whole link
+    USE_NETWORK = "synthesis-use-network"
+    SOURCE_STATUS = "synthesis-source-status"
+    DEGREE = "synthesis-degree"
+    CEILING_RUN = "synthesis-ceiling-run"
+    CEILING_CANCEL = "synthesis-ceiling-cancel"
+    CEILING_STATUS = "synthesis-ceiling-status"
+    CEILING = "synthesis-ceiling"  # _synthesis_model.ceiling_document() of the last ceiling
+    VERDICT = "synthesis-verdict"
+    RE_GRAPH = "synthesis-re-graph"
+    REALISED = "synthesis-realised"
+    NETWORK_GRAPH = "synthesis-network-graph"
+    MEASURES = "synthesis-measures"

@@ -116,6 +116,33 @@ def negative_real_part(num: np.ndarray, den: np.ndarray) -> float | None:
     return None
 
 
+def negative_bands(num: np.ndarray, den: np.ndarray) -> tuple[tuple[float, float], ...]:
+    """The frequency bands [Hz] where Re Y(jw) < 0, exactly: the intervals of x = w^2 between
+    consecutive real roots of E (0 and infinity the ends) where E is negative (``()`` when none).
+
+    Parameters
+    ----------
+    num, den : array_like
+        Y's ascending coefficients.
+
+    Returns
+    -------
+    tuple of (float, float)
+        ``(f_low, f_high)`` [Hz] each, ``f_high`` ``inf`` for a band that runs on for ever.
+    """
+    e, e_scale = even_part(np.asarray(num, dtype=float), np.asarray(den, dtype=float))
+    edges = [0.0, *_real_positive_roots(e), math.inf]
+    bands = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        x = 0.5 * (lo + hi) if math.isfinite(hi) else 2.0 * lo + 1.0
+        if P.polyval(x, e) < -SIGN_TOL * P.polyval(x, e_scale):
+            if bands and bands[-1][1] == math.sqrt(lo) / (2 * math.pi):  # a double root of E inside a band
+                bands[-1] = (bands[-1][0], math.sqrt(hi) / (2 * math.pi))
+            else:
+                bands.append((math.sqrt(lo) / (2 * math.pi), math.sqrt(hi) / (2 * math.pi)))
+    return tuple(bands)
+
+
 def axis_poles(den: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The roots of d: in Re s > 0; on the imaginary axis with Im >= 0 (see :data:`AXIS_TOL`); and
     those near the axis that come in clusters (a multiple root, which rounding splits by about

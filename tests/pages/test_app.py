@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def test_pages_sit_at_the_issue_paths(inerterlab_app):
     paths = {page["path"] for page in dash.page_registry.values()}
     assert paths == {"/", "/explorer", "/optimizer", "/fitting", "/devices", "/topology", "/road", "/catalogue",
-                     "/ride"}
+                     "/ride", "/synthesis"}
     assert inerterlab_app.server is not None
 
 

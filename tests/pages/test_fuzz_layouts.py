@@ -30,6 +30,7 @@ PAGE_KEYS = {
     "/ride": (*_ride_model.NAMES, "road", "preset", "objective", "network"),
     "/road": (*ROAD_TEST_PARAMS, "design", "network", "tuning", "classroom"),
     "/catalogue": (*_catalogue_model.PARAMS, "road", "objective", "measure", "n"),
+    "/synthesis": (*_catalogue_model.PARAMS, "road", "objective", "num", "den", "strut", "values", "network", "degree"),
 }
 #: Values at the edges of every reader: numbers past any range, words, separators, other scripts.
 EDGES = ["0", "-0", "-1", "1.5", "1e-320", "1e300", "1e308", "1e309", "nan", "inf", "-inf", "", " ", "1,000",

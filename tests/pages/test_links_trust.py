@@ -20,7 +20,7 @@ from tests.browser.helpers import text_of, walk
 DEEP = base64.urlsafe_b64encode(b"[" * 3000).decode().rstrip("=")
 #: 200,000 characters: more than any network a link carries.
 HUGE = "A" * 200_000
-NETWORK_PAGES = ("/ride", "/topology", "/road")
+NETWORK_PAGES = ("/ride", "/topology", "/road", "/synthesis")
 
 
 def layout_of(path: str):

@@ -1,0 +1,289 @@
+"""/synthesis: an admittance Y(s), whether it is positive real, a strut that realises it, its measures."""
+
+from __future__ import annotations
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import ALL, Input, Output, State, callback, ctx, dcc, html
+
+from background import job_failed
+from core.errors import InerterLabError
+from core.network import ELEMENT_UNITS, Network
+from core.road.spectrum import ROAD_CLASSES
+from core.synthesis.admittance import Admittance
+from core.synthesis.ceiling import ceiling
+from core.synthesis.pr import pr_test
+from pages import _catalogue_model as catalogue
+from pages import _format as fmt
+from pages import _synthesis_model as model
+from pages._catalogue_figures import svg_image, tree_svg
+from pages._components import dom_id, graph
+from pages._figures import empty_figure
+from pages._ids import SynthesisIds as Ids
+from pages._synthesis_figures import real_part_figure
+from pages._topology_figures import network_figure
+
+dash.register_page(__name__, path="/synthesis", name="Synthesis", order=8, title="InerterLab · Synthesis",
+                   description="is an admittance positive real, a strut of springs, dampers and inerters that "
+                               "realises it, and the best strut of a degree")
+
+CAR_AND_ROAD = (Input({"type": Ids.TEXT, "param": ALL}, "value"), Input({"type": Ids.TEXT, "param": ALL}, "id"),
+                Input(Ids.ROAD, "value"), Input(Ids.OBJECTIVE, "value"))
+
+
+def _box(box_id, label: str, value: str, hint: str, xs: int = 12, md: int = 6, name: str = "") -> dbc.Col:
+    return dbc.Col(html.Div([
+        dbc.Label(label, html_for=box_id if isinstance(box_id, str) else dom_id(box_id), class_name="small mb-0"),
+        dbc.Input(id=box_id, value=value, type="text", size="sm", autocomplete="off", debounce=True,
+                  name=name or None),
+    ], title=hint), xs=xs, md=md, class_name="mb-2")
+
+
+def _select(component_id: str, label: str, options: dict, value, md: int = 3) -> dbc.Col:
+    return dbc.Col([dbc.Label(label, html_for=component_id, class_name="small mb-0"),
+                    dbc.Select(id=component_id, options=[{"label": v, "value": k} for k, v in options.items()],
+                               value=value, size="sm")], xs=6, md=md, class_name="mb-2")
+
+
+def _car_and_road(state: dict) -> html.Details:
+    roads = {catalogue.CUSTOM_ROAD: "κ typed below", **{c: f"ISO 8608 class {c}" for c in ROAD_CLASSES}}
+    boxes = [_box({"type": Ids.TEXT, "param": name}, f"{p.label} [{p.unit}]", fmt.typed(state[name]),
+                  f"{p.help}: {p.range_text} {p.unit}", xs=6, md=3, name=f"synthesis-{name}")
+             for name, p in catalogue.PARAMS.items()]
+    return html.Details([
+        html.Summary("The car and the road", className="small fw-semibold mb-2"),
+        dbc.Row([*boxes[:4]], class_name="g-2"),
+        dbc.Row([_select(Ids.ROAD, "road", roads, state["road"]), *boxes[4:]], class_name="g-2"),
+    ], className="mb-2")
+
+
+def _sources(page: dict) -> list:
+    state = page["state"]
+    return [
+        html.Div("…or take Y from", className="small fw-semibold mb-1"),
+        dbc.Row([
+            _box(Ids.STRUT, "a catalogue strut (its id, as /catalogue names it)", page["strut"],
+                 "e.g. s(b,c) for b -- c, p(b,s(k,c)) for b || (k -- c)", md=3),
+            _box(Ids.VALUES, "its values, in its symbols' order", page["values"],
+                 "e.g. b=300, c=3000 [kg, N·s/m, N/m]", md=6),
+            dbc.Col(dbc.Button("Use the strut", id=Ids.USE_STRUT, size="sm", color="secondary", outline=True),
+                    xs="auto", md=3, class_name="align-self-end mb-2"),
+        ], class_name="g-2"),
+        dbc.Row([
+            _box(Ids.NETWORK, "a linked network (a link with network=…, or its value)", "",
+                 "as /catalogue, /ride, /road and /topology carry a network", md=9),
+            dbc.Col(dbc.Button("Use the network", id=Ids.USE_NETWORK, size="sm", color="secondary", outline=True),
+                    xs="auto", md=3, class_name="align-self-end mb-2"),
+        ], class_name="g-2"),
+        dbc.Row([
+            _select(Ids.DEGREE, "the ceiling of degree", {str(d): str(d) for d in model.DEGREES}, str(page["degree"])),
+            _select(Ids.OBJECTIVE, "for the measure", model.measure_names(), state["measure"], md=5),
+            dbc.Col([dbc.Button("Compute the ceiling", id=Ids.CEILING_RUN, size="sm", color="primary",
+                                class_name="me-2"),
+                     dbc.Button("Cancel", id=Ids.CEILING_CANCEL, size="sm", color="secondary", outline=True,
+                                disabled=True)], xs=12, md=4, class_name="align-self-end mb-2"),
+        ], class_name="g-2"),
+        html.Div(id=Ids.CEILING_STATUS, className="small text-muted"),
+        html.Div(id=Ids.SOURCE_STATUS, className="small"),
+    ]
+
+
+def layout(**query) -> html.Div:
+    """The page; ``query`` may give ``num`` and ``den``, ``strut`` and ``values``, or ``network``, and
+    the car and road as /catalogue's (``?num=0,3000&den=10,1&k2=60e3&objective=J1``)."""
+    page, problems = model.from_query(query)
+    return html.Div([
+        html.H2("Synthesis", className="h3"),
+        html.P("A passive strut of springs, dampers and inerters is exactly a positive-real admittance "
+               "Y(s) = n(s)/d(s), force per relative velocity (Smith 2002), and every positive-real Y is one "
+               "(Bott–Duffin). Type Y's coefficients, lowest power first, or take Y from a catalogue strut, "
+               "a linked network or the ceiling: the best any strut of a degree can do beside k₂.",
+               className="text-muted"),
+        dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_PROBLEMS, color="warning", is_open=bool(problems),
+                  dismissable=True, class_name="py-2 small"),
+        dcc.Store(id=Ids.CEILING, storage_type="memory"),
+        dbc.Card([dbc.CardHeader("The admittance Y(s) = n(s) / d(s) [N·s/m]", class_name="fw-semibold"),
+                  dbc.CardBody([
+                      dbc.Row([
+                          _box(Ids.NUM, "numerator n(s): n0, n1, … (n0 + n1 s + …)", page["num"],
+                               "ascending coefficients, comma separated; Enter or leaving the box applies them"),
+                          _box(Ids.DEN, "denominator d(s): d0, d1, …", page["den"],
+                               "ascending coefficients; a spring k is Y = k/s: n = k, d = 0, 1"),
+                      ], class_name="g-2"),
+                      dbc.Alert(id=Ids.INPUT_ALERT, color="danger", is_open=False, class_name="py-2 small"),
+                      _car_and_road(page["state"]),
+                      *_sources(page),
+                  ])], class_name="mb-3"),
+        dbc.Row([
+            dbc.Col(dbc.Card([dbc.CardHeader("Positive real?", class_name="fw-semibold"),
+                              dbc.CardBody([html.Div(id=Ids.VERDICT, className="small"),
+                                            graph(Ids.RE_GRAPH, "inerterlab-synthesis-re", height="320px",
+                                                  figure=empty_figure("Type an admittance"))])],
+                             class_name="mb-3"), lg=6),
+            dbc.Col(dbc.Card([dbc.CardHeader("A strut that realises it (beside k₂ in the car)",
+                                             class_name="fw-semibold"),
+                              dbc.CardBody([html.Div(id=Ids.REALISED, className="small"),
+                                            graph(Ids.NETWORK_GRAPH, "inerterlab-synthesis-network", height="380px",
+                                                  figure=empty_figure("No strut yet"))])],
+                             class_name="mb-3"), lg=6),
+        ]),
+        dbc.Card([dbc.CardHeader("Its measures in the quarter car", class_name="fw-semibold"),
+                  dbc.CardBody(html.Div(id=Ids.MEASURES, className="small"))], class_name="mb-3"),
+    ])
+
+
+def _settings(texts, text_ids, road, objective) -> tuple[dict, list[str]]:
+    return model.parse_settings({i["param"]: t for i, t in zip(text_ids, texts)}, road, objective)
+
+
+@callback(
+    Output(Ids.INPUT_ALERT, "children"),
+    Output(Ids.INPUT_ALERT, "is_open"),
+    Output(Ids.VERDICT, "children"),
+    Output(Ids.RE_GRAPH, "figure"),
+    Output(Ids.REALISED, "children"),
+    Output(Ids.NETWORK_GRAPH, "figure"),
+    Input(Ids.NUM, "value"),
+    Input(Ids.DEN, "value"),
+    *CAR_AND_ROAD,
+)
+def show(num, den, texts, text_ids, road, objective):
+    """The PR verdict with Re Y(jw), and the strut that realises Y with its links; a bad box is named."""
+    state, problems = _settings(texts, text_ids, road, objective)
+    try:
+        y = model.parse_admittance(num, den)
+    except InerterLabError as exc:
+        problems.insert(0, model.labelled(exc))
+        y = None
+    if y is None or problems:
+        return [html.Div(p) for p in problems], True, *(dash.no_update,) * 4
+    view = model.pr_view(y)
+    verdict = view["verdict"]
+    text = [html.Strong("Positive real: a passive strut realises it." if verdict["positive_real"]
+                        else "Not positive real."), html.Span(f" Degree {y.degree}.")]
+    if not verdict["positive_real"]:
+        text += [html.Div(verdict["reason"], className="text-danger")]
+    try:
+        real = model.realised_view(y, state)
+    except InerterLabError as exc:
+        return [], False, text, real_part_figure(view), html.P(model.labelled(exc), className="text-danger"), \
+            empty_figure("No passive strut: Y is not positive real" if not verdict["positive_real"] else "No strut")
+    links = real["links"]
+    drawing = ([html.Img(src=svg_image(tree_svg(*real["drawing"])), alt=real["expression"],
+                         className="catalogue-drawing-large", id="synthesis-drawing")] if real["drawing"] else [])
+    body = [
+        *drawing,
+        html.P([html.Strong(f"{real['elements']} elements"), f" by {real['method']}",
+                f": {real['expression']}" if real["expression"] else " (a bridge)"], className="mb-1"),
+        html.Ul([html.Li(f"{b['element']} {b['nodes'][0]}–{b['nodes'][1]}: "
+                         f"{fmt.quantity(b['value'], ELEMENT_UNITS[b['element']], 5)}")
+                 for b in real["branches"]], className="mb-1"),
+        html.Div([html.A("ride measures", href=links["ride"], className="me-3", id="synthesis-link-ride"),
+                  html.A("road test", href=links["road"], className="me-3", id="synthesis-link-road"),
+                  html.A("Open in the topology builder", href=links["topology"], id="synthesis-link-topology")],
+                 className="mb-1"),
+    ]
+    return [], False, text, real_part_figure(view), body, network_figure(Network.from_dict(real["network"]), height=380)
+
+
+@callback(
+    Output(Ids.MEASURES, "children"),
+    Input(Ids.NUM, "value"),
+    Input(Ids.DEN, "value"),
+    *CAR_AND_ROAD,
+    Input(Ids.CEILING, "data"),
+)
+def show_measures(num, den, texts, text_ids, road, objective, top):
+    """J1, J1w, J3, J5 and J of the strut beside k2, against S1 optimised for each and the ceiling's strut."""
+    state, problems = _settings(texts, text_ids, road, objective)
+    try:
+        y = model.parse_admittance(num, den)
+    except InerterLabError:
+        return dash.no_update
+    if problems:
+        return dash.no_update
+    if not pr_test(y).positive_real:
+        return html.P("Y is not positive real: no strut, so no measures.", className="text-muted")
+    rows = model.measures(y, state, top)
+    with_top = any(r["ceiling"] is not None for r in rows)
+    head = ["measure", "this strut", "S1 optimised for it", "vs S1"]
+    if with_top:
+        head += [f"ceiling strut (degree {top['degree']}, best {top['objective']})", "vs ceiling"]
+    body = []
+    for r in rows:
+        cells = [r["measure"], fmt.quantity(r["value"], r["unit"], 5), fmt.quantity(r["s1"], r["unit"], 5),
+                 fmt.percent(r["vs_s1_pct"])]
+        if with_top:
+            cells += [html.Strong(fmt.quantity(r["ceiling"], r["unit"], 5)) if r["optimised"]
+                      else fmt.quantity(r["ceiling"], r["unit"], 5), fmt.percent(r["vs_ceiling_pct"])]
+        body.append(html.Tr([html.Td(c) for c in cells], id=f"synthesis-measure-{r['measure']}"))
+    note = ("" if with_top else "Compute the ceiling (above) for this car and road to compare with it. ")
+    return [dbc.Table([html.Thead(html.Tr([html.Th(h) for h in head])), html.Tbody(body)], size="sm",
+                      responsive=True, class_name="mb-1"),
+            html.P(note + "Percentages: this strut's measure above (+) or below (−) the other's; lower is better.",
+                   className="text-muted mb-0")]
+
+
+@callback(
+    Output(Ids.NUM, "value"),
+    Output(Ids.DEN, "value"),
+    Output(Ids.SOURCE_STATUS, "children"),
+    Input(Ids.USE_STRUT, "n_clicks"),
+    Input(Ids.USE_NETWORK, "n_clicks"),
+    Input(Ids.CEILING, "data"),
+    State(Ids.STRUT, "value"),
+    State(Ids.VALUES, "value"),
+    State(Ids.NETWORK, "value"),
+    prevent_initial_call=True,
+)
+def take(_strut, _network_clicks, top, strut_id, values, network):
+    """Y from a catalogue strut, a linked network or the ceiling, written into the boxes (or why not)."""
+    try:
+        if ctx.triggered_id == Ids.USE_STRUT:
+            y, said = model.from_catalogue(strut_id, values), f"Y of {strut_id} at {values}."
+        elif ctx.triggered_id == Ids.USE_NETWORK:
+            y, said = model.from_network(network), "Y of the linked network's strut beside k2."
+        elif top:
+            y = Admittance(tuple(top["num"]), tuple(top["den"]))
+            said = f"Y of the ceiling of degree {top['degree']} for {top['objective']}."
+        else:
+            return dash.no_update, dash.no_update, dash.no_update
+    except InerterLabError as exc:
+        field = "strut" if ctx.triggered_id == Ids.USE_STRUT else "network"
+        return dash.no_update, dash.no_update, html.Span(model.labelled(exc, field), className="text-danger")
+    return model.coefficients_text(y.num), model.coefficients_text(y.den), html.Span(said, className="text-success")
+
+
+@callback(
+    Output(Ids.CEILING, "data"),
+    Output(Ids.CEILING_STATUS, "children"),
+    Input(Ids.CEILING_RUN, "n_clicks"),
+    State(Ids.DEGREE, "value"),
+    State({"type": Ids.TEXT, "param": ALL}, "value"),
+    State({"type": Ids.TEXT, "param": ALL}, "id"),
+    State(Ids.ROAD, "value"),
+    State(Ids.OBJECTIVE, "value"),
+    background=True,
+    running=[(Output(Ids.CEILING_RUN, "disabled"), True, False), (Output(Ids.CEILING_CANCEL, "disabled"), False, True),
+             (Output(Ids.CEILING_RUN, "children"), "Computing the ceiling (seconds)…", "Compute the ceiling")],
+    cancel=[Input(Ids.CEILING_CANCEL, "n_clicks")],
+    on_error=job_failed(Ids.CEILING_STATUS),
+    prevent_initial_call=True,
+)
+def run_ceiling(_clicks, degree, texts, text_ids, road, objective):
+    """The ceiling of the chosen degree and measure for the page's car and road, in the background."""
+    state, problems = _settings(texts, text_ids, road, objective)
+    try:
+        n = model.parse_degree(degree)
+    except InerterLabError as exc:
+        problems.append(model.labelled(exc))
+    if problems:
+        return dash.no_update, html.Span("; ".join(problems), className="text-danger")
+    try:
+        result = ceiling(n, catalogue.question_of(state))
+    except InerterLabError as exc:
+        return dash.no_update, html.Span(model.labelled(exc, "degree"), className="text-danger")
+    unit = catalogue.MEASURE_TEXT[state["measure"]][1]
+    return model.ceiling_document(result, state), (
+        f"The ceiling of degree {n} for {state['measure']}: {fmt.quantity(result.value, unit, 5)} "
+        "(an upper bound on the true one: a local search from many starts).")
