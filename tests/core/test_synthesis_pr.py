@@ -109,6 +109,32 @@ def test_verdicts_against_dense_sampling():
     assert min(seen.values()) > 20
 
 
+def test_negative_bands_against_dense_sampling():
+    """The bands where Re Y < 0 (exact, from E's roots) hold every sampled negative value and only those."""
+    from core.synthesis.pr import negative_bands
+
+    rng = np.random.default_rng(8)
+    f = np.logspace(-5, 4, 90001) / (2 * math.pi)
+    seen = 0
+    for _ in range(100):
+        d = P.polyfromroots(-10 ** rng.uniform(-1, 1, 3))
+        n = rng.normal(size=4) * 10 ** rng.uniform(-1, 1, 4)
+        bands = negative_bands(n, d)
+        re = (P.polyval(2j * math.pi * f, n) / P.polyval(2j * math.pi * f, d)).real
+        inside = np.zeros(f.size, bool)
+        for lo, hi in bands:
+            assert lo < hi
+            inside |= (f > lo * (1 + 1e-6)) & (f < hi * (1 - 1e-6))
+        near_edge = np.zeros(f.size, bool)
+        for lo, hi in bands:
+            near_edge |= (np.abs(f / lo - 1) < 1e-6) if lo > 0 else False
+            near_edge |= (np.abs(f / hi - 1) < 1e-6) if math.isfinite(hi) else False
+        assert np.all(re[inside] < 0) and np.all((re >= 0) | inside | near_edge)
+        assert (not bands) == pr_test(Admittance(tuple(n), tuple(d))).positive_real
+        seen += bool(bands)
+    assert seen > 20
+
+
 @pytest.mark.parametrize("num, den, words", [
     ((1,), (-1, 1), "right half-plane"),
     ((1,), (1, 0, 1), "not real and positive"),  # 1/(s^2 + 1): imaginary residue
