@@ -24,6 +24,7 @@ the same degree can never be below the true ceiling (tested: nor below this one)
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -209,3 +210,83 @@ def ceiling(degree: int, question: Question | None = None, starts: int | None = 
     except InerterLabError:
         realisation = None
     return Ceiling(float(value), y, degree, question, realisation)
+
+
+@dataclass(frozen=True)
+class CeilingDistance:
+    """How far a catalogue strut's optimum is from the ceiling of its admittance's degree.
+
+    Attributes
+    ----------
+    strut_id : str
+        The catalogue's id (``s(b,c)``).
+    value : float or None
+        Its optimised measure (None or inf: undamped, no value).
+    degree : int
+        McMillan degree of its admittance at the optimum.
+    ceiling_degree : int
+        The degree of the ceiling it is measured from: its own, or 1 for a degree-0 strut (a
+        damper: the ceiling of degree <= 1 holds every degree-0 admittance too).
+    ceiling : float or None
+        That ceiling's value (None when it was not given).
+    distance_pct : float or None
+        100 (value - ceiling) / ceiling [%]: how much worse than the best any strut of that degree
+        can do; >= 0 up to the ceiling search's tolerance. None without a value or a ceiling.
+    """
+
+    strut_id: str
+    value: float | None
+    degree: int
+    ceiling_degree: int
+    ceiling: float | None
+    distance_pct: float | None
+
+    def to_dict(self) -> dict:
+        """``{"id", "value", "degree", "ceiling_degree", "ceiling", "distance_pct"}``."""
+        return {"id": self.strut_id, "value": self.value, "degree": self.degree,
+                "ceiling_degree": self.ceiling_degree, "ceiling": self.ceiling, "distance_pct": self.distance_pct}
+
+
+def entry_degree(entry: Mapping) -> int:
+    """The admittance degree of a catalogue entry: its ``degree``, else from its strut at its values."""
+    if entry.get("degree") is not None:
+        return int(entry["degree"])
+    from core.catalogue.structures import Strut as CatalogueStrut
+    from core.synthesis.admittance import catalogue_admittance
+
+    strut = CatalogueStrut.parse(entry["id"])
+    params = entry.get("params") or {}
+    if len(params) != len(strut.leaves):
+        raise InerterLabError(f"catalogue entry {entry['id']!r} has neither a degree nor its values",
+                              field="degree")
+    return catalogue_admittance(strut, [params[leaf.symbol] for leaf in strut.leaves]).degree
+
+
+def ceiling_distances(entries: Iterable[Mapping], ceilings: Mapping[int, float | Ceiling]) -> tuple[CeilingDistance, ...]:
+    """Each catalogue strut's distance from the ceiling of its admittance's degree, in % of the ceiling.
+
+    Parameters
+    ----------
+    entries : iterable of mapping
+        Catalogue results: ``id``, ``value`` (the optimised measure; None when undamped) and
+        ``degree`` (or ``params``, from which the degree is computed) — the entries of
+        :meth:`core.catalogue.run.Catalogue.to_dict`'s ``networks``.
+    ceilings : mapping
+        ``{degree: ceiling value or Ceiling}`` for the same measure, car and road.
+
+    Returns
+    -------
+    tuple of CeilingDistance
+        In the entries' order. A strut whose degree has no ceiling given gets None.
+    """
+    values = {int(d): float(c.value if isinstance(c, Ceiling) else c) for d, c in ceilings.items()}
+    out = []
+    for entry in entries:
+        degree = entry_degree(entry)
+        at = max(degree, 1)
+        top = values.get(at)
+        value = entry.get("value")
+        finite = value is not None and math.isfinite(value)
+        distance = 100.0 * (value - top) / top if finite and top else None
+        out.append(CeilingDistance(str(entry["id"]), float(value) if finite else None, degree, at, top, distance))
+    return tuple(out)

@@ -92,3 +92,54 @@ def test_catalogue_entries_carry_their_admittance_degree():
             strut = struts(2)[0].parse(n["id"])
             values = [n["params"][leaf.symbol] for leaf in strut.leaves]
             assert catalogue_admittance(strut, values).degree == n["degree"]
+
+
+def test_ceiling_distances_by_hand():
+    from core.synthesis.ceiling import ceiling_distances
+
+    entries = [{"id": "s(b,c)", "value": 2.1, "degree": 1}, {"id": "c", "value": 2.2, "degree": 0},
+               {"id": "b", "value": None, "degree": 1}, {"id": "s(b,k)", "value": 3.0, "degree": 2},
+               {"id": "p(b,c)", "value": 2.05, "params": {"b": 100.0, "c": 2000.0}}]  # no degree: computed (1)
+    got = {d.strut_id: d for d in ceiling_distances(entries, {1: 2.0})}
+    assert got["s(b,c)"].distance_pct == pytest.approx(5.0) and got["s(b,c)"].ceiling == 2.0
+    assert got["c"].ceiling_degree == 1 and got["c"].distance_pct == pytest.approx(10.0)  # degree 0: against 1
+    assert got["b"].value is None and got["b"].distance_pct is None
+    assert got["s(b,k)"].ceiling is None and got["s(b,k)"].distance_pct is None  # no degree-2 ceiling given
+    assert got["p(b,c)"].degree == 1 and got["p(b,c)"].distance_pct == pytest.approx(2.5)
+    assert got["p(b,c)"].to_dict()["distance_pct"] == pytest.approx(2.5)
+
+
+def catalogue_and_ceilings(max_elements, degrees):
+    from core.catalogue.run import run_catalogue
+
+    q = Question(measure="J1", car=SW, road=Road(5e-7, 25.0))
+    doc = run_catalogue(max_elements, q).to_dict()
+    return doc["networks"], {n: ceiling(n, q) for n in degrees}
+
+
+def assert_no_strut_beats_its_ceilings(entries, ceilings):
+    from core.synthesis.ceiling import ceiling_distances
+
+    checked = 0
+    for n, top in ceilings.items():
+        for entry in entries:
+            if entry["value"] is not None and entry["degree"] <= n:  # Y of degree <= n: inside the ceiling's set
+                assert entry["value"] >= top.value * (1 - 1e-9), (n, entry["id"], entry["value"], top.value)
+                checked += 1
+    for d in ceiling_distances(entries, ceilings):
+        if d.distance_pct is not None:
+            assert d.distance_pct >= -1e-7, d
+    return checked
+
+
+def test_no_catalogue_strut_of_degree_one_beats_the_degree_one_ceiling():
+    entries, ceilings = catalogue_and_ceilings(2, (1,))
+    assert assert_no_strut_beats_its_ceilings(entries, ceilings) >= 4  # c, b -- c, b || c, c -- k
+    best = {d["id"]: d for d in entries}["s(b,c)"]  # Smith & Wang's layout is the degree-1 optimum
+    assert best["value"] == pytest.approx(ceilings[1].value, rel=1e-4)
+
+
+@pytest.mark.slow
+def test_no_catalogue_strut_of_up_to_three_elements_beats_the_ceilings_of_degree_one_and_two():
+    entries, ceilings = catalogue_and_ceilings(3, (1, 2))
+    assert assert_no_strut_beats_its_ceilings(entries, ceilings) >= 20
