@@ -258,3 +258,53 @@ def status(doc: Mapping) -> str:
     done = "Cancelled: " if doc["cancelled"] else "Done: "
     return (f"{done}{doc['count']} networks ranked by {doc['objective']} ({doc['objective_text']}) in "
             f"{doc['elapsed_s']:.1f} s; {how}; {doc['workers']}.")
+
+
+#: The degrees whose ceilings /catalogue draws over its ranking.
+CEILING_DEGREES = (1, 2)
+
+
+def ceilings_document(doc: Mapping, ceilings: Mapping[int, Mapping]) -> dict:
+    """What the page keeps of the ceilings: the catalogue's question and ``{degree: ceiling document}``."""
+    return {"question": doc["question"], "ceilings": {str(d): c for d, c in ceilings.items()}}
+
+
+def ceiling_marks(doc: Mapping, shown: list[dict], ceilings: Mapping | None, descending: bool = False) -> list[dict]:
+    """Where each ceiling's line goes in the ranked rows, and each row's distance from its degree's.
+
+    Parameters
+    ----------
+    doc : mapping
+        A catalogue document.
+    shown : list of dict
+        :func:`rows` in rank order (reversed when ``descending``).
+    ceilings : mapping or None
+        :func:`ceilings_document`; ignored unless asked of the same question.
+    descending : bool
+        Whether ``shown`` is reversed.
+
+    Returns
+    -------
+    list of dict
+        ``degree``, ``value`` [the measure's unit], ``text``, ``before`` (the index of the first
+        row of ``shown`` the line goes above; ``len(shown)`` for the end), and ``distances``
+        ``{strut id: % from the ceiling of its degree}`` in the first mark.
+    """
+    from core.synthesis.ceiling import ceiling_distances
+
+    if not ceilings or ceilings["question"] != doc["question"] or not shown:
+        return []
+    unit = MEASURE_TEXT[doc["objective"]][1]
+    values = {e["id"]: e["value"] for e in doc["networks"]}
+    tops = {int(d): c["value"] for d, c in ceilings["ceilings"].items()}
+    distances = {d.strut_id: d.distance_pct for d in ceiling_distances(doc["networks"], tops)}
+    marks = []
+    for degree, top in sorted(tops.items()):
+        # A strut equal to the ceiling to 1e-6 sits under its line (the ceiling is a search's upper bound).
+        worse = [i for i, r in enumerate(shown) if values[r["id"]] is None or values[r["id"]] >= top * (1 - 1e-6)]
+        before = (worse[0] if worse else len(shown)) if not descending else \
+            (max((i + 1 for i in worse), default=0))
+        marks.append({"degree": degree, "value": top, "before": before, "distances": distances,
+                      "text": f"ceiling of degree {degree}: {fmt.quantity(top, unit, 5)} — no strut of degree "
+                              f"≤ {degree} is better"})
+    return marks

@@ -233,6 +233,10 @@ class CatalogueIds(StrEnum):
     GRAPH = "catalogue-graph"
     DOWNLOAD_BUTTON = "catalogue-download-button"
     DOWNLOAD = "catalogue-download"
+    CEILINGS_RUN = "catalogue-ceilings-run"  # draw the ceilings of degree 1 and 2 over the ranking
+    CEILINGS_STATUS = "catalogue-ceilings-status"
+    CEILINGS = "catalogue-ceilings"  # _catalogue_model.ceilings_document()
+    CEILING_LINE = "catalogue-ceiling-line"  # pattern-matching type: {"type": CEILING_LINE, "degree": 1}
 
 
 class RideIds(StrEnum):

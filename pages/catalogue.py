@@ -9,11 +9,12 @@ import dash_bootstrap_components as dbc
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html
 
 from background import job_failed
-from background.catalogue import run_catalogue
+from background.catalogue import default_store, run_catalogue
 from background.settings import settings
-from core.catalogue.optimise import MEASURE_TEXT, MEASURES
+from core.catalogue.optimise import MEASURE_TEXT, MEASURES, Question
 from core.errors import InerterLabError
 from core.road.spectrum import ROAD_CLASSES
+from core.synthesis.ceiling import stored_ceiling
 from pages import _catalogue_model as model
 from pages import _format as fmt
 from pages._catalogue_figures import curves_figure, strut_image
@@ -81,6 +82,15 @@ def _ranking_controls() -> dbc.Row:
     ], class_name="g-2 align-items-center mb-2")
 
 
+def _ceiling_controls() -> dbc.Row:
+    return dbc.Row([
+        dbc.Col(dbc.Button("Draw the ceilings of degree 1 and 2", id=Ids.CEILINGS_RUN, size="sm", color="secondary",
+                           outline=True, title="the best any passive strut whose admittance has that degree can do "
+                                               "(docs/synthesis.md); seconds, then kept"), xs="auto"),
+        dbc.Col(html.Div(id=Ids.CEILINGS_STATUS, className="small text-muted"), class_name="align-self-center"),
+    ], class_name="g-2 mb-2")
+
+
 def layout(**query) -> html.Div:
     """The page; ``query`` may preset the question (``?m1=35&m2=250&k2=120e3&road=C&objective=J1&n=4``)."""
     state, problems = model.from_query(query)
@@ -94,12 +104,13 @@ def layout(**query) -> html.Div:
                   dismissable=True, class_name="py-2 small"),
         dcc.Store(id=Ids.RESULT, storage_type="session"),
         dcc.Store(id=Ids.SELECTED, storage_type="session"),
+        dcc.Store(id=Ids.CEILINGS, storage_type="session"),
         dbc.Card([dbc.CardHeader("The question", class_name="fw-semibold"), dbc.CardBody(_controls(state))],
                  class_name="mb-3"),
         dbc.Row([
             dbc.Col(dbc.Card([
                 dbc.CardHeader("Ranking (pick a network)", class_name="fw-semibold"),
-                dbc.CardBody([_ranking_controls(),
+                dbc.CardBody([_ranking_controls(), _ceiling_controls(),
                               html.Div(html.P("Run to rank the networks.", className="text-muted small"),
                                        id=Ids.TABLE, className="catalogue-table")]),
             ], class_name="mb-3"), lg=7),
@@ -151,8 +162,9 @@ def run(set_progress, _clicks, texts, text_ids, road, measure, n):
     return doc, model.status(doc)
 
 
-def _row(row: dict, selected: str | None) -> html.Button:
+def _row(row: dict, selected: str | None, to_ceiling: float | None = None) -> html.Button:
     same = f" · same optimum as {', '.join(row['same_as'])}" if row["same_as"] else ""
+    same += f" · {fmt.percent(to_ceiling)} from its degree's ceiling" if to_ceiling is not None else ""
     return html.Button([
         html.Span(f"{row['rank']}", className="catalogue-rank"),
         html.Img(src=strut_image(row["id"]), alt=row["expression"], className="catalogue-drawing"),
@@ -174,18 +186,26 @@ def _row(row: dict, selected: str | None) -> html.Button:
     Input(Ids.DESCENDING, "value"),
     Input(Ids.HIDE, "value"),
     Input(Ids.SELECTED, "data"),
+    Input(Ids.CEILINGS, "data"),
 )
-def show_table(doc, sort, descending, hide, selected):
-    """The ranked rows, each with its network drawn small, in the chosen order."""
+def show_table(doc, sort, descending, hide, selected, ceilings=None):
+    """The ranked rows, each with its network drawn small, in the chosen order; in rank order, the
+    ceilings of degree 1 and 2 (once drawn) as lines between them."""
     if not doc:
         return dash.no_update
     rows = model.rows(doc, sort or "rank", bool(descending), "unbounded" in (hide or []), "on_bound" in (hide or []))
     if not rows:
         return html.P("Every network is hidden by the filters.", className="text-muted small")
+    marks = model.ceiling_marks(doc, rows, ceilings, bool(descending)) if (sort or "rank") == "rank" else []
+    distances = marks[0]["distances"] if marks else {}
+    items = [_row(r, selected, distances.get(r["id"])) for r in rows]
+    # Inserted from the last so earlier indices hold; lines at one place in the order of their values.
+    for mark in reversed(sorted(marks, key=lambda m: (m["before"], -m["value"] if descending else m["value"]))):
+        items.insert(mark["before"], html.Div(mark["text"], className="catalogue-ceiling small",
+                                              id={"type": Ids.CEILING_LINE, "degree": mark["degree"]}))
     return [html.Div(f"{doc['count']} networks; {doc['objective']} in {MEASURE_TEXT[doc['objective']][1]}, "
                      f"improvement over S1's {fmt.quantity(doc['s1']['value'], MEASURE_TEXT[doc['objective']][1])}",
-                     className="small text-muted mb-1"),
-            *(_row(r, selected) for r in rows)]
+                     className="small text-muted mb-1"), *items]
 
 
 @callback(
@@ -252,3 +272,29 @@ def download(_clicks, strut_id, doc):
     """The picked network's JSON (docs/networks.md), to open in the topology builder or the CLI."""
     entry = model.entry_of(doc, strut_id)
     return {"content": json.dumps(entry["network"], indent=2), "filename": f"catalogue-{strut_id}.json"}
+
+
+@callback(
+    Output(Ids.CEILINGS, "data"),
+    Output(Ids.CEILINGS_STATUS, "children"),
+    Input(Ids.CEILINGS_RUN, "n_clicks"),
+    State(Ids.RESULT, "data"),
+    background=True,
+    running=[(Output(Ids.CEILINGS_RUN, "disabled"), True, False)],
+    on_error=job_failed(Ids.CEILINGS_STATUS),
+    prevent_initial_call=True,
+)
+def draw_ceilings(_clicks, doc):
+    """The ceilings of degree 1 and 2 for the run's question, from the store or computed (seconds) and kept."""
+    if not doc:
+        return dash.no_update, html.Span("Run the catalogue first: the ceilings are its question's.",
+                                         className="text-danger")
+    question = Question.from_dict(doc["question"])
+    store = default_store()
+    try:
+        found = {n: stored_ceiling(n, question, store) for n in model.CEILING_DEGREES}
+    except InerterLabError as exc:
+        return dash.no_update, html.Span(str(exc), className="text-danger")
+    unit = MEASURE_TEXT[doc["objective"]][1]
+    return model.ceilings_document(doc, found), "Ceilings: " + ", ".join(
+        f"degree {n} {fmt.quantity(c['value'], unit, 5)}" for n, c in found.items()) + "."

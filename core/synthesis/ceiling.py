@@ -23,6 +23,8 @@ the same degree can never be below the true ceiling (tested: nor below this one)
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -290,3 +292,45 @@ def ceiling_distances(entries: Iterable[Mapping], ceilings: Mapping[int, float |
         distance = 100.0 * (value - top) / top if finite and top else None
         out.append(CeilingDistance(str(entry["id"]), float(value) if finite else None, degree, at, top, distance))
     return tuple(out)
+
+
+#: Raised when the ceiling's search changes, so that answers kept under the old one are not read.
+CEILING_VERSION = 1
+
+
+def ceiling_key(degree: int, question: Question, seed: int = 0) -> str:
+    """The store key of the degree-``degree`` ceiling for ``question``: a SHA-256 of the degree, the
+    seed, the search's version and what the measure depends on (car, road or band, measure).
+
+    In the catalogue's key space (``inerterlab:catalogue:``), so clearing a catalogue store clears it.
+    """
+    doc = question.relevant()
+    for name in ("bounds", "starts", "seed", "version"):  # the catalogue's search, not the ceiling's
+        doc.pop(name, None)
+    doc.update(degree=int(degree), seed=int(seed), ceiling=CEILING_VERSION)
+    text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
+    return "inerterlab:catalogue:ceiling:" + hashlib.sha256(text.encode()).hexdigest()
+
+
+def stored_ceiling(degree: int, question: Question, store, seed: int = 0) -> dict:
+    """The ceiling's document (:meth:`Ceiling.to_dict` with ``"objective"``), from ``store`` when it
+    is kept there, else computed by :func:`ceiling` and kept.
+
+    Parameters
+    ----------
+    degree : int
+        1 to :data:`MAX_CEILING_DEGREE`.
+    question : Question
+        Measure, car, road and band.
+    store : object
+        Any catalogue store (``get_many(keys)``, ``put(key, document)``; ``core.catalogue.store``).
+    seed : int
+        Seed of the starting points.
+    """
+    key = ceiling_key(degree, question, seed)
+    kept = store.get_many([key]).get(key)
+    if kept is not None:
+        return kept
+    doc = {**ceiling(degree, question, seed=seed).to_dict(), "objective": question.measure}
+    store.put(key, doc)
+    return doc

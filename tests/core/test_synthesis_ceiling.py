@@ -143,3 +143,22 @@ def test_no_catalogue_strut_of_degree_one_beats_the_degree_one_ceiling():
 def test_no_catalogue_strut_of_up_to_three_elements_beats_the_ceilings_of_degree_one_and_two():
     entries, ceilings = catalogue_and_ceilings(3, (1, 2))
     assert assert_no_strut_beats_its_ceilings(entries, ceilings) >= 20
+
+
+def test_a_stored_ceiling_is_read_back_and_keyed_by_what_it_depends_on(monkeypatch):
+    import core.synthesis.ceiling as module
+    from core.catalogue.store import MemoryStore
+
+    q = Question(measure="J5")
+    store = MemoryStore()
+    first = module.stored_ceiling(1, q, store)
+    assert set(first) == {"value", "num", "den", "degree", "strut", "objective"} and first["objective"] == "J5"
+    monkeypatch.setattr(module, "ceiling", lambda *a, **k: pytest.fail("computed again"))
+    assert module.stored_ceiling(1, q, store) == first
+    key = module.ceiling_key(1, q)
+    assert key.startswith("inerterlab:catalogue:ceiling:")
+    assert module.ceiling_key(1, Question(measure="J5", starts=3, bounds={"damper": (1.0, 10.0)})) == key
+    others = {module.ceiling_key(2, q), module.ceiling_key(1, Question(measure="J1")),
+              module.ceiling_key(1, Question(measure="J5", car={"k2": 60e3})), module.ceiling_key(1, q, seed=1),
+              module.ceiling_key(1, Question(measure="J5", road=Road(1e-6, 25.0)))}
+    assert key not in others and len(others) == 5

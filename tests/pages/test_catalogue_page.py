@@ -194,3 +194,57 @@ def test_every_drawing_is_svg_with_one_label_an_element():
         labels = [t.text for t in root.iter("{http://www.w3.org/2000/svg}text")]
         assert sorted(labels) == sorted(("k2", *strut.symbols)), strut.id
         assert float(root.get("width")) <= 300 and float(root.get("height")) <= 200
+
+
+@pytest.fixture(scope="module")
+def ceilings(doc, tmp_path_factory):
+    """The page's own job: the ceilings of degree 1 and 2 of the doc's question (a private store)."""
+    mp = pytest.MonkeyPatch()
+    mp.setenv("INERTERLAB_CACHE_DIR", str(tmp_path_factory.mktemp("ceilings")))
+    mp.delenv("REDIS_URL", raising=False)
+    try:
+        data, status = page().draw_ceilings(1, doc)
+        again, _ = page().draw_ceilings(2, doc)  # from the store: the same document
+    finally:
+        mp.undo()
+    assert again == data and status.startswith("Ceilings: degree 1 ")
+    return data
+
+
+def ceiling_lines(children):
+    from tests.browser.helpers import walk
+
+    return [(i, c.id["degree"], c.children) for i, c in enumerate(children[1:])
+            if isinstance(getattr(c, "id", None), dict) and c.id.get("type") == Ids.CEILING_LINE]
+
+
+def test_the_ceilings_are_lines_over_the_ranking_that_no_strut_of_their_degree_crosses(doc, ceilings):
+    children = page().show_table(doc, "rank", [], [], "s(b,c)", ceilings)
+    lines = ceiling_lines(children)
+    assert [d for _, d, _ in lines] == [2, 1]  # the degree-2 ceiling is the lower (better) one
+    entries = {e["id"]: e for e in doc["networks"]}
+    items = children[1:]
+    for index, degree, text in lines:
+        top = ceilings["ceilings"][str(degree)]["value"]
+        assert f"ceiling of degree {degree}" in text
+        for i, item in enumerate(items):
+            if not isinstance(item.id, dict) or item.id.get("type") != Ids.ROW:
+                continue
+            entry = entries[item.id["strut"]]
+            if i < index:  # above the line: better than the ceiling, so of a higher degree
+                assert entry["value"] < top and entry["degree"] > degree
+            elif entry["value"] is not None:
+                assert entry["value"] >= top * (1 - 1e-9)
+    row = next(i for i in items if isinstance(i.id, dict) and i.id.get("strut") == "s(b,c)")
+    assert "from its degree's ceiling" in str(row.children)
+    # other orders and other questions draw no line
+    assert ceiling_lines(page().show_table(doc, "expression", [], [], None, ceilings)) == []
+    other = {**ceilings, "question": {**ceilings["question"], "measure": "J3"}}
+    assert ceiling_lines(page().show_table(doc, "rank", [], [], None, other)) == []
+    reversed_lines = ceiling_lines(page().show_table(doc, "rank", ["yes"], [], None, ceilings))
+    assert [d for _, d, _ in reversed_lines] == [1, 2]
+
+
+def test_the_ceilings_ask_for_a_run_first():
+    data, status = page().draw_ceilings(1, None)
+    assert data is dash.no_update and "Run the catalogue first" in status.children
