@@ -6,7 +6,9 @@ Prints the median (and the best) of repeated runs beside each goal:
   ``pr_test``): goal <= 1 ms;
 - the realisation of a degree-3 PR admittance (``realise``): goal <= 1 s; and with the search for
   a smaller catalogue strut (``--search``);
-- the degree-2 ceiling for J1 (``ceiling(2)``), CPU seconds of this one process: goal <= 30 s.
+- the degree-2 ceiling for J1 (``ceiling(2)``), CPU seconds of this one process: goal <= 30 s;
+- /synthesis's callbacks on the degree-3 case: the verdict and the strut (``show``), and the
+  measures against S1 optimised for each (``show_measures``), median ms (no goal).
 
     python benchmarks/bench_synthesis.py [--quick]
 """
@@ -41,11 +43,11 @@ def timed(fn, n: int) -> list[float]:
     return out
 
 
-def report(what: str, times: list[float], goal: float, unit: str = "ms") -> None:
+def report(what: str, times: list[float], goal: float | None, unit: str = "ms") -> None:
     scale = {"ms": 1e3, "s": 1.0}[unit]
     med = statistics.median(times)
-    print(f"{what:<58} median {med * scale:8.3f} {unit}, best {min(times) * scale:8.3f} {unit}  "
-          f"(goal <= {goal:g} {unit}: {'met' if med * scale <= goal else 'NOT met'})")
+    verdict = "no goal" if goal is None else f"goal <= {goal:g} {unit}: {'met' if med * scale <= goal else 'NOT met'}"
+    print(f"{what:<58} median {med * scale:8.3f} {unit}, best {min(times) * scale:8.3f} {unit}  ({verdict})")
 
 
 def main() -> None:
@@ -75,6 +77,25 @@ def main() -> None:
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     print(f"{'degree-2 ceiling for J1, the paper car (CPU of this process)':<58} {cpu:8.2f} s CPU, {wall:8.2f} s wall  "
           f"(goal <= 30 s on one core: {'met' if cpu <= 30 else 'NOT met'})")
+    page_callbacks(y, reps)
+
+
+def page_callbacks(y: Admittance, reps: int) -> None:
+    """/synthesis's two callbacks on ``y``, called directly as Dash calls them."""
+    import app  # noqa: F401  (registers the pages)
+    from pages import _catalogue_model as catalogue
+    from pages import _synthesis_model as model
+    from pages import synthesis
+    from pages._ids import SynthesisIds as Ids
+
+    state = catalogue.default_state()
+    ids = [{"type": Ids.TEXT, "param": name} for name in catalogue.PARAMS]
+    texts = [str(state[name]) for name in catalogue.PARAMS]
+    num, den = model.coefficients_text(y.num), model.coefficients_text(y.den)
+    report("/synthesis show (PR test, Re Y, realisation, drawings)",
+           timed(lambda: synthesis.show(num, den, texts, ids, "kappa", "J1"), reps), None, "ms")
+    report("/synthesis show_measures (5 measures, S1 optimised 5 times)",
+           timed(lambda: synthesis.show_measures(num, den, texts, ids, "kappa", "J1", None), reps), None, "ms")
 
 
 if __name__ == "__main__":
