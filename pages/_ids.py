@@ -266,7 +266,7 @@ class RideIds(StrEnum):
 
 
 class SynthesisIds(StrEnum):
-    # Pattern-matching type: {"type": TEXT, "param": "k2"} (the car and road boxes, the catalogue's).
+    # Pattern-matching types: {"type": TEXT, "param": "k2"} (the car and road boxes, the catalogue's), MEASURE_ROW.
     TEXT = "synthesis-text"
     NUM = "synthesis-num"
     DEN = "synthesis-den"
@@ -289,4 +289,9 @@ class SynthesisIds(StrEnum):
     RE_GRAPH = "synthesis-re-graph"
     REALISED = "synthesis-realised"
     NETWORK_GRAPH = "synthesis-network-graph"
+    DRAWING = "synthesis-drawing"
+    LINK_RIDE = "synthesis-link-ride"
+    LINK_ROAD = "synthesis-link-road"
+    LINK_TOPOLOGY = "synthesis-link-topology"
     MEASURES = "synthesis-measures"
+    MEASURE_ROW = "synthesis-measure-row"  # pattern-matching type: {"type": MEASURE_ROW, "measure": "J1"}

@@ -29,7 +29,7 @@ from core.errors import InerterLabError
 from core.network import Network
 from core.numbers import read_number
 from core.rational.response import band_peak, companion_roots
-from core.synthesis.admittance import Admittance, catalogue_admittance
+from core.synthesis.admittance import Admittance, catalogue_admittance, parse_coefficients
 from core.synthesis.ceiling import MAX_CEILING_DEGREE, Ceiling
 from core.synthesis.pr import check_infinity_and_zero, negative_bands, pr_test
 from core.synthesis.realise import realise
@@ -47,6 +47,9 @@ SHOWN = ("J1", "J1w", "J3", "J5", "J")
 DEGREES = tuple(range(1, MAX_CEILING_DEGREE + 1))
 DEFAULT_NUM, DEFAULT_DEN = "0, 3000", "10, 1"  # b -- c: an inerter of 300 kg in series with a damper of 3000 N*s/m
 POINTS = 600  # of the Re Y(jw) curve
+#: Sizes of a typed coefficient the page computes with (0 aside): the car's polynomials multiply
+#: them with each other and with the car's, and 1e300 overflows there.
+MAGNITUDE = (1e-30, 1e30)
 
 
 def labelled(exc: InerterLabError, default: str = "num") -> str:
@@ -56,14 +59,22 @@ def labelled(exc: InerterLabError, default: str = "num") -> str:
 
 def parse_admittance(num: object, den: object) -> Admittance:
     """The admittance of the two boxes, refused as the engine refuses it (and a multiple pole at 0 or
-    infinity, which no strut has), the error naming the box.
+    infinity, which no strut has, and coefficients of a size no strut has), the error naming the box.
 
     Parameters
     ----------
     num, den : str
         Ascending coefficients, ``"n0, n1, ..."`` [N*s/m per power of s].
     """
-    y = Admittance.parse("" if num is None else str(num), "" if den is None else str(den))
+    num, den = ("" if num is None else str(num)), ("" if den is None else str(den))
+    for field, typed in (("num", num), ("den", den)):
+        what = "numerator" if field == "num" else "denominator"
+        for i, x in enumerate(parse_coefficients(typed, field)):
+            if x and not MAGNITUDE[0] <= abs(x) <= MAGNITUDE[1]:
+                raise InerterLabError(f"{what} coefficient #{i + 1} is {x:g}; this page computes with coefficients "
+                                      f"of size {MAGNITUDE[0]:g} to {MAGNITUDE[1]:g} (a strut's in SI units lie "
+                                      "far inside)", field=field)
+    y = Admittance.parse(num, den)
     check_infinity_and_zero(y)
     return y
 

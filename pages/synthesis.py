@@ -153,37 +153,42 @@ def show(num, den, texts, text_ids, road, objective):
     try:
         y = model.parse_admittance(num, den)
     except InerterLabError as exc:
-        problems.insert(0, model.labelled(exc))
-        y = None
-    if y is None or problems:
-        return [html.Div(p) for p in problems], True, *(dash.no_update,) * 4
+        return [html.Div(p) for p in [model.labelled(exc), *problems]], True, *(dash.no_update,) * 4
+    alert = [html.Div(p) for p in problems]
     view = model.pr_view(y)
     verdict = view["verdict"]
     text = [html.Strong("Positive real: a passive strut realises it." if verdict["positive_real"]
                         else "Not positive real."), html.Span(f" Degree {y.degree}.")]
     if not verdict["positive_real"]:
         text += [html.Div(verdict["reason"], className="text-danger")]
+    if problems:  # the verdict does not depend on the car; the strut beside k2 and its links do
+        return alert, True, text, real_part_figure(view), dash.no_update, dash.no_update
     try:
         real = model.realised_view(y, state)
     except InerterLabError as exc:
         return [], False, text, real_part_figure(view), html.P(model.labelled(exc), className="text-danger"), \
             empty_figure("No passive strut: Y is not positive real" if not verdict["positive_real"] else "No strut")
+    return [], False, text, real_part_figure(view), _realised(real), \
+        network_figure(Network.from_dict(real["network"]), height=380)
+
+
+def _realised(real: dict) -> list:
+    """The strut's drawing (series-parallel only), count, method, values and links."""
     links = real["links"]
     drawing = ([html.Img(src=svg_image(tree_svg(*real["drawing"])), alt=real["expression"],
-                         className="catalogue-drawing-large", id="synthesis-drawing")] if real["drawing"] else [])
-    body = [
+                         className="catalogue-drawing-large", id=Ids.DRAWING)] if real["drawing"] else [])
+    return [
         *drawing,
         html.P([html.Strong(f"{real['elements']} elements"), f" by {real['method']}",
                 f": {real['expression']}" if real["expression"] else " (a bridge)"], className="mb-1"),
         html.Ul([html.Li(f"{b['element']} {b['nodes'][0]}–{b['nodes'][1]}: "
                          f"{fmt.quantity(b['value'], ELEMENT_UNITS[b['element']], 5)}")
                  for b in real["branches"]], className="mb-1"),
-        html.Div([html.A("ride measures", href=links["ride"], className="me-3", id="synthesis-link-ride"),
-                  html.A("road test", href=links["road"], className="me-3", id="synthesis-link-road"),
-                  html.A("Open in the topology builder", href=links["topology"], id="synthesis-link-topology")],
+        html.Div([html.A("ride measures", href=links["ride"], className="me-3", id=Ids.LINK_RIDE),
+                  html.A("road test", href=links["road"], className="me-3", id=Ids.LINK_ROAD),
+                  html.A("Open in the topology builder", href=links["topology"], id=Ids.LINK_TOPOLOGY)],
                  className="mb-1"),
     ]
-    return [], False, text, real_part_figure(view), body, network_figure(Network.from_dict(real["network"]), height=380)
 
 
 @callback(
@@ -216,7 +221,7 @@ def show_measures(num, den, texts, text_ids, road, objective, top):
         if with_top:
             cells += [html.Strong(fmt.quantity(r["ceiling"], r["unit"], 5)) if r["optimised"]
                       else fmt.quantity(r["ceiling"], r["unit"], 5), fmt.percent(r["vs_ceiling_pct"])]
-        body.append(html.Tr([html.Td(c) for c in cells], id=f"synthesis-measure-{r['measure']}"))
+        body.append(html.Tr([html.Td(c) for c in cells], id={"type": Ids.MEASURE_ROW, "measure": r["measure"]}))
     note = ("" if with_top else "Compute the ceiling (above) for this car and road to compare with it. ")
     return [dbc.Table([html.Thead(html.Tr([html.Th(h) for h in head])), html.Tbody(body)], size="sm",
                       responsive=True, class_name="mb-1"),

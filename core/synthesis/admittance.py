@@ -25,6 +25,9 @@ from core.rational.response import companion_roots
 
 #: Highest degree of a numerator or denominator the engine accepts.
 MAX_DEGREE = 8
+#: Largest ratio of the sizes of two non-zero coefficients of one admittance: beyond it, dividing by
+#: the leading coefficient (normalising, finding roots) overflows double precision.
+MAX_SPREAD = 1e200
 #: Two roots of n and d closer than this (relative to their size) are one common factor, cancelled
 #: (a simple root common to both comes out of the eigenvalue solver alike to about 1e-13).
 CANCEL_TOL = 1e-10
@@ -159,6 +162,13 @@ class Admittance:
         if not np.any(d):
             raise InerterLabError("the denominator is zero; an admittance needs a non-zero denominator",
                                   field="den")
+        sizes = {field: np.abs(p[p != 0]) for field, p in (("num", n), ("den", d))}
+        every = np.concatenate(list(sizes.values()))
+        if np.log10(every.max()) - np.log10(every.min()) > math.log10(MAX_SPREAD):
+            field = next(f for f, v in sizes.items() if v.size and (v.min() == every.min() or v.max() == every.max()))
+            raise InerterLabError(f"the coefficients range from {every.min():.3g} to {every.max():.3g}, more than "
+                                  f"{MAX_SPREAD:.0e} apart: no root of them can be found in double precision; "
+                                  "rescale Y (or s)", field=field)
         return cls(tuple(n), tuple(d))
 
     @property

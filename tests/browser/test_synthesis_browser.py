@@ -34,7 +34,7 @@ def test_type_an_admittance_see_it_realised_and_follow_the_ride_link(duo):
     type_into(duo, "#synthesis-den", "100, 10, 1")
     duo.wait_for_contains_text("#synthesis-realised", "8 elements by bott-duffin", timeout=20)
     assert "Positive real" in duo.find_element("#synthesis-verdict").text
-    duo.wait_for_element("#synthesis-measure-J1", timeout=20)
+    duo.wait_for_contains_text("#synthesis-measures", "S1 optimised for it", timeout=20)
     shot(duo, "desktop")
     href = duo.find_element("#synthesis-link-ride").get_attribute("href")
     assert "network=" in href
@@ -54,6 +54,7 @@ def test_a_non_pr_admittance_is_shaded_and_a_bad_box_is_named(duo):
         "return gd && gd.layout ? (gd.layout.shapes || []).map(s => s.type) : [];")
     assert "rect" in shapes and "line" in shapes
     assert "not positive real" in duo.find_element("#synthesis-realised").text
+    shot(duo, "not-pr")
     type_into(duo, "#synthesis-den", "1, x")
     duo.wait_for_contains_text("#synthesis-input-alert", "denominator d(s)", timeout=10)
     assert duo.find_element("#synthesis-den").get_attribute("value") == "1, x"  # nothing typed is lost
@@ -65,7 +66,7 @@ def test_a_phone_does_not_scroll_sideways(duo):
                                {"width": 390, "height": 2400, "deviceScaleFactor": 1, "mobile": True})
     duo.open("/synthesis?strut=p(b,s(b,c))&values=50,300,3000")
     duo.wait_for_contains_text("#synthesis-realised", "elements", timeout=20)
-    duo.wait_for_element("#synthesis-measure-J1", timeout=20)
+    duo.wait_for_contains_text("#synthesis-measures", "S1 optimised for it", timeout=20)
     shot(duo, "phone")
     widths = duo.driver.execute_script("return [window.innerWidth, document.documentElement.scrollWidth]")
     assert widths[0] == 390 and widths[1] <= 390, widths

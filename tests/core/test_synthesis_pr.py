@@ -174,6 +174,7 @@ def test_pr_cli_contract(cli):
     (["--num", "1", "--den", "0,0,1"], "order 2 at s = 0"),
     (["--num", "0,0,1", "--den", "1"], "order 2 at infinity"),
     (["--den", "1"], "numerator"),
+    (["--num", "0,1", "--den", "1.03e71,5.7e-238"], "more than 1e+200 apart"),  # overflowed in the roots
 ])
 def test_pr_cli_errors(cli, args, words):
     run = cli("pr", *args, "--json")

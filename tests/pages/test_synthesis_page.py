@@ -5,9 +5,13 @@ from __future__ import annotations
 import math
 from urllib.parse import parse_qs, urlparse
 
+import os
+
 import dash
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from core.catalogue.optimise import Question, measure_value
 from core.catalogue.structures import Strut as CatalogueStrut
@@ -22,6 +26,10 @@ from pages._links import decode_network
 from tests.browser.helpers import text_of, walk
 from tests.pages.conftest import run_with_trigger
 
+#: Coefficient lists as a person types them: up to ten numbers of any size and sign, zeros, words.
+COEFFS = st.lists(st.one_of(st.floats(allow_nan=True, allow_infinity=True).map(repr),
+                            st.sampled_from(["0", "-0", "1", "1e300", "1e-300", "x", "", " "]),
+                            st.integers(-10**6, 10**6).map(str)), max_size=10).map(", ".join)
 TEXT_IDS = [{"type": Ids.TEXT, "param": name} for name in catalogue.PARAMS]
 STATE = catalogue.default_state()
 #: (num, den): PR of several kinds (Foster, Cauer, Bott-Duffin at car scale), and not PR.
@@ -129,6 +137,8 @@ def test_the_linked_network_has_the_typed_admittance(num, den):
     ("1", "0, 0, 1", "denominator d(s): Y has a pole of order 2 at s = 0"),
     ("1, 0, 1", "1", "numerator n(s): Y has a pole of order 2 at infinity"),
     (None, "1", "numerator n(s): the numerator has no coefficients"),
+    ("1e300", "1", "numerator n(s): numerator coefficient #1 is 1e+300; this page computes with coefficients of size"),
+    ("1", "1, 1e-31", "denominator d(s): denominator coefficient #2 is 1e-31"),
 ])
 def test_a_bad_box_is_named_and_nothing_else_changes(num, den, where):
     alert, is_open, *rest = show(num, den)
@@ -138,8 +148,10 @@ def test_a_bad_box_is_named_and_nothing_else_changes(num, den, where):
 
 
 def test_a_bad_car_box_is_named():
-    alert, is_open, *rest = show("0, 3000", "10, 1", m2="heavy")
-    assert is_open and "m₂" in text_of(alert) and rest[0] is dash.no_update
+    alert, is_open, verdict, figure, realised, network = show("0, 3000", "10, 1", m2="heavy")
+    assert is_open and "m₂" in text_of(alert)
+    assert text_of(verdict).startswith("Positive real")  # the verdict does not depend on the car
+    assert realised is dash.no_update and network is dash.no_update
 
 
 def test_measures_are_the_catalogues_and_the_ceiling_is_compared():
@@ -238,3 +250,12 @@ def test_drawing_tree_reads_every_series_parallel_expression():
     assert model.drawing_tree(None) is None and model.drawing_tree("b1 -- c1 || k1") is None
     assert model.drawing_tree("b1 -- (k1 || c1)") == (("s", ("b", ("p", ("k", "c")))), ("b1", "k1", "c1"))
     assert math.isfinite(model._scale_hz(r.admittance))
+
+
+@settings(max_examples=int(os.environ.get("INERTERLAB_PROPERTY_EXAMPLES", "40")), deadline=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(num=st.one_of(COEFFS, st.text(max_size=40)), den=st.one_of(COEFFS, st.text(max_size=40)))
+def test_any_typed_admittance_gives_a_page_never_an_exception(num, den):
+    alert, is_open, verdict, *_ = show(num, den)
+    assert is_open or text_of(verdict).startswith(("Positive real", "Not positive real"))
+    page().show_measures(num, den, texts(), TEXT_IDS, "kappa", "J1", None)
