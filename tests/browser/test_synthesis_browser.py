@@ -42,6 +42,9 @@ def test_type_an_admittance_see_it_realised_and_follow_the_ride_link(duo):
     wait_until(lambda: "/ride" in duo.driver.current_url, timeout=10)
     duo.wait_for_element("#ride-measures", timeout=30)
     wait_until(lambda: "J1" in duo.find_element("#ride-measures").text, timeout=60)
+    # /ride computes its fronts in the background: wait for it, as its own tests do, so that no job of
+    # this test outlives it (the next test's run would be told to wait)
+    wait_until(lambda: duo.find_element("#ride-update").is_enabled(), timeout=120)
     assert duo.get_logs() == []
 
 
