@@ -200,7 +200,7 @@ def show_table(doc, sort, descending, hide, selected, ceilings=None):
     distances = marks[0]["distances"] if marks else {}
     items = [_row(r, selected, distances.get(r["id"])) for r in rows]
     # Inserted from the last so earlier indices hold; lines at one place in the order of their values.
-    for mark in reversed(sorted(marks, key=lambda m: (m["before"], -m["value"] if descending else m["value"]))):
+    for mark in sorted(marks, key=lambda m: (m["before"], -m["value"] if descending else m["value"]), reverse=True):
         items.insert(mark["before"], html.Div(mark["text"], className="catalogue-ceiling small",
                                               id={"type": Ids.CEILING_LINE, "degree": mark["degree"]}))
     return [html.Div(f"{doc['count']} networks; {doc['objective']} in {MEASURE_TEXT[doc['objective']][1]}, "

@@ -21,6 +21,7 @@ constant over w^2 to first order) and a double root of E (Re Y touching 0) give 
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -133,7 +134,7 @@ def negative_bands(num: np.ndarray, den: np.ndarray) -> tuple[tuple[float, float
     e, e_scale = even_part(np.asarray(num, dtype=float), np.asarray(den, dtype=float))
     edges = [0.0, *_real_positive_roots(e), math.inf]
     bands = []
-    for lo, hi in zip(edges[:-1], edges[1:]):
+    for lo, hi in itertools.pairwise(edges):
         x = 0.5 * (lo + hi) if math.isfinite(hi) else 2.0 * lo + 1.0
         if P.polyval(x, e) < -SIGN_TOL * P.polyval(x, e_scale):
             if bands and bands[-1][1] == math.sqrt(lo) / (2 * math.pi):  # a double root of E inside a band

@@ -212,8 +212,6 @@ def ceilings(doc, tmp_path_factory):
 
 
 def ceiling_lines(children):
-    from tests.browser.helpers import walk
-
     return [(i, c.id["degree"], c.children) for i, c in enumerate(children[1:])
             if isinstance(getattr(c, "id", None), dict) and c.id.get("type") == Ids.CEILING_LINE]
 

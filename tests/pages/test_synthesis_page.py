@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import math
-from urllib.parse import parse_qs, urlparse
-
 import os
+from urllib.parse import parse_qs, urlparse
 
 import dash
 import numpy as np
@@ -80,7 +79,7 @@ def nodal_admittance(branches, a, b, s):
 
 @pytest.mark.parametrize("num, den", CASES)
 def test_the_pages_verdict_is_the_engines(num, den):
-    alert, is_open, verdict, figure, realised, network_fig = show(num, den)
+    _, is_open, verdict, _, realised, _ = show(num, den)
     assert not is_open
     truth = pr_test(Admittance.parse(num, den))
     assert text_of(verdict).startswith("Positive real" if truth.positive_real else "Not positive real")
@@ -148,7 +147,7 @@ def test_a_bad_box_is_named_and_nothing_else_changes(num, den, where):
 
 
 def test_a_bad_car_box_is_named():
-    alert, is_open, verdict, figure, realised, network = show("0, 3000", "10, 1", m2="heavy")
+    alert, is_open, verdict, _, realised, network = show("0, 3000", "10, 1", m2="heavy")
     assert is_open and "m₂" in text_of(alert)
     assert text_of(verdict).startswith("Positive real")  # the verdict does not depend on the car
     assert realised is dash.no_update and network is dash.no_update
@@ -179,7 +178,7 @@ def test_measures_are_the_catalogues_and_the_ceiling_is_compared():
 
 
 def test_take_from_a_catalogue_strut_and_a_link():
-    num, den, said = run_with_trigger(f"{Ids.USE_STRUT}.n_clicks", page().take, 1, None, None,
+    num, den, _ = run_with_trigger(f"{Ids.USE_STRUT}.n_clicks", page().take, 1, None, None,
                                       "p(b,s(k,c))", "b=20, c=2000, kb=5e4", "")
     y = Admittance.parse(num, den)
     s = 1j * np.geomspace(0.1, 1e3, 30)
@@ -256,6 +255,6 @@ def test_drawing_tree_reads_every_series_parallel_expression():
           suppress_health_check=[HealthCheck.too_slow])
 @given(num=st.one_of(COEFFS, st.text(max_size=40)), den=st.one_of(COEFFS, st.text(max_size=40)))
 def test_any_typed_admittance_gives_a_page_never_an_exception(num, den):
-    alert, is_open, verdict, *_ = show(num, den)
+    _, is_open, verdict, *_ = show(num, den)
     assert is_open or text_of(verdict).startswith(("Positive real", "Not positive real"))
     page().show_measures(num, den, texts(), TEXT_IDS, "kappa", "J1", None)
