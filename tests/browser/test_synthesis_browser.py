@@ -74,3 +74,19 @@ def test_a_phone_does_not_scroll_sideways(duo):
     widths = duo.driver.execute_script("return [window.innerWidth, document.documentElement.scrollWidth]")
     assert widths[0] == 390 and widths[1] <= 390, widths
     assert duo.get_logs() == []
+
+
+def test_take_y_from_the_ceiling(duo):
+    from selenium.webdriver.support.ui import Select
+
+    duo.open("/synthesis?objective=J1")
+    duo.wait_for_contains_text("#synthesis-verdict", "Positive real", timeout=20)
+    Select(duo.find_element("#synthesis-degree")).select_by_value("1")
+    duo.find_element("#synthesis-ceiling-run").click()
+    duo.wait_for_contains_text("#synthesis-ceiling-status", "The ceiling of degree 1 for J1", timeout=120)
+    duo.wait_for_contains_text("#synthesis-source-status", "Y of the ceiling of degree 1", timeout=20)
+    assert duo.find_element("#synthesis-num").get_attribute("value") != "0, 3000"  # the boxes hold the ceiling's Y
+    duo.wait_for_contains_text("#synthesis-measures", "ceiling strut (degree 1, best J1)", timeout=30)
+    row = next(r for r in duo.find_elements("#synthesis-measures tbody tr") if r.text.startswith("J1 "))
+    assert row.text.rstrip().endswith("0.00 %")  # the strut is the ceiling's: no distance from it
+    assert duo.get_logs() == []
