@@ -232,6 +232,10 @@ class CatalogueIds(StrEnum):
     GRAPH = "catalogue-graph"
     DOWNLOAD_BUTTON = "catalogue-download-button"
     DOWNLOAD = "catalogue-download"
+    CEILINGS_RUN = "catalogue-ceilings-run"  # draw the ceilings of degree 1 and 2 over the ranking
+    CEILINGS_STATUS = "catalogue-ceilings-status"
+    CEILINGS = "catalogue-ceilings"  # _catalogue_model.ceilings_document()
+    CEILING_LINE = "catalogue-ceiling-line"  # pattern-matching type: {"type": CEILING_LINE, "degree": 1}
 
 
 class RideIds(StrEnum):
@@ -258,3 +262,35 @@ class RideIds(StrEnum):
     QUERY = "ride-query"  # the canonical query string of the last good state
     URL_SINK = "ride-url-sink"
     COPY = "ride-copy"
+
+
+class SynthesisIds(StrEnum):
+    # Pattern-matching types: {"type": TEXT, "param": "k2"} (the car and road boxes, the catalogue's), MEASURE_ROW.
+    TEXT = "synthesis-text"
+    NUM = "synthesis-num"
+    DEN = "synthesis-den"
+    ROAD = "synthesis-road"
+    OBJECTIVE = "synthesis-objective"
+    INPUT_ALERT = "synthesis-input-alert"
+    LINK_PROBLEMS = "synthesis-link-problems"
+    STRUT = "synthesis-strut"  # a catalogue strut's id
+    VALUES = "synthesis-values"  # its values
+    USE_STRUT = "synthesis-use-strut"
+    NETWORK = "synthesis-network"  # a link's network= value, or the whole link
+    USE_NETWORK = "synthesis-use-network"
+    SOURCE_STATUS = "synthesis-source-status"
+    DEGREE = "synthesis-degree"
+    CEILING_RUN = "synthesis-ceiling-run"
+    CEILING_CANCEL = "synthesis-ceiling-cancel"
+    CEILING_STATUS = "synthesis-ceiling-status"
+    CEILING = "synthesis-ceiling"  # _synthesis_model.ceiling_document() of the last ceiling
+    VERDICT = "synthesis-verdict"
+    RE_GRAPH = "synthesis-re-graph"
+    REALISED = "synthesis-realised"
+    NETWORK_GRAPH = "synthesis-network-graph"
+    DRAWING = "synthesis-drawing"
+    LINK_RIDE = "synthesis-link-ride"
+    LINK_ROAD = "synthesis-link-road"
+    LINK_TOPOLOGY = "synthesis-link-topology"
+    MEASURES = "synthesis-measures"
+    MEASURE_ROW = "synthesis-measure-row"  # pattern-matching type: {"type": MEASURE_ROW, "measure": "J1"}

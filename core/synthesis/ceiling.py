@@ -23,7 +23,10 @@ the same degree can never be below the true ceiling (tested: nor below this one)
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +38,7 @@ from core.errors import InerterLabError
 from core.rational.response import band_peak
 from core.synthesis.admittance import Admittance
 from core.synthesis.pr import even_part
+from core.synthesis.realise import Realisation, realise
 
 #: Degrees the ceiling is computed for.
 MAX_CEILING_DEGREE = 4
@@ -104,20 +108,25 @@ class Ceiling:
     degree : int
     question : Question
         Measure, car and road (the catalogue's).
-    strut : dict or None
-        A realisation (``realise`` document) of the admittance, None when it could not be checked.
+    realisation : Realisation or None
+        A strut realising the admittance (``core.synthesis.realise``), None when it could not be checked.
     """
 
     value: float
     admittance: Admittance
     degree: int
     question: Question
-    strut: dict | None
+    realisation: Realisation | None
 
     def to_dict(self) -> dict:
-        """``{"value", "num", "den", "degree", "strut"}`` (the ``ceiling`` command's document)."""
+        """``{"value", "num", "den", "degree", "strut"}`` (the ``ceiling`` command's document).
+
+        ``strut`` is the realised network itself, ``{"terminals", "branches"}`` (null when not realised);
+        its method and element count are the ``realise`` command's to give.
+        """
+        strut = self.realisation.strut.to_dict() if self.realisation else None
         return {"value": self.value, "num": list(self.admittance.num), "den": list(self.admittance.den),
-                "degree": self.degree, "strut": self.strut}
+                "degree": self.degree, "strut": strut}
 
 
 def _measure(num: np.ndarray, den: np.ndarray, question: Question, omega: float, mag: float) -> float:
@@ -152,8 +161,6 @@ def ceiling(degree: int, question: Question | None = None, starts: int | None = 
     Ceiling
     """
     from scipy import optimize
-
-    from core.synthesis.realise import realise
 
     if isinstance(degree, bool) or not isinstance(degree, int) or not 1 <= degree <= MAX_CEILING_DEGREE:
         raise InerterLabError(f"the degree must be an integer from 1 to {MAX_CEILING_DEGREE}, got {degree!r}",
@@ -201,7 +208,129 @@ def ceiling(degree: int, question: Question | None = None, starts: int | None = 
     else:
         value = ride_value(polys, question.measure, question.road)
     try:
-        strut = realise(y).to_dict()
+        realisation = realise(y)
     except InerterLabError:
-        strut = None
-    return Ceiling(float(value), y, degree, question, strut)
+        realisation = None
+    return Ceiling(float(value), y, degree, question, realisation)
+
+
+@dataclass(frozen=True)
+class CeilingDistance:
+    """How far a catalogue strut's optimum is from the ceiling of its admittance's degree.
+
+    Attributes
+    ----------
+    strut_id : str
+        The catalogue's id (``s(b,c)``).
+    value : float or None
+        Its optimised measure (None or inf: undamped, no value).
+    degree : int
+        McMillan degree of its admittance at the optimum.
+    ceiling_degree : int
+        The degree of the ceiling it is measured from: its own, or 1 for a degree-0 strut (a
+        damper: the ceiling of degree <= 1 holds every degree-0 admittance too).
+    ceiling : float or None
+        That ceiling's value (None when it was not given).
+    distance_pct : float or None
+        100 (value - ceiling) / ceiling [%]: how much worse than the best any strut of that degree
+        can do; >= 0 up to the ceiling search's tolerance. None without a value or a ceiling.
+    """
+
+    strut_id: str
+    value: float | None
+    degree: int
+    ceiling_degree: int
+    ceiling: float | None
+    distance_pct: float | None
+
+    def to_dict(self) -> dict:
+        """``{"id", "value", "degree", "ceiling_degree", "ceiling", "distance_pct"}``."""
+        return {"id": self.strut_id, "value": self.value, "degree": self.degree,
+                "ceiling_degree": self.ceiling_degree, "ceiling": self.ceiling, "distance_pct": self.distance_pct}
+
+
+def entry_degree(entry: Mapping) -> int:
+    """The admittance degree of a catalogue entry: its ``degree``, else from its strut at its values."""
+    if entry.get("degree") is not None:
+        return int(entry["degree"])
+    from core.catalogue.structures import Strut as CatalogueStrut
+    from core.synthesis.admittance import catalogue_admittance
+
+    strut = CatalogueStrut.parse(entry["id"])
+    params = entry.get("params") or {}
+    if len(params) != len(strut.leaves):
+        raise InerterLabError(f"catalogue entry {entry['id']!r} has neither a degree nor its values",
+                              field="degree")
+    return catalogue_admittance(strut, [params[leaf.symbol] for leaf in strut.leaves]).degree
+
+
+def ceiling_distances(entries: Iterable[Mapping], ceilings: Mapping[int, float | Ceiling]) -> tuple[CeilingDistance, ...]:
+    """Each catalogue strut's distance from the ceiling of its admittance's degree, in % of the ceiling.
+
+    Parameters
+    ----------
+    entries : iterable of mapping
+        Catalogue results: ``id``, ``value`` (the optimised measure; None when undamped) and
+        ``degree`` (or ``params``, from which the degree is computed) — the entries of
+        :meth:`core.catalogue.run.Catalogue.to_dict`'s ``networks``.
+    ceilings : mapping
+        ``{degree: ceiling value or Ceiling}`` for the same measure, car and road.
+
+    Returns
+    -------
+    tuple of CeilingDistance
+        In the entries' order. A strut whose degree has no ceiling given gets None.
+    """
+    values = {int(d): float(c.value if isinstance(c, Ceiling) else c) for d, c in ceilings.items()}
+    out = []
+    for entry in entries:
+        degree = entry_degree(entry)
+        at = max(degree, 1)
+        top = values.get(at)
+        value = entry.get("value")
+        finite = value is not None and math.isfinite(value)
+        distance = 100.0 * (value - top) / top if finite and top else None
+        out.append(CeilingDistance(str(entry["id"]), float(value) if finite else None, degree, at, top, distance))
+    return tuple(out)
+
+
+#: Raised when the ceiling's search changes, so that answers kept under the old one are not read.
+CEILING_VERSION = 1
+
+
+def ceiling_key(degree: int, question: Question, seed: int = 0) -> str:
+    """The store key of the degree-``degree`` ceiling for ``question``: a SHA-256 of the degree, the
+    seed, the search's version and what the measure depends on (car, road or band, measure).
+
+    In the catalogue's key space (``inerterlab:catalogue:``), so clearing a catalogue store clears it.
+    """
+    doc = question.relevant()
+    for name in ("bounds", "starts", "seed", "version"):  # the catalogue's search, not the ceiling's
+        doc.pop(name, None)
+    doc.update(degree=int(degree), seed=int(seed), ceiling=CEILING_VERSION)
+    text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
+    return "inerterlab:catalogue:ceiling:" + hashlib.sha256(text.encode()).hexdigest()
+
+
+def stored_ceiling(degree: int, question: Question, store, seed: int = 0) -> dict:
+    """The ceiling's document (:meth:`Ceiling.to_dict` with ``"objective"``), from ``store`` when it
+    is kept there, else computed by :func:`ceiling` and kept.
+
+    Parameters
+    ----------
+    degree : int
+        1 to :data:`MAX_CEILING_DEGREE`.
+    question : Question
+        Measure, car, road and band.
+    store : object
+        Any catalogue store (``get_many(keys)``, ``put(key, document)``; ``core.catalogue.store``).
+    seed : int
+        Seed of the starting points.
+    """
+    key = ceiling_key(degree, question, seed)
+    kept = store.get_many([key]).get(key)
+    if kept is not None:
+        return kept
+    doc = {**ceiling(degree, question, seed=seed).to_dict(), "objective": question.measure}
+    store.put(key, doc)
+    return doc
