@@ -15,6 +15,7 @@ from dash import ClientsideFunction, Dash, Input, Output, State, clientside_call
 
 from background import make_background_manager
 from background.settings import settings
+from pages._callback_errors import error_alert, on_callback_error
 from pages._ids import AppIds
 from security import dev_request_handler, harden
 
@@ -57,6 +58,14 @@ clientside_callback(
     prevent_initial_call=True,
 )
 
+# A callback error's message (pages/_callback_errors) belongs to the page it happened on.
+clientside_callback(
+    ClientsideFunction(namespace="inerterlab", function_name="closed"),
+    Output(AppIds.ERROR, "is_open"),
+    Input("_pages_location", "pathname"),
+    prevent_initial_call=True,
+)
+
 
 def register_pages() -> None:
     """Import every page module of pages/ (no leading ``_``) as ``pages.<name>``.
@@ -86,6 +95,8 @@ def create_app() -> Dash:
         background_callback_manager=make_background_manager(),
         title="InerterLab",
         update_title=None,
+        # An error no callback caught: a message on the page and the server's log, never a 500.
+        on_error=on_callback_error,
     )
     register_pages()
     dash_app.layout = html.Div(
@@ -93,7 +104,7 @@ def create_app() -> Dash:
             navbar(),
             # One app-wide store: the explorer's last good parameters, read by the optimiser page.
             dcc.Store(id=AppIds.STORE, storage_type="session", data={}),
-            dbc.Container(dash.page_container, fluid="xl", className="pb-5"),
+            dbc.Container([error_alert(), dash.page_container], fluid="xl", className="pb-5"),
         ]
     )
     return dash_app

@@ -6,6 +6,10 @@ window.dash_clientside = Object.assign({}, window.dash_clientside, {
             const trigger = window.dash_clientside.callback_context.triggered_id;
             return trigger === "app-navbar-toggler" ? !isOpen : false;
         },
+        // Closed: the shell's callback-error message (pages/_callback_errors) when another page opens.
+        closed: function () {
+            return false;
+        },
         // One parameter's slider and text box follow each other, on any page: the callback's first
         // input is the slider, its second the text box (pattern-matching ids, MATCH on the parameter).
         // A text that does not parse leaves the slider where it is; the server names the problem.

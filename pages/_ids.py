@@ -12,6 +12,7 @@ class AppIds(StrEnum):
     NAVBAR = "app-navbar"
     NAV_TOGGLER = "app-navbar-toggler"  # the menu button of a narrow screen
     NAV_COLLAPSE = "app-navbar-collapse"  # the links it shows and hides
+    ERROR = "app-error"  # a callback's unexpected error, said on the page (pages/_callback_errors)
 
 
 class HomeIds(StrEnum):

@@ -269,7 +269,10 @@ def show_picked(strut_id, doc):
 @callback(Output(Ids.DOWNLOAD, "data"), Input(Ids.DOWNLOAD_BUTTON, "n_clicks"), State(Ids.SELECTED, "data"),
           State(Ids.RESULT, "data"), prevent_initial_call=True)
 def download(_clicks, strut_id, doc):
-    """The picked network's JSON (docs/networks.md), to open in the topology builder or the CLI."""
+    """The picked network's JSON (docs/networks.md), to open in the topology builder or the CLI; nothing
+    before a network is picked (the button is disabled then)."""
+    if not doc or strut_id is None:
+        return dash.no_update
     entry = model.entry_of(doc, strut_id)
     return {"content": json.dumps(entry["network"], indent=2), "filename": f"catalogue-{strut_id}.json"}
 

@@ -342,7 +342,12 @@ def show_applying(choices, device):
     """Rows of parameters that do not apply under the choices are hidden (their text is kept)."""
     kind = device_type(device)
     shown = model.visible(kind, model.choice_values(kind, choices))
-    return [SHOWN if shown[p.name] else HIDDEN for p in kind.params]
+    # One style a row on the page (the rows of the device the form was built for), by its parameter.
+    try:
+        rows = [item["id"]["param"] for item in dash.callback_context.outputs_list]
+    except dash.exceptions.MissingCallbackContextException:  # called directly (tests): the device's rows
+        rows = [p.name for p in kind.params]
+    return [SHOWN if shown.get(name, True) else HIDDEN for name in rows]
 
 
 #: What the alert adds when the boxes cannot be designed: the results on screen are not theirs.

@@ -352,8 +352,9 @@ def update_numbers(texts, measure, road, speed, store):
 def reword_cards(measure, road, speed):
     """The number cards say which measure and road they show; the road's controls show for a ride J."""
     ride, problems = model.parse_ride(measure, road, speed)
-    if problems:
-        return dash.no_update, dash.no_update, dash.no_update
+    if problems:  # the numbers' callback names them; a list a card: a bare no_update there is refused
+        cards = [dash.no_update] * len(card_words(model.RIDE_DEFAULTS))
+        return cards, cards, dash.no_update
     words = card_words(ride)
     return [title for title, _ in words], [hint for _, hint in words], _road_box_style(ride)
 

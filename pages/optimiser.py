@@ -218,7 +218,9 @@ def show_table2(table):
 @callback(Output(Ids.DOWNLOAD, "data"), Input(Ids.CSV, "n_clicks"), State(Ids.RESULT, "data"),
           prevent_initial_call=True)
 def download_table2(_clicks, table):
-    """Tab. 2 as CSV, with units in the headers."""
+    """Tab. 2 as CSV, with units in the headers (nothing before a run: its button is disabled then)."""
+    if not table:
+        return dash.no_update
     frame = model.table2_frame(table).rename(columns=model.TABLE2_COLUMNS)
     return dcc.send_data_frame(frame.to_csv, "inerterlab-table2.csv", index=False)
 
@@ -285,7 +287,9 @@ def show_sweep(result):
 @callback(Output(Ids.SWEEP_DOWNLOAD, "data"), Input(Ids.SWEEP_CSV, "n_clicks"), State(Ids.SWEEP_RESULT, "data"),
           prevent_initial_call=True)
 def download_sweep(_clicks, result):
-    """The sweep as CSV."""
+    """The sweep as CSV (nothing before a sweep: its button is disabled then)."""
+    if not result:
+        return dash.no_update
     frame = model.sweep_frame(result)
     return dcc.send_data_frame(frame.to_csv, f"inerterlab-sweep-{result['param']}.csv", index=False)
 

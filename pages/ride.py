@@ -239,11 +239,11 @@ def optimise(_clicks, texts, kappa, road, preset, objective):
     """The Optimise button: c of S1, c and m_i of S2 at their optimum for the chosen measure."""
     state, problems = settings(texts, kappa, road, preset, objective)
     if problems:
-        return dash.no_update, "Fix the values marked red first."
+        return [dash.no_update] * len(texts), "Fix the values marked red first."  # a list a box
     try:
         best = model.optimised_state(state)
     except InerterLabError as exc:
-        return dash.no_update, f"Cannot optimise: {exc}"
+        return [dash.no_update] * len(texts), f"Cannot optimise: {exc}"
     status = (f"Optimised for {state['objective']}: S1 c = {fmt.fixed(best['c1'], 0, 'N·s/m')}; "
               f"S2 c = {fmt.fixed(best['c2'], 0, 'N·s/m')}, m_i = {fmt.fixed(best['b'], 1, 'kg')}.")
     return [fmt.typed(best[n]) for n in SLIDERS], status

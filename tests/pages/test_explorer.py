@@ -221,7 +221,9 @@ def test_cards_say_the_measure_and_the_road_and_the_road_shows_for_a_ride_measur
     assert hints[0] == "κ = 5.0 × 10⁻⁷ m³/cycle (Smith & Wang) at 25 m/s" and style == {}
     titles, hints, style = page.reword_cards("J", "", "25")
     assert titles[0] == "J of S1: its band peak" and style == {"display": "none"}
-    assert page.reword_cards("J1", "C", "-3") == (dash.no_update,) * 3
+    # A bad speed changes nothing: a list of no_update a card (Dash refuses a bare one for an ALL output).
+    cards = len(titles)
+    assert page.reword_cards("J1", "C", "-3") == ([dash.no_update] * cards, [dash.no_update] * cards, dash.no_update)
 
 
 def test_a_bad_speed_or_road_is_named_and_the_numbers_stay():

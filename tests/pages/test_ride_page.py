@@ -121,7 +121,8 @@ def test_optimise_sets_the_optima_of_the_chosen_measure():
     assert "J3" in status
     bad = list(texts(state))
     bad[0] = "x"
-    assert page().optimise(1, bad, "5e-07", "kappa", None, "J1")[0] is dash.no_update
+    # No box changes: a list of no_update a box (Dash refuses a bare one for an ALL output: a 500).
+    assert page().optimise(1, bad, "5e-07", "kappa", None, "J1")[0] == [dash.no_update] * len(bad)
 
 
 STUDIED = {"k2": 60e3, "m1": 35.0, "m2": 250.0, "k1": 150e3}
