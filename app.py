@@ -16,6 +16,7 @@ from dash import ClientsideFunction, Dash, Input, Output, State, clientside_call
 from background import make_background_manager
 from background.settings import settings
 from pages._ids import AppIds
+from pages._jobs import shell_stores
 from security import dev_request_handler, harden
 
 
@@ -93,6 +94,8 @@ def create_app() -> Dash:
             navbar(),
             # One app-wide store: the explorer's last good parameters, read by the optimiser page.
             dcc.Store(id=AppIds.STORE, storage_type="session", data={}),
+            # The background runs' stores (pages/_jobs.py): here, so a run outlives its page.
+            *shell_stores(),
             dbc.Container(dash.page_container, fluid="xl", className="pb-5"),
         ]
     )

@@ -71,14 +71,8 @@ def parse_state(texts: Mapping[str, object], road: object, measure: object, n: o
     n : int or str
         The most elements, 1 to 5.
     """
-    state: dict = {}
-    problems: list[str] = []
-    for name, param in PARAMS.items():
-        try:
-            value = parse_typed(texts.get(name, param.default), f"{param.label} [{param.unit}]", param.positive)
-            state[name] = param.check(value)
-        except InerterLabError as exc:
-            problems.append(str(exc))
+    state, bad = check_texts(texts)
+    problems = list(bad.values())
     if road in ROAD_CHOICES:
         state["road"] = road
     else:
@@ -97,6 +91,29 @@ def parse_state(texts: Mapping[str, object], road: object, measure: object, n: o
     return state, problems
 
 
+def check_texts(texts: Mapping[str, object]) -> tuple[dict, dict[str, str]]:
+    """The typed numbers read, and one message a box that cannot be read, keyed by its name.
+
+    Parameters
+    ----------
+    texts : mapping
+        ``{name: typed text}`` for m1, m2, k1, k2, kappa, speed (a missing one takes its default).
+    """
+    values: dict = {}
+    problems: dict[str, str] = {}
+    for name, param in PARAMS.items():
+        try:
+            value = parse_typed(texts.get(name, param.default), f"{param.label} [{param.unit}]", param.positive)
+            values[name] = param.check(value)
+        except InerterLabError as exc:
+            problems[name] = str(exc)
+    return values, problems
+
+
+#: The query keys that ask a question (a link with none of them opens on the session's last run).
+QUERY_KEYS = (*PARAMS, "road", "objective", "measure", "n")
+
+
 def from_query(query: Mapping[str, object]) -> tuple[dict, list[str]]:
     """Settings from a URL query (``layout(**query)``); bad values fall back to defaults, reported
     (a key given twice too: pages._links.link_query)."""
@@ -108,6 +125,22 @@ def from_query(query: Mapping[str, object]) -> tuple[dict, list[str]]:
                                   query.get("n", base["n"]))
     out = {key: state.get(key, base[key]) for key in base}
     return out, refused + [f"link: {p}; the default is used" for p in problems]
+
+
+def describe(state: Mapping[str, object]) -> str:
+    """A question in a few words, for the status line: ``"N = 5 (388 networks) for J1w"``."""
+    return f"N = {state['n']} ({COUNTS[state['n']]} networks) for {state['measure']}"
+
+
+def same_question(a: Mapping[str, object] | None, b: Mapping[str, object] | None) -> bool:
+    """Whether two settings ask the same question as the page shows them (numbers to 6 digits)."""
+    if not a or not b:
+        return False
+
+    def shown(state: Mapping[str, object]) -> dict:
+        return {k: fmt.typed(v) if isinstance(v, float) else v for k, v in state.items()}
+
+    return shown(a) == shown(b)
 
 
 def road_of(state: Mapping[str, object]) -> Road:

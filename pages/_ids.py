@@ -75,7 +75,7 @@ class OptimiserIds(StrEnum):
     SWEEP_CANCEL = "optimizer-sweep-cancel"
     SWEEP_PROGRESS = "optimizer-sweep-progress"
     SWEEP_STATUS = "optimizer-sweep-status"
-    SWEEP_RESULT = "optimizer-sweep-result"
+    SWEEP_SHOWN = "optimizer-sweep-shown"  # the sweep run shown (its result is the shell's, pages/_jobs.py)
     SWEEP_GRAPH = "optimizer-sweep-graph"
     SWEEP_TABLE = "optimizer-sweep-table"
     SWEEP_CSV = "optimizer-sweep-csv-button"
@@ -222,8 +222,10 @@ class CatalogueIds(StrEnum):
     PROGRESS = "catalogue-progress"
     STATUS = "catalogue-status"
     LINK_PROBLEMS = "catalogue-link-problems"
-    RESULT = "catalogue-result"  # Catalogue.to_dict() with "s2"
-    SELECTED = "catalogue-selected"  # the picked strut's id
+    FEEDBACK = "catalogue-feedback"  # pattern-matching type: {"type": FEEDBACK, "param": "k2"}, a box's message
+    SHOWN = "catalogue-shown"  # the run whose ranking is shown (its document is the shell's, pages/_jobs.py)
+    LINK = "catalogue-link"  # the question of the page's link, until Run
+    SELECTED = "catalogue-selected"  # {"run", "strut"}: the picked strut of a run
     SORT = "catalogue-sort"
     DESCENDING = "catalogue-descending"
     HIDE = "catalogue-hide"

@@ -140,6 +140,12 @@ def sweep_values(param: str, start: object, stop: object, n: object) -> list[flo
     return [float(x) for x in np.linspace(numbers[0], numbers[1], int(n))]
 
 
+def describe_sweep(question: Mapping) -> str:
+    """A sweep's question in a few words: ``"k2 from 20000 to 150000 N/m, 12 points"``."""
+    unit = "kg" if question["param"].startswith("m") else "N/m"
+    return f"{question['param']} from {question['start']:g} to {question['stop']:g} {unit}, {question['n']} points"
+
+
 def sweep_frame(result: Mapping) -> pd.DataFrame:
     """A custom sweep's optima, one row a value of the swept parameter."""
     param = result["param"]

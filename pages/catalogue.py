@@ -7,8 +7,8 @@ import json
 import dash
 import dash_bootstrap_components as dbc
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html
+from dash.exceptions import PreventUpdate
 
-from background import job_failed
 from background.catalogue import run_catalogue
 from background.settings import settings
 from core.catalogue.optimise import MEASURE_TEXT, MEASURES
@@ -16,6 +16,7 @@ from core.errors import InerterLabError
 from core.road.spectrum import ROAD_CLASSES
 from pages import _catalogue_model as model
 from pages import _format as fmt
+from pages import _jobs as jobs
 from pages._catalogue_figures import curves_figure, strut_image
 from pages._components import dom_id, graph
 from pages._figures import empty_figure
@@ -32,6 +33,7 @@ def _text_box(name: str, value: float) -> dbc.Col:
         dbc.Label(f"{param.label} [{param.unit}]", html_for=dom_id(box_id), class_name="small mb-0"),
         dbc.Input(id=box_id, value=fmt.typed(value), type="text", inputmode="decimal", size="sm",
                   autocomplete="off", name=f"catalogue-{param.name}"),
+        dbc.FormFeedback(id={"type": Ids.FEEDBACK, "param": name}, type="invalid"),
     ], title=f"{param.help}: {param.range_text} {param.unit}"), xs=6, md=3, class_name="mb-2")
 
 
@@ -84,6 +86,7 @@ def _ranking_controls() -> dbc.Row:
 def layout(**query) -> html.Div:
     """The page; ``query`` may preset the question (``?m1=35&m2=250&k2=120e3&road=C&objective=J1&n=4``)."""
     state, problems = model.from_query(query)
+    linked = state if any(key in query for key in model.QUERY_KEYS) else None
     return html.Div([
         html.H2("Catalogue", className="h3"),
         html.P("Which network is best for this car, this road and this measure? Every series–parallel "
@@ -92,7 +95,9 @@ def layout(**query) -> html.Div:
                "several starts and ranked against the optimised conventional strut S1.", className="text-muted"),
         dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_PROBLEMS, color="warning", is_open=bool(problems),
                   dismissable=True, class_name="py-2 small"),
-        dcc.Store(id=Ids.RESULT, storage_type="session"),
+        # The run's document is in the app's shell (pages/_jobs.py); these say which run is shown.
+        dcc.Store(id=Ids.SHOWN),
+        dcc.Store(id=Ids.LINK, data=linked),
         dcc.Store(id=Ids.SELECTED, storage_type="session"),
         dbc.Card([dbc.CardHeader("The question", class_name="fw-semibold"), dbc.CardBody(_controls(state))],
                  class_name="mb-3"),
@@ -118,37 +123,125 @@ def layout(**query) -> html.Div:
     ])
 
 
+#: The catalogue's run: its stores are in the app's shell, so it outlives a visit to another page.
+JOB = jobs.Job("catalogue")
+
+
 @callback(
-    Output(Ids.RESULT, "data"),
-    Output(Ids.STATUS, "children"),
+    Output(JOB.request, "data"),
     Input(Ids.RUN, "n_clicks"),
     State({"type": Ids.TEXT, "param": ALL}, "value"),
     State({"type": Ids.TEXT, "param": ALL}, "id"),
     State(Ids.ROAD, "value"),
     State(Ids.MEASURE, "value"),
     State(Ids.N, "value"),
-    background=True,
-    running=[(Output(Ids.RUN, "disabled"), True, False), (Output(Ids.CANCEL, "disabled"), False, True)],
-    cancel=[Input(Ids.CANCEL, "n_clicks")],
-    progress=[Output(Ids.PROGRESS, "value"), Output(Ids.PROGRESS, "label")],
     prevent_initial_call=True,
-    on_error=job_failed(Ids.STATUS, Ids.PROGRESS),
 )
-def run(set_progress, _clicks, texts, text_ids, road, measure, n):
-    """The catalogue in the background: a local process pool, or Celery tasks when REDIS_URL is set."""
+def ask(clicks, texts, text_ids, road, measure, n):
+    """Run: the question, checked, for the background run (a bad value is named instead)."""
+    if not clicks:  # the page opened again: Dash calls this callback, whose output is the shell's
+        raise PreventUpdate
     state, problems = model.parse_state({i["param"]: t for i, t in zip(text_ids, texts)}, road, measure, n)
     if problems:
-        return dash.no_update, html.Span("; ".join(problems), className="text-danger")
-    set_progress((1, "starting"))
+        jobs.refuse(JOB, "; ".join(problems))
+        return dash.no_update
+    return {"run": jobs.new_run(), "question": state}
+
+
+@callback(
+    Input(JOB.request, "data"),
+    background=True,
+    interval=500,
+    running=[(Output(JOB.running, "data"), True, False)],
+    cancel=[Input(Ids.CANCEL, "n_clicks")],
+    progress=[Output(JOB.progress, "data")],
+    prevent_initial_call=True,
+    on_error=jobs.on_error(JOB),
+)
+def run(set_progress, request):
+    """The catalogue in the background: a local process pool, or Celery tasks when REDIS_URL is set."""
+    if not request:  # the store emptied (it is the browser's): nothing was asked
+        return
+    asked = request.get("question") or {}
+    state, problems = model.parse_state(asked, asked.get("road"), asked.get("measure"), asked.get("n"))
+    if problems:  # a request that did not come from ask (the store is the browser's)
+        jobs.refuse(JOB, "; ".join(problems))
+        return
+    run_id = request["run"]
+    set_progress(jobs.progress(run_id, state, 0, model.COUNTS[state["n"]], "starting"))
     try:
         result = run_catalogue(state["n"], model.question_of(state),
                                workers="celery" if settings().redis_url else "local",
-                               progress=lambda done, total: set_progress((100 * done / total, f"{done}/{total}")))
+                               progress=lambda done, total: set_progress(jobs.progress(run_id, state, done, total)))
         doc = model.with_s2(result.to_dict())
     except InerterLabError as exc:
-        set_progress((0, ""))
-        return dash.no_update, html.Span(str(exc), className="text-danger")
-    return doc, model.status(doc)
+        jobs.refuse(JOB, str(exc))
+        return
+    jobs.finish(JOB, run_id, state, model.status(doc), doc)
+
+
+@callback(Output(JOB.cancelled, "data"), Input(Ids.CANCEL, "n_clicks"), State(JOB.progress, "data"),
+          prevent_initial_call=True)
+def cancelled(clicks, progress):
+    """Which run was cancelled: the view says so instead of waiting for it."""
+    if not clicks:
+        raise PreventUpdate
+    return (progress or {}).get("run")
+
+
+@callback(Output(Ids.LINK, "data"), Input(Ids.RUN, "n_clicks"), prevent_initial_call=True)
+def forget_link(_clicks):
+    """After Run the page shows its runs, whatever its link asked."""
+    return None
+
+
+@callback(
+    Output(Ids.STATUS, "children"),
+    Output(Ids.PROGRESS, "value"),
+    Output(Ids.PROGRESS, "label"),
+    Output(Ids.RUN, "disabled"),
+    Output(Ids.CANCEL, "disabled"),
+    Output(Ids.SHOWN, "data"),
+    Output({"type": Ids.TEXT, "param": ALL}, "value"),
+    Output(Ids.ROAD, "value"),
+    Output(Ids.MEASURE, "value"),
+    Output(Ids.N, "value"),
+    Input(JOB.progress, "data"),
+    Input(JOB.running, "data"),
+    Input(JOB.outcome, "data"),
+    Input(JOB.cancelled, "data"),
+    State(Ids.LINK, "data"),
+)
+def show_run(progress, running, outcome, cancelled_run, linked):
+    """The session's run on this page: its question (set in the controls when the page opens), its
+    status and bar, and its ranking when that answers the question."""
+    view = jobs.view(progress, running, outcome, cancelled_run, model.describe)
+    text_ids = [o["id"] for o in ctx.outputs_list[6]]
+    shown = (outcome or {}).get("run") if view.show_result else None
+    status = view.status
+    keep = [dash.no_update] * len(text_ids), dash.no_update, dash.no_update, dash.no_update
+    if linked and view.question and not model.same_question(linked, view.question):
+        shown = None  # the run answers another question than the link's, which the controls show
+        status = f"{status} (Your last run asked {model.describe(view.question)}: Run to rank this link's question.)"
+    elif ctx.triggered_id is None and view.question:  # the page opens: the controls show what the run asks
+        question = view.question
+        keep = ([fmt.typed(question[i["param"]]) for i in text_ids], question["road"], question["measure"],
+                str(question["n"]))
+    tone = {"muted": "", "danger": "text-danger", "warning": "text-warning-emphasis"}[view.tone]
+    return (html.Span(status, className=tone), view.bar[0], view.bar[1], view.running, not view.running, shown,
+            *keep)
+
+
+@callback(
+    Output({"type": Ids.TEXT, "param": ALL}, "invalid"),
+    Output({"type": Ids.FEEDBACK, "param": ALL}, "children"),
+    Input({"type": Ids.TEXT, "param": ALL}, "value"),
+    State({"type": Ids.TEXT, "param": ALL}, "id"),
+)
+def check_boxes(texts, text_ids):
+    """A box that cannot be read turns red with its message under it."""
+    _, problems = model.check_texts({i["param"]: t for i, t in zip(text_ids, texts)})
+    return [i["param"] in problems for i in text_ids], [problems.get(i["param"], "") for i in text_ids]
 
 
 def _row(row: dict, selected: str | None) -> html.Button:
@@ -169,16 +262,18 @@ def _row(row: dict, selected: str | None) -> html.Button:
 
 @callback(
     Output(Ids.TABLE, "children"),
-    Input(Ids.RESULT, "data"),
+    Input(Ids.SHOWN, "data"),
     Input(Ids.SORT, "value"),
     Input(Ids.DESCENDING, "value"),
     Input(Ids.HIDE, "value"),
     Input(Ids.SELECTED, "data"),
+    State(JOB.result, "data"),
 )
-def show_table(doc, sort, descending, hide, selected):
-    """The ranked rows, each with its network drawn small, in the chosen order."""
-    if not doc:
-        return dash.no_update
+def show_table(shown, sort, descending, hide, selected, doc):
+    """The ranked rows of the shown run, each with its network drawn small, in the chosen order."""
+    if not shown or not doc:
+        return html.P("Run to rank the networks.", className="text-muted small")
+    selected = (selected or {}).get("strut")
     rows = model.rows(doc, sort or "rank", bool(descending), "unbounded" in (hide or []), "on_bound" in (hide or []))
     if not rows:
         return html.P("Every network is hidden by the filters.", className="text-muted small")
@@ -190,18 +285,22 @@ def show_table(doc, sort, descending, hide, selected):
 
 @callback(
     Output(Ids.SELECTED, "data"),
-    Input(Ids.RESULT, "data"),
+    Input(Ids.SHOWN, "data"),
     Input({"type": Ids.ROW, "strut": ALL}, "n_clicks"),
     State(Ids.SELECTED, "data"),
+    State(JOB.result, "data"),
     prevent_initial_call=True,
 )
-def pick(doc, _clicks, selected):
-    """A new run picks its best network; a click on a row picks that one."""
-    if ctx.triggered_id == Ids.RESULT:
-        return doc["best"] if doc else None
+def pick(shown, _clicks, selected, doc):
+    """A newly shown run picks its best network (a run shown again keeps its pick); a click on a
+    row picks that one."""
+    if not shown or not doc:
+        return None
     if isinstance(ctx.triggered_id, dict) and ctx.triggered[0]["value"]:
-        return ctx.triggered_id["strut"]
-    return dash.no_update if selected else (doc or {}).get("best")
+        return {"run": shown, "strut": ctx.triggered_id["strut"]}
+    if selected and selected.get("run") == shown:
+        return dash.no_update
+    return {"run": shown, "strut": doc["best"]}
 
 
 @callback(
@@ -209,12 +308,13 @@ def pick(doc, _clicks, selected):
     Output(Ids.GRAPH, "figure"),
     Output(Ids.DOWNLOAD_BUTTON, "disabled"),
     Input(Ids.SELECTED, "data"),
-    State(Ids.RESULT, "data"),
+    State(JOB.result, "data"),
 )
-def show_picked(strut_id, doc):
+def show_picked(selected, doc):
     """The picked network: drawing, values, links to the other pages, and its curves against S1 and S2."""
+    strut_id = (selected or {}).get("strut")
     if not doc or not strut_id:
-        return dash.no_update, dash.no_update, dash.no_update
+        return None, empty_figure("Run, then pick a network"), True
     try:
         entry = model.entry_of(doc, strut_id)
     except InerterLabError:
@@ -247,8 +347,9 @@ def show_picked(strut_id, doc):
 
 
 @callback(Output(Ids.DOWNLOAD, "data"), Input(Ids.DOWNLOAD_BUTTON, "n_clicks"), State(Ids.SELECTED, "data"),
-          State(Ids.RESULT, "data"), prevent_initial_call=True)
-def download(_clicks, strut_id, doc):
+          State(JOB.result, "data"), prevent_initial_call=True)
+def download(_clicks, selected, doc):
     """The picked network's JSON (docs/networks.md), to open in the topology builder or the CLI."""
+    strut_id = selected["strut"]
     entry = model.entry_of(doc, strut_id)
     return {"content": json.dumps(entry["network"], indent=2), "filename": f"catalogue-{strut_id}.json"}

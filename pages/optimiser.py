@@ -2,14 +2,15 @@
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import Input, Output, State, callback, dcc, html
+from dash import Input, Output, State, callback, ctx, dcc, html
+from dash.exceptions import PreventUpdate
 
-from background import job_failed
 from core import defaults
 from core.defaults import PAPER_IMPROVEMENT_PCT
 from core.errors import InerterLabError
 from core.optimise.paper import SWEEP_PARAMS, sweep, table2
 from pages import _format as fmt
+from pages import _jobs as jobs
 from pages import _optimiser_model as model
 from pages._components import graph
 from pages._figures import empty_figure
@@ -112,8 +113,8 @@ def _sweep_card() -> dbc.Card:
                         class_name="g-2 mb-2",
                     ),
                     _run_controls(Ids.SWEEP_RUN, Ids.SWEEP_CANCEL, Ids.SWEEP_PROGRESS, Ids.SWEEP_STATUS, "Run sweep"),
-                    # Session storage, like Tab. 2's: a finished sweep is still there after another page.
-                    dcc.Store(id=Ids.SWEEP_RESULT, storage_type="session"),
+                    # The run shown (its result is in the app's shell, pages/_jobs.py).
+                    dcc.Store(id=Ids.SWEEP_SHOWN),
                     graph(Ids.SWEEP_GRAPH, "inerterlab-sweep", height="380px",
                           figure=empty_figure("Choose a parameter and a range,<br>then Run sweep")),
                     html.Div(id=Ids.SWEEP_TABLE, className="small"),
@@ -144,8 +145,8 @@ def layout(**_query) -> html.Div:
                 "(J, Eq. 21). The paper's printed values are shown under ours.",
                 className="text-muted",
             ),
-            # Session storage: a finished run is still there after a visit to another page.
-            dcc.Store(id=Ids.RESULT, storage_type="session", data=table),
+            # The paper's Tab. 2; a run again (the same question) is kept in the app's shell.
+            dcc.Store(id=Ids.RESULT, data=table),
             dbc.Card(
                 [
                     dbc.CardHeader("Tab. 2: optimised parameters of S1 and S2", class_name="fw-semibold"),
@@ -181,22 +182,68 @@ def layout(**_query) -> html.Div:
     )
 
 
+#: Tab. 2 run again and the custom sweep: their stores are in the app's shell (pages/_jobs.py).
+TABLE2 = jobs.Job("table2")
+SWEEP = jobs.Job("sweep")
+
+
+def _tone(view: jobs.JobView) -> str:
+    return {"muted": "", "danger": "text-danger", "warning": "text-warning-emphasis"}[view.tone]
+
+
+@callback(Output(TABLE2.request, "data"), Input(Ids.RUN, "n_clicks"), prevent_initial_call=True)
+def ask_table2(clicks):
+    """Run Tab. 2 again (a plain callback: the background one, in the shell, takes its request)."""
+    if not clicks:  # the page opened again: Dash calls this callback, whose output is the shell's
+        raise PreventUpdate
+    return {"run": jobs.new_run(), "question": {}}
+
+
 @callback(
-    Output(Ids.RESULT, "data"),
-    Output(Ids.STATUS, "children"),
-    Input(Ids.RUN, "n_clicks"),
+    Input(TABLE2.request, "data"),
     background=True,
-    running=[(Output(Ids.RUN, "disabled"), True, False), (Output(Ids.CANCEL, "disabled"), False, True)],
+    interval=500,
+    running=[(Output(TABLE2.running, "data"), True, False)],
     cancel=[Input(Ids.CANCEL, "n_clicks")],
-    progress=[Output(Ids.PROGRESS, "value"), Output(Ids.PROGRESS, "label")],
-    on_error=job_failed(Ids.STATUS, Ids.PROGRESS),
+    progress=[Output(TABLE2.progress, "data")],
+    on_error=jobs.on_error(TABLE2),
     prevent_initial_call=True,
 )
-def run_table2(set_progress, _clicks):
+def run_table2(set_progress, request):
     """Tab. 2 in the background; the bar moves after each row."""
-    set_progress((2, "starting"))
-    result = table2(progress=lambda done, total: set_progress((100 * done / total, f"row {done}/{total}")))
-    return result.to_dict(), f"Done: 6 rows in {result.elapsed_s:.1f} s."
+    if not request:  # the store emptied (it is the browser's): nothing was asked
+        return
+    run_id = request["run"]
+    set_progress(jobs.progress(run_id, {}, 0, len(defaults.PAPER_TABLE2), "starting"))
+    result = table2(progress=lambda done, total: set_progress(jobs.progress(run_id, {}, done, total,
+                                                                              f"row {done}/{total}")))
+    jobs.finish(TABLE2, run_id, {}, f"Done: 6 rows in {result.elapsed_s:.1f} s.", result.to_dict())
+
+
+@callback(Output(TABLE2.cancelled, "data"), Input(Ids.CANCEL, "n_clicks"), State(TABLE2.progress, "data"),
+          prevent_initial_call=True)
+def table2_cancelled(clicks, progress):
+    """Which run of Tab. 2 was cancelled."""
+    if not clicks:
+        raise PreventUpdate
+    return (progress or {}).get("run")
+
+
+@callback(
+    Output(Ids.STATUS, "children"),
+    Output(Ids.PROGRESS, "value"),
+    Output(Ids.PROGRESS, "label"),
+    Output(Ids.RUN, "disabled"),
+    Output(Ids.CANCEL, "disabled"),
+    Input(TABLE2.progress, "data"),
+    Input(TABLE2.running, "data"),
+    Input(TABLE2.outcome, "data"),
+    Input(TABLE2.cancelled, "data"),
+)
+def show_table2_run(progress, running, outcome, cancelled):
+    """The session's run of Tab. 2: its status and bar, here again after another page."""
+    view = jobs.view(progress, running, outcome, cancelled, lambda _q: "Tab. 2")
+    return html.Span(view.status, className=_tone(view)), *view.bar, view.running, not view.running
 
 
 @callback(
@@ -205,29 +252,46 @@ def run_table2(set_progress, _clicks):
     Output(Ids.FIG9, "figure"),
     Output(Ids.FIG10, "figure"),
     Output(Ids.CSV, "disabled"),
-    Input(Ids.RESULT, "data"),
+    Input(TABLE2.result, "data"),
+    State(Ids.RESULT, "data"),
 )
-def show_table2(table):
-    """Table, both improvements, Fig. 9 and Fig. 10 from the page's Tab. 2, a new run or the kept one."""
+def show_table2(kept, table=None):
+    """Table, both improvements, Fig. 9 and Fig. 10 from the session's run of Tab. 2, else the page's."""
+    table = kept or table
     if not table:
         return dash.no_update, dash.no_update, dash.no_update, dash.no_update, True
     return (table2_table(table), summary(table), fig9_figure(table),
             fig10_figure(model.fig10_curves(table)), False)
 
 
-@callback(Output(Ids.DOWNLOAD, "data"), Input(Ids.CSV, "n_clicks"), State(Ids.RESULT, "data"),
-          prevent_initial_call=True)
-def download_table2(_clicks, table):
+@callback(Output(Ids.DOWNLOAD, "data"), Input(Ids.CSV, "n_clicks"), State(TABLE2.result, "data"),
+          State(Ids.RESULT, "data"), prevent_initial_call=True)
+def download_table2(_clicks, kept, table=None):
     """Tab. 2 as CSV, with units in the headers."""
+    table = kept or table
     frame = model.table2_frame(table).rename(columns=model.TABLE2_COLUMNS)
     return dcc.send_data_frame(frame.to_csv, "inerterlab-table2.csv", index=False)
 
 
-@callback(Output(Ids.SWEEP_START, "value"), Output(Ids.SWEEP_STOP, "value"), Input(Ids.SWEEP_PARAM, "value"),
-          prevent_initial_call=True)
-def sweep_range(param):
-    """A sensible range when the swept parameter changes."""
-    return SWEEP_DEFAULTS.get(param, (None, None))
+@callback(
+    Output(Ids.SWEEP_PARAM, "value"),
+    Output(Ids.SWEEP_START, "value"),
+    Output(Ids.SWEEP_STOP, "value"),
+    Output(Ids.SWEEP_N, "value"),
+    Input(Ids.SWEEP_PARAM, "value"),
+    State(SWEEP.progress, "data"),
+    State(SWEEP.running, "data"),
+    State(SWEEP.outcome, "data"),
+    State(SWEEP.cancelled, "data"),
+)
+def sweep_controls(param, progress, running, outcome, cancelled):
+    """The page opens on the question of the session's sweep; another parameter takes its range."""
+    if ctx.triggered_id is None:
+        asked = jobs.view(progress, running, outcome, cancelled, model.describe_sweep).question
+        if not asked:
+            raise PreventUpdate
+        return asked["param"], asked["start"], asked["stop"], asked["n"]
+    return (dash.no_update, *SWEEP_DEFAULTS.get(param, (None, None)), dash.no_update)
 
 
 def sweep_base(store: dict | None) -> tuple[dict, float, float]:
@@ -239,50 +303,100 @@ def sweep_base(store: dict | None) -> tuple[dict, float, float]:
 
 
 @callback(
-    Output(Ids.SWEEP_RESULT, "data"),
-    Output(Ids.SWEEP_STATUS, "children"),
+    Output(SWEEP.request, "data"),
     Input(Ids.SWEEP_RUN, "n_clicks"),
     State(Ids.SWEEP_PARAM, "value"),
     State(Ids.SWEEP_START, "value"),
     State(Ids.SWEEP_STOP, "value"),
     State(Ids.SWEEP_N, "value"),
     State(AppIds.STORE, "data"),
-    background=True,
-    running=[(Output(Ids.SWEEP_RUN, "disabled"), True, False), (Output(Ids.SWEEP_CANCEL, "disabled"), False, True)],
-    cancel=[Input(Ids.SWEEP_CANCEL, "n_clicks")],
-    progress=[Output(Ids.SWEEP_PROGRESS, "value"), Output(Ids.SWEEP_PROGRESS, "label")],
-    on_error=job_failed(Ids.SWEEP_STATUS, Ids.SWEEP_PROGRESS),
     prevent_initial_call=True,
 )
-def run_sweep(set_progress, _clicks, param, start, stop, n, store):
-    """A custom sweep in the background."""
+def ask_sweep(clicks, param, start, stop, n, store):
+    """Run sweep: the question, checked, and the vehicle it starts from, for the background run."""
+    if not clicks:  # the page opened again: Dash calls this callback, whose output is the shell's
+        raise PreventUpdate
     try:
         values = model.sweep_values(param, start, stop, n)
-        base, fmin, fmax = sweep_base(store)
-        set_progress((1, "starting"))
-        result = sweep(param, values, base, fmin, fmax,
-                       progress=lambda done, total: set_progress((100 * done / total, f"{done}/{total}")))
     except InerterLabError as exc:
-        set_progress((0, ""))
-        return dash.no_update, html.Span(str(exc), className="text-danger")
-    return result.to_dict(), f"Done: {len(result.values)} points."
+        jobs.refuse(SWEEP, str(exc))
+        return dash.no_update
+    base, fmin, fmax = sweep_base(store)
+    return {"run": jobs.new_run(), "question": {"param": param, "start": values[0], "stop": values[-1],
+                                                "n": len(values)}, "base": base, "band": [fmin, fmax]}
+
+
+@callback(
+    Input(SWEEP.request, "data"),
+    background=True,
+    interval=500,
+    running=[(Output(SWEEP.running, "data"), True, False)],
+    cancel=[Input(Ids.SWEEP_CANCEL, "n_clicks")],
+    progress=[Output(SWEEP.progress, "data")],
+    on_error=jobs.on_error(SWEEP),
+    prevent_initial_call=True,
+)
+def run_sweep(set_progress, request):
+    """A custom sweep in the background."""
+    if not request:  # the store emptied (it is the browser's): nothing was asked
+        return
+    run_id, asked = request["run"], request["question"]
+    values = model.sweep_values(asked["param"], asked["start"], asked["stop"], asked["n"])
+    set_progress(jobs.progress(run_id, asked, 0, len(values), "starting"))
+    try:
+        result = sweep(asked["param"], values, request["base"], *request["band"],
+                       progress=lambda done, total: set_progress(jobs.progress(run_id, asked, done, total)))
+    except InerterLabError as exc:
+        jobs.refuse(SWEEP, str(exc))
+        return
+    jobs.finish(SWEEP, run_id, asked, f"Done: {len(result.values)} points of {model.describe_sweep(asked)}.",
+                result.to_dict())
+
+
+@callback(Output(SWEEP.cancelled, "data"), Input(Ids.SWEEP_CANCEL, "n_clicks"), State(SWEEP.progress, "data"),
+          prevent_initial_call=True)
+def sweep_cancelled(clicks, progress):
+    """Which sweep was cancelled."""
+    if not clicks:
+        raise PreventUpdate
+    return (progress or {}).get("run")
+
+
+@callback(
+    Output(Ids.SWEEP_STATUS, "children"),
+    Output(Ids.SWEEP_PROGRESS, "value"),
+    Output(Ids.SWEEP_PROGRESS, "label"),
+    Output(Ids.SWEEP_RUN, "disabled"),
+    Output(Ids.SWEEP_CANCEL, "disabled"),
+    Output(Ids.SWEEP_SHOWN, "data"),
+    Input(SWEEP.progress, "data"),
+    Input(SWEEP.running, "data"),
+    Input(SWEEP.outcome, "data"),
+    Input(SWEEP.cancelled, "data"),
+)
+def show_sweep_run(progress, running, outcome, cancelled):
+    """The session's sweep: its status and bar, and its result when that answers the question asked."""
+    view = jobs.view(progress, running, outcome, cancelled, model.describe_sweep)
+    shown = (outcome or {}).get("run") if view.show_result else None
+    return html.Span(view.status, className=_tone(view)), *view.bar, view.running, not view.running, shown
 
 
 @callback(
     Output(Ids.SWEEP_GRAPH, "figure"),
     Output(Ids.SWEEP_TABLE, "children"),
     Output(Ids.SWEEP_CSV, "disabled"),
-    Input(Ids.SWEEP_RESULT, "data"),
+    Input(Ids.SWEEP_SHOWN, "data"),
+    State(SWEEP.result, "data"),
 )
-def show_sweep(result):
-    """The sweep's figure and table (from a finished run, or the one kept from before)."""
-    if not result:
-        return dash.no_update, dash.no_update, True
+def show_sweep(shown, result):
+    """The shown sweep's figure and table; none while no finished sweep answers the question."""
+    if not shown or not result:
+        return empty_figure("Choose a parameter and a range,<br>then Run sweep"), None, True
     frame = model.sweep_frame(result).round(4)
     return sweep_figure(result), dbc.Table.from_dataframe(frame, size="sm", striped=True, responsive=True), False
 
 
-@callback(Output(Ids.SWEEP_DOWNLOAD, "data"), Input(Ids.SWEEP_CSV, "n_clicks"), State(Ids.SWEEP_RESULT, "data"),
+@callback(Output(Ids.SWEEP_DOWNLOAD, "data"), Input(Ids.SWEEP_CSV, "n_clicks"), State(SWEEP.result, "data"),
           prevent_initial_call=True)
 def download_sweep(_clicks, result):
     """The sweep as CSV."""

@@ -4,6 +4,7 @@ a phone does not scroll sideways."""
 from __future__ import annotations
 
 import pytest
+from selenium.webdriver.common.keys import Keys
 from selenium.webdriver.support.ui import Select
 
 from tests.browser.helpers import wait_until
@@ -135,4 +136,21 @@ def test_each_link_of_a_picked_row_opens_that_network_with_the_catalogues_number
     for branch in network.branches:
         assert any(abs(v - branch.value) <= 1e-3 * abs(branch.value) for v in values), \
             (branch.name, branch.value, values)
+    assert duo.get_logs() == []
+
+
+def test_a_bad_value_turns_its_box_red_and_names_it(duo, private_store):
+    duo.open("/catalogue")
+    duo.wait_for_element("#catalogue-run", timeout=10)
+    box = duo.find_element('[name="catalogue-m2"]')
+    box.clear()
+    box.send_keys("heavy")
+    wait_until(lambda: "is-invalid" in box.get_attribute("class"), timeout=10)
+    feedback = box.find_element("xpath", "following-sibling::*[contains(@class, 'invalid-feedback')]")
+    wait_until(lambda: feedback.is_displayed() and "m₂ body mass [kg] must be a number" in feedback.text)
+    duo.find_element("#catalogue-run").click()
+    duo.wait_for_contains_text("#catalogue-status", "m₂ body mass [kg] must be a number, got 'heavy'", timeout=10)
+    assert "text-danger" in duo.find_element("#catalogue-status span").get_attribute("class")
+    box.send_keys(Keys.BACKSPACE * 5 + "250")
+    wait_until(lambda: "is-invalid" not in box.get_attribute("class"), timeout=10)
     assert duo.get_logs() == []

@@ -18,7 +18,10 @@ from core.quarter_car.model import QuarterCar, dmf_closed_form
 from pages import _catalogue_model as model
 from pages._catalogue_figures import strut_image, strut_svg
 from pages._ids import CatalogueIds as Ids
-from tests.pages.conftest import run_with_trigger
+from dash._utils import stringify_id
+
+from pages import _jobs as jobs
+from tests.pages.conftest import in_callback, run_with_trigger
 
 TEXT_IDS = [{"type": Ids.TEXT, "param": name} for name in model.PARAMS]
 
@@ -41,11 +44,18 @@ def doc(tmp_path_factory):
     mp.setenv("INERTERLAB_CACHE_DIR", str(tmp_path_factory.mktemp("store")))
     mp.delenv("REDIS_URL", raising=False)
     try:
-        result, status = page().run(lambda _p: None, 1, texts(), TEXT_IDS, "kappa", "J1", "2")
+        request, _ = in_callback(page().ask, 1, texts(), TEXT_IDS, "kappa", "J1", "2", prop_id=f"{Ids.RUN}.n_clicks")
+        steps = []
+        _, written = in_callback(page().run, steps.append, request)
     finally:
         mp.undo()
-    assert status.startswith("Done: 6 networks ranked by J1")
-    return result
+    job = page().JOB
+    outcome = written[stringify_id(job.outcome)]["data"]
+    assert outcome["status"].startswith("Done: 6 networks ranked by J1")
+    assert outcome["run"] == request["run"] and outcome["question"]["n"] == 2
+    # The bar's steps carry the run and its question; the last one is the whole catalogue.
+    assert {s["run"] for s in steps} == {request["run"]} and steps[-1]["done"] == steps[-1]["total"] == 6
+    return written[stringify_id(job.result)]["data"]
 
 
 def test_layout_takes_the_query_and_reports_bad_values():
@@ -64,9 +74,11 @@ def test_run_ranks_and_adds_s2(doc):
 
 
 def test_run_refuses_bad_input_and_keeps_the_last_result():
-    result, status = page().run(lambda _p: None, 1, texts(m2="heavy", speed="-3"), TEXT_IDS, "Q", "J1", "2")
-    assert result is dash.no_update
-    text = str(status)
+    request, written = in_callback(page().ask, 1, texts(m2="heavy", speed="-3"), TEXT_IDS, "Q", "J1", "2",
+                                   prop_id=f"{Ids.RUN}.n_clicks")
+    assert request is dash.no_update  # no run starts; the kept result and its outcome are not touched
+    assert set(written) == {stringify_id(page().JOB.progress)}
+    text = written[stringify_id(page().JOB.progress)]["data"]["notice"]
     assert "m₂ body mass [kg] must be a number" in text and "V speed" in text and "road must be one of" in text
 
 
@@ -93,7 +105,7 @@ def test_rows_sort_and_filter(doc):
 
 
 def test_table_draws_every_row_with_its_network(doc):
-    children = page().show_table(doc, "rank", [], [], "s(b,c)")
+    children = page().show_table("r1", "rank", [], [], {"run": "r1", "strut": "s(b,c)"}, doc)
     buttons = children[1:]
     assert len(buttons) == 6
     assert buttons[0].id == {"type": Ids.ROW, "strut": "s(b,c)"} and "active" in buttons[0].className
@@ -103,7 +115,10 @@ def test_table_draws_every_row_with_its_network(doc):
 
 def test_pick_takes_the_best_then_the_clicked_row(doc):
     pick = page().pick
-    assert run_with_trigger(f"{Ids.RESULT}.data", pick, doc, [], None) == "s(b,c)"
+    assert run_with_trigger(f"{Ids.SHOWN}.data", pick, "r1", [], None, doc) == {"run": "r1", "strut": "s(b,c)"}
+    # The same run shown again (the page opened again) keeps its pick; no run shown, no pick.
+    assert run_with_trigger(f"{Ids.SHOWN}.data", pick, "r1", [], {"run": "r1", "strut": "c"}, doc) is dash.no_update
+    assert run_with_trigger(f"{Ids.SHOWN}.data", pick, None, [], {"run": "r1", "strut": "c"}, doc) is None
     row = json.dumps({"strut": "c", "type": Ids.ROW}, separators=(",", ":"))
 
     def clicked():
@@ -114,14 +129,14 @@ def test_pick_takes_the_best_then_the_clicked_row(doc):
 
         def call():
             context_value.set(AttributeDict(triggered_inputs=[{"prop_id": f"{row}.n_clicks", "value": 1}]))
-            return pick(doc, [0, 1], "s(b,c)")
+            return pick("r1", [0, 1], {"run": "r1", "strut": "s(b,c)"}, doc)
         return copy_context().run(call)
 
-    assert clicked() == "c"
+    assert clicked() == {"run": "r1", "strut": "c"}
 
 
 def test_picked_network_has_links_that_carry_its_json(doc):
-    detail, figure, download_disabled = page().show_picked("s(b,c)", doc)
+    detail, figure, download_disabled = page().show_picked({"run": "r1", "strut": "s(b,c)"}, doc)
     assert download_disabled is False
     anchors = [c for c in detail[-1].children if getattr(c, "href", None)]
     assert [a.children for a in anchors] == ["Open in the topology builder", "ride measures", "road test"]
@@ -146,12 +161,12 @@ def test_s1_curve_is_the_closed_form(doc):
 
 
 def test_an_undamped_pick_says_so(doc):
-    detail, _, download_disabled = page().show_picked("s(b,k)", doc)
+    detail, _, download_disabled = page().show_picked({"run": "r1", "strut": "s(b,k)"}, doc)
     assert "Undamped" in str(detail) and download_disabled
 
 
 def test_download_is_the_entrys_network(doc):
-    sent = page().download(1, "s(b,c)", doc)
+    sent = page().download(1, {"run": "r1", "strut": "s(b,c)"}, doc)
     assert json.loads(sent["content"]) == model.entry_of(doc, "s(b,c)")["network"]
     assert Network.from_dict(json.loads(sent["content"])).output == 3
 

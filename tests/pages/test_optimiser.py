@@ -61,7 +61,7 @@ def test_show_table2_fills_table_summary_and_both_figures(table):
 
 def test_show_table2_without_a_run_keeps_the_paper_table():
     page = optimiser()
-    out = page.show_table2(None)
+    out = page.show_table2(None, None)
     assert all(o is dash.no_update for o in out[:4]) and out[4] is True
 
 
@@ -101,7 +101,7 @@ def test_sweep_frame_and_figure_match_the_optimiser():
     result = sweep("k1", [150e3, 300e3]).to_dict()
     frame = model.sweep_frame(result)
     assert frame["J of S1 [-]"].tolist() == pytest.approx([optimise("S1", 30, 350, k1, 50e3).J for k1 in (150e3, 300e3)])
-    figure, table_component, disabled = page.show_sweep(result)
+    figure, table_component, disabled = page.show_sweep("a-run", result)
     assert list(figure.data[0].x) == [150, 300] and disabled is False
     csv = page.download_sweep(1, result)
     assert csv["filename"] == "inerterlab-sweep-k1.csv"
@@ -136,7 +136,7 @@ def test_the_page_opens_with_tab2_computed(table):
     assert f"{table['improvement_pct']['relative_to_J2']:.2f} %" in str(found[page.Ids.SUMMARY].children)
     assert getattr(found[page.Ids.CSV], "disabled", False) is False
     # The first callback draws Fig. 9 and Fig. 10 from the same result: never empty axes.
-    _, _, fig9, fig10, csv_disabled = page.show_table2(kept)
+    _, _, fig9, fig10, csv_disabled = page.show_table2(None, kept)
     assert len(fig9.data) == 4 and len(fig10.data) == 12 and csv_disabled is False
     assert list(fig9.data[1].y) == pytest.approx([r["J2"] for r in kept["rows"]])
 
@@ -157,7 +157,9 @@ def test_figures_say_what_comes_until_drawn_and_the_sweep_what_to_do():
     assert "Run sweep" in texts[page.Ids.SWEEP_GRAPH]
 
 
-def test_show_sweep_without_a_run_keeps_the_placeholder():
+def test_show_sweep_without_a_shown_run_shows_the_placeholder(table):
     page = optimiser()
-    figure, table_component, disabled = page.show_sweep(None)
-    assert figure is dash.no_update and table_component is dash.no_update and disabled is True
+    kept = sweep("k1", [150e3, 300e3]).to_dict()
+    for shown, result in ((None, None), (None, kept)):  # a kept sweep that is not shown stays off the page
+        figure, table_component, disabled = page.show_sweep(shown, result)
+        assert "Run sweep" in figure.layout.annotations[0].text and table_component is None and disabled is True

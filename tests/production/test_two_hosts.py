@@ -16,6 +16,7 @@ import pytest
 import requests
 
 from pages import _fitting_model as fitting_model
+from pages._jobs import Job
 from tests.production import _dash_http as dash_http
 from tests.production.conftest import app_env, start_gunicorn, start_worker
 from tests.production.test_server import upload_body
@@ -87,6 +88,9 @@ def test_a_file_uploaded_through_one_host_is_fitted_by_the_other(hosts, redis_se
     assert f"{key}.bin" in uploads_on_disk(b)  # b keeps a copy for its next request
 
 
+SWEEP = Job("sweep")  # the stores of pages/optimiser.py's sweep
+
+
 def end_id(html: str) -> str:
     config = html.split('<script id="_dash-config" type="application/json">')[1].split("</script>")[0]
     return json.loads(config)["end_id"]
@@ -96,11 +100,17 @@ def test_a_sweep_started_through_one_host_is_polled_to_its_end_through_the_other
     a, b, _worker = hosts
     browser = requests.Session()  # one browser: its session cookie and page token go to both hosts
     token = end_id(browser.get(f"{a.url}/optimizer", timeout=10).text)
-    dep = dash_http.find(dash_http.dependencies(a.url), "optimizer-sweep-result.data")
+    deps = dash_http.dependencies(a.url)
+    request_id = json.dumps(SWEEP.request, sort_keys=True, separators=(",", ":"))
+    ask = dash_http.find(deps, f"{request_id}.data")
     values = {"optimizer-sweep-run.n_clicks": 1, "optimizer-sweep-param.value": "k2",
               "optimizer-sweep-start.value": 20000, "optimizer-sweep-stop.value": 100000,
               "optimizer-sweep-n.value": 8, "app-store.data": {}}
-    body = dash_http.body(dep, values, "optimizer-sweep-run.n_clicks")
+    asked = browser.post(f"{a.url}/_dash-update-component", params={"endId": token},
+                         json=dash_http.body(ask, values, "optimizer-sweep-run.n_clicks"), timeout=30).json()
+    request = asked["response"][request_id]["data"]
+    dep = dash_http.find_by_input(deps, f"{request_id}.data")
+    body = dash_http.body(dep, {f"{request_id}.data": request}, f"{request_id}.data")
     started = browser.post(f"{a.url}/_dash-update-component", params={"endId": token}, json=body, timeout=30).json()
     assert "job" in started and "cacheKey" in started, started
 
@@ -109,9 +119,12 @@ def test_a_sweep_started_through_one_host_is_polled_to_its_end_through_the_other
     while time.monotonic() < end:
         polled = browser.post(f"{b.url}/_dash-update-component", params=handles, json=body, timeout=30)
         assert polled.status_code == 200, polled.text
-        if "response" in polled.json():
+        if "sideUpdate" in polled.json() and "response" in polled.json():
             break
         time.sleep(0.5)
-    out = polled.json()["response"]
-    assert out["optimizer-sweep-status"]["children"] == "Done: 8 points."
-    assert len(out["optimizer-sweep-result"]["data"]["values"]) == 8
+    # The job ends by writing its outcome and its result into the app shell's stores.
+    out = polled.json()["sideUpdate"]
+    outcome = out[json.dumps(SWEEP.outcome, sort_keys=True, separators=(",", ":"))]["data"]
+    assert outcome["status"].startswith("Done: 8 points of k2 from 20000 to 100000 N/m")
+    assert outcome["run"] == request["run"]
+    assert len(out[json.dumps(SWEEP.result, sort_keys=True, separators=(",", ":"))]["data"]["values"]) == 8

@@ -1,0 +1,184 @@
+"""The session's background runs as the pages show them: a run outlives a visit to another page.
+
+A page's background callback writes into stores of the app's shell (``app.py`` places them),
+never into the page itself: Dash drops the result of a callback whose outputs leave the layout,
+so a run written into its page was lost when the user opened another one, while its progress bar,
+found again by id on return, climbed to the end beside controls reset to their defaults. In the
+shell the outputs never leave, Dash's own poll of the job goes on on every page, and the page
+shows the run again when it is back, with the question the run answers.
+
+Each kind of run (:data:`JOBS`) has these stores, JSON only:
+
+- ``request``: the question of a Run click, ``{"run", "question"}``, written by a plain callback
+  of the page, which checks the question first; the background callback takes it as its Input.
+  (A background callback whose Input were the page's Run button would fire whenever the page
+  is opened again: Dash calls a callback whose inputs enter the layout without its outputs.)
+  Memory storage: an empty session store sets its data to null as the app loads, which would
+  start every kind of run, on every page, at once;
+- ``progress``: the job's ``set_progress`` ``{"run", "question", "done", "total", "label"}``;
+  or ``{"notice": message}`` when the job failed or was refused (``on_error``);
+- ``running``: Dash's ``running`` output, True while the job runs; memory storage, so it is
+  None after a reload (no poll is left to end the run);
+- ``outcome``: the finished run, ``{"run", "question", "status"}``;
+- ``result``: its document (large: the pages read it as State);
+
+``outcome`` and ``result`` are written with ``set_props`` at the end of the job, which has no
+Outputs: Dash holds back every callback whose Input is an Output of a callback still running, so
+a page reading them as Inputs would not see the progress until the end.
+
+and a ``cancelled`` store: the run whose Cancel was clicked. :func:`view` reads them into what
+the page shows.
+"""
+
+from __future__ import annotations
+
+import uuid
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from dash import dcc, set_props
+
+from background import job_message
+
+#: The background runs of the pages: the catalogue, Tab. 2 again, a custom sweep.
+JOBS = ("catalogue", "table2", "sweep")
+
+_PARTS = {"request": "memory", "progress": "session", "running": "memory", "outcome": "session", "result": "session",
+          "cancelled": "session"}
+
+
+@dataclass(frozen=True)
+class Job:
+    """The shell stores of one kind of run (``Job("sweep").progress`` is a component id)."""
+
+    name: str
+
+    def _id(self, part: str) -> dict:
+        return {"type": "inerterlab-job", "job": self.name, "part": part}
+
+    @property
+    def request(self) -> dict:
+        return self._id("request")
+
+    @property
+    def progress(self) -> dict:
+        return self._id("progress")
+
+    @property
+    def running(self) -> dict:
+        return self._id("running")
+
+    @property
+    def outcome(self) -> dict:
+        return self._id("outcome")
+
+    @property
+    def result(self) -> dict:
+        return self._id("result")
+
+    @property
+    def cancelled(self) -> dict:
+        return self._id("cancelled")
+
+
+def shell_stores() -> list[dcc.Store]:
+    """The stores of every run, for the app's shell (they must never leave the layout)."""
+    return [dcc.Store(id=Job(name)._id(part), storage_type=storage)
+            for name in JOBS for part, storage in _PARTS.items()]
+
+
+def new_run() -> str:
+    """A run's own id: it ties the run's progress to its outcome."""
+    return uuid.uuid4().hex
+
+
+def finish(job: Job, run: str, question: Mapping, status: str, result: object) -> None:
+    """The job's last step: its outcome and its document into the shell's stores."""
+    set_props(job.outcome, {"data": {"run": run, "question": dict(question), "status": status}})
+    set_props(job.result, {"data": result})
+
+
+def refuse(job: Job, message: str) -> None:
+    """Say why a run does not start or did not finish (the kept result stays)."""
+    set_props(job.progress, {"data": {"notice": message}})
+
+
+def progress(run: str, question: Mapping, done: int, total: int, label: str | None = None) -> dict:
+    """What a job hands to ``set_progress``: where it is, and the question it answers."""
+    return {"run": run, "question": dict(question), "done": done, "total": total,
+            "label": label if label is not None else f"{done}/{total}"}
+
+
+def on_error(job: Job):
+    """The ``on_error`` of a run's background callback: the message goes into the run's progress
+    store (in the shell, so it reaches a page opened meanwhile); the outputs keep their values."""
+
+    def handler(error: BaseException):
+        refuse(job, job_message(error))
+        return None
+
+    return handler
+
+
+@dataclass(frozen=True)
+class JobView:
+    """What a page shows of its run.
+
+    ``state`` is idle, starting, running, finishing, finished, failed, cancelled or orphaned (the
+    page was reloaded while it ran); ``question`` the settings to show (None: leave the controls);
+    ``show_result`` whether the kept result answers that question; ``bar`` (value [%], label).
+    """
+
+    state: str
+    question: dict | None
+    status: str
+    tone: str  # "muted", "danger" or "warning"
+    bar: tuple[float, str]
+    show_result: bool
+
+    @property
+    def running(self) -> bool:
+        return self.state in ("starting", "running", "finishing")
+
+
+def view(progress: Mapping | None, running: object, outcome: Mapping | None, cancelled: object,
+         describe: Callable[[Mapping], str]) -> JobView:
+    """The page's view of its run from the run's stores.
+
+    Parameters
+    ----------
+    progress, running, outcome, cancelled
+        The stores' data (see the module's docstring); None where empty.
+    describe : callable
+        ``describe(question) -> str``: the question in a few words (``"N = 5 (388 networks), J1w"``).
+    """
+    progress, outcome = progress or {}, outcome or {}
+    kept = outcome.get("question")
+    run = progress.get("run")
+    asked = progress.get("question") if run else None
+    fresh = bool(run) and run != outcome.get("run")  # a run that has not delivered (yet)
+    if running is True and not fresh:  # Run clicked; the job's first progress is on its way
+        return JobView("starting", None, "Starting …", "muted", (0.0, "starting"), bool(outcome))
+    if running is True and "notice" not in progress:
+        total = progress.get("total") or 1
+        done = progress.get("done", 0)
+        state = "finishing" if done >= total else "running"
+        return JobView(state, asked, f"Running: {describe(asked)}. The run goes on while you visit other pages; "
+                       "its result is shown here when it is done.", "muted",
+                       (100.0 * done / total, progress.get("label", "")), kept == asked)
+    if "notice" in progress:
+        return JobView("failed", kept, progress["notice"], "danger", (0.0, ""), bool(outcome))
+    if fresh and cancelled == run:
+        return JobView("cancelled", asked, f"Cancelled at {progress.get('label', '')}: {describe(asked)}. Nothing "
+                       "partial is kept; Run starts it again.", "warning", (0.0, ""), kept == asked)
+    if fresh and running is None:
+        return JobView("orphaned", asked, f"The run of {describe(asked)} did not finish on this page (it was "
+                       "reloaded while the run went on), so its result cannot be shown; Run starts it again.",
+                       "warning", (0.0, ""), kept == asked)
+    if fresh:  # over in this window, the result on its way in the same reply
+        return JobView("finishing", asked, f"Running: {describe(asked)}.", "muted", (100.0, "finishing"),
+                       kept == asked)
+    if outcome:
+        return JobView("finished", kept, outcome.get("status", ""), "muted",
+                       (100.0, progress.get("label", "")) if run else (0.0, ""), True)
+    return JobView("idle", None, "", "muted", (0.0, ""), False)

@@ -1,0 +1,174 @@
+"""A background run as the pages show it (pages/_jobs.py), and the pages' callbacks that show it:
+the question in the controls when a page opens again, the status, the bar, the kept result."""
+
+from __future__ import annotations
+
+import dash
+import pytest
+from dash._utils import stringify_id
+
+from pages import _jobs as jobs
+from pages._ids import CatalogueIds
+from tests.pages.conftest import in_callback
+
+ASKED = {"param": "m2", "start": 200.0, "stop": 600.0, "n": 40}
+EARLIER = {"param": "k2", "start": 2e4, "stop": 1.5e5, "n": 3}
+
+
+def describe(question):
+    return f"{question['param']} × {question['n']}"
+
+
+def at(run, question, done, total):
+    return jobs.progress(run, question, done, total)
+
+
+FINISHED = {"run": "r1", "question": EARLIER, "status": "Done: 3 points."}
+
+# progress, running, outcome, cancelled -> state, question shown, the kept result shown, bar, words
+ROWS = [
+    (None, None, None, None, "idle", None, False, (0.0, ""), ""),
+    (at("r1", EARLIER, 3, 3), False, FINISHED, None, "finished", EARLIER, True, (100.0, "3/3"), "Done: 3 points."),
+    # After a reload the bar of a finished run is not known, the run and its result are.
+    (None, None, FINISHED, None, "finished", EARLIER, True, (0.0, ""), "Done: 3 points."),
+    # Run clicked, no step of the new run yet: not the last run's "Done".
+    (at("r1", EARLIER, 3, 3), True, FINISHED, None, "starting", None, True, (0.0, "starting"), "Starting"),
+    (at("r2", ASKED, 15, 40), True, FINISHED, None, "running", ASKED, False, (37.5, "15/40"), "Running: m2 × 40"),
+    (at("r2", ASKED, 40, 40), True, FINISHED, None, "finishing", ASKED, False, (100.0, "40/40"), "Running: m2 × 40"),
+    (at("r2", ASKED, 15, 40), False, FINISHED, "r2", "cancelled", ASKED, False, (0.0, ""), "Cancelled at 15/40: m2 × 40"),
+    # The cancelled run asked what the kept result answers (Tab. 2 run again): that one stays.
+    (at("r2", EARLIER, 1, 3), False, FINISHED, "r2", "cancelled", EARLIER, True, (0.0, ""), "Cancelled at 1/3"),
+    # An older run's Cancel says nothing about this one, whose result is on its way.
+    (at("r2", ASKED, 40, 40), False, FINISHED, "r0", "finishing", ASKED, False, (100.0, "finishing"), "Running"),
+    # Reloaded while it ran: no poll is left, and the page says so.
+    (at("r2", ASKED, 15, 40), None, FINISHED, None, "orphaned", ASKED, False, (0.0, ""), "reloaded while the run"),
+    ({"notice": "The worker running this job stopped"}, False, FINISHED, None, "failed", EARLIER, True, (0.0, ""),
+     "The worker running this job stopped"),
+    ({"notice": "You already have a job queued or running"}, None, None, None, "failed", None, False, (0.0, ""),
+     "You already have a job"),
+]
+
+
+@pytest.mark.parametrize("progress, running, outcome, cancelled, state, question, show, bar, words", ROWS)
+def test_view_of_a_run(progress, running, outcome, cancelled, state, question, show, bar, words):
+    view = jobs.view(progress, running, outcome, cancelled, describe)
+    assert (view.state, view.question, view.show_result) == (state, question, show)
+    assert view.bar[1] == bar[1] and view.bar[0] == pytest.approx(bar[0])
+    assert words in view.status
+    assert view.running == (state in ("starting", "running", "finishing"))
+    assert view.tone == {"failed": "danger", "cancelled": "warning", "orphaned": "warning"}.get(state, "muted")
+
+
+def test_the_shell_has_every_runs_stores_and_the_trigger_and_the_running_flag_forget_a_reload():
+    stores = {stringify_id(s.id): s for s in jobs.shell_stores()}
+    for name in jobs.JOBS:
+        job = jobs.Job(name)
+        for part in ("progress", "outcome", "result", "cancelled"):
+            assert stores[stringify_id(getattr(job, part))].storage_type == "session"
+        # An empty session store sets its data to null as the app loads: the background
+        # callback's Input must not, or every run would start on every page.
+        request = stores[stringify_id(job.request)]
+        assert request.storage_type == "memory" and getattr(request, "data", None) is None
+        assert stores[stringify_id(job.running)].storage_type == "memory"
+    assert len(stores) == 6 * len(jobs.JOBS)
+
+
+def test_on_error_puts_the_message_where_any_page_finds_it():
+    from background import JOB_MESSAGE
+
+    job = jobs.Job("sweep")
+    returned, written = in_callback(jobs.on_error(job), RuntimeError(JOB_MESSAGE + "Run it again.\nTraceback"))
+    assert returned is None and written == {stringify_id(job.progress): {"data": {"notice": "Run it again."}}}
+
+
+# -- /catalogue ---------------------------------------------------------------------------------
+
+def catalogue():
+    from pages import catalogue as page  # registered by app.py
+
+    return page
+
+
+def catalogue_question(**given):
+    from pages import _catalogue_model as model
+
+    return {**model.default_state(), **given}
+
+
+def show_run(progress, running, outcome, cancelled, linked, opened: bool):
+    """The catalogue's show_run as Dash calls it: on the page's opening, or on a store's change."""
+    page = catalogue()
+    text_ids = [{"type": CatalogueIds.TEXT, "param": name} for name in ("m1", "m2", "k1", "k2", "kappa", "speed")]
+
+    def call():
+        from dash._callback_context import context_value
+        from dash._utils import AttributeDict
+
+        outputs = [None] * 10
+        outputs[6] = [{"id": i, "property": "value"} for i in text_ids]
+        triggered = [] if opened else [{"prop_id": f"{stringify_id(page.JOB.progress)}.data", "value": None}]
+        context_value.set(AttributeDict(triggered_inputs=triggered, outputs_list=outputs))
+        return page.show_run(progress, running, outcome, cancelled, linked)
+
+    from contextvars import copy_context
+
+    return copy_context().run(call)
+
+
+def test_the_catalogue_opens_on_the_question_of_the_running_run():
+    asked = catalogue_question(n=5, measure="J1w", k2=120e3)
+    status, value, label, run_disabled, cancel_disabled, shown, texts, road, measure, n = show_run(
+        at("r2", asked, 15, 388), True, None, None, None, opened=True)
+    assert "Running: N = 5 (388 networks) for J1w" in str(status)
+    assert (value, label) == (pytest.approx(100 * 15 / 388), "15/388")
+    assert (run_disabled, cancel_disabled, shown) == (True, False, None)
+    assert texts == ["30", "350", "230000", "120000", "5e-07", "25"] and (road, measure, n) == ("kappa", "J1w", "5")
+    # Later steps of the same run move the bar and leave the controls to the user.
+    later = show_run(at("r2", asked, 16, 388), True, None, None, None, opened=False)
+    assert later[6] == [dash.no_update] * 6 and later[7:] == (dash.no_update,) * 3
+
+
+def test_the_catalogue_shows_a_finished_run_and_its_question_when_opened_again():
+    asked = catalogue_question(n=4, measure="J5")
+    outcome = {"run": "r2", "question": asked, "status": "Done: 83 networks ranked by J5"}
+    status, *_, shown, texts, road, measure, n = show_run(at("r2", asked, 83, 83), False, outcome, None, None, True)
+    assert "Done: 83 networks" in str(status) and shown == "r2" and (measure, n) == ("J5", "4")
+
+
+def test_a_link_with_another_question_keeps_its_controls_and_hides_the_run():
+    asked = catalogue_question(n=4, measure="J5")
+    outcome = {"run": "r2", "question": asked, "status": "Done: 83 networks ranked by J5"}
+    linked = catalogue_question(n=3, measure="J3")
+    out = show_run(at("r2", asked, 83, 83), False, outcome, None, linked, opened=True)
+    assert out[5] is None and out[6] == [dash.no_update] * 6  # no ranking of another question; the link's controls
+    assert "Your last run asked N = 4 (83 networks) for J5" in str(out[0])
+    # The same question in the link: the run is shown.
+    same = show_run(at("r2", asked, 83, 83), False, outcome, None, dict(asked), opened=True)
+    assert same[5] == "r2"
+
+
+def test_a_bad_box_turns_red_with_its_message_under_it():
+    names = ("m1", "m2", "k1", "k2", "kappa", "speed")
+    ids = [{"type": CatalogueIds.TEXT, "param": name} for name in names]
+    invalid, messages = catalogue().check_boxes(["30", "heavy", "230000", "50000", "5e-7", "-3"], ids)
+    assert invalid == [False, True, False, False, False, True]
+    assert "m₂ body mass [kg] must be a number, got 'heavy'" in messages[1]
+    assert "V speed" in messages[5] and messages[0] == messages[2] == ""
+    assert catalogue().check_boxes(["30", "350", "230000", "50000", "5e-7", "25"], ids) == ([False] * 6, [""] * 6)
+
+
+def test_opening_the_page_again_does_not_start_a_run():
+    page = catalogue()
+    with pytest.raises(dash.exceptions.PreventUpdate):
+        page.ask(None, [], [], "kappa", "J1", "3")
+    with pytest.raises(dash.exceptions.PreventUpdate):
+        page.cancelled(None, at("r1", {}, 1, 3))
+    assert page.cancelled(1, at("r1", {}, 1, 3)) == "r1"
+
+
+def test_a_request_not_made_by_ask_is_checked_again():
+    page = catalogue()
+    steps = []
+    _, written = in_callback(page.run, steps.append, {"run": "r9", "question": catalogue_question(n=9, m2=-1.0)})
+    notice = written[stringify_id(page.JOB.progress)]["data"]["notice"]
+    assert "number of elements must be 1 to 5" in notice and "m₂ body mass" in notice and steps == []
