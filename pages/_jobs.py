@@ -28,6 +28,12 @@ a page reading them as Inputs would not see the progress until the end.
 
 and a ``cancelled`` store: the run whose Cancel was clicked. :func:`view` reads them into what
 the page shows.
+
+The background callback's one Output is an ``ended`` store (the run's id when the job ends),
+read by no callback. It must be an Output of its own: Dash's renderer ends a running job
+("oldJob") when another background callback starts whose Outputs are the same, and with no
+Outputs every run's were the same (none), so a Tab. 2 clicked while the sweep ran ended the
+sweep (and its job-book record with it) instead of being told to wait.
 """
 
 from __future__ import annotations
@@ -44,7 +50,7 @@ from background import job_message
 JOBS = ("catalogue", "table2", "sweep")
 
 _PARTS = {"request": "memory", "progress": "session", "running": "memory", "outcome": "session", "result": "session",
-          "cancelled": "session"}
+          "cancelled": "session", "ended": "memory"}
 
 
 @dataclass(frozen=True)
@@ -80,6 +86,10 @@ class Job:
     def cancelled(self) -> dict:
         return self._id("cancelled")
 
+    @property
+    def ended(self) -> dict:
+        return self._id("ended")
+
 
 def shell_stores() -> list[dcc.Store]:
     """The stores of every run, for the app's shell (they must never leave the layout)."""
@@ -92,10 +102,12 @@ def new_run() -> str:
     return uuid.uuid4().hex
 
 
-def finish(job: Job, run: str, question: Mapping, status: str, result: object) -> None:
-    """The job's last step: its outcome and its document into the shell's stores."""
+def finish(job: Job, run: str, question: Mapping, status: str, result: object) -> str:
+    """The job's last step: its outcome and its document into the shell's stores; returns
+    ``run``, for the job's ``ended`` Output."""
     set_props(job.outcome, {"data": {"run": run, "question": dict(question), "status": status}})
     set_props(job.result, {"data": result})
+    return run
 
 
 def refuse(job: Job, message: str) -> None:

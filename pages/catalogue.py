@@ -149,6 +149,7 @@ def ask(clicks, texts, text_ids, road, measure, n):
 
 
 @callback(
+    Output(JOB.ended, "data"),  # its own Output, so that no other run's start ends it (pages/_jobs.py)
     Input(JOB.request, "data"),
     background=True,
     interval=500,
@@ -161,12 +162,12 @@ def ask(clicks, texts, text_ids, road, measure, n):
 def run(set_progress, request):
     """The catalogue in the background: a local process pool, or Celery tasks when REDIS_URL is set."""
     if not request:  # the store emptied (it is the browser's): nothing was asked
-        return
+        return dash.no_update
     asked = request.get("question") or {}
     state, problems = model.parse_state(asked, asked.get("road"), asked.get("measure"), asked.get("n"))
     if problems:  # a request that did not come from ask (the store is the browser's)
         jobs.refuse(JOB, "; ".join(problems))
-        return
+        return dash.no_update
     run_id = request["run"]
     set_progress(jobs.progress(run_id, state, 0, model.COUNTS[state["n"]], "starting"))
     try:
@@ -176,8 +177,8 @@ def run(set_progress, request):
         doc = model.with_s2(result.to_dict())
     except InerterLabError as exc:
         jobs.refuse(JOB, str(exc))
-        return
-    jobs.finish(JOB, run_id, state, model.status(doc), doc)
+        return dash.no_update
+    return jobs.finish(JOB, run_id, state, model.status(doc), doc)
 
 
 @callback(Output(JOB.cancelled, "data"), Input(Ids.CANCEL, "n_clicks"), State(JOB.progress, "data"),

@@ -200,6 +200,7 @@ def ask_table2(clicks):
 
 
 @callback(
+    Output(TABLE2.ended, "data"),  # its own Output, so that no other run's start ends it (pages/_jobs.py)
     Input(TABLE2.request, "data"),
     background=True,
     interval=500,
@@ -212,12 +213,12 @@ def ask_table2(clicks):
 def run_table2(set_progress, request):
     """Tab. 2 in the background; the bar moves after each row."""
     if not request:  # the store emptied (it is the browser's): nothing was asked
-        return
+        return dash.no_update
     run_id = request["run"]
     set_progress(jobs.progress(run_id, {}, 0, len(defaults.PAPER_TABLE2), "starting"))
     result = table2(progress=lambda done, total: set_progress(jobs.progress(run_id, {}, done, total,
                                                                               f"row {done}/{total}")))
-    jobs.finish(TABLE2, run_id, {}, f"Done: 6 rows in {result.elapsed_s:.1f} s.", result.to_dict())
+    return jobs.finish(TABLE2, run_id, {}, f"Done: 6 rows in {result.elapsed_s:.1f} s.", result.to_dict())
 
 
 @callback(Output(TABLE2.cancelled, "data"), Input(Ids.CANCEL, "n_clicks"), State(TABLE2.progress, "data"),
@@ -327,6 +328,7 @@ def ask_sweep(clicks, param, start, stop, n, store):
 
 
 @callback(
+    Output(SWEEP.ended, "data"),  # its own Output, so that no other run's start ends it (pages/_jobs.py)
     Input(SWEEP.request, "data"),
     background=True,
     interval=500,
@@ -339,7 +341,7 @@ def ask_sweep(clicks, param, start, stop, n, store):
 def run_sweep(set_progress, request):
     """A custom sweep in the background."""
     if not request:  # the store emptied (it is the browser's): nothing was asked
-        return
+        return dash.no_update
     run_id, asked = request["run"], request["question"]
     values = model.sweep_values(asked["param"], asked["start"], asked["stop"], asked["n"])
     set_progress(jobs.progress(run_id, asked, 0, len(values), "starting"))
@@ -348,8 +350,8 @@ def run_sweep(set_progress, request):
                        progress=lambda done, total: set_progress(jobs.progress(run_id, asked, done, total)))
     except InerterLabError as exc:
         jobs.refuse(SWEEP, str(exc))
-        return
-    jobs.finish(SWEEP, run_id, asked, f"Done: {len(result.values)} points of {model.describe_sweep(asked)}.",
+        return dash.no_update
+    return jobs.finish(SWEEP, run_id, asked, f"Done: {len(result.values)} points of {model.describe_sweep(asked)}.",
                 result.to_dict())
 
 

@@ -3,6 +3,8 @@ the question in the controls when a page opens again, the status, the bar, the k
 
 from __future__ import annotations
 
+import json
+
 import dash
 import pytest
 from dash._utils import stringify_id
@@ -70,7 +72,26 @@ def test_the_shell_has_every_runs_stores_and_the_trigger_and_the_running_flag_fo
         request = stores[stringify_id(job.request)]
         assert request.storage_type == "memory" and getattr(request, "data", None) is None
         assert stores[stringify_id(job.running)].storage_type == "memory"
-    assert len(stores) == 6 * len(jobs.JOBS)
+        assert stores[stringify_id(job.ended)].storage_type == "memory"
+    assert len(stores) == 7 * len(jobs.JOBS)
+
+
+def test_no_two_background_callbacks_share_their_outputs():
+    # Dash's renderer ends a running job when a background callback with the same Outputs starts
+    # ("oldJob"); with none, a Tab. 2 ended the session's sweep instead of being told to wait.
+    from dash._callback import GLOBAL_CALLBACK_MAP
+
+    from app import app
+
+    def spec(output) -> str:  # a string, an Output, or a list of them, as the map holds it
+        return json.dumps([str(o) for o in output]) if isinstance(output, (list, tuple)) else str(output)
+
+    wiring = {**GLOBAL_CALLBACK_MAP, **app.callback_map}.values()
+    outputs = [spec(c["output"]) for c in wiring if c.get("background")]
+    assert len(outputs) == 4  # the catalogue, Tab. 2, the sweep, /ride's study
+    assert "[]" not in outputs and len(set(outputs)) == len(outputs)
+    for name in jobs.JOBS:
+        assert sum(stringify_id(jobs.Job(name).ended) in o for o in outputs) == 1
 
 
 def test_on_error_puts_the_message_where_any_page_finds_it():
