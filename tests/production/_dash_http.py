@@ -23,15 +23,6 @@ def find(deps: list[dict], output: str) -> dict:
     raise AssertionError(f"no callback outputs {output}")
 
 
-def find_by_input(deps: list[dict], input_: str) -> dict:
-    """The callback with ``"<id>.<property>"`` among its inputs (for one without outputs)."""
-    for dep in deps:
-        if input_ in (f"{i['id']}.{i['property']}" for i in dep["inputs"]):
-            if "." not in dep["output"]:  # a callback without outputs is named by a hash
-                return dep
-    raise AssertionError(f"no callback without outputs takes {input_}")
-
-
 def _id(raw: str) -> object:
     return json.loads(raw) if raw.startswith("{") else raw
 
@@ -59,12 +50,12 @@ def body(dep: dict, values: dict[str, object], changed: str, expand: dict[str, l
         return entry
 
     outputs = []
-    for part in dep["output"].strip(".").split("...") if "." in dep["output"] else []:
+    for part in dep["output"].strip(".").split("..."):
         component, prop = part.rsplit(".", 1)
         outputs.append(item(component, prop, False))
     return {
         "output": dep["output"],
-        "outputs": outputs if len(outputs) != 1 or dep["output"].startswith("..") else outputs[0],
+        "outputs": outputs if len(outputs) > 1 or dep["output"].startswith("..") else outputs[0],
         "inputs": [item(i["id"], i["property"], True) for i in dep["inputs"]],
         "changedPropIds": [changed],
         "state": [item(s["id"], s["property"], True) for s in dep["state"]],

@@ -109,7 +109,8 @@ def test_a_sweep_started_through_one_host_is_polled_to_its_end_through_the_other
     asked = browser.post(f"{a.url}/_dash-update-component", params={"endId": token},
                          json=dash_http.body(ask, values, "optimizer-sweep-run.n_clicks"), timeout=30).json()
     request = asked["response"][request_id]["data"]
-    dep = dash_http.find_by_input(deps, f"{request_id}.data")
+    ended_id = json.dumps(SWEEP.ended, sort_keys=True, separators=(",", ":"))
+    dep = dash_http.find(deps, f"{ended_id}.data")
     body = dash_http.body(dep, {f"{request_id}.data": request}, f"{request_id}.data")
     started = browser.post(f"{a.url}/_dash-update-component", params={"endId": token}, json=body, timeout=30).json()
     assert "job" in started and "cacheKey" in started, started
@@ -126,5 +127,5 @@ def test_a_sweep_started_through_one_host_is_polled_to_its_end_through_the_other
     out = polled.json()["sideUpdate"]
     outcome = out[json.dumps(SWEEP.outcome, sort_keys=True, separators=(",", ":"))]["data"]
     assert outcome["status"].startswith("Done: 8 points of k2 from 20000 to 100000 N/m")
-    assert outcome["run"] == request["run"]
+    assert outcome["run"] == request["run"] and polled.json()["response"][ended_id]["data"] == request["run"]
     assert len(out[json.dumps(SWEEP.result, sort_keys=True, separators=(",", ":"))]["data"]["values"]) == 8
