@@ -123,3 +123,35 @@ def test_a_running_sweep_says_it_runs_and_a_cancelled_one_says_so(duo):
     duo.wait_for_contains_text("#optimizer-sweep-status", "Cancelled at ", timeout=10)
     assert duo.find_element("#optimizer-sweep-n").get_attribute("value") == "60"
     assert duo.get_logs() == []
+
+
+BUSY = "You already have a job queued or running"
+
+
+def test_a_second_run_while_a_sweep_goes_is_told_to_wait_and_the_sweep_goes_on(duo):
+    # Dash ends a running job when another background callback with the same Outputs starts: with
+    # none, Tab. 2 (or a catalogue) clicked during a sweep ended the sweep and ran beside it.
+    duo.open("/optimizer")
+    duo.wait_for_element("#optimizer-sweep-run", timeout=10)
+    type_into(duo, "#optimizer-sweep-n", "60")
+    duo.find_element("#optimizer-sweep-run").click()
+    wait_until(lambda: "/60" in duo.find_element("#optimizer-sweep-progress").text, timeout=30)
+
+    duo.find_element("#optimizer-run").click()  # Tab. 2 again, on the same page
+    duo.wait_for_contains_text("#optimizer-status", BUSY, timeout=20)
+    duo.wait_for_element("#optimizer-run:not([disabled])", timeout=10)
+    assert "Running: k2 from 20000 to 150000 N/m, 60 points" in duo.find_element("#optimizer-sweep-status").text
+
+    duo.find_element('.nav-link[href="/catalogue"]').click()  # a catalogue, on another page
+    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.find_element("#catalogue-run").click()
+    duo.wait_for_contains_text("#catalogue-status", BUSY, timeout=20)
+    assert not duo.find_elements(".catalogue-row")
+
+    duo.find_element('.nav-link[href="/optimizer"]').click()
+    duo.wait_for_element("#optimizer-sweep-run", timeout=10)
+    duo.wait_for_contains_text("#optimizer-sweep-status", "Done: 60 points", timeout=120)
+    wait_until(lambda: len(duo.find_elements("#optimizer-sweep-table tbody tr")) == 60, timeout=20)
+    duo.find_element("#optimizer-run").click()  # now it runs
+    duo.wait_for_contains_text("#optimizer-status", "Done: 6 rows", timeout=60)
+    assert duo.get_logs() == []
