@@ -42,7 +42,8 @@ import uuid
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from dash import dcc, set_props
+from dash import Input, Output, State, callback, dcc, set_props
+from dash.exceptions import PreventUpdate
 
 from background import job_message
 
@@ -119,6 +120,20 @@ def progress(run: str, question: Mapping, done: int, total: int, label: str | No
     """What a job hands to ``set_progress``: where it is, and the question it answers."""
     return {"run": run, "question": dict(question), "done": done, "total": total,
             "label": label if label is not None else f"{done}/{total}"}
+
+
+def note_cancel(job: Job, cancel: str):
+    """The callback that keeps which run of ``job`` its Cancel button (id ``cancel``) ended, so the
+    page says it was cancelled instead of waiting for it; returns the callback's function."""
+
+    @callback(Output(job.cancelled, "data"), Input(cancel, "n_clicks"), State(job.progress, "data"),
+              prevent_initial_call=True)
+    def cancelled(clicks, progress):
+        if not clicks:  # the page opened again: Dash calls this callback, whose output is the shell's
+            raise PreventUpdate
+        return (progress or {}).get("run")
+
+    return cancelled
 
 
 def on_error(job: Job):

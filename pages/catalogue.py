@@ -181,13 +181,7 @@ def run(set_progress, request):
     return jobs.finish(JOB, run_id, state, model.status(doc), doc)
 
 
-@callback(Output(JOB.cancelled, "data"), Input(Ids.CANCEL, "n_clicks"), State(JOB.progress, "data"),
-          prevent_initial_call=True)
-def cancelled(clicks, progress):
-    """Which run was cancelled: the view says so instead of waiting for it."""
-    if not clicks:
-        raise PreventUpdate
-    return (progress or {}).get("run")
+cancelled = jobs.note_cancel(JOB, Ids.CANCEL)
 
 
 @callback(Output(Ids.LINK, "data"), Input(Ids.RUN, "n_clicks"), prevent_initial_call=True)

@@ -221,13 +221,7 @@ def run_table2(set_progress, request):
     return jobs.finish(TABLE2, run_id, {}, f"Done: 6 rows in {result.elapsed_s:.1f} s.", result.to_dict())
 
 
-@callback(Output(TABLE2.cancelled, "data"), Input(Ids.CANCEL, "n_clicks"), State(TABLE2.progress, "data"),
-          prevent_initial_call=True)
-def table2_cancelled(clicks, progress):
-    """Which run of Tab. 2 was cancelled."""
-    if not clicks:
-        raise PreventUpdate
-    return (progress or {}).get("run")
+table2_cancelled = jobs.note_cancel(TABLE2, Ids.CANCEL)
 
 
 @callback(
@@ -355,13 +349,7 @@ def run_sweep(set_progress, request):
                 result.to_dict())
 
 
-@callback(Output(SWEEP.cancelled, "data"), Input(Ids.SWEEP_CANCEL, "n_clicks"), State(SWEEP.progress, "data"),
-          prevent_initial_call=True)
-def sweep_cancelled(clicks, progress):
-    """Which sweep was cancelled."""
-    if not clicks:
-        raise PreventUpdate
-    return (progress or {}).get("run")
+sweep_cancelled = jobs.note_cancel(SWEEP, Ids.SWEEP_CANCEL)
 
 
 @callback(
