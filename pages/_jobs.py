@@ -122,7 +122,7 @@ def progress(run: str, question: Mapping, done: int, total: int, label: str | No
             "label": label if label is not None else f"{done}/{total}"}
 
 
-def note_cancel(job: Job, cancel: str):
+def note_cancel(job: Job, cancel: str) -> Callable[[int | None, Mapping | None], str | None]:
     """The callback that keeps which run of ``job`` its Cancel button (id ``cancel``) ended, so the
     page says it was cancelled instead of waiting for it; returns the callback's function."""
 
