@@ -259,3 +259,40 @@ class RideIds(StrEnum):
     QUERY = "ride-query"  # the canonical query string of the last good state
     URL_SINK = "ride-url-sink"
     COPY = "ride-copy"
+
+
+class RideCarIds(StrEnum):
+    """/ride's half and full car (pages._car_controls). Pattern-matching types: {"type": TEXT, "param":
+    "body.mass"}, {"type": SLIDER, "param": ...}, {"type": STRUT, "axle": "front"}, {"type": VALUES,
+    "axle": "front"}, {"type": TRACKS, "param": "tracks"} (a full car only)."""
+
+    KIND = "ride-car-kind"  # "quarter", "half" or "full"
+    BOX = "ride-car-box"  # the half or full car's boxes, rebuilt when the kind changes
+    TEXT = "ride-car-text"
+    SLIDER = "ride-car-slider"
+    STRUT = "ride-car-strut"
+    VALUES = "ride-car-values"
+    TRACKS = "ride-car-tracks"
+    ALERT = "ride-car-alert"
+    MEASURES = "ride-car-measures"
+    QUARTER = "ride-quarter"  # the quarter car's own controls and results, hidden for a half or full car
+    QUARTER_RESULTS = "ride-quarter-results"
+
+
+class RoadCarIds(StrEnum):
+    """/road's half and full car: the same parts as :class:`RideCarIds`."""
+
+    KIND = "road-car-kind"
+    BOX = "road-car-box"
+    TEXT = "road-car-text"
+    SLIDER = "road-car-slider"
+    STRUT = "road-car-strut"
+    VALUES = "road-car-values"
+    TRACKS = "road-car-tracks"
+    ALERT = "road-car-alert"
+    MEASURES = "road-car-measures"
+    QUARTER = "road-quarter"
+    QUARTER_RESULTS = "road-quarter-results"
+    RUN = "road-car-run"  # the side view's data
+    FIGURE = "road-car-figure"  # the half car from the side, animated
+    GRAPH = "road-car-graph"  # its series over time, non-linear beside linear

@@ -15,10 +15,13 @@ from background import job_failed
 from core.errors import InerterLabError
 from core.ride import MEASURE_LABELS, MEASURES
 from core.road.spectrum import ISO8608_GD
+from pages import _car_controls as car_controls
+from pages import _car_model as car_model
 from pages import _format as fmt
 from pages import _ride_model as model
 from pages._components import dom_id, graph, sync_slider_and_text
 from pages._ride_figures import comparison_rows, measure_rows, pareto_figure, transfer_figure
+from pages._ids import RideCarIds as CarIds
 from pages._ids import RideIds as Ids
 
 dash.register_page(__name__, path="/ride", name="Ride", order=7, title="InerterLab · Ride on a random road",
@@ -71,7 +74,7 @@ def _road_options() -> list[dict]:
                      for c, gd in ISO8608_GD.items()]
 
 
-def _controls(state: dict) -> list:
+def _controls(state: dict, kind: str) -> list:
     road = dbc.Card([
         dbc.CardHeader("Road", class_name="small fw-semibold"),
         dbc.CardBody([
@@ -101,7 +104,12 @@ def _controls(state: dict) -> list:
             html.Div(id=Ids.OPTIMISE_STATUS, className="small text-muted mt-1"),
         ]),
     ], class_name="mb-3")
-    return [road, car, designs]
+    return [car_controls.car_card(CarIds, kind), road,
+            html.Div([car, designs], id=CarIds.QUARTER, style=_shown(kind == "quarter"))]
+
+
+def _shown(visible: bool) -> dict:
+    return {} if visible else {"display": "none"}
 
 
 def _table(header: list[str], rows: list[list[str]]) -> html.Div:
@@ -112,7 +120,10 @@ def _table(header: list[str], rows: list[list[str]]) -> html.Div:
 
 
 def layout(**query) -> html.Div:
-    """The page; ``query`` is the URL's query string (``?road=C&speed=20&k2=60000&...``)."""
+    """The page; ``query`` is the URL's query string (``?road=C&speed=20&k2=60000&...``; ``car=half``
+    opens the half car)."""
+    kind = str(query.pop("car", "quarter"))
+    kind = kind if kind in car_model.KINDS else "quarter"
     state, problems = model.from_query(query)
     return html.Div([
         dcc.Store(id=Ids.QUERY),
@@ -133,11 +144,14 @@ def layout(**query) -> html.Div:
                     dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_ALERT, color="warning",
                               is_open=bool(problems), class_name="py-2 small", dismissable=True),
                     dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small"),
-                    html.Div(id=Ids.MEASURES),
+                    html.Div(id=Ids.MEASURES, style=_shown(kind == "quarter")),
+                    dbc.Alert(id=CarIds.ALERT, color="danger", is_open=False, class_name="py-2 small"),
+                    html.Div(id=CarIds.MEASURES),
                 ], className="ride-area-measures"),
-                html.Div(_controls(state), className="ride-area-controls"),
+                html.Div(_controls(state, kind), className="ride-area-controls"),
             ], className="ride-area-top"),
             html.Div([
+              html.Div([
                 graph(Ids.TRANSFER, "inerterlab-ride-transfer", height="520px"),
                 html.H3("Comfort against road holding", className="h5 mt-3"),
                 dbc.Row([
@@ -154,12 +168,14 @@ def layout(**query) -> html.Div:
                     dbc.Input(id=Ids.URL_SINK, readonly=True, size="sm"),
                     dbc.InputGroupText(dcc.Clipboard(id=Ids.COPY, target_id=Ids.URL_SINK, title="copy the link")),
                 ], size="sm", class_name="mb-3"),
+              ], id=CarIds.QUARTER_RESULTS, style=_shown(kind == "quarter")),
             ], className="ride-area-rest"),
         ], className="ride-layout"),
     ])
 
 
 sync_slider_and_text(Ids.SLIDER, Ids.TEXT)
+car_controls.register(CarIds)
 
 clientside_callback(
     ClientsideFunction(namespace="inerterlab", function_name="writeQuery"),
@@ -286,3 +302,35 @@ def run_studies(_clicks, texts, kappa, road, preset, objective):
     except InerterLabError as exc:
         return dash.no_update, f"Cannot compute: {exc}"
     return study, f"Fronts and table computed for {state['objective']} on this car."
+
+
+@callback(
+    Output(Ids.MEASURES, "style"), Output(CarIds.QUARTER, "style"), Output(CarIds.QUARTER_RESULTS, "style"),
+    Input(CarIds.KIND, "value"),
+)
+def show_kind(kind):
+    """The quarter car's controls and results, shown for the quarter car only."""
+    shown = _shown(kind == "quarter")
+    return shown, shown, shown
+
+
+@callback(
+    Output(CarIds.MEASURES, "children"), Output(CarIds.ALERT, "children"), Output(CarIds.ALERT, "is_open"),
+    Output({"type": CarIds.TEXT, "param": ALL}, "invalid"),
+    *car_controls.inputs(CarIds),
+    Input(Ids.ROAD, "value"), Input(Ids.KAPPA, "value"), Input({"type": Ids.TEXT, "param": "speed"}, "value"),
+)
+def update_car(kind, texts, struts, tracks, text_ids, strut_ids, road, kappa, speed):
+    """A half or full car's exact measures on the page's road (benchmarks/bench_car.py times it); on bad
+    input the alert names the box, which stays as typed and is marked red, and the last numbers stay."""
+    kind, fields, axles, tracks = car_controls.read(kind, texts, struts, tracks, text_ids, strut_ids)
+    if kind == "quarter":
+        return [], None, False, [False] * len(text_ids)
+    car, measures, problems, bad = car_model.ride_measures(kind, fields, axles, tracks, road, kappa, speed)
+    invalid = [i["param"] in bad for i in text_ids]
+    if problems:
+        return dash.no_update, [html.Div(p) for p in problems], True, invalid
+    body, wheels = car_model.measure_rows(measures)
+    note = html.Small(f"{car_model.KIND_LABELS[kind]}: exact RMS values with the wheelbase delay "
+                      f"τ = (lf + lr)/V = {car.delay(measures.road.speed):.3g} s (docs/car.md).", className="text-muted")
+    return [_table(*body), _table(*wheels), note], None, False, invalid

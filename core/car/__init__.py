@@ -8,7 +8,7 @@ measures on a random road with the wheelbase delay, and non-linear contact in ti
 """
 
 from core.car.measures import CarMeasures, car_measures
-from core.car.model import Axle, Car, StrutSpec, car_from_dict, example_half_car, load_car
+from core.car.model import Axle, Car, StrutSpec, car_from_dict, example_full_car, example_half_car, load_car
 
-__all__ = ["Axle", "Car", "CarMeasures", "StrutSpec", "car_from_dict", "car_measures", "example_half_car",
-           "load_car"]
+__all__ = ["Axle", "Car", "CarMeasures", "StrutSpec", "car_from_dict", "car_measures", "example_full_car",
+           "example_half_car", "load_car"]

@@ -357,3 +357,16 @@ def example_half_car() -> Car:
         "rear": {"unsprung": 35, "tyre": 190000, "k2": 25000, "strut": "c", "values": {"c": 1700}},
         "seat": {"x": 0.3}})
 
+
+
+def example_full_car() -> Car:
+    """The full car of examples/full_car.json (docs/car.md): front ``p(b,c)``, rear ``s(b,c)``, anti-roll
+    bars, independent tracks, seat 0.3 m forward and 0.35 m left."""
+    return car_from_dict({
+        "car": "full", "body": {"mass": 1150, "pitch_inertia": 1850, "lf": 1.2, "lr": 1.5, "roll_inertia": 450,
+                                "track_front": 1.5, "track_rear": 1.5},
+        "front": {"unsprung": 40, "tyre": 190000, "k2": 15000, "strut": "p(b,c)", "values": {"b": 40, "c": 900},
+                  "anti_roll": 12000},
+        "rear": {"unsprung": 35, "tyre": 190000, "k2": 12500, "strut": "s(b,c)", "values": {"b": 200, "c": 1500},
+                 "anti_roll": 5000},
+        "tracks": "independent", "seat": {"x": 0.3, "y": 0.35}})

@@ -1,0 +1,225 @@
+"""The half and full car on /ride and /road, the pure part: which boxes a car has (from core.car's Param
+tables), the car file they make, and the measures table. Nothing here imports dash.
+
+A box is named by its car-file field (``body.mass``, ``front.k2``, ``front.values.c``, ``seat.x``):
+``core.car.model.car_from_dict`` names the same field in its error, so the page marks that box.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+
+from core.car.measures import CarMeasures, car_measures, wheels_of
+from core.car.model import (AXLE_PARAMS, BODY_PARAMS, ELEMENT_PARAM, FULL_AXLE, FULL_BODY, HALF_AXLE, HALF_BODY,
+                            SEAT_PARAMS, TRACKS, Car, car_from_dict, example_full_car, example_half_car)
+from core.catalogue.structures import Strut, struts
+from core.errors import InerterLabError
+from core.numbers import read_number
+from core.params import Param
+from pages import _format as fmt
+
+#: The car choice: today's quarter car, the half car (pitch plane), the full car (pitch and roll).
+KINDS = ("quarter", "half", "full")
+KIND_LABELS = {"quarter": "quarter car", "half": "half car (pitch)", "full": "full car (pitch and roll)"}
+AXLES = ("front", "rear")
+#: The struts an axle may take: every damped catalogue strut of up to three elements.
+STRUT_ELEMENTS = 3
+
+
+def strut_choices() -> dict[str, str]:
+    """``{strut id: label}`` of the struts an axle may take (``c`` is S1, ``p(b,c)`` S2)."""
+    named = {"c": "S1: damper", "p(b,c)": "S2: inerter ∥ damper", "s(b,c)": "inerter – damper in series"}
+    return {s.id: f"{s.id}  ({named.get(s.id, s.strut_expression)})" for s in struts(STRUT_ELEMENTS) if s.damped}
+
+
+def example(kind: str) -> Car:
+    """The car a kind starts with: docs/car.md's half car, examples/full_car.json's full car."""
+    return example_full_car() if kind == "full" else example_half_car()
+
+
+def _seat_param(name: str, car: Car) -> Param:
+    # The seat's slider spans the wheelbase (or the track) of the example car.
+    p = SEAT_PARAMS[name]
+    span = (-car.lr, car.lf) if name == "x" else (-car.track_front / 2, car.track_front / 2)
+    return replace(p, slider=(span[0], span[1], p.slider[2]))
+
+
+def number_fields(kind: str) -> dict[str, Param]:
+    """``{field: Param}`` of a car's number boxes besides the struts' values, in display order."""
+    full = kind == "full"
+    car = example(kind)
+    out = {f"body.{n}": BODY_PARAMS[n] for n in (FULL_BODY if full else HALF_BODY)}
+    for axle in AXLES:
+        out.update({f"{axle}.{n}": replace(AXLE_PARAMS[n], label=f"{axle} {AXLE_PARAMS[n].label}")
+                    for n in (FULL_AXLE if full else HALF_AXLE)})
+    for n in ("x", "y") if full else ("x",):
+        out[f"seat.{n}"] = _seat_param(n, car)
+    return out
+
+
+def strut_fields(axle: str, strut_id: str) -> dict[str, Param]:
+    """``{field: Param}`` of the value boxes of ``axle``'s strut (``front.values.b`` ...)."""
+    strut = Strut.parse(strut_id)
+    return {f"{axle}.values.{leaf.symbol}": replace(ELEMENT_PARAM[leaf.letter], name=leaf.symbol,
+                                                    label=f"{axle} strut {leaf.symbol}")
+            for leaf in strut.leaves}
+
+
+def _texts_of(car: Car) -> dict[str, str]:
+    doc = car.to_dict()
+    out = {}
+    for part in ("body", "seat"):
+        out.update({f"{part}.{k}": fmt.typed(v) for k, v in doc[part].items()})
+    for axle in AXLES:
+        for k, v in doc[axle].items():
+            if k == "values":
+                out.update({f"{axle}.values.{s}": fmt.typed(x) for s, x in v.items()})
+            elif isinstance(v, (int, float)):
+                out[f"{axle}.{k}"] = fmt.typed(v)
+    return out
+
+
+def default_settings(kind: str) -> dict:
+    """A kind's boxes as the page first shows them: ``{"texts": {field: text}, "struts": {axle: id},
+    "tracks"}`` (the quarter car has none: it is /ride's own)."""
+    if kind == "quarter":
+        return {"texts": {}, "struts": {}, "tracks": None}
+    car = example(kind)
+    return {"texts": _texts_of(car), "struts": {"front": car.front.strut.id, "rear": car.rear.strut.id},
+            "tracks": car.tracks if car.full else None}
+
+
+def label_of(field: str, kind: str = "full") -> str:
+    """A box's label with its unit, for messages (``"lf CoM to front axle [m]"``)."""
+    fields = number_fields(kind)
+    if field in fields:
+        p = fields[field]
+        return f"{p.label} [{p.unit}]"
+    axle, _, symbol = field.partition(".values.")
+    if symbol:
+        return f"{axle} strut {symbol}"
+    return field
+
+
+def car_file(kind: str, texts: Mapping[str, object], strut_ids: Mapping[str, object],
+             tracks: object = None) -> tuple[dict, dict[str, str]]:
+    """The car file of the boxes, and ``{field: message}`` of the boxes whose text is not a number.
+
+    Parameters
+    ----------
+    kind : {"half", "full"}
+    texts : mapping
+        ``{field: typed text}``; a field missing here is missing from the file (car_from_dict says so).
+    strut_ids : mapping
+        ``{"front": id, "rear": id}``.
+    tracks : str, optional
+        The full car's track model.
+    """
+    doc: dict = {"car": kind, "body": {}, "front": {}, "rear": {}, "seat": {}}
+    bad: dict[str, str] = {}
+    for axle in AXLES:
+        doc[axle] = {"strut": strut_ids.get(axle), "values": {}}
+    for field, text in texts.items():
+        parts = field.split(".")
+        try:
+            value = text if isinstance(text, (int, float)) else read_number(str(text or ""), label_of(field, kind))
+        except InerterLabError as exc:
+            bad[field] = str(exc)
+            continue
+        node = doc
+        for key in parts[:-1]:
+            node = node.setdefault(key, {})
+        node[parts[-1]] = value
+    if kind == "full":
+        doc["tracks"] = tracks
+    return doc, bad
+
+
+def parse_car(kind: str, texts: Mapping[str, object], strut_ids: Mapping[str, object],
+              tracks: object = None) -> tuple[Car | None, list[str], set[str]]:
+    """The car of the boxes, the messages of what is wrong, and the fields to mark red.
+
+    Every box that is not a number is reported; then ``car_from_dict`` checks ranges, struts and the
+    seat and names the first bad field (lf <= 0, an inertia <= 0, a seat outside the wheelbase ...).
+    """
+    if kind not in ("half", "full"):
+        return None, [f"car must be one of {', '.join(KINDS)}, got {kind!r}"], {"car"}
+    doc, bad = car_file(kind, texts, strut_ids, tracks)
+    if bad:
+        return None, list(bad.values()), set(bad)
+    try:
+        return car_from_dict(doc), [], set()
+    except InerterLabError as exc:
+        field = exc.field or "car"
+        message = str(exc).removeprefix(f"{field}: ")
+        return None, [f"{label_of(field, kind)}: {message}" if field in texts else str(exc)], {field}
+
+
+def strut_value_texts(axle: str, strut_id: str, texts: Mapping[str, object]) -> dict[str, str]:
+    """The value boxes of a newly chosen strut: a symbol's typed text kept, else its element's default."""
+    return {field: str(texts.get(field) or fmt.typed(float(p.default)))
+            for field, p in strut_fields(axle, strut_id).items()}
+
+
+def wheel_label(wheel: str) -> str:
+    """``"front left"`` for ``front_left``."""
+    return wheel.replace("_", " ")
+
+
+def measure_rows(m: CarMeasures) -> tuple[tuple[list[str], list[list[str]]], tuple[list[str], list[list[str]]]]:
+    """Two tables of a car's RMS measures: the body's (heave, pitch, roll, seat raw and Wk) and the
+    wheels' (tyre load [N] and over the static load [%], the static load, travel [mm])."""
+    body = [["heave acceleration (centre of mass)", fmt.quantity(m.heave_acc, "m/s²")],
+            ["pitch acceleration", fmt.quantity(m.pitch_acc, "rad/s²")]]
+    if m.roll_acc is not None:
+        body.append(["roll acceleration", fmt.quantity(m.roll_acc, "rad/s²")])
+    body += [["seat acceleration", fmt.quantity(m.seat_acc, "m/s²")],
+             ["seat acceleration, Wk-weighted (ISO 2631-1)", fmt.quantity(m.seat_acc_w, "m/s²")]]
+    wheels = []
+    for w in m.tyre_load:
+        wheels.append([wheel_label(w), fmt.quantity(m.tyre_load[w], "N"), fmt.percent(100 * m.tyre_load_rel[w], 1),
+                       fmt.quantity(m.static_load[w], "N"), fmt.quantity(m.travel[w] * 1e3, "mm")])
+    return ((["body (RMS)", "value"], body),
+            (["wheel (RMS)", "dynamic tyre load", "of static load", "static load", "suspension travel"], wheels))
+
+
+def tracks_choices() -> tuple[str, ...]:
+    """The full car's track models (core.car.model.TRACKS)."""
+    return TRACKS
+
+
+def wheels(car: Car) -> tuple[str, ...]:
+    """The car's wheel names (core.car.measures.wheels_of)."""
+    return wheels_of(car)
+
+
+def ride_measures(kind: str, texts: Mapping[str, object], strut_ids: Mapping[str, object], tracks: object,
+                  road_choice: object, kappa: object, speed: object
+                  ) -> tuple[Car | None, CarMeasures | None, list[str], set[str]]:
+    """/ride's half or full car on its road: the car and its exact measures (core.car.measures.car_measures),
+    or the messages and the fields to mark (a car field, or ``kappa``/``speed`` for /ride's road boxes)."""
+    from pages import _ride_model as ride  # the road boxes are /ride's own
+
+    problems, bad = [], set()
+    road_state = {"road": road_choice}
+    for name, text in (("kappa", kappa), ("speed", speed)):
+        param = ride.PARAMS[name]
+        try:
+            road_state[name] = param.check(read_number(str(text or ""), f"{param.label} [{param.unit}]"))
+        except InerterLabError as exc:
+            if name == "speed" or road_choice == ride.CUSTOM_ROAD:
+                problems.append(str(exc))
+                bad.add(name)
+            road_state[name] = float(param.default)
+    if road_choice not in ride.ROAD_CHOICES:
+        problems.append(f"road must be one of {', '.join(ride.ROAD_CHOICES)}, got {road_choice!r}")
+    car, car_problems, car_bad = parse_car(kind, texts, strut_ids, tracks)
+    problems += car_problems
+    bad |= car_bad
+    if problems:
+        return None, None, problems, bad
+    try:
+        return car, car_measures(car, ride.road_of(road_state)), [], set()
+    except InerterLabError as exc:
+        return None, None, [str(exc)], {exc.field} if exc.field else set()
