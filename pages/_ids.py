@@ -202,6 +202,7 @@ class RoadIds(StrEnum):
     LAB_LINK = "road-lab-link"
     TUNING = "road-tuning"  # how S1 and the design are tuned (pages._road_model.TUNINGS)
     TUNING_NOTE = "road-tuning-note"  # what that tuning optimises, and the values it gives
+    CONTACT = "road-contact"  # pages._road_model.CONTACTS: the tyre can leave the road, or the linear car
     # Drawn by assets/road.js (not Dash components); the browser tests find them by these ids.
     PLAY = "road-play"
     REPLAY = "road-replay"

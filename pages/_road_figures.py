@@ -34,6 +34,14 @@ def _traces(view: RoadView, name: str, axis: str, legend: bool, width: float) ->
             "line": {"color": color, "width": width, "dash": dash},
             "hovertemplate": f"{car.name}<br>t %{{x:.3f}} s<br>%{{y:.4g}} {unit}<extra></extra>",
         })
+        if car.linear is not None:  # the linear car beside the non-linear one, thin and dotted
+            out.append({
+                "type": "scatter", "mode": "lines", "name": f"{car.name} linear", "legendgroup": f"{car.id}-linear",
+                "showlegend": legend, "x0": 0.0, "dx": dt, "y": typed_array(getattr(car.linear, name)[::stride] * factor),
+                "xaxis": axis.replace("y", "x"), "yaxis": axis, "opacity": 0.7,
+                "line": {"color": color, "width": max(1.0, width / 2), "dash": "dot"},
+                "hovertemplate": f"{car.name} linear<br>t %{{x:.3f}} s<br>%{{y:.4g}} {unit}<extra></extra>",
+            })
     return out
 
 

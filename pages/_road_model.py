@@ -19,7 +19,9 @@ from core.optimise.network import optimise_network
 from core.numbers import read_number
 from core.optimise.paper import OptimResult, optimise
 from core.presets import load_preset, preset_ids
-from core.quarter_car.frame import CAR_SYMBOLS, car_of
+from core.car.runs import simulate_quarter
+from core.network import Branch, Network
+from core.quarter_car.frame import BODY, CAR_SYMBOLS, WHEEL, car_of, quarter_car_network
 from core.ride import RidePolynomials, quarter_car_ride_polynomials, ride_polynomials
 from core.road.spectrum import Road
 from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
@@ -43,6 +45,13 @@ SCREW_PITCH = 0.016
 DRAWN_MOTION_PX = 42.0
 #: The speed at which a sine or sweep (defined in time) is drawn passing under the car [m/s].
 DRAWN_SPEED = 10.0
+
+#: How the tyre meets the road: it pushes but never pulls (the wheel may fly; core.car.runs.simulate_quarter),
+#: or the linear car's tyre that stays on the road and pulls when it must (core.road.simulate).
+CONTACTS = ("unilateral", "linear")
+DEFAULT_CONTACT = "unilateral"
+CONTACT_LABELS = {"unilateral": "the tyre can leave the road (non-linear; the linear run dotted beside)",
+                  "linear": "linear: the tyre stays on the road (pulls when it must)"}
 
 MEASURE_LABELS = {"body_acc": "body acceleration", "travel": "suspension travel", "tyre_force": "dynamic tyre force"}
 #: How each measured series is shown: unit and the factor from SI.
@@ -147,6 +156,8 @@ class Design:
         Whether the network has an inerter (the drawing's flywheel).
     tuned : dict
         The damper and inerter as run: ``{"c": [N*s/m], "b": [kg]}`` (no ``b`` without an inerter).
+    network : Network or None
+        The network as run (the non-linear run needs it).
     """
 
     id: str
@@ -154,6 +165,7 @@ class Design:
     polys: RidePolynomials
     has_inerter: bool
     tuned: dict = field(default_factory=dict)
+    network: Network | None = None
 
 
 @lru_cache(maxsize=None)
@@ -168,7 +180,7 @@ def design(preset_id: str, tuning: str = DEFAULT_TUNING) -> Design:
     network = preset.network.with_values(tuned_values(preset_id, tuning))
     has_inerter = any(b.element == "inerter" for b in network.branches)
     tuned = {TUNED_NAMES[b.element]: b.value for b in network.branches if b.name in TUNED_BRANCHES}
-    return Design(preset_id, preset.title, ride_polynomials(network), has_inerter, tuned)
+    return Design(preset_id, preset.title, ride_polynomials(network), has_inerter, tuned, network)
 
 
 #: A design id that is a linked network (``?network=``, pages._links): this prefix, then the link's text.
@@ -201,7 +213,7 @@ def linked_design(text: str) -> Design:
     network = linked_network(text)
     has_inerter = any(b.element == "inerter" for b in network.branches)
     return Design(LINKED + text, "Linked network (from the catalogue, its own car)", ride_polynomials(network),
-                  has_inerter, {})
+                  has_inerter, {}, network)
 
 
 @lru_cache(maxsize=16)
@@ -219,8 +231,9 @@ def s1_on(car: tuple[float, float, float, float], tuning: str = DEFAULT_TUNING) 
         c = optimise("S1", *car).c
     else:
         c = comfort_optima(*car)[0].c
+    network = quarter_car_network(dict(zip(CAR_SYMBOLS, car)), [Branch("B", "damper", (WHEEL, BODY), c, "c")], "S1")
     return Design(BASELINE, "S1 on the linked network's car", quarter_car_ride_polynomials(*car, c, 0.0), False,
-                  {"c": c})
+                  {"c": c}, network)
 
 
 def baseline_for(design_id: str, tuning: str = DEFAULT_TUNING) -> Design:
@@ -255,14 +268,42 @@ def short_name(preset_id: str) -> str:
 
 @dataclass(frozen=True)
 class CarRun:
-    """One design's run: its preset id, name, whether it has an inerter, the simulation, and its
-    damper and inerter as run (``Design.tuned``)."""
+    """One design's run: its preset id, name, whether it has an inerter, the simulation, its damper and
+    inerter as run (``Design.tuned``), and for a non-linear run the linear one beside it and the
+    time the tyre was off the road [s] (None for a linear run)."""
 
     id: str
     name: str
     has_inerter: bool
     sim: Simulation
     tuned: Mapping[str, float] = field(default_factory=dict)
+    linear: Simulation | None = None
+    airborne_s: float | None = None
+
+    def tyre_ratio(self) -> np.ndarray:
+        """The tyre force over the static load: above 1 the wheel is off the road (a non-linear run's
+        force is the static load exactly in the air, drawn just above 1)."""
+        ratio = self.sim.tyre_force / self.sim.static_load
+        if self.airborne_s is not None:
+            ratio = np.where(ratio >= 1.0 - 1e-9, 1.0 + 1e-6, ratio)
+        return ratio
+
+
+def run_design(preset_id: str, shown: Design, test: RoadTest, contact: str) -> CarRun:
+    """One design over ``test``: non-linear when ``contact`` is unilateral and its network is a two-mass
+    quarter car (core.car.runs.simulate_quarter), else linear (core.road.simulate)."""
+    if contact not in CONTACTS:
+        raise InerterLabError(f"unknown contact {contact!r}; use one of {', '.join(CONTACTS)}", field="contact")
+    if contact == "unilateral" and shown.network is not None:
+        try:
+            run = simulate_quarter(shown.network, test)
+        except InerterLabError as exc:
+            if exc.field != "network":
+                raise
+        else:
+            return CarRun(preset_id, short_name(preset_id), shown.has_inerter, run.simulation, shown.tuned,
+                          run.linear, run.airborne_s)
+    return CarRun(preset_id, short_name(preset_id), shown.has_inerter, simulate(shown.polys, test), shown.tuned)
 
 
 @dataclass(frozen=True)
@@ -303,7 +344,19 @@ class RoadView:
         out = [w for w in first if w in second]
         for car in self.cars:
             out += [f"{car.name}: {w}" for w in car.sim.warnings if w not in out]
+            if car.airborne_s:
+                out.append(f"{car.name}: the wheel leaves the road at t = {car.sim.lift_off_s:.4g} s and is in the "
+                           f"air {car.airborne_s * 1e3:.4g} ms in all (the non-linear run; the dotted lines are "
+                           "the linear car, whose tyre would pull the road)")
         return out
+
+    def airborne_text(self) -> str:
+        """Each car's time in the air (``"time in the air: S1 41 ms · S2 12 ms"``), '' for linear runs."""
+        if all(car.airborne_s is None for car in self.cars):
+            return "The tyres stay on the road (linear runs)."
+        return "time in the air: " + " · ".join(
+            f"{car.name} {car.airborne_s * 1e3:.4g} ms" if car.airborne_s is not None else f"{car.name} (linear run)"
+            for car in self.cars)
 
     def title(self) -> str:
         """What the two cars drive over, in words (the classroom's headline)."""
@@ -348,17 +401,19 @@ class RoadView:
             cars.append({"id": car.id, "name": car.name, "inerter": car.has_inerter, "color": color,
                          "body": typed_array(sim.body[keep]), "wheel": typed_array(sim.wheel[keep]),
                          # Tyre force over the static load: above 1 the wheel has left the road.
-                         "tyre": typed_array(sim.tyre_force[keep] / sim.static_load),
+                         "tyre": typed_array(car.tyre_ratio()[keep]),
                          "lift_off_s": sim.lift_off_s, "peak_acc": round(sim.peak["body_acc"], 4)})
         return {"mode": mode, "title": self.title(), "dt": self.test.dt * stride, "n": base.t[keep].size,
                 "duration": float(base.t[-1]), "road": typed_array(base.road[keep]), "speed": speed,
                 "scale": DRAWN_MOTION_PX / largest, "pitch": SCREW_PITCH, "cars": cars}
 
 
-def road_view(design_id: str, values: Mapping[str, object], tuning: str = DEFAULT_TUNING) -> RoadView:
+def road_view(design_id: str, values: Mapping[str, object], tuning: str = DEFAULT_TUNING,
+              contact: str = DEFAULT_CONTACT) -> RoadView:
     """S1 and ``design_id`` (a preset, or a linked network: :data:`LINKED`), both under ``tuning``
     (the presets; a linked network runs as linked beside S1 on its own car, :func:`baseline_for`),
-    over the road test of ``values`` (by parameter name; missing: defaults).
+    over the road test of ``values`` (by parameter name; missing: defaults), with a tyre that can leave
+    the road (``contact="unilateral"``, the linear run beside) or the linear car.
 
     Raises
     ------
@@ -368,8 +423,7 @@ def road_view(design_id: str, values: Mapping[str, object], tuning: str = DEFAUL
     test = RoadTest.from_dict(values)
     runs = []
     for preset_id, shown in ((BASELINE, baseline_for(design_id, tuning)), (design_id, any_design(design_id, tuning))):
-        runs.append(CarRun(preset_id, short_name(preset_id), shown.has_inerter, simulate(shown.polys, test),
-                           shown.tuned))
+        runs.append(run_design(preset_id, shown, test, contact))
     return RoadView(test, *runs, tuning=tuning)
 
 
@@ -378,9 +432,10 @@ def page_values(values: Mapping[str, object]) -> dict:
     return {name: values.get(name) for name in PAGE_PARAMS if values.get(name) not in (None, "")}
 
 
-def to_query(design_id: str, test: RoadTest, classroom: bool = False, tuning: str = DEFAULT_TUNING) -> str:
+def to_query(design_id: str, test: RoadTest, classroom: bool = False, tuning: str = DEFAULT_TUNING,
+             contact: str = DEFAULT_CONTACT) -> str:
     """``?design=s2&tuning=paper&road=bump&height=0.05...``: the parameters the road uses
-    (``classroom=1`` first)."""
+    (``classroom=1`` first; ``contact=linear`` last, only when the linear car is asked for)."""
     values = test.params()
     items = [("classroom", "1")] if classroom else []
     items += [("network", design_id[len(LINKED):]) if is_linked(design_id) else ("design", design_id),
@@ -391,6 +446,8 @@ def to_query(design_id: str, test: RoadTest, classroom: bool = False, tuning: st
             value = values[name]
             # An int (the seed) as it is: 6 significant digits would write another seed.
             items.append((name, value if isinstance(value, (str, int)) else fmt.typed(value)))
+    if contact != DEFAULT_CONTACT:
+        items.append(("contact", contact))
     return "?" + urlencode(items)
 
 

@@ -52,7 +52,7 @@ def _control(param: Param, value) -> html.Div:
                     id={"type": Ids.ROW, "param": param.name}, className="mb-2", title=param.help)
 
 
-def _controls(design_id: str, tuning: str, values: dict) -> dbc.Card:
+def _controls(design_id: str, tuning: str, values: dict, contact: str = model.DEFAULT_CONTACT) -> dbc.Card:
     return dbc.Card(
         dbc.CardBody([
             dbc.Label("Beside S1 (spring + damper)", class_name="small mb-0 fw-semibold"),
@@ -64,6 +64,9 @@ def _controls(design_id: str, tuning: str, values: dict) -> dbc.Card:
             dbc.RadioItems(id=Ids.TUNING, value=tuning, class_name="small",
                            options=[{"label": model.TUNING_LABELS[t], "value": t} for t in model.TUNINGS]),
             html.Div(id=Ids.TUNING_NOTE, className="small text-muted mb-2"),
+            dbc.Label("Tyre contact", class_name="small mb-0 fw-semibold"),
+            dbc.RadioItems(id=Ids.CONTACT, value=contact, class_name="small mb-2",
+                           options=[{"label": model.CONTACT_LABELS[c], "value": c} for c in model.CONTACTS]),
             *[_control(ROAD_TEST_PARAMS[name], values[name]) for name in model.PAGE_PARAMS],
         ]),
         class_name="mb-3",
@@ -88,7 +91,7 @@ def _numbers(view: model.RoadView) -> html.Div:
                          html.Td(fmt.quantity(r[key][1])), html.Td(fmt.percent(r[pct], 1))])
                 for r in measures]
         tables.append(dbc.Table([html.Thead(head), html.Tbody(rows)], size="sm", class_name="road-numbers mb-2"))
-    return html.Div(tables)
+    return html.Div([*tables, html.Div(view.airborne_text(), className="small number mb-2")])
 
 
 def _headline(view: model.RoadView) -> html.Div:
@@ -105,7 +108,11 @@ def _headline(view: model.RoadView) -> html.Div:
 def layout(**query) -> html.Div:
     """The page; ``query`` is the URL's (``?design=s2&road=bump&height=0.05&...``, ``classroom=1``);
     ``network=<base64 JSON>`` (a catalogue link, pages._links) puts that network beside S1 instead."""
+    contact = str(query.pop("contact", model.DEFAULT_CONTACT))
     design_id, tuning, values, classroom, problems = model.from_query(query)
+    if contact not in model.CONTACTS:
+        problems.append(f"contact {contact!r} is not one of {', '.join(model.CONTACTS)}; the tyre can leave the road")
+        contact = model.DEFAULT_CONTACT
     current = RoadTest.from_dict(values).params()
     stores = [dcc.Store(id=Ids.RUN), dcc.Store(id=Ids.MOUNTED), dcc.Store(id=Ids.MODE, data="classroom" if classroom else "lab")]
     link_problems = dbc.Alert([html.Div(p) for p in problems], id=Ids.LINK_PROBLEMS, color="warning",
@@ -116,7 +123,7 @@ def layout(**query) -> html.Div:
     if classroom:
         return html.Div([
             *stores,
-            html.Div(_controls(design_id, tuning, current), style={"display": "none"}),
+            html.Div(_controls(design_id, tuning, current, contact), style={"display": "none"}),
             link_problems, alert,
             html.H1(id=Ids.TITLE, className="text-center mb-2"),
             stage,
@@ -139,7 +146,7 @@ def layout(**query) -> html.Div:
         # the cars, the numbers and the plot; on a phone the cars first, where a student looks, then the
         # controls, then the numbers and the plot.
         html.Div([
-            html.Div([_controls(design_id, tuning, current),
+            html.Div([_controls(design_id, tuning, current, contact),
                       html.A("Open in classroom mode (large type, for a projector)", id=Ids.CLASSROOM_LINK,
                              href="/road?classroom=1", className="small d-block mb-3")],
                      className="road-area-controls"),
@@ -159,11 +166,12 @@ def layout(**query) -> html.Div:
 STALE = "The run shown is still that of the last values that could run."
 
 
-def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_TUNING) -> dict:
+def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_TUNING,
+           contact: str = model.DEFAULT_CONTACT) -> dict:
     """Everything a control change shows, by output name; an ``"error"`` key instead on bad input.
 
     ``values`` are the controls' values by parameter name (None for an empty box); ``tuning`` one of
-    ``model.TUNINGS``.
+    ``model.TUNINGS``; ``contact`` one of ``model.CONTACTS``.
     """
     shown = {}
     road = values.get("road") or ROAD_TEST_PARAMS["road"].default
@@ -171,7 +179,7 @@ def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_
         applies = ROAD_TEST_PARAMS[name].applies({"road": road})
         shown[name] = {} if applies else {"display": "none"}
     try:
-        view = model.road_view(design_id, model.page_values(values), tuning)
+        view = model.road_view(design_id, model.page_values(values), tuning, contact)
     except InerterLabError as exc:
         param = ROAD_TEST_PARAMS.get(exc.field) if exc.field else None
         label = f"{param.label}: " if param else ""
@@ -185,8 +193,9 @@ def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_
         "title": view.title(),
         "warnings": [html.Div(w) for w in warnings],
         "tuning_note": _tuning_note(view),
-        "classroom_href": "/road" + model.to_query(design_id, view.test, classroom=True, tuning=tuning),
-        "lab_href": "/road" + model.to_query(design_id, view.test, tuning=tuning),
+        "classroom_href": "/road" + model.to_query(design_id, view.test, classroom=True, tuning=tuning,
+                                                   contact=contact),
+        "lab_href": "/road" + model.to_query(design_id, view.test, tuning=tuning, contact=contact),
         "styles": shown,
     }
 
@@ -199,12 +208,13 @@ def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_
     Output({"type": Ids.ROW, "param": ALL}, "style"),
     Input(Ids.DESIGN, "value"), Input(Ids.TUNING, "value"), Input({"type": Ids.CONTROL, "param": ALL}, "value"),
     State({"type": Ids.CONTROL, "param": ALL}, "id"), State(Ids.MODE, "data"),
+    Input(Ids.CONTACT, "value"),
 )
-def recompute(design_id, tuning, control_values, control_ids, mode):
+def recompute(design_id, tuning, control_values, control_ids, mode, contact=model.DEFAULT_CONTACT):
     """Run both designs over the road of the controls; on bad input the alert names it and says that
     the run shown is the last good one."""
     values = {cid["param"]: value for cid, value in zip(control_ids, control_values)}
-    out = update(design_id, values, mode, tuning)
+    out = update(design_id, values, mode, tuning, contact)
     styles = [out["styles"][cid["param"]] for cid in control_ids]
     if "error" in out:
         keep = dash.no_update

@@ -1,5 +1,6 @@
 """/road's model, figures and callback called directly, against ``core.road.simulate``'s own numbers."""
 
+import json
 import base64
 from urllib.parse import parse_qsl, urlparse
 
@@ -14,6 +15,7 @@ from core.presets import load_preset
 from core.ride import measures_of, ride_measures
 from core.road.spectrum import Road
 from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
+from core.car.runs import simulate_quarter
 from core.road.simulate import simulate
 from pages import _format as fmt
 from pages import _road_model as model
@@ -34,24 +36,27 @@ def ids_of(name: str) -> list[dict]:
     return [{"type": Ids.CONTROL, "param": p} for p in model.PAGE_PARAMS]
 
 
-def call(design="s2", mode="lab", tuning="paper", **values):
+def call(design="s2", mode="lab", tuning="paper", contact="unilateral", **values):
     controls = {**DEFAULTS, **values}
     ids = ids_of("control")
-    return page.recompute(design, tuning, [controls[i["param"]] for i in ids], ids, mode)
+    return page.recompute(design, tuning, [controls[i["param"]] for i in ids], ids, mode, contact)
 
 
 def test_the_callback_runs_s1_and_the_design_as_the_engine_does():
+    # The tyre can leave the road by default: the non-linear runs of core.car.runs.
     run, figure, numbers, title, warnings, warnings_open, alert, alert_open, classroom, lab, note, styles = call()
-    s1 = simulate(load_preset("s1").network, RoadTest())
-    s2 = simulate(load_preset("s2").network, RoadTest())
+    q1 = simulate_quarter(load_preset("s1").network, RoadTest())
+    q2 = simulate_quarter(load_preset("s2").network, RoadTest())
+    s1, s2 = q1.simulation, q2.simulation
     assert [car["id"] for car in run["cars"]] == ["s1", "s2"]
     assert run["cars"][1]["inerter"] and not run["cars"][0]["inerter"]
     stride = run["dt"] / 1e-3
     assert stride == int(stride) and run["n"] == len(range(0, s1.t.size, int(stride)))
     np.testing.assert_allclose(f4(run["cars"][1]["body"]), s2.body[::int(stride)], rtol=1e-6, atol=1e-9)
     np.testing.assert_allclose(f4(run["road"]), s1.road[::int(stride)], atol=1e-8)
-    np.testing.assert_allclose(f4(run["cars"][0]["tyre"]), s1.tyre_force[::int(stride)] / s1.static_load,
-                               rtol=1e-6, atol=1e-7)
+    ratio = s1.tyre_force / s1.static_load
+    ratio[ratio >= 1 - 1e-9] = 1 + 1e-6  # in the air: drawn just above the static load
+    np.testing.assert_allclose(f4(run["cars"][0]["tyre"]), ratio[::int(stride)], rtol=1e-6, atol=1e-7)
     assert run["cars"][1]["lift_off_s"] == pytest.approx(s2.lift_off_s)
     assert run["duration"] == pytest.approx(3.0) and run["mode"] == "lab"
     # The largest drawn motion is DRAWN_MOTION_PX, whatever the road.
@@ -59,8 +64,11 @@ def test_the_callback_runs_s1_and_the_design_as_the_engine_does():
     assert run["scale"] * max(largest, np.abs(s1.wheel).max(), np.abs(s2.wheel).max(), 0.05) == pytest.approx(
         model.DRAWN_MOTION_PX)
     assert title == "S1 and S2 over a 5 cm × 2 m bump at 10 m/s"
-    # The default bump lifts both wheels: both warnings, each named by its design.
-    assert warnings_open and [w.children[:16] for w in warnings] == ["S1: tyre lift-of", "S2: tyre lift-of"]
+    # The default bump lifts both wheels: both say when, and for how long, each named by its design.
+    assert warnings_open and [w.children[:29] for w in warnings] == ["S1: the wheel leaves the road",
+                                                                    "S2: the wheel leaves the road"]
+    assert f"{q1.airborne_s * 1e3:.4g} ms" in warnings[0].children and q1.airborne_s > 0
+    assert f"S2 {q2.airborne_s * 1e3:.4g} ms" in json.dumps(numbers.to_plotly_json(), default=str)
     assert not alert_open
     # Only the bump's parameters are shown.
     shown = {i["param"] for i, style in zip(ids_of("row"), styles) if style == {}}
@@ -147,7 +155,8 @@ def test_every_road_and_design_renders():
         for design in model.design_ids():
             view = model.road_view(design, {"road": road, "duration": 1.0})
             fig = road_figure(view)
-            assert len(fig["data"]) == 6 and fig["layout"]["xaxis2"]["matches"] == "x"
+            # Three panels of two cars, each non-linear run with its linear one beside it.
+            assert len(fig["data"]) == 12 and fig["layout"]["xaxis2"]["matches"] == "x"
             assert classroom_figure(view)["layout"]["font"]["size"] >= 20
             assert view.payload("classroom")["mode"] == "classroom"
 
@@ -159,7 +168,7 @@ def test_the_figure_marks_the_static_load_and_each_lift_off():
     assert load_line["y0"] == pytest.approx(380 * 9.80665) and load_line["yref"] == "y3"
     lifts = sorted(s["x0"] for s in fig["layout"]["shapes"][1:])
     assert lifts == pytest.approx(sorted(car.sim.lift_off_s for car in view.cars))
-    y = f4(fig["data"][1]["y"])
+    y = f4(fig["data"][2]["y"])  # S2's (after S1 and S1 linear)
     assert np.abs(y).max() == pytest.approx(view.design.sim.peak["body_acc"], rel=1e-3)
 
 
@@ -201,6 +210,24 @@ def test_classroom_layout_has_one_plot_one_stage_and_hidden_controls():
     assert found[Ids.MODE].data == "classroom" and Ids.STAGE in found and Ids.GRAPH in found
     assert found[Ids.TUNING].value == "comfort"  # the link's tuning, in the hidden controls
     out = call(mode="classroom", road="kerb", height=0.03, tuning="comfort")
-    assert len(out[1]["data"]) == 2 and out[1]["layout"]["yaxis"]["title"]["text"].startswith("body acceleration")
+    assert len(out[1]["data"]) == 4 and out[1]["layout"]["yaxis"]["title"]["text"].startswith("body acceleration")
     # The headline says which tuning the class is looking at.
     assert out[2].children[-1].children == f"tuning: {model.TUNING_LABELS['comfort']}"
+
+
+def test_the_linear_contact_runs_core_road_simulate_and_warns_of_lift_off():
+    run, figure, numbers, title, warnings, warnings_open, *_ = call(contact="linear")
+    s2 = simulate(load_preset("s2").network, RoadTest())
+    stride = int(run["dt"] / 1e-3)
+    np.testing.assert_allclose(f4(run["cars"][1]["body"]), s2.body[::stride], rtol=1e-6, atol=1e-9)
+    assert [w.children[:16] for w in warnings] == ["S1: tyre lift-of", "S2: tyre lift-of"]
+    assert all("linear" not in t["name"] for t in figure["data"])
+
+
+def test_the_non_linear_figure_has_the_linear_run_beside_it():
+    run, figure, *_ = call()
+    names = [t["name"] for t in figure["data"]]
+    assert names[:4] == ["S1", "S1 linear", "S2", "S2 linear"]
+    lin = simulate(load_preset("s2").network, RoadTest())
+    stride = max(1, -(-lin.t.size // 2000))
+    np.testing.assert_allclose(f4(figure["data"][3]["y"]), lin.body_acc[::stride], rtol=1e-5, atol=1e-6)

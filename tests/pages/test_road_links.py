@@ -1,5 +1,5 @@
 """/road with a network linked from /catalogue (``?network=``): the layout and callback called
-directly, the linked design's run against ``core.road.simulate`` of that network."""
+directly, the linked design's run against the non-linear run (core.car.runs.simulate_quarter) of that network."""
 
 from urllib.parse import parse_qsl, urlparse
 
@@ -12,7 +12,7 @@ from core.catalogue.structures import Strut
 from core.optimise.paper import optimise
 from core.presets import load_preset
 from core.road.profiles import RoadTest
-from core.road.simulate import simulate
+from core.car.runs import simulate_quarter
 from pages import _format as fmt
 from pages import _road_model as model
 from pages import road as page
@@ -63,12 +63,12 @@ def test_a_linked_network_is_the_design_beside_s1_with_its_own_values():
     assert model.is_linked(design_id) and found[Ids.LINK_PROBLEMS].is_open is False
     assert design_id in [o["value"] for o in found[Ids.DESIGN].options]
     run, _, _, title, *_, classroom, lab, note, _ = call(design=design_id)
-    # The design's run is core.road.simulate of the linked network, values as linked; S1 is on the same
+    # The design's run is the non-linear run of the linked network, values as linked; S1 is on the same
     # car, with the c of least band peak J there (Tab. 2's tuning), not the paper's car's S1.
-    own = simulate(NETWORK, RoadTest())
+    own = simulate_quarter(NETWORK, RoadTest()).simulation
     c = optimise("S1", CAR["m1"], CAR["m2"], CAR["k1"], CAR["k2"]).c
-    s1 = simulate(s1_on_the_car(c), RoadTest())
-    assert not np.allclose(s1.body, simulate(load_preset("s1").network, RoadTest()).body, rtol=1e-2)
+    s1 = simulate_quarter(s1_on_the_car(c), RoadTest()).simulation
+    assert not np.allclose(s1.body, simulate_quarter(load_preset("s1").network, RoadTest()).simulation.body, rtol=1e-2)
     stride = int(round(run["dt"] / 1e-3))
     assert [car["name"] for car in run["cars"]] == ["S1", model.LINKED_NAME]
     np.testing.assert_allclose(f4(run["cars"][1]["body"]), own.body[::stride], rtol=1e-6, atol=1e-9)
@@ -89,12 +89,12 @@ def test_a_linked_network_is_the_design_beside_s1_with_its_own_values():
 def test_comfort_tuning_leaves_the_linked_network_and_tunes_s1_on_its_car_to_the_closed_form():
     design_id = model.LINKED + LINK
     run, *_, note, _ = call(design=design_id, tuning="comfort")
-    own = simulate(NETWORK, RoadTest())
+    own = simulate_quarter(NETWORK, RoadTest()).simulation
     stride = int(round(run["dt"] / 1e-3))
     np.testing.assert_allclose(f4(run["cars"][1]["body"]), own.body[::stride], rtol=1e-6, atol=1e-9)
     # Smith & Wang's J1-optimal S1: c = k2 sqrt((m1 + m2) / k1) (5 231 N·s/m on this car).
     c = CAR["k2"] * np.sqrt((CAR["m1"] + CAR["m2"]) / CAR["k1"])
-    s1 = simulate(s1_on_the_car(c), RoadTest())
+    s1 = simulate_quarter(s1_on_the_car(c), RoadTest()).simulation
     np.testing.assert_allclose(f4(run["cars"][0]["body"]), s1.body[::stride], rtol=1e-5, atol=1e-8)
     assert note[-1].children.startswith(f"S1: c = {fmt.fixed(c, 0, 'N·s/m')}")
     assert any(getattr(n, "children", None) == model.LINKED_TUNING_NOTE for n in note)
@@ -106,7 +106,7 @@ def test_a_linked_network_that_does_not_name_its_car_runs_beside_the_papers_s1_a
     design_id = model.LINKED + encode_network(data)
     assert model.linked_car(design_id[len(model.LINKED):]) is None
     run, *_, note, _ = call(design=design_id)
-    s1 = simulate(load_preset("s1").network, RoadTest())
+    s1 = simulate_quarter(load_preset("s1").network, RoadTest()).simulation
     stride = int(round(run["dt"] / 1e-3))
     np.testing.assert_allclose(f4(run["cars"][0]["body"]), s1.body[::stride], rtol=1e-6, atol=1e-9)
     assert any(getattr(n, "children", None) == model.LINKED_PAPER_S1_NOTE for n in note)
