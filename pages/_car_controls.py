@@ -75,11 +75,13 @@ def _axle_card(ids, kind: str, axle: str, settings: dict) -> dbc.Card:
     ], class_name="mb-2")
 
 
-def car_boxes(ids, kind: str, settings: dict | None = None) -> list:
-    """The boxes of a half or full car ([] for the quarter car: the page's own controls serve it)."""
+def car_boxes(ids, kind: str, settings: dict | None = None, extra: dict | None = None) -> list:
+    """The boxes of a half or full car ([] for the quarter car: the page's own controls serve it), and the
+    page's ``extra`` boxes ``{field: Param}`` under them (a field ``contact.*``, not the car file's)."""
     if kind == "quarter":
         return []
     settings = settings or model.default_settings(kind)
+    extra = extra or {}
     fields = model.number_fields(kind)
     body = [number_row(ids, f, p, settings["texts"][f]) for f, p in fields.items() if f.startswith("body.")]
     seat = [number_row(ids, f, p, settings["texts"][f]) for f, p in fields.items() if f.startswith("seat.")]
@@ -94,12 +96,13 @@ def car_boxes(ids, kind: str, settings: dict | None = None) -> list:
         _axle_card(ids, kind, "rear", settings),
         dbc.Card([dbc.CardHeader("Seat point", class_name="small fw-semibold"), dbc.CardBody(seat)],
                  class_name="mb-2"),
+        *(number_row(ids, f, p, fmt.typed(float(p.default))) for f, p in extra.items()),
     ]
 
 
-def car_card(ids, kind: str) -> html.Div:
-    """The car choice and, for a half or full car, its boxes."""
-    return html.Div([kind_choice(ids, kind), html.Div(car_boxes(ids, kind), id=ids.BOX)])
+def car_card(ids, kind: str, extra: dict | None = None) -> html.Div:
+    """The car choice and, for a half or full car, its boxes (and the page's ``extra`` ones)."""
+    return html.Div([kind_choice(ids, kind), html.Div(car_boxes(ids, kind, extra=extra), id=ids.BOX)])
 
 
 def inputs(ids) -> tuple:
@@ -116,18 +119,19 @@ def read(kind, texts, struts, tracks, text_ids, strut_ids) -> tuple[str, dict, d
     axles = {i["axle"]: s for i, s in zip(strut_ids, struts)}
     if kind in ("half", "full"):
         wanted = set(model.number_fields(kind))
-        if not wanted <= set(fields) or set(fields) - wanted - {f for f in fields if ".values." in f}:
+        others = {f for f in fields if ".values." in f or f.startswith("contact.")}
+        if not wanted <= set(fields) or set(fields) - wanted - others:
             raise PreventUpdate
     return kind, fields, axles, (tracks[0] if tracks else None)
 
 
-def register(ids) -> None:
+def register(ids, extra: dict | None = None) -> None:
     """The callbacks that rebuild the boxes: all of them for a new kind, an axle's values for a new strut."""
     sync_slider_and_text(ids.SLIDER, ids.TEXT)
 
     @callback(Output(ids.BOX, "children"), Input(ids.KIND, "value"), prevent_initial_call=True)
     def new_kind(kind):
-        return car_boxes(ids, kind) if kind in model.KINDS else []
+        return car_boxes(ids, kind, extra=extra) if kind in model.KINDS else []
 
     @callback(Output({"type": ids.VALUES, "axle": MATCH}, "children"), Input({"type": ids.STRUT, "axle": MATCH}, "value"),
               State({"type": ids.TEXT, "param": ALL}, "value"), State({"type": ids.TEXT, "param": ALL}, "id"),

@@ -294,6 +294,7 @@ class RoadCarIds(StrEnum):
     MEASURES = "road-car-measures"
     QUARTER = "road-quarter"
     QUARTER_RESULTS = "road-quarter-results"
-    RUN = "road-car-run"  # the side view's data
+    QUARTER_STAGE = "road-quarter-stage"
+    SECTION = "road-car-section"  # the half or full car's drawing, numbers and series
     FIGURE = "road-car-figure"  # the half car from the side, animated
     GRAPH = "road-car-graph"  # its series over time, non-linear beside linear

@@ -17,9 +17,13 @@ from dash import ALL, ClientsideFunction, Input, Output, State, callback, client
 from core.errors import InerterLabError
 from core.params import Param
 from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
+from pages import _car_controls as car_controls
+from pages import _car_road as car_road
 from pages import _format as fmt
 from pages import _road_model as model
+from pages._car_road_figures import series_figure, side_view
 from pages._components import graph
+from pages._ids import RoadCarIds as CarIds
 from pages._ids import RoadIds as Ids
 from pages._road_figures import classroom_figure, road_figure
 
@@ -52,9 +56,24 @@ def _control(param: Param, value) -> html.Div:
                     id={"type": Ids.ROW, "param": param.name}, className="mb-2", title=param.help)
 
 
-def _controls(design_id: str, tuning: str, values: dict, contact: str = model.DEFAULT_CONTACT) -> dbc.Card:
+def _controls(design_id: str, tuning: str, values: dict, contact: str = model.DEFAULT_CONTACT,
+              kind: str = "quarter") -> dbc.Card:
     return dbc.Card(
         dbc.CardBody([
+            car_controls.car_card(CarIds, kind, car_road.extra_fields()),
+            html.Div(_quarter_controls(design_id, tuning, contact), id=CarIds.QUARTER, style=_shown(kind == "quarter")),
+            *[_control(ROAD_TEST_PARAMS[name], values[name]) for name in model.PAGE_PARAMS],
+        ]),
+        class_name="mb-3",
+    )
+
+
+def _shown(visible: bool) -> dict:
+    return {} if visible else {"display": "none"}
+
+
+def _quarter_controls(design_id: str, tuning: str, contact: str) -> list:
+    return [
             dbc.Label("Beside S1 (spring + damper)", class_name="small mb-0 fw-semibold"),
             dcc.Dropdown(id=Ids.DESIGN, value=design_id, clearable=False, searchable=False, className="mb-2",
                          options=[{"label": model.design(i).title, "value": i} for i in model.design_ids()]
@@ -67,10 +86,17 @@ def _controls(design_id: str, tuning: str, values: dict, contact: str = model.DE
             dbc.Label("Tyre contact", class_name="small mb-0 fw-semibold"),
             dbc.RadioItems(id=Ids.CONTACT, value=contact, class_name="small mb-2",
                            options=[{"label": model.CONTACT_LABELS[c], "value": c} for c in model.CONTACTS]),
-            *[_control(ROAD_TEST_PARAMS[name], values[name]) for name in model.PAGE_PARAMS],
-        ]),
-        class_name="mb-3",
-    )
+    ]
+
+
+def _car_section(kind: str) -> html.Div:
+    """The half or full car: its side view, its numbers and its series (hidden for the quarter car)."""
+    return html.Div([
+        dbc.Alert(id=CarIds.ALERT, color="danger", is_open=False, class_name="py-2 small"),
+        dcc.Graph(id=CarIds.FIGURE, config={"displayModeBar": False}, style={"height": "380px"}),
+        html.Div(id=CarIds.MEASURES),
+        graph(CarIds.GRAPH, "inerterlab-road-car", height="560px"),
+    ], id=CarIds.SECTION, style=_shown(kind != "quarter"))
 
 
 def _tuning_note(view: model.RoadView) -> list:
@@ -109,6 +135,8 @@ def layout(**query) -> html.Div:
     """The page; ``query`` is the URL's (``?design=s2&road=bump&height=0.05&...``, ``classroom=1``);
     ``network=<base64 JSON>`` (a catalogue link, pages._links) puts that network beside S1 instead."""
     contact = str(query.pop("contact", model.DEFAULT_CONTACT))
+    kind = str(query.pop("car", "quarter"))
+    kind = kind if kind in ("quarter", "half", "full") else "quarter"
     design_id, tuning, values, classroom, problems = model.from_query(query)
     if contact not in model.CONTACTS:
         problems.append(f"contact {contact!r} is not one of {', '.join(model.CONTACTS)}; the tyre can leave the road")
@@ -123,7 +151,8 @@ def layout(**query) -> html.Div:
     if classroom:
         return html.Div([
             *stores,
-            html.Div(_controls(design_id, tuning, current, contact), style={"display": "none"}),
+            html.Div([_controls(design_id, tuning, current, contact), _car_section("quarter")],
+                     style={"display": "none"}),
             link_problems, alert,
             html.H1(id=Ids.TITLE, className="text-center mb-2"),
             stage,
@@ -146,16 +175,20 @@ def layout(**query) -> html.Div:
         # the cars, the numbers and the plot; on a phone the cars first, where a student looks, then the
         # controls, then the numbers and the plot.
         html.Div([
-            html.Div([_controls(design_id, tuning, current, contact),
+            html.Div([_controls(design_id, tuning, current, contact, kind),
                       html.A("Open in classroom mode (large type, for a projector)", id=Ids.CLASSROOM_LINK,
                              href="/road?classroom=1", className="small d-block mb-3")],
                      className="road-area-controls"),
-            html.Div([link_problems, alert, html.Div(id=Ids.TITLE, className="fw-semibold mb-1"), stage, warnings],
+            html.Div([link_problems,
+                      html.Div([alert, html.Div(id=Ids.TITLE, className="fw-semibold mb-1"), stage, warnings],
+                               id=CarIds.QUARTER_STAGE, style=_shown(kind == "quarter")),
+                      _car_section(kind)],
                      className="road-area-stage"),
             html.Div([
-                html.Div(id=Ids.NUMBERS),
-                html.Div(graph(Ids.GRAPH, "inerterlab-road-test", height="560px"), id=Ids.GRAPH_WRAP,
-                         className="road-graph-wrap"),
+                html.Div([html.Div(id=Ids.NUMBERS),
+                          html.Div(graph(Ids.GRAPH, "inerterlab-road-test", height="560px"), id=Ids.GRAPH_WRAP,
+                                   className="road-graph-wrap")],
+                         id=CarIds.QUARTER_RESULTS, style=_shown(kind == "quarter")),
                 html.A(id=Ids.LAB_LINK, style={"display": "none"}),
             ], className="road-area-results"),
         ], className="road-layout"),
@@ -226,3 +259,47 @@ def recompute(design_id, tuning, control_values, control_ids, mode, contact=mode
 # Every frame is drawn in the browser: the store's new run is handed to assets/road.js once.
 clientside_callback(ClientsideFunction(namespace="road", function_name="mount"),
                     Output(Ids.MOUNTED, "data"), Input(Ids.RUN, "data"))
+
+
+car_controls.register(CarIds, car_road.extra_fields())
+
+
+@callback(
+    Output(CarIds.QUARTER, "style"), Output(CarIds.QUARTER_STAGE, "style"), Output(CarIds.QUARTER_RESULTS, "style"),
+    Output(CarIds.SECTION, "style"),
+    Input(CarIds.KIND, "value"),
+)
+def show_kind(kind):
+    """The quarter cars' controls, drawing and results, or the half or full car's."""
+    quarter = _shown(kind == "quarter")
+    return quarter, quarter, quarter, _shown(kind != "quarter")
+
+
+def _table(header: list[str], rows: list[list[str]]) -> html.Div:
+    return html.Div(dbc.Table([html.Thead(html.Tr([html.Th(h) for h in header])),
+                               html.Tbody([html.Tr([html.Td(c) for c in r]) for r in rows])],
+                              size="sm", striped=True, class_name="small mb-2"), className="table-responsive")
+
+
+@callback(
+    Output(CarIds.FIGURE, "figure"), Output(CarIds.GRAPH, "figure"), Output(CarIds.MEASURES, "children"),
+    Output(CarIds.ALERT, "children"), Output(CarIds.ALERT, "is_open"),
+    Output({"type": CarIds.TEXT, "param": ALL}, "invalid"),
+    *car_controls.inputs(CarIds),
+    Input({"type": Ids.CONTROL, "param": ALL}, "value"), State({"type": Ids.CONTROL, "param": ALL}, "id"),
+)
+def update_car(kind, texts, struts, tracks, text_ids, strut_ids, control_values, control_ids):
+    """The half or full car over the road of the controls, non-linear beside linear (benchmarks/bench_car.py
+    times it); on bad input the alert names the box, which stays as typed and is marked red."""
+    kind, fields, axles, tracks = car_controls.read(kind, texts, struts, tracks, text_ids, strut_ids)
+    if kind == "quarter":
+        return dash.no_update, dash.no_update, [], None, False, [False] * len(text_ids)
+    values = model.page_values({cid["param"]: v for cid, v in zip(control_ids, control_values)})
+    view, problems, bad = car_road.parse(kind, fields, axles, tracks, values)
+    invalid = [i["param"] in bad for i in text_ids]
+    if problems:
+        keep = dash.no_update
+        return keep, keep, keep, [html.Div(p) for p in problems] + [html.Div(STALE)], True, invalid
+    wheels, body = view.tables()
+    numbers = [html.Div(view.title(), className="fw-semibold mb-1"), _table(*wheels), _table(*body)]
+    return side_view(view), series_figure(view), numbers, None, False, invalid

@@ -1,0 +1,205 @@
+"""/road's half (or full) car from the side, animated, and its series over time: plain dict figures.
+
+The side view is a Plotly animation (frames, a Play button and a time slider: plotly.js plays it in
+the browser, no server round trip). The body pitches on the front and rear wheels (the left side of
+a full car); the road scrolls under them at the test's speed, so the rear wheel meets the bump
+tau = (lf + lr) / V after the front. Vertical motions are drawn enlarged (the figure says by how
+much); a tyre is a spring from the rim to the road, red and off the road while the wheel flies.
+The linear car's body is the dotted outline beside the non-linear one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pages import _theme as theme
+from pages._car_model import wheel_label
+from pages._car_road import CarRoadView
+from pages._figures import typed_array
+
+#: Frames of the side view (plotly.js plays them; more would weigh on the page, fewer would judder).
+FRAMES = 90
+#: The tallest drawn motion [m of the drawing]: vertical motions are enlarged to reach it.
+DRAWN_MOTION = 0.25
+RIM = 0.2  # rim radius [m, drawn]
+TYRE = 0.25  # the tyre's drawn length at rest (static load on it) [m]
+BODY_BOTTOM, BODY_TOP = 0.95, 1.4  # the body at rest [m, drawn]
+OVERHANG = 0.6  # the body past each axle [m]
+AIR = "#e74c3c"
+MAX_PLOT_POINTS = 2000
+_CIRCLE = np.linspace(0.0, 2.0 * math.pi, 21)
+
+
+def _spring(x: float, y0: np.ndarray, y1: np.ndarray, coils: int = 5, width: float = 0.07) -> tuple[list, np.ndarray]:
+    """Zigzags from (x, y0) to (x, y1), one row a frame."""
+    u = np.linspace(0.0, 1.0, 2 * coils + 3)
+    xs = np.full(u.size, x)
+    xs[1:-1:2] += width
+    xs[2:-1:2] -= width
+    return np.round(xs, 4).tolist(), y0[:, None] + (y1 - y0)[:, None] * u[None, :]
+
+
+class _Geometry:
+    """Where everything is drawn at the frames' samples ``k``: one row of each array a frame."""
+
+    def __init__(self, view: CarRoadView, k: np.ndarray):
+        car = view.car
+        self.view, self.k = view, k
+        self.front, self.rear = view.side
+        self.x_axle = {self.front: car.lf, self.rear: -car.lr}
+        out, lin = view.run.run.outputs, view.linear.run.outputs
+        self.roads = {w: view.run.roads[view.wheels.index(w)] for w in view.side}
+        largest = max([float(np.abs(out[f"{n}_{w}"]).max()) for w in view.side for n in ("wheel", "body")]
+                      + [float(np.abs(lin[f"body_{w}"]).max()) for w in view.side]
+                      + [float(np.abs(r).max()) for r in self.roads.values()] + [1e-4])
+        self.scale = float(min(max(DRAWN_MOTION / largest, 1.0), 50.0))
+        self.t = view.run.run.t
+        self.road_x = np.linspace(-car.lr - OVERHANG - 0.8, car.lf + OVERHANG + 0.8, 61)
+
+    def road(self) -> np.ndarray:
+        """The road along the car: the point x ahead of the front wheel is met by it at t + (x - lf)/V."""
+        road = self.roads[self.front]
+        t = self.t[self.k][:, None] + (self.road_x[None, :] - self.x_axle[self.front]) / self.view.test.speed
+        return self.scale * np.interp(t, self.t, road, left=road[0], right=road[-1])
+
+    def body(self, outputs) -> tuple[list, np.ndarray]:
+        """The body outline through its two corners' motion (a rigid body: linear in x)."""
+        zf, zr = outputs[f"body_{self.front}"][self.k], outputs[f"body_{self.rear}"][self.k]
+        xf, xr = self.x_axle[self.front], self.x_axle[self.rear]
+        xs = np.array([xr - OVERHANG, xf + OVERHANG, xf + OVERHANG, xr - OVERHANG, xr - OVERHANG])
+        z = zr[:, None] + (xs[None, :] - xr) * ((zf - zr) / (xf - xr))[:, None]
+        ys = np.array([BODY_BOTTOM, BODY_BOTTOM, BODY_TOP, BODY_TOP, BODY_BOTTOM])[None, :] + self.scale * z
+        return np.round(xs, 4).tolist(), ys
+
+    def wheel(self, w: str) -> dict:
+        """The rim, the tyre spring and the suspension spring of wheel ``w``, and where it flies."""
+        view, s, x = self.view, self.scale, self.x_axle[w]
+        out = view.run.run.outputs
+        centre = RIM + TYRE + s * out[f"wheel_{w}"][self.k]
+        bottom = centre - RIM
+        road = s * self.roads[w][self.k]
+        static = view.static_load(w) / (view.car.front if w.startswith("front") else view.car.rear).tyre
+        free_end = bottom - TYRE - s * static  # where the unloaded tyre would end
+        tyre = _spring(x, bottom, np.maximum(road, free_end), coils=3, width=0.05)
+        strut = _spring(x, centre + RIM, BODY_BOTTOM + s * out[f"body_{w}"][self.k])
+        rim = (np.round(x + RIM * np.cos(_CIRCLE), 4).tolist(), centre[:, None] + RIM * np.sin(_CIRCLE)[None, :])
+        return {"rim": rim, "tyre": tyre, "strut": strut, "air": view.airborne(w)[self.k]}
+
+
+def _frames_data(g: _Geometry) -> list[list[dict]]:
+    """Every frame's trace data, in the traces' order (road, body, linear body, then each wheel's three)."""
+    view = g.view
+    rows = [(np.round(g.road_x, 4).tolist(), np.round(g.road(), 4), None)]
+    for outputs in (view.run.run.outputs, view.linear.run.outputs):
+        xs, ys = g.body(outputs)
+        rows.append((xs, np.round(ys, 4), None))
+    for w in view.side:
+        parts = g.wheel(w)
+        for name in ("rim", "tyre", "strut"):
+            xs, ys = parts[name]
+            rows.append((xs, np.round(ys, 4), parts["air"] if name != "strut" else None))
+    frames = []
+    for i in range(g.k.size):
+        data = []
+        for xs, ys, air in rows:
+            d = {"x": xs, "y": ys[i].tolist()}
+            if air is not None:
+                d["line"] = {"color": AIR if air[i] else theme.COLOR_S1, "width": 3}
+            data.append(d)
+        frames.append(data)
+    return frames
+
+
+def side_view(view: CarRoadView) -> dict:
+    """The car from the side over the run, as an animation of :data:`FRAMES` frames."""
+    n = view.run.run.t.size
+    samples = np.unique(np.linspace(0, n - 1, min(FRAMES, n)).round().astype(int))
+    g = _Geometry(view, samples)
+    every = _frames_data(g)
+    styles = [
+        {"name": "road", "mode": "lines", "line": {"color": "#7f8c8d", "width": 3}, "fill": "tozeroy",
+         "fillcolor": "rgba(127,140,141,0.15)"},
+        {"name": "body (tyres can leave the road)", "mode": "lines", "fill": "toself",
+         "fillcolor": "rgba(24,188,156,0.35)", "line": {"color": theme.COLOR_S2, "width": 2}},
+        {"name": "body, linear car", "mode": "lines", "line": {"color": theme.COLOR_S1, "width": 1.5, "dash": "dot"}},
+    ]
+    for w in view.side:
+        label = wheel_label(w)
+        styles += [{"name": f"{label} wheel", "mode": "lines", "showlegend": False},
+                   {"name": f"{label} tyre", "mode": "lines", "showlegend": False},
+                   {"name": f"{label} suspension", "mode": "lines", "showlegend": False,
+                    "line": {"color": theme.MUTED, "width": 1.5}}]
+    data = [{"type": "scatter", "hoverinfo": "skip", **style, **d} for style, d in zip(styles, every[0])]
+    frames = [{"name": f"{g.t[k]:.3f}", "data": d} for k, d in zip(samples, every)]
+    step_ms = float(g.t[-1]) / max(len(samples) - 1, 1) * 1e3
+
+    def play(label: str, slow: float) -> dict:
+        return {"label": label, "method": "animate",
+                "args": [None, {"frame": {"duration": step_ms * slow, "redraw": False}, "fromcurrent": True,
+                                "transition": {"duration": 0}, "mode": "immediate"}]}
+
+    pause = {"label": "Pause", "method": "animate",
+             "args": [[None], {"frame": {"duration": 0, "redraw": False}, "mode": "immediate"}]}
+    car = view.car
+    layout = {
+        "template": theme.TEMPLATE_JSON, "margin": {"l": 20, "r": 20, "t": 30, "b": 20}, "showlegend": True,
+        "legend": {"orientation": "h", "x": 0.0, "y": 1.0, "yanchor": "bottom"},
+        "xaxis": {"range": [float(g.road_x[0]), float(g.road_x[-1])], "visible": False, "fixedrange": True},
+        "yaxis": {"range": [-0.45, BODY_TOP + 0.6], "visible": False, "scaleanchor": "x", "fixedrange": True},
+        "annotations": [{"xref": "paper", "yref": "paper", "x": 1.0, "y": 0.0, "xanchor": "right", "showarrow": False,
+                         "font": {"size": 11, "color": theme.MUTED},
+                         "text": f"vertical motions ×{g.scale:.3g}; front on the right, τ = "
+                                 f"{car.delay(view.test.speed) * 1e3:.4g} ms; red: a wheel in the air"}],
+        "updatemenus": [{"type": "buttons", "direction": "left", "x": 0.0, "y": -0.02, "xanchor": "left",
+                         "yanchor": "top", "showactive": False, "pad": {"t": 4},
+                         "buttons": [play("Play", 1.0), play("Slow ×¼", 4.0), pause]}],
+        "sliders": [{"x": 0.3, "len": 0.7, "y": -0.02, "yanchor": "top", "pad": {"t": 4},
+                     "currentvalue": {"prefix": "t = ", "suffix": " s", "font": {"size": 12}},
+                     "steps": [{"label": f"{g.t[k]:.2f}", "method": "animate",
+                                "args": [[f"{g.t[k]:.3f}"], {"frame": {"duration": 0, "redraw": False},
+                                                             "mode": "immediate", "transition": {"duration": 0}}]}
+                               for k in samples]}],
+        "uirevision": "road-car",
+    }
+    return {"data": data, "layout": layout, "frames": frames}
+
+
+_PANELS = (("seat_acc", "seat acceleration", "m/s²", 1.0, (0.70, 1.0)),
+           ("tyre_force", "dynamic tyre force", "N", 1.0, (0.36, 0.64)),
+           ("travel", "suspension travel", "mm", 1e3, (0.0, 0.30)))
+_WHEEL_COLORS = ("#18bc9c", "#3498db", "#e67e22", "#8e44ad")
+
+
+def series_figure(view: CarRoadView) -> dict:
+    """Seat acceleration, each wheel's tyre force and travel over time: non-linear solid, linear dotted."""
+    t = view.run.run.t
+    stride = max(1, math.ceil(t.size / MAX_PLOT_POINTS))
+    dt = float(t[1] - t[0]) * stride if t.size > 1 else 1.0
+    data, layout = [], {"template": theme.TEMPLATE_JSON, "margin": {"l": 64, "r": 16, "t": 28, "b": 48},
+                        "legend": {"orientation": "h", "x": 0.0, "y": 1.0, "yanchor": "bottom"},
+                        "hovermode": "closest", "uirevision": "road-car-series", "annotations": [], "shapes": []}
+    for i, (name, label, unit, factor, domain) in enumerate(_PANELS, start=1):
+        suffix = "" if i == 1 else str(i)
+        keys = [(name, "seat", theme.COLOR_S2)] if name == "seat_acc" else [
+            (f"{name}_{w}", wheel_label(w), c) for w, c in zip(view.wheels, _WHEEL_COLORS)]
+        for key, who, color in keys:
+            for run, dash, tag in ((view.run, "solid", ""), (view.linear, "dot", " linear")):
+                data.append({"type": "scatter", "mode": "lines", "name": f"{who}{tag}", "legendgroup": f"{who}{tag}",
+                             "showlegend": True, "x0": 0.0, "dx": dt,
+                             "y": typed_array(run.run.outputs[key][::stride] * factor),
+                             "xaxis": f"x{suffix}", "yaxis": f"y{suffix}",
+                             "line": {"color": color, "width": 2 if not tag else 1.2, "dash": dash},
+                             "hovertemplate": f"{who}{tag}<br>t %{{x:.3f}} s<br>%{{y:.4g}} {unit}<extra></extra>"})
+        layout[f"yaxis{suffix}"] = theme.axis(unit, domain=list(domain), anchor=f"x{suffix}")
+        layout[f"xaxis{suffix}"] = theme.axis("time t [s]" if i == len(_PANELS) else "", anchor=f"y{suffix}",
+                                             showticklabels=i == len(_PANELS), range=[0.0, float(t[-1])],
+                                             **({} if i == 1 else {"matches": "x"}))
+        layout["annotations"].append({"xref": f"x{suffix} domain", "yref": f"y{suffix} domain", "x": 0.01, "y": 1.0,
+                                      "xanchor": "left", "yanchor": "top", "showarrow": False, "text": label,
+                                      "font": {"size": 12, "color": theme.MUTED}, "bgcolor": "rgba(255,255,255,0.8)"})
+    for y in (view.free_travel * 1e3, -view.free_travel * 1e3):  # where the bump stops begin
+        layout["shapes"].append({"type": "line", "xref": "x3 domain", "yref": "y3", "x0": 0, "x1": 1, "y0": y, "y1": y,
+                                 "line": {"color": theme.MUTED, "width": 1, "dash": "dash"}})
+    return {"data": data, "layout": layout}
