@@ -182,12 +182,12 @@ def series_figure(view: CarRoadView) -> dict:
                         "hovermode": "closest", "uirevision": "road-car-series", "annotations": [], "shapes": []}
     for i, (name, label, unit, factor, domain) in enumerate(_PANELS, start=1):
         suffix = "" if i == 1 else str(i)
-        keys = [(name, "seat", theme.COLOR_S2)] if name == "seat_acc" else [
+        keys = [(name, "seat", theme.COLOR_S1)] if name == "seat_acc" else [
             (f"{name}_{w}", wheel_label(w), c) for w, c in zip(view.wheels, _WHEEL_COLORS)]
         for key, who, color in keys:
             for run, dash, tag in ((view.run, "solid", ""), (view.linear, "dot", " linear")):
                 data.append({"type": "scatter", "mode": "lines", "name": f"{who}{tag}", "legendgroup": f"{who}{tag}",
-                             "showlegend": True, "x0": 0.0, "dx": dt,
+                             "showlegend": i < 3, "x0": 0.0, "dx": dt,  # the travel panel's wheels are the tyres' above
                              "y": typed_array(run.run.outputs[key][::stride] * factor),
                              "xaxis": f"x{suffix}", "yaxis": f"y{suffix}",
                              "line": {"color": color, "width": 2 if not tag else 1.2, "dash": dash},

@@ -1,0 +1,93 @@
+"""/ride and /road with the half car, driven as a person would: choose it, type a value, read the numbers.
+
+The numbers are checked against the engine (core.car) for the value typed; wiring, not mathematics.
+"""
+
+import os
+
+import pytest
+
+from core.car import car_from_dict, example_half_car
+from core.car.runs import simulate_car
+from core.road.profiles import RoadTest
+from core.car.measures import car_measures
+from core.road.spectrum import Road
+from pages import _car_model as car_model
+from pages import _format as fmt
+from tests.browser.helpers import wait_until
+
+pytestmark = pytest.mark.browser
+
+#: Set INERTERLAB_SHOTS to a folder to keep screenshots of what the tests saw.
+SHOTS = os.environ.get("INERTERLAB_SHOTS")
+
+
+def shot(duo, name: str) -> None:
+    if SHOTS:
+        duo.driver.save_screenshot(os.path.join(SHOTS, f"{name}.png"))
+
+
+def text_box(duo, page: str, field: str):
+    return duo.find_element(f'input[name="{page}-car-text-{field}"]')
+
+
+def choose_half_car(duo, page: str) -> None:
+    duo.wait_for_element(f"#{page}-car-kind", timeout=10)
+    duo.driver.find_element("css selector", f'#{page}-car-kind input[value="half"]').click()
+    duo.wait_for_element(f'input[name="{page}-car-text-body.pitch_inertia"]', timeout=10)
+
+
+def test_ride_half_car_follows_a_typed_inertia_and_keeps_a_bad_one(duo):
+    duo.open("/ride")
+    choose_half_car(duo, "ride")
+    wait_until(lambda: "pitch acceleration" in duo.find_element("#ride-car-measures").text, timeout=20)
+    assert not duo.find_element("#ride-transfer").is_displayed()  # the quarter car's figures are hidden
+
+    box = text_box(duo, "ride", "body.pitch_inertia")
+    box.clear()
+    box.send_keys("2400")
+    texts = {**car_model.default_settings("half")["texts"], "body.pitch_inertia": "2400"}
+    doc, _ = car_model.car_file("half", texts, {"front": "p(b,c)", "rear": "c"})
+    expected = car_measures(car_from_dict(doc), Road())  # the page's road: Smith & Wang's kappa at 25 m/s
+    wait_until(lambda: fmt.quantity(expected.pitch_acc, "rad/s²") in duo.find_element("#ride-car-measures").text,
+               timeout=20)
+    assert fmt.quantity(expected.tyre_load["rear"], "N") in duo.find_element("#ride-car-measures").text
+    shot(duo, "ride-half-car")
+
+    # lf = 0: an alert names it, the box keeps what was typed and is marked, the numbers stay.
+    shown = duo.find_element("#ride-car-measures").text
+    lf = text_box(duo, "ride", "body.lf")
+    lf.clear()
+    lf.send_keys("0")
+    wait_until(lambda: "must be > 0" in duo.find_element("#ride-car-alert").text, timeout=20)
+    assert "lf" in duo.find_element("#ride-car-alert").text
+    assert lf.get_attribute("value") == "0" and "is-invalid" in lf.get_attribute("class")
+    assert duo.find_element("#ride-car-measures").text == shown
+    duo.driver.set_window_size(390, 2400)
+    shot(duo, "ride-half-car-phone")
+    assert duo.get_logs() == []
+
+
+def test_road_half_car_flies_over_a_sharp_bump_and_says_for_how_long(duo):
+    duo.open("/road?road=bump&height=0.08&length=1")
+    choose_half_car(duo, "road")
+    wait_until(lambda: "time in the air" in duo.find_element("#road-car-measures").text, timeout=30)
+    assert not duo.find_element("#road-stage").is_displayed()
+    frames = duo.driver.execute_script(
+        "const gd = document.querySelector('#road-car-figure .js-plotly-plot');"
+        "return gd && gd._transitionData ? gd._transitionData._frames.length : 0;")
+    assert frames > 10
+
+    free = text_box(duo, "road", "contact.free_travel")
+    free.clear()
+    free.send_keys("0.04")
+    test = RoadTest(road="bump", height=0.08, length=1.0)
+    run = simulate_car(example_half_car(), test, free_travel=0.04).run
+    assert run.airborne_s["front"] > 0  # the front wheel flies: the test's point
+    wanted = (f"{run.airborne_s['front'] * 1e3:.4g} ms", fmt.quantity(run.bump_stop_peak_n["front"], "N"))
+    wait_until(lambda: all(w in duo.find_element("#road-car-measures").text for w in wanted), timeout=30)
+    duo.driver.find_element("css selector", "#road-car-figure .updatemenu-button").click()  # Play
+    shot(duo, "road-half-car")
+    duo.driver.set_window_size(390, 2400)
+    shot(duo, "road-half-car-phone")
+    assert duo.get_logs() == []
