@@ -1,5 +1,7 @@
 """The whole car's speed (issue 19 goals): all measures of a half car <= 1 ms, of a full car <= 3 ms,
-a 10 s non-linear half-car bump run <= 100 ms.
+a 10 s non-linear half-car bump run <= 100 ms; /ride and /road callbacks with a half car <= 50 ms server
+time (the callbacks called in process, as Dash calls them, their figures and tables built; the JSON
+encoding of the response is timed apart).
 
 Run: ``python benchmarks/bench_car.py``. Median wall time and mean CPU time after a warm-up; the
 load average is printed beside the figures (other processes share the machine's two cores).
@@ -38,6 +40,46 @@ def median_ms(fn, repeat: int = 100) -> tuple[float, float]:
     return statistics.median(times) * 1e3, (time.process_time() - cpu0) / repeat * 1e3
 
 
+def page_calls():
+    """The /ride and /road half-car callbacks as Dash calls them: (label, no-argument function) pairs."""
+    from plotly.io.json import to_json_plotly
+
+    import app  # noqa: F401  (registers the pages)
+    from core.road.profiles import ROAD_TEST_PARAMS
+    from pages import _car_model, _car_road, ride, road
+
+    settings = _car_model.default_settings("half")
+
+    def ride_call():
+        texts = settings["texts"]
+        ids = [{"type": ride.CarIds.TEXT, "param": f} for f in texts]
+        sids = [{"type": ride.CarIds.STRUT, "axle": a} for a in settings["struts"]]
+        return ride.update_car("half", list(texts.values()), list(settings["struts"].values()), [], ids, sids,
+                               "C", "5e-7", "25")
+
+    def road_call(bump: dict):
+        texts = {**settings["texts"], _car_road.FREE_TRAVEL: "0.05"}
+        ids = [{"type": road.CarIds.TEXT, "param": f} for f in texts]
+        sids = [{"type": road.CarIds.STRUT, "axle": a} for a in settings["struts"]]
+        names = road.model.PAGE_PARAMS
+        cids = [{"type": road.Ids.CONTROL, "param": n} for n in names]
+        values = [bump.get(n, ROAD_TEST_PARAMS[n].default) for n in names]
+        return lambda: road.update_car("half", list(texts.values()), list(settings["struts"].values()), [], ids,
+                                       sids, values, cids)
+
+    default, hard = road_call({}), road_call({"height": 0.08, "length": 1.0})
+    shown = hard()
+    return [
+        ("/ride update_car, half car (exact measures, two tables)", ride_call),
+        ("/road update_car, half car, default 3 s bump (both runs, side view, series)", default),
+        ("/road update_car, half car, 8 cm x 1 m bump, lift-off and stops at 5 cm", hard),
+        ("  of which: the two runs (non-linear and linear)", lambda: _car_road.parse(
+            "half", {**settings["texts"], _car_road.FREE_TRAVEL: "0.05"}, settings["struts"], None,
+            {"road": "bump", "height": 0.08, "length": 1.0})),
+        ("  its response encoded as JSON (Dash's plotly encoder)", lambda: to_json_plotly(shown[:3])),
+    ]
+
+
 def main() -> None:
     half = load_car(ROOT / "examples" / "half_car.json")
     full = load_car(ROOT / "examples" / "full_car.json")
@@ -61,6 +103,7 @@ def main() -> None:
         ("quarter car S2, 10 s non-linear, default bump (lift-off), with the linear run",
          median_ms(lambda: simulate_quarter(s2, bump_10s), 10)),
     ]
+    rows += [(label, median_ms(fn, 20)) for label, fn in page_calls()]
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     print(f"{'':<78}{'median ms':>10}{'CPU ms':>10}")
     for label, (wall, cpu) in rows:

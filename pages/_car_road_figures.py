@@ -100,11 +100,14 @@ def _frames_data(g: _Geometry) -> list[list[dict]]:
         for name in ("rim", "tyre", "strut"):
             xs, ys = parts[name]
             rows.append((xs, np.round(ys, 4), parts["air"] if name != "strut" else None))
+    # Float32 typed arrays (plotly.js decodes them): the frames as lists of floats took longer to encode
+    # as JSON than the runs did to compute.
+    xs_typed = [typed_array(np.asarray(xs)) for xs, _, _ in rows]
     frames = []
     for i in range(g.k.size):
         data = []
-        for xs, ys, air in rows:
-            d = {"x": xs, "y": ys[i].tolist()}
+        for (xs, ys, air), x_typed in zip(rows, xs_typed):
+            d = {"x": x_typed, "y": typed_array(ys[i])}
             if air is not None:
                 d["line"] = {"color": AIR if air[i] else theme.COLOR_S1, "width": 3}
             data.append(d)

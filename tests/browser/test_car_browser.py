@@ -86,7 +86,13 @@ def test_road_half_car_flies_over_a_sharp_bump_and_says_for_how_long(duo):
     assert run.airborne_s["front"] > 0  # the front wheel flies: the test's point
     wanted = (f"{run.airborne_s['front'] * 1e3:.4g} ms", fmt.quantity(run.bump_stop_peak_n["front"], "N"))
     wait_until(lambda: all(w in duo.find_element("#road-car-measures").text for w in wanted), timeout=30)
-    duo.driver.find_element("css selector", "#road-car-figure .updatemenu-button").click()  # Play
+    # Play: plotly.js runs the frames (float32 typed arrays) in the browser; the body moves.
+    body = ("const gd = document.querySelector('#road-car-figure .js-plotly-plot');"
+            "return JSON.stringify(Array.from(gd._fullData[1].y));")
+    before = duo.driver.execute_script(body)
+    duo.driver.find_element("css selector", "#road-car-figure .updatemenu-button").click()
+    wait_until(lambda: duo.driver.execute_script(body) != before, timeout=10)
+    assert "NaN" not in duo.driver.execute_script(body) and "null" not in duo.driver.execute_script(body)
     shot(duo, "road-half-car")
     duo.driver.set_window_size(390, 2400)
     shot(duo, "road-half-car-phone")

@@ -7,6 +7,7 @@
 - a wheel drawn red is off the road: its tyre ends above the road.
 """
 
+import base64
 import json
 
 import dash
@@ -24,6 +25,11 @@ from pages import _format as fmt
 from pages._ids import RoadCarIds as CarIds
 
 BUMP = {"road": "bump", "height": 0.08, "length": 1.0, "speed": 10.0}
+
+
+def f4(series) -> np.ndarray:
+    """A float32 typed array as the browser decodes it."""
+    return np.frombuffer(base64.b64decode(series["bdata"]), dtype="<f4")
 
 
 def page():
@@ -76,7 +82,7 @@ def test_the_rear_wheel_meets_the_bump_tau_later_in_the_drawing():
         road = h / 2 * (1 - np.cos(2 * np.pi * s / ell)) if 0 <= s <= ell else 0.0
         rear_tyre = frame["data"][7]  # road, body, linear body, front rim, tyre, strut, rear rim, tyre
         if rear_tyre["line"]["color"] != figures.AIR:
-            assert rear_tyre["y"][-1] == pytest.approx(scale * road, abs=2e-3 * scale)
+            assert f4(rear_tyre["y"])[-1] == pytest.approx(scale * road, abs=2e-3 * scale)
             hits += road > 0.01
     assert hits >= 2  # frames with the rear wheel on the bump
 
@@ -86,12 +92,12 @@ def test_a_wheel_drawn_red_is_off_the_road():
     fig = figures.side_view(view)
     red = 0
     for frame in fig["frames"]:
-        road_x, road_y = frame["data"][0]["x"], frame["data"][0]["y"]
+        road_x, road_y = f4(frame["data"][0]["x"]), f4(frame["data"][0]["y"])
         for rim, tyre in ((3, 4), (6, 7)):
             if frame["data"][rim]["line"]["color"] == figures.AIR:
                 red += 1
-                x = frame["data"][tyre]["x"][-1]
-                assert frame["data"][tyre]["y"][-1] > np.interp(x, road_x, road_y) - 1e-3
+                x = f4(frame["data"][tyre]["x"])[-1]
+                assert f4(frame["data"][tyre]["y"])[-1] > np.interp(x, road_x, road_y) - 1e-3
     assert red >= 1
 
 
