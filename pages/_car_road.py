@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core.car.contact import CONTACT_PARAMS
+from core.car.flat_ride import FlatRide, flat_ride_pair
 from core.car.model import Car
 from core.car.runs import CarRun, simulate_car
 from core.errors import InerterLabError
@@ -168,3 +169,44 @@ def parse(kind: str, texts: Mapping[str, object], strut_ids: Mapping[str, object
         return car_road_view(car, test, free), [], set()
     except InerterLabError as exc:
         return None, [str(exc)], {exc.field} if exc.field else set()
+
+
+#: The flat-ride demonstration's bump stops: far enough not to act on its bump.
+DEMO_FREE_TRAVEL = float(CONTACT_PARAMS["free_travel"].default)
+
+
+@dataclass(frozen=True)
+class FlatRideView:
+    """The flat-ride demonstration: the example half car tuned front low / rear high, and swapped."""
+
+    pair: FlatRide
+    flat: CarRoadView
+    swapped: CarRoadView
+
+    @property
+    def views(self) -> tuple[CarRoadView, CarRoadView]:
+        return self.flat, self.swapped
+
+    def labels(self) -> tuple[str, str]:
+        """What each car is, with its two ride frequencies."""
+        p = self.pair
+        return (f"flat ride: front {p.low:g} Hz, rear {p.high:g} Hz", f"swapped: front {p.high:g} Hz, rear {p.low:g} Hz")
+
+    def pitch(self, view: CarRoadView) -> dict:
+        """Peak |pitch| over the run and its RMS once the rear wheel is past the obstacle [deg]."""
+        theta = np.degrees(view.run.run.outputs["pitch"])
+        t = view.run.run.t
+        test = view.test
+        past = view.car.delay(test.speed) + (test.length / test.speed if test.road == "bump" else 0.0)
+        after = theta[t > past] if np.any(t > past) else theta
+        return {"peak_deg": float(np.abs(theta).max()), "rms_after_deg": float(np.sqrt(np.mean(after ** 2))),
+                "past_s": past}
+
+
+def flat_ride_view(test: RoadTest | None = None) -> FlatRideView:
+    """Both cars of :func:`core.car.flat_ride.flat_ride_pair` (the example half car) over ``test`` (default
+    the road test's default bump), non-linear beside linear."""
+    test = test or RoadTest()
+    pair = flat_ride_pair(car_model.example("half"))
+    return FlatRideView(pair, car_road_view(pair.flat, test, DEMO_FREE_TRAVEL),
+                        car_road_view(pair.swapped, test, DEMO_FREE_TRAVEL))

@@ -88,8 +88,9 @@ class _Geometry:
         return {"rim": rim, "tyre": tyre, "strut": strut, "air": view.airborne(w)[self.k]}
 
 
-def _frames_data(g: _Geometry) -> list[list[dict]]:
-    """Every frame's trace data, in the traces' order (road, body, linear body, then each wheel's three)."""
+def _frames_data(g: _Geometry, offset: float = 0.0) -> list[list[dict]]:
+    """Every frame's trace data, in the traces' order (road, body, linear body, then each wheel's three),
+    drawn ``offset`` [m] up (a second car under the first)."""
     view = g.view
     rows = [(np.round(g.road_x, 4).tolist(), np.round(g.road(), 4), None)]
     for outputs in (view.run.run.outputs, view.linear.run.outputs):
@@ -107,7 +108,7 @@ def _frames_data(g: _Geometry) -> list[list[dict]]:
     for i in range(g.k.size):
         data = []
         for (xs, ys, air), x_typed in zip(rows, xs_typed):
-            d = {"x": x_typed, "y": typed_array(ys[i])}
+            d = {"x": x_typed, "y": typed_array(ys[i] + offset)}
             if air is not None:
                 d["line"] = {"color": AIR if air[i] else theme.COLOR_S1, "width": 3}
             data.append(d)
@@ -115,25 +116,45 @@ def _frames_data(g: _Geometry) -> list[list[dict]]:
     return frames
 
 
-def side_view(view: CarRoadView) -> dict:
-    """The car from the side over the run, as an animation of :data:`FRAMES` frames."""
+#: How far apart [m, drawn] two cars are stacked in one side view (the flat-ride demonstration).
+STACK = BODY_TOP + 1.2
+
+
+def _styles(view: CarRoadView, first: bool, label: str) -> list[dict]:
+    """The traces' looks of one car, in :func:`_frames_data` order (the legend names the first car's)."""
+    tag = f"{label}: " if label and not first else ""  # the legend names the first car's parts plainly
+    styles = [
+        {"name": f"{tag}road", "mode": "lines", "line": {"color": "#7f8c8d", "width": 3}},
+        {"name": f"{tag}body (tyres can leave the road)", "mode": "lines", "fill": "toself",
+         "fillcolor": "rgba(24,188,156,0.35)", "line": {"color": theme.COLOR_S2, "width": 2}},
+        {"name": f"{tag}body, linear car", "mode": "lines",
+         "line": {"color": theme.COLOR_S1, "width": 1.5, "dash": "dot"}},
+    ]
+    for style in styles:
+        style["showlegend"] = first
+    for w in view.side:
+        name = f"{tag}{wheel_label(w)}"
+        styles += [{"name": f"{name} wheel", "mode": "lines", "showlegend": False},
+                   {"name": f"{name} tyre", "mode": "lines", "showlegend": False},
+                   {"name": f"{name} suspension", "mode": "lines", "showlegend": False,
+                    "line": {"color": theme.MUTED, "width": 1.5}}]
+    return styles
+
+
+def side_view(view: CarRoadView, *others: CarRoadView, labels: tuple[str, ...] = ()) -> dict:
+    """The car from the side over the run, as an animation of :data:`FRAMES` frames; ``others`` (over the
+    same road) stacked under it, on the same scale, each named by its ``labels`` entry."""
+    views = (view, *others)
+    labels = labels or ("",) * len(views)
     n = view.run.run.t.size
     samples = np.unique(np.linspace(0, n - 1, min(FRAMES, n)).round().astype(int))
-    g = _Geometry(view, samples)
-    every = _frames_data(g)
-    styles = [
-        {"name": "road", "mode": "lines", "line": {"color": "#7f8c8d", "width": 3}, "fill": "tozeroy",
-         "fillcolor": "rgba(127,140,141,0.15)"},
-        {"name": "body (tyres can leave the road)", "mode": "lines", "fill": "toself",
-         "fillcolor": "rgba(24,188,156,0.35)", "line": {"color": theme.COLOR_S2, "width": 2}},
-        {"name": "body, linear car", "mode": "lines", "line": {"color": theme.COLOR_S1, "width": 1.5, "dash": "dot"}},
-    ]
-    for w in view.side:
-        label = wheel_label(w)
-        styles += [{"name": f"{label} wheel", "mode": "lines", "showlegend": False},
-                   {"name": f"{label} tyre", "mode": "lines", "showlegend": False},
-                   {"name": f"{label} suspension", "mode": "lines", "showlegend": False,
-                    "line": {"color": theme.MUTED, "width": 1.5}}]
+    geometries = [_Geometry(v, samples) for v in views]
+    scale = min(g.scale for g in geometries)
+    for g in geometries:
+        g.scale = scale
+    g = geometries[0]
+    every = [sum(rows, []) for rows in zip(*(_frames_data(h, -i * STACK) for i, h in enumerate(geometries)))]
+    styles = sum((_styles(v, i == 0, label) for i, (v, label) in enumerate(zip(views, labels))), [])
     data = [{"type": "scatter", "hoverinfo": "skip", **style, **d} for style, d in zip(styles, every[0])]
     frames = [{"name": f"{g.t[k]:.3f}", "data": d} for k, d in zip(samples, every)]
     step_ms = float(g.t[-1]) / max(len(samples) - 1, 1) * 1e3
@@ -150,11 +171,14 @@ def side_view(view: CarRoadView) -> dict:
         "template": theme.TEMPLATE_JSON, "margin": {"l": 20, "r": 20, "t": 30, "b": 20}, "showlegend": True,
         "legend": {"orientation": "h", "x": 0.0, "y": 1.0, "yanchor": "bottom"},
         "xaxis": {"range": [float(g.road_x[0]), float(g.road_x[-1])], "visible": False, "fixedrange": True},
-        "yaxis": {"range": [-0.45, BODY_TOP + 0.6], "visible": False, "scaleanchor": "x", "fixedrange": True},
+        "yaxis": {"range": [-0.45 - (len(views) - 1) * STACK, BODY_TOP + 0.6], "visible": False, "scaleanchor": "x",
+                  "fixedrange": True},
         "annotations": [{"xref": "paper", "yref": "paper", "x": 1.0, "y": 0.0, "xanchor": "right", "showarrow": False,
                          "font": {"size": 11, "color": theme.MUTED},
                          "text": f"vertical motions ×{g.scale:.3g}; front on the right, τ = "
-                                 f"{car.delay(view.test.speed) * 1e3:.4g} ms; red: a wheel in the air"}],
+                                 f"{car.delay(view.test.speed) * 1e3:.4g} ms; red: a wheel in the air"}]
+        + [{"xref": "x", "yref": "y", "x": float(g.road_x[0]), "y": BODY_TOP + 0.35 - i * STACK, "xanchor": "left",
+            "showarrow": False, "text": label, "font": {"size": 16}} for i, label in enumerate(labels) if label],
         "updatemenus": [{"type": "buttons", "direction": "left", "x": 0.0, "y": -0.02, "xanchor": "left",
                          "yanchor": "top", "showactive": False, "pad": {"t": 4},
                          "buttons": [play("Play", 1.0), play("Slow ×¼", 4.0), pause]}],
@@ -205,4 +229,28 @@ def series_figure(view: CarRoadView) -> dict:
     for y in (view.free_travel * 1e3, -view.free_travel * 1e3):  # where the bump stops begin
         layout["shapes"].append({"type": "line", "xref": "x3 domain", "yref": "y3", "x0": 0, "x1": 1, "y0": y, "y1": y,
                                  "line": {"color": theme.MUTED, "width": 1, "dash": "dash"}})
+    return {"data": data, "layout": layout}
+
+
+def pitch_figure(views: tuple[CarRoadView, ...], labels: tuple[str, ...]) -> dict:
+    """The body's pitch [deg] of each car over time, in large type (the flat-ride demonstration's plot)."""
+    data = []
+    for view, label, color in zip(views, labels, (theme.COLOR_S2, theme.COLOR_S1)):
+        t = view.run.run.t
+        stride = max(1, math.ceil(t.size / MAX_PLOT_POINTS))
+        data.append({"type": "scatter", "mode": "lines", "name": label, "x0": 0.0, "dx": float(t[1] - t[0]) * stride,
+                     "y": typed_array(np.degrees(view.run.run.outputs["pitch"][::stride])),
+                     "line": {"color": color, "width": 3.5},
+                     "hovertemplate": f"{label}<br>t %{{x:.3f}} s<br>%{{y:.3f}}°<extra></extra>"})
+    tau = views[0].car.delay(views[0].test.speed)
+    layout = {"template": theme.TEMPLATE_JSON, "font": {**theme.FONT, "size": 20},
+              "margin": {"l": 90, "r": 24, "t": 20, "b": 70},
+              "xaxis": theme.axis("time t [s]", range=[0.0, float(views[0].run.run.t[-1])]),
+              "yaxis": theme.axis("pitch θ [°] (nose up)"),
+              "legend": {"orientation": "h", "x": 0.0, "y": 1.02, "yanchor": "bottom", "font": {"size": 18}},
+              "shapes": [{"type": "line", "xref": "x", "yref": "paper", "x0": tau, "x1": tau, "y0": 0, "y1": 1,
+                          "line": {"color": theme.MUTED, "width": 1.5, "dash": "dot"}}],
+              "annotations": [{"xref": "x", "yref": "paper", "x": tau, "y": 1.0, "xanchor": "left", "showarrow": False,
+                               "text": " the rear wheel meets the bump", "font": {"size": 14, "color": theme.MUTED}}],
+              "uirevision": "road-flat-ride"}
     return {"data": data, "layout": layout}

@@ -21,7 +21,7 @@ from pages import _car_controls as car_controls
 from pages import _car_road as car_road
 from pages import _format as fmt
 from pages import _road_model as model
-from pages._car_road_figures import series_figure, side_view
+from pages._car_road_figures import pitch_figure, series_figure, side_view
 from pages._components import graph
 from pages._ids import RoadCarIds as CarIds
 from pages._ids import RoadIds as Ids
@@ -137,6 +137,7 @@ def layout(**query) -> html.Div:
     contact = str(query.pop("contact", model.DEFAULT_CONTACT))
     kind = str(query.pop("car", "quarter"))
     kind = kind if kind in ("quarter", "half", "full") else "quarter"
+    demo = str(query.pop("demo", ""))
     design_id, tuning, values, classroom, problems = model.from_query(query)
     if contact not in model.CONTACTS:
         problems.append(f"contact {contact!r} is not one of {', '.join(model.CONTACTS)}; the tyre can leave the road")
@@ -148,10 +149,17 @@ def layout(**query) -> html.Div:
     alert = dbc.Alert(id=Ids.ALERT, color="danger", is_open=False, class_name="py-2 small")
     warnings = dbc.Alert(id=Ids.WARNINGS, color="warning", is_open=False, class_name="py-2 small")
     stage = html.Div(id=Ids.STAGE, className="road-stage")
+    if classroom and demo == FLAT_RIDE:
+        return _flat_ride(RoadTest.from_dict(values), link_problems)
+    if demo:
+        problems.append(f"demo {demo!r} is not one of {FLAT_RIDE} (in classroom mode); showing the road test")
+        link_problems.children, link_problems.is_open = [html.Div(p) for p in problems], True
     if classroom:
         return html.Div([
             *stores,
-            html.Div([_controls(design_id, tuning, current, contact), _car_section("quarter")],
+            # The car choice's outputs are here too (hidden): the classroom shows the quarter cars only.
+            html.Div([_controls(design_id, tuning, current, contact), _car_section("quarter"),
+                      html.Div(id=CarIds.QUARTER_STAGE), html.Div(id=CarIds.QUARTER_RESULTS)],
                      style={"display": "none"}),
             link_problems, alert,
             html.H1(id=Ids.TITLE, className="text-center mb-2"),
@@ -161,7 +169,9 @@ def layout(**query) -> html.Div:
             html.Div(dcc.Graph(id=Ids.GRAPH, config={"displayModeBar": False, "displaylogo": False},
                                style={"height": "420px"}), id=Ids.GRAPH_WRAP, className="road-graph-wrap"),
             warnings,
-            html.Div([html.A("← the controls", id=Ids.LAB_LINK, href="/road", className="small")],
+            html.Div([html.A("← the controls", id=Ids.LAB_LINK, href="/road", className="small"), " · ",
+                      html.A("the half car's flat ride: front and rear frequencies swapped →",
+                             href=f"/road?classroom=1&demo={FLAT_RIDE}", className="small")],
                      className="text-center"),
             html.A(id=Ids.CLASSROOM_LINK, style={"display": "none"}),
         ], className="road-classroom")
@@ -177,7 +187,9 @@ def layout(**query) -> html.Div:
         html.Div([
             html.Div([_controls(design_id, tuning, current, contact, kind),
                       html.A("Open in classroom mode (large type, for a projector)", id=Ids.CLASSROOM_LINK,
-                             href="/road?classroom=1", className="small d-block mb-3")],
+                             href="/road?classroom=1", className="small d-block mb-1"),
+                      html.A("Classroom: the half car's flat ride (front and rear frequencies swapped)",
+                             href=f"/road?classroom=1&demo={FLAT_RIDE}", className="small d-block mb-3")],
                      className="road-area-controls"),
             html.Div([link_problems,
                       html.Div([alert, html.Div(id=Ids.TITLE, className="fw-semibold mb-1"), stage, warnings],
@@ -193,6 +205,44 @@ def layout(**query) -> html.Div:
             ], className="road-area-results"),
         ], className="road-layout"),
     ])
+
+
+#: The classroom's flat-ride demonstration (``?classroom=1&demo=flat-ride``).
+FLAT_RIDE = "flat-ride"
+
+
+def _flat_ride(test: RoadTest, link_problems) -> html.Div:
+    """Olley's flat ride for a projector: two half cars over one bump, the rear's ride frequency above the
+    front's and swapped, drawn together, their pitch over time and its peak and RMS in large type. The
+    page is computed once (no controls: the link's road values choose the road)."""
+    try:
+        demo = car_road.flat_ride_view(test)
+    except InerterLabError as exc:
+        return html.Div([link_problems, dbc.Alert(str(exc), color="danger")], className="road-classroom")
+    flat, swapped = (demo.pitch(v) for v in demo.views)
+    labels = demo.labels()
+    headline = html.Div([
+        html.Div([html.Span("peak pitch: "), html.Strong(f"flat ride {flat['peak_deg']:.2f}°"), " · ",
+                  html.Strong(f"swapped {swapped['peak_deg']:.2f}°")]),
+        html.Div(f"after the rear wheel's bump (t > {flat['past_s']:.2f} s), RMS pitch: flat ride "
+                 f"{flat['rms_after_deg']:.2f}° · swapped {swapped['rms_after_deg']:.2f}°",
+                 className="fs-5 fw-normal text-muted"),
+    ], className="road-headline text-center my-2", id=CarIds.MEASURES)
+    return html.Div([
+        link_problems,
+        html.H1("Flat ride: a rear faster than the front pitches less", className="text-center mb-2"),
+        html.P(f"One half car, two tunings: {labels[0]}; {labels[1]} (dampers at {demo.pair.damping_ratio:g} of "
+               f"critical). The rear wheel meets the bump τ = {demo.flat.car.delay(test.speed) * 1e3:.4g} ms after "
+               "the front; a faster rear catches up with the front and the body heaves instead of pitching.",
+               className="text-center fs-5"),
+        dcc.Graph(id=CarIds.FIGURE, figure=side_view(*demo.views, labels=labels),
+                  config={"displayModeBar": False}, style={"height": "560px"}),
+        headline,
+        dcc.Graph(id=CarIds.GRAPH, figure=pitch_figure(demo.views, labels), config={"displayModeBar": False},
+                  style={"height": "420px"}),
+        html.Div(html.A("← the road test in classroom mode", href="/road?classroom=1", className="small"),
+                 className="text-center"),
+    ], className="road-classroom")
 
 
 #: What the alert adds when a change cannot run: the run on screen is not of the controls on screen.

@@ -97,3 +97,20 @@ def test_road_half_car_flies_over_a_sharp_bump_and_says_for_how_long(duo):
     duo.driver.set_window_size(390, 2400)
     shot(duo, "road-half-car-phone")
     assert duo.get_logs() == []
+
+
+def test_the_classroom_offers_the_flat_ride_and_plays_it(duo):
+    duo.open("/road?classroom=1")
+    wait_until(lambda: "peak body acceleration" in duo.find_element("#road-numbers").text, timeout=30)
+    assert duo.get_logs() == []  # the classroom's quarter cars, the car choice's outputs hidden
+    duo.wait_for_element('a[href="/road?classroom=1&demo=flat-ride"]', timeout=10).click()
+    wait_until(lambda: "peak pitch" in duo.find_element("#road-car-measures").text, timeout=30)
+    assert "flat ride" in duo.find_element("#road-car-measures").text
+    body = ("const gd = document.querySelector('#road-car-figure .js-plotly-plot');"
+            "return gd && gd._fullData ? JSON.stringify(Array.from(gd._fullData[1].y)) : '';")
+    wait_until(lambda: duo.driver.execute_script(body) != "", timeout=10)
+    before = duo.driver.execute_script(body)
+    duo.driver.find_element("css selector", "#road-car-figure .updatemenu-button").click()
+    wait_until(lambda: duo.driver.execute_script(body) != before, timeout=10)
+    shot(duo, "road-flat-ride")
+    assert duo.get_logs() == []

@@ -130,3 +130,23 @@ def test_the_quarter_car_leaves_the_car_section_alone():
     out = page().update_car("quarter", [], [], [], [], [], [], [])
     assert out[:2] == (dash.no_update, dash.no_update) and out[2:] == ([], None, False, [])
     assert page().show_kind("half") == ({"display": "none"},) * 3 + ({},)
+
+
+def test_the_flat_ride_demonstration_shows_both_cars_pitch():
+    from core.car import example_half_car
+    from core.car.flat_ride import flat_ride_pair
+    from core.car.runs import simulate_car
+
+    tree = page().layout(classroom="1", demo="flat-ride")
+    text = _text(tree)
+    pair = flat_ride_pair(example_half_car())
+    peaks = [np.degrees(np.abs(simulate_car(c, RoadTest(), free_travel=0.08).run.outputs["pitch"]).max())
+             for c in (pair.flat, pair.swapped)]
+    assert f"flat ride {peaks[0]:.2f}°" in text and f"swapped {peaks[1]:.2f}°" in text
+    assert peaks[0] < peaks[1]
+    assert "front 1 Hz, rear 1.25 Hz" in text and "road-car-figure" in text
+
+
+def test_an_unknown_demo_is_reported():
+    text = _text(page().layout(demo="nope"))
+    assert "demo 'nope' is not one of flat-ride" in text
