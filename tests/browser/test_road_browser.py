@@ -123,7 +123,9 @@ def test_the_classroom_link_opens_the_current_settings_large_with_one_replay(duo
         "return document.querySelector('.road-classroom #road-stage .road-car') !== null && "
         "document.querySelector('.road-classroom .js-plotly-plot .main-svg') !== null"), timeout=20)
     assert duo.find_element("h1#road-title").text == f"S1 and S2 over a {height * 100:g} cm × 2 m bump at 10 m/s"
-    assert duo.driver.execute_script("return document.querySelectorAll('.js-plotly-plot').length") == 1
+    # One plot in sight (the half car's section is on the page, hidden: its callback writes to it).
+    assert duo.driver.execute_script("return Array.from(document.querySelectorAll('.js-plotly-plot'))"
+                                     ".filter((p) => p.offsetParent !== null).length") == 1
     visible_buttons = ("return Array.from(document.querySelectorAll('.road-classroom button'))"
                        ".filter((b) => b.offsetParent !== null).map((b) => b.id)")
     assert duo.driver.execute_script(visible_buttons) == ["road-replay"]
