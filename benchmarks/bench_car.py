@@ -68,6 +68,13 @@ def page_calls():
                                        sids, values, cids)
 
     default, hard = road_call({}), road_call({"height": 0.08, "length": 1.0})
+    names = road.model.PAGE_PARAMS
+    quarter_ids = [{"type": road.Ids.CONTROL, "param": n} for n in names]
+    quarter_values = [ROAD_TEST_PARAMS[n].default for n in names]
+
+    def quarter(contact: str):
+        return lambda: road.recompute("s2", "paper", quarter_values, quarter_ids, "lab", contact)
+
     shown = hard()
     return [
         ("/ride update_car, half car (exact measures, two tables)", ride_call),
@@ -77,6 +84,8 @@ def page_calls():
             "half", {**settings["texts"], _car_road.FREE_TRAVEL: "0.05"}, settings["struts"], None,
             {"road": "bump", "height": 0.08, "length": 1.0})),
         ("  its response encoded as JSON (Dash's plotly encoder)", lambda: to_json_plotly(shown[:3])),
+        ("/road recompute, quarter cars S1 and S2, default bump, non-linear (the default)", quarter("unilateral")),
+        ("/road recompute, the same, linear (?contact=linear, the page before)", quarter("linear")),
     ]
 
 
