@@ -223,3 +223,14 @@ def ride_measures(kind: str, texts: Mapping[str, object], strut_ids: Mapping[str
         return car, car_measures(car, ride.road_of(road_state)), [], set()
     except InerterLabError as exc:
         return None, None, [str(exc)], {exc.field} if exc.field else set()
+
+
+def kind_from_query(value: object) -> tuple[str, list[str]]:
+    """The car kind a link asks for (``?car=half``) and the problem with it, if any: a missing
+    value is the quarter car; anything but one of :data:`KINDS` is refused by name."""
+    if value is None:
+        return "quarter", []
+    if isinstance(value, str) and value in KINDS:
+        return value, []
+    shown = repr(value)[:40]
+    return "quarter", [f"car {shown} is not one of {', '.join(KINDS)}; showing the quarter car"]

@@ -122,9 +122,9 @@ def _table(header: list[str], rows: list[list[str]]) -> html.Div:
 def layout(**query) -> html.Div:
     """The page; ``query`` is the URL's query string (``?road=C&speed=20&k2=60000&...``; ``car=half``
     opens the half car)."""
-    kind = str(query.pop("car", "quarter"))
-    kind = kind if kind in car_model.KINDS else "quarter"
+    kind, refused = car_model.kind_from_query(query.pop("car", None))
     state, problems = model.from_query(query)
+    problems = refused + problems
     return html.Div([
         dcc.Store(id=Ids.QUERY),
         dcc.Store(id=Ids.STUDY),

@@ -18,6 +18,7 @@ from core.errors import InerterLabError
 from core.params import Param
 from core.road.profiles import ROAD_TEST_PARAMS, RoadTest
 from pages import _car_controls as car_controls
+from pages import _car_model as car_model
 from pages import _car_road as car_road
 from pages import _format as fmt
 from pages import _road_model as model
@@ -134,13 +135,13 @@ def _headline(view: model.RoadView) -> html.Div:
 def layout(**query) -> html.Div:
     """The page; ``query`` is the URL's (``?design=s2&road=bump&height=0.05&...``, ``classroom=1``);
     ``network=<base64 JSON>`` (a catalogue link, pages._links) puts that network beside S1 instead."""
-    contact = str(query.pop("contact", model.DEFAULT_CONTACT))
-    kind = str(query.pop("car", "quarter"))
-    kind = kind if kind in ("quarter", "half", "full") else "quarter"
-    demo = str(query.pop("demo", ""))
+    contact, demo = query.pop("contact", model.DEFAULT_CONTACT), query.pop("demo", "")
+    kind, refused = car_model.kind_from_query(query.pop("car", None))
     design_id, tuning, values, classroom, problems = model.from_query(query)
+    problems = refused + problems
     if contact not in model.CONTACTS:
-        problems.append(f"contact {contact!r} is not one of {', '.join(model.CONTACTS)}; the tyre can leave the road")
+        problems.append(f"contact {repr(contact)[:40]} is not one of {', '.join(model.CONTACTS)}; "
+                        "the tyre can leave the road")
         contact = model.DEFAULT_CONTACT
     current = RoadTest.from_dict(values).params()
     stores = [dcc.Store(id=Ids.RUN), dcc.Store(id=Ids.MOUNTED), dcc.Store(id=Ids.MODE, data="classroom" if classroom else "lab")]
@@ -152,7 +153,7 @@ def layout(**query) -> html.Div:
     if classroom and demo == FLAT_RIDE:
         return _flat_ride(RoadTest.from_dict(values), link_problems)
     if demo:
-        problems.append(f"demo {demo!r} is not one of {FLAT_RIDE} (in classroom mode); showing the road test")
+        problems.append(f"demo {repr(demo)[:40]} is not one of {FLAT_RIDE} (in classroom mode); showing the road test")
         link_problems.children, link_problems.is_open = [html.Div(p) for p in problems], True
     if classroom:
         return html.Div([

@@ -132,3 +132,10 @@ def test_a_new_strut_keeps_the_typed_values_of_its_symbols():
     rows = controls.strut_values(CarIds, "front", "s(c,k)", {"front.values.c": "2500", "front.values.b": "80"})
     text = _text(rows)
     assert '"2500"' in text and "front.values.kb" in text and "front.values.b" not in text
+
+
+@pytest.mark.parametrize("value", ["quarterly", ["half", "full"], "x" * 5000])
+def test_a_bad_car_in_a_link_is_refused_by_name(value):
+    text = _text(page().layout(car=value))
+    assert "is not one of quarter, half, full" in text and "x" * 100 not in text
+    assert _text(page().layout(car="full")).count("ride-car-tracks") >= 1
