@@ -141,6 +141,55 @@ def _styles(view: CarRoadView, first: bool, label: str) -> list[dict]:
     return styles
 
 
+def _rear_frames(g: _Geometry) -> tuple[list[dict], list[list[dict]]]:
+    """A full car from behind, on the side view's scale and axes x2/y2: each axle's body section rolling
+    on its two wheels over their own roads (the front axle faint behind the rear). The looks of the
+    traces, and every frame's data in their order."""
+    view, s, k = g.view, g.scale, g.k
+    out = view.run.run.outputs
+    styles, rows = [], []
+    for axle, alpha in (("front", 0.35), ("rear", 1.0)):
+        half = (view.car.track_front if axle == "front" else view.car.track_rear) / 2.0
+        left, right = out[f"body_{axle}_left"][k], out[f"body_{axle}_right"][k]
+        xs = np.array([-half - 0.25, half + 0.25, half + 0.25, -half - 0.25, -half - 0.25])
+        z = left[:, None] + (xs[None, :] + half) * ((right - left) / (2.0 * half))[:, None]
+        ys = np.array([BODY_BOTTOM, BODY_BOTTOM, BODY_TOP, BODY_TOP, BODY_BOTTOM])[None, :] + s * z
+        styles.append({"name": f"{axle} axle from behind", "mode": "lines", "fill": "toself", "opacity": alpha,
+                       "showlegend": False, "fillcolor": "rgba(24,188,156,0.35)", "line": {"color": theme.COLOR_S2}})
+        rows.append((xs, ys, None))
+        for side, x in (("left", -half), ("right", half)):  # seen from behind, the car's left is on the left
+            w = f"{axle}_{side}"
+            centre = RIM + TYRE + s * out[f"wheel_{w}"][k]
+            road = s * view.run.roads[view.wheels.index(w)][k]
+            static = view.static_load(w) / (view.car.front if axle == "front" else view.car.rear).tyre
+            tyre = _spring(x, centre - RIM, np.maximum(road, centre - RIM - TYRE - s * static), coils=3, width=0.05)
+            strut = _spring(x, centre + RIM, BODY_BOTTOM + s * out[f"body_{w}"][k])
+            air = view.airborne(w)[k]
+            rows += [(np.array([x - 0.3, x + 0.3]), np.column_stack([road, road]), None),
+                     (x + RIM * np.cos(_CIRCLE), centre[:, None] + RIM * np.sin(_CIRCLE)[None, :], air),
+                     (np.asarray(tyre[0]), tyre[1], air), (np.asarray(strut[0]), strut[1], None)]
+            styles += [{"name": f"{wheel_label(w)} road", "mode": "lines", "line": {"color": "#7f8c8d", "width": 3}},
+                       {"name": f"{wheel_label(w)} wheel", "mode": "lines"},
+                       {"name": f"{wheel_label(w)} tyre", "mode": "lines"},
+                       {"name": f"{wheel_label(w)} suspension", "mode": "lines",
+                        "line": {"color": theme.MUTED, "width": 1.5}}]
+            for style in styles[-4:]:
+                style.update(showlegend=False, opacity=alpha)
+    for style in styles:
+        style.update(xaxis="x2", yaxis="y2")
+    xs_typed = [typed_array(np.asarray(xs)) for xs, _, _ in rows]
+    frames = []
+    for i in range(k.size):
+        data = []
+        for (xs, ys, air), x_typed in zip(rows, xs_typed):
+            d = {"x": x_typed, "y": typed_array(ys[i])}
+            if air is not None:
+                d["line"] = {"color": AIR if air[i] else theme.COLOR_S1, "width": 3}
+            data.append(d)
+        frames.append(data)
+    return styles, frames
+
+
 def side_view(view: CarRoadView, *others: CarRoadView, labels: tuple[str, ...] = ()) -> dict:
     """The car from the side over the run, as an animation of :data:`FRAMES` frames; ``others`` (over the
     same road) stacked under it, on the same scale, each named by its ``labels`` entry."""
@@ -155,6 +204,11 @@ def side_view(view: CarRoadView, *others: CarRoadView, labels: tuple[str, ...] =
     g = geometries[0]
     every = [sum(rows, []) for rows in zip(*(_frames_data(h, -i * STACK) for i, h in enumerate(geometries)))]
     styles = sum((_styles(v, i == 0, label) for i, (v, label) in enumerate(zip(views, labels))), [])
+    behind = not others and view.car.full and view.car.tracks == "independent"
+    if behind:  # the tracks differ: the roll shows from behind, beside the side view
+        rear_styles, rear_frames = _rear_frames(g)
+        styles += rear_styles
+        every = [a + b for a, b in zip(every, rear_frames)]
     data = [{"type": "scatter", "hoverinfo": "skip", **style, **d} for style, d in zip(styles, every[0])]
     frames = [{"name": f"{g.t[k]:.3f}", "data": d} for k, d in zip(samples, every)]
     step_ms = float(g.t[-1]) / max(len(samples) - 1, 1) * 1e3
@@ -170,7 +224,8 @@ def side_view(view: CarRoadView, *others: CarRoadView, labels: tuple[str, ...] =
     layout = {
         "template": theme.TEMPLATE_JSON, "margin": {"l": 20, "r": 20, "t": 30, "b": 20}, "showlegend": True,
         "legend": {"orientation": "h", "x": 0.0, "y": 1.0, "yanchor": "bottom"},
-        "xaxis": {"range": [float(g.road_x[0]), float(g.road_x[-1])], "visible": False, "fixedrange": True},
+        "xaxis": {"range": [float(g.road_x[0]), float(g.road_x[-1])], "visible": False, "fixedrange": True,
+                  "domain": [0.0, 0.66] if behind else [0.0, 1.0]},
         "yaxis": {"range": [-0.45 - (len(views) - 1) * STACK, BODY_TOP + 0.6], "visible": False, "scaleanchor": "x",
                   "fixedrange": True},
         "annotations": [{"xref": "paper", "yref": "paper", "x": 1.0, "y": 0.0, "xanchor": "right", "showarrow": False,
@@ -190,6 +245,13 @@ def side_view(view: CarRoadView, *others: CarRoadView, labels: tuple[str, ...] =
                                for k in samples]}],
         "uirevision": "road-car",
     }
+    if behind:
+        half = max(car.track_front, car.track_rear) / 2.0 + 0.5
+        layout["xaxis2"] = {"range": [-half, half], "visible": False, "fixedrange": True, "domain": [0.7, 1.0]}
+        layout["yaxis2"] = {**layout["yaxis"], "scaleanchor": "x2", "anchor": "x2"}
+        layout["annotations"].append({"xref": "x2", "yref": "y2", "x": 0.0, "y": BODY_TOP + 0.35, "showarrow": False,
+                                      "text": "from behind (front axle faint)",
+                                      "font": {"size": 12}})
     return {"data": data, "layout": layout, "frames": frames}
 
 

@@ -114,3 +114,14 @@ def test_the_classroom_offers_the_flat_ride_and_plays_it(duo):
     wait_until(lambda: duo.driver.execute_script(body) != before, timeout=10)
     shot(duo, "road-flat-ride")
     assert duo.get_logs() == []
+
+
+def test_road_full_car_on_independent_tracks_is_drawn_from_behind_too(duo):
+    duo.open("/road?car=full&road=bump&height=0.08&length=1")
+    wait_until(lambda: "front left" in duo.find_element("#road-car-measures").text, timeout=30)
+    axes = ("const gd = document.querySelector('#road-car-figure .js-plotly-plot');"
+            "return gd && gd._fullLayout.xaxis2 ? gd._fullData.filter(t => t.xaxis === 'x2').length : 0;")
+    wait_until(lambda: duo.driver.execute_script(axes) == 18, timeout=10)  # two axles: body, and 4 a wheel
+    duo.driver.find_element("css selector", "#road-car-figure .updatemenu-button").click()
+    shot(duo, "road-full-car")
+    assert duo.get_logs() == []

@@ -8,6 +8,7 @@
 """
 
 import base64
+import dataclasses
 import json
 
 import dash
@@ -150,3 +151,28 @@ def test_the_flat_ride_demonstration_shows_both_cars_pitch():
 def test_an_unknown_demo_is_reported():
     text = _text(page().layout(demo="nope"))
     assert "demo 'nope' is not one of flat-ride" in text
+
+
+def test_a_full_car_on_independent_tracks_is_drawn_from_behind_rolling_as_a_rigid_body():
+    car = car_model.example("full")
+    assert car.tracks == "independent"
+    view = car_road.car_road_view(car, RoadTest(**BUMP), 0.05)
+    fig = figures.side_view(view)
+    behind = [i for i, t in enumerate(fig["data"]) if t.get("xaxis") == "x2"]
+    assert len(behind) == 18  # per axle: its body section, and per wheel its road, rim, tyre and strut
+    scale = float(fig["layout"]["annotations"][0]["text"].split("×")[1].split(";")[0])
+    out, t = view.run.run.outputs, view.run.run.t
+    rear_body = behind[9]  # the front axle's nine traces first (drawn behind), then the rear's
+    half = car.track_rear / 2
+    for frame in fig["frames"][::10]:
+        k = int(np.argmin(np.abs(t - float(frame["name"]))))
+        ys = f4(frame["data"][rear_body]["y"])
+        # The body point (x = -lr, y = +-half) moves heave - lr pitch +- half roll (left up positive).
+        left = out["heave"][k] - car.lr * out["pitch"][k] + half * out["roll"][k]
+        right = out["heave"][k] - car.lr * out["pitch"][k] - half * out["roll"][k]
+        xs = f4(frame["data"][rear_body]["x"])
+        drawn = np.interp([-half, half], xs[:2], ys[:2]) - figures.BODY_BOTTOM
+        np.testing.assert_allclose(drawn, [scale * left, scale * right], atol=2e-3 * scale)
+    identical = dataclasses.replace(car, tracks="identical")
+    fig = figures.side_view(car_road.car_road_view(identical, RoadTest(**BUMP), 0.05))
+    assert not any(t.get("xaxis") == "x2" for t in fig["data"])  # the same road both sides: no roll to show
