@@ -100,9 +100,9 @@ def car_boxes(ids, kind: str, settings: dict | None = None, extra: dict | None =
     ]
 
 
-def car_card(ids, kind: str, extra: dict | None = None) -> html.Div:
-    """The car choice and, for a half or full car, its boxes (and the page's ``extra`` ones)."""
-    return html.Div([kind_choice(ids, kind), html.Div(car_boxes(ids, kind, extra=extra), id=ids.BOX)])
+def box(ids, kind: str, extra: dict | None = None) -> html.Div:
+    """Where a half or full car's boxes (and the page's ``extra`` ones) go; rebuilt with the kind."""
+    return html.Div(car_boxes(ids, kind, extra=extra), id=ids.BOX)
 
 
 def inputs(ids) -> tuple:

@@ -104,7 +104,8 @@ def _controls(state: dict, kind: str) -> list:
             html.Div(id=Ids.OPTIMISE_STATUS, className="small text-muted mt-1"),
         ]),
     ], class_name="mb-3")
-    return [car_controls.car_card(CarIds, kind), road,
+    # The road first: both the quarter car and the half and full car drive on it.
+    return [car_controls.kind_choice(CarIds, kind), road, car_controls.box(CarIds, kind),
             html.Div([car, designs], id=CarIds.QUARTER, style=_shown(kind == "quarter"))]
 
 

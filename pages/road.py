@@ -61,9 +61,10 @@ def _controls(design_id: str, tuning: str, values: dict, contact: str = model.DE
               kind: str = "quarter") -> dbc.Card:
     return dbc.Card(
         dbc.CardBody([
-            car_controls.car_card(CarIds, kind, car_road.extra_fields()),
+            car_controls.kind_choice(CarIds, kind),
             html.Div(_quarter_controls(design_id, tuning, contact), id=CarIds.QUARTER, style=_shown(kind == "quarter")),
             *[_control(ROAD_TEST_PARAMS[name], values[name]) for name in model.PAGE_PARAMS],
+            car_controls.box(CarIds, kind, car_road.extra_fields()),
         ]),
         class_name="mb-3",
     )
