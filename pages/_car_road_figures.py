@@ -222,7 +222,7 @@ def side_view(view: CarRoadView, *others: CarRoadView, labels: tuple[str, ...] =
              "args": [[None], {"frame": {"duration": 0, "redraw": False}, "mode": "immediate"}]}
     car = view.car
     layout = {
-        "template": theme.TEMPLATE_JSON, "margin": {"l": 20, "r": 20, "t": 30, "b": 20}, "showlegend": True,
+        "template": theme.TEMPLATE_JSON, "margin": {"l": 20, "r": 20, "t": 30, "b": 90}, "showlegend": True,
         "legend": {"orientation": "h", "x": 0.0, "y": 1.0, "yanchor": "bottom"},
         "xaxis": {"range": [float(g.road_x[0]), float(g.road_x[-1])], "visible": False, "fixedrange": True,
                   "domain": [0.0, 0.66] if behind else [0.0, 1.0]},
@@ -237,8 +237,9 @@ def side_view(view: CarRoadView, *others: CarRoadView, labels: tuple[str, ...] =
         "updatemenus": [{"type": "buttons", "direction": "left", "x": 0.0, "y": -0.02, "xanchor": "left",
                          "yanchor": "top", "showactive": False, "pad": {"t": 4},
                          "buttons": [play("Play", 1.0), play("Slow ×¼", 4.0), pause]}],
-        "sliders": [{"x": 0.3, "len": 0.7, "y": -0.02, "yanchor": "top", "pad": {"t": 4},
-                     "currentvalue": {"prefix": "t = ", "suffix": " s", "font": {"size": 12}},
+        # The slider under the buttons, across the width: beside them it ran over them on a phone.
+        "sliders": [{"x": 0.0, "len": 1.0, "y": -0.12, "yanchor": "top", "pad": {"t": 4},
+                     "currentvalue": {"prefix": "t = ", "suffix": " s", "font": {"size": 12}, "xanchor": "right"},
                      "steps": [{"label": f"{g.t[k]:.2f}", "method": "animate",
                                 "args": [[f"{g.t[k]:.3f}"], {"frame": {"duration": 0, "redraw": False},
                                                              "mode": "immediate", "transition": {"duration": 0}}]}

@@ -95,7 +95,7 @@ def _car_section(kind: str) -> html.Div:
     """The half or full car: its side view, its numbers and its series (hidden for the quarter car)."""
     return html.Div([
         dbc.Alert(id=CarIds.ALERT, color="danger", is_open=False, class_name="py-2 small"),
-        dcc.Graph(id=CarIds.FIGURE, config={"displayModeBar": False}, style={"height": "380px"}),
+        dcc.Graph(id=CarIds.FIGURE, config={"displayModeBar": False}, style={"height": "440px"}),
         html.Div(id=CarIds.MEASURES),
         graph(CarIds.GRAPH, "inerterlab-road-car", height="560px"),
     ], id=CarIds.SECTION, style=_shown(kind != "quarter"))
@@ -238,7 +238,7 @@ def _flat_ride(test: RoadTest, link_problems) -> html.Div:
                "the front; a faster rear catches up with the front and the body heaves instead of pitching.",
                className="text-center fs-5"),
         dcc.Graph(id=CarIds.FIGURE, figure=side_view(*demo.views, labels=labels),
-                  config={"displayModeBar": False}, style={"height": "560px"}),
+                  config={"displayModeBar": False}, style={"height": "620px"}),
         headline,
         dcc.Graph(id=CarIds.GRAPH, figure=pitch_figure(demo.views, labels), config={"displayModeBar": False},
                   style={"height": "420px"}),
