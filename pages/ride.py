@@ -152,24 +152,24 @@ def layout(**query) -> html.Div:
                 html.Div(_controls(state, kind), className="ride-area-controls"),
             ], className="ride-area-top"),
             html.Div([
-              html.Div([
-                graph(Ids.TRANSFER, "inerterlab-ride-transfer", height="520px"),
-                html.H3("Comfort against road holding", className="h5 mt-3"),
-                dbc.Row([
-                    dbc.Col(dbc.Button("Update fronts and layout table", id=Ids.UPDATE, color="secondary",
-                                       size="sm"), width="auto"),
-                    dbc.Col(html.Div(id=Ids.UPDATE_STATUS, className="small text-muted"), width=True),
-                ], class_name="g-2 align-items-center mb-1"),
-                html.Div(id=Ids.STALE, className="small text-warning mb-1"),
-                graph(Ids.PARETO, "inerterlab-ride-pareto", height="420px"),
-                html.H3("Layouts compared per k₂", className="h5 mt-3"),
-                html.Div(id=Ids.COMPARISON, className="mb-3"),
-                dbc.InputGroup([
-                    dbc.InputGroupText("Link to this view", class_name="small"),
-                    dbc.Input(id=Ids.URL_SINK, readonly=True, size="sm"),
-                    dbc.InputGroupText(dcc.Clipboard(id=Ids.COPY, target_id=Ids.URL_SINK, title="copy the link")),
-                ], size="sm", class_name="mb-3"),
-              ], id=CarIds.QUARTER_RESULTS, style=_shown(kind == "quarter")),
+                html.Div([
+                    graph(Ids.TRANSFER, "inerterlab-ride-transfer", height="520px"),
+                    html.H3("Comfort against road holding", className="h5 mt-3"),
+                    dbc.Row([
+                        dbc.Col(dbc.Button("Update fronts and layout table", id=Ids.UPDATE, color="secondary",
+                                           size="sm"), width="auto"),
+                        dbc.Col(html.Div(id=Ids.UPDATE_STATUS, className="small text-muted"), width=True),
+                    ], class_name="g-2 align-items-center mb-1"),
+                    html.Div(id=Ids.STALE, className="small text-warning mb-1"),
+                    graph(Ids.PARETO, "inerterlab-ride-pareto", height="420px"),
+                    html.H3("Layouts compared per k₂", className="h5 mt-3"),
+                    html.Div(id=Ids.COMPARISON, className="mb-3"),
+                    dbc.InputGroup([
+                        dbc.InputGroupText("Link to this view", class_name="small"),
+                        dbc.Input(id=Ids.URL_SINK, readonly=True, size="sm"),
+                        dbc.InputGroupText(dcc.Clipboard(id=Ids.COPY, target_id=Ids.URL_SINK, title="copy the link")),
+                    ], size="sm", class_name="mb-3"),
+                ], id=CarIds.QUARTER_RESULTS, style=_shown(kind == "quarter")),
             ], className="ride-area-rest"),
         ], className="ride-layout"),
     ])
