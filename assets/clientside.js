@@ -33,6 +33,11 @@ window.dash_clientside = Object.assign({}, window.dash_clientside, {
             }
             return window.location.origin + window.location.pathname + query;
         },
+        // /ride's link: the quarter car's query, or the half or full car's when one is chosen.
+        writeCarQuery: function (query, carQuery, kind) {
+            const chosen = kind && kind !== "quarter" ? carQuery : query;
+            return window.dash_clientside.inerterlab.writeQuery(chosen);
+        },
         // The SVG download beside a figure (the toolbar's camera saves PNG).
         downloadSvg: function (nClicks, graphId, filename) {
             if (!nClicks) {

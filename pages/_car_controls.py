@@ -100,9 +100,10 @@ def car_boxes(ids, kind: str, settings: dict | None = None, extra: dict | None =
     ]
 
 
-def box(ids, kind: str, extra: dict | None = None) -> html.Div:
-    """Where a half or full car's boxes (and the page's ``extra`` ones) go; rebuilt with the kind."""
-    return html.Div(car_boxes(ids, kind, extra=extra), id=ids.BOX)
+def box(ids, kind: str, extra: dict | None = None, settings: dict | None = None) -> html.Div:
+    """Where a half or full car's boxes (and the page's ``extra`` ones) go; rebuilt with the kind.
+    ``settings`` (``pages._car_model.default_settings``'s form, e.g. a link's) fill them."""
+    return html.Div(car_boxes(ids, kind, settings, extra), id=ids.BOX)
 
 
 def inputs(ids) -> tuple:

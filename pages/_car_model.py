@@ -234,3 +234,52 @@ def kind_from_query(value: object) -> tuple[str, list[str]]:
         return value, []
     shown = repr(value)[:40]
     return "quarter", [f"car {shown} is not one of {', '.join(KINDS)}; showing the quarter car"]
+
+
+def is_car_key(key: str) -> bool:
+    """Whether a link's key is one of the car's (``body.mass``, ``front.strut``, ``front.values.c``, ``tracks``)."""
+    return key == "tracks" or key.split(".", 1)[0] in ("body", "front", "rear", "seat")
+
+
+def to_query(kind: str, texts: Mapping[str, object], strut_ids: Mapping[str, object], tracks: object = None) -> dict:
+    """The link's items of a half or full car: ``car``, each box as typed, each axle's strut, the tracks."""
+    items = {"car": kind, **{f: str(t) for f, t in texts.items() if is_car_key(f)}}
+    items.update({f"{axle}.strut": str(strut_ids[axle]) for axle in AXLES if strut_ids.get(axle)})
+    if kind == "full" and tracks:
+        items["tracks"] = str(tracks)
+    return items
+
+
+def settings_from_query(kind: str, query: Mapping[str, str]) -> tuple[dict, list[str]]:
+    """A kind's boxes filled from a link (:func:`to_query`'s keys), and a message for each key not taken.
+
+    A box takes the link's text as it is (the page then checks it and marks it if it is bad); an
+    unknown strut or track model, or a key the car does not have, is refused by name.
+    """
+    settings = default_settings(kind)
+    if kind == "quarter":
+        return settings, []
+    problems = []
+    strut_of = dict(settings["struts"])
+    for axle in AXLES:
+        wanted = query.get(f"{axle}.strut")
+        if wanted is not None and wanted not in strut_choices():
+            problems.append(f"link: {axle}.strut {wanted[:40]!r} is not a damped catalogue strut of up to "
+                            f"{STRUT_ELEMENTS} elements; {strut_of[axle]} is used")
+        elif wanted is not None:
+            strut_of[axle] = wanted
+    texts = {f: t for f, t in settings["texts"].items() if ".values." not in f}
+    for axle in AXLES:
+        texts.update(strut_value_texts(axle, strut_of[axle], {**settings["texts"], **query}))
+    for key, text in query.items():
+        if key in texts:
+            texts[key] = text
+        elif key not in ("tracks", "front.strut", "rear.strut") and key.split(".values.")[0] not in AXLES:
+            problems.append(f"link: {key[:40]!r} is not a value of the {KIND_LABELS[kind]}; it is not used")
+    tracks = settings["tracks"]
+    if kind == "full" and "tracks" in query:
+        if query["tracks"] in TRACKS:
+            tracks = query["tracks"]
+        else:
+            problems.append(f"link: tracks {query['tracks'][:40]!r} is not one of {', '.join(TRACKS)}; {tracks} is used")
+    return {"texts": texts, "struts": strut_of, "tracks": tracks}, problems

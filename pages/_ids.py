@@ -277,6 +277,7 @@ class RideCarIds(StrEnum):
     MEASURES = "ride-car-measures"
     QUARTER = "ride-quarter"  # the quarter car's own controls and results, hidden for a half or full car
     QUARTER_RESULTS = "ride-quarter-results"
+    QUERY = "ride-car-query"  # the half or full car's query string (the link's when it is chosen)
 
 
 class RoadCarIds(StrEnum):

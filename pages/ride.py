@@ -9,6 +9,8 @@ Pareto fronts, the layout table and the preset's optimum. The URL carries the se
 import dash
 from dash.exceptions import PreventUpdate
 import dash_bootstrap_components as dbc
+from urllib.parse import urlencode
+
 from dash import ALL, ClientsideFunction, Input, Output, State, callback, clientside_callback, dcc, html
 
 from background import job_failed
@@ -20,6 +22,7 @@ from pages import _car_model as car_model
 from pages import _format as fmt
 from pages import _ride_model as model
 from pages._components import dom_id, graph, sync_slider_and_text
+from pages._links import link_query
 from pages._ride_figures import comparison_rows, measure_rows, pareto_figure, transfer_figure
 from pages._ids import RideCarIds as CarIds
 from pages._ids import RideIds as Ids
@@ -74,7 +77,7 @@ def _road_options() -> list[dict]:
                      for c, gd in ISO8608_GD.items()]
 
 
-def _controls(state: dict, kind: str) -> list:
+def _controls(state: dict, kind: str, car_settings: dict | None = None) -> list:
     road = dbc.Card([
         dbc.CardHeader("Road", class_name="small fw-semibold"),
         dbc.CardBody([
@@ -105,7 +108,7 @@ def _controls(state: dict, kind: str) -> list:
         ]),
     ], class_name="mb-3")
     # The road first: both the quarter car and the half and full car drive on it.
-    return [car_controls.kind_choice(CarIds, kind), road, car_controls.box(CarIds, kind),
+    return [car_controls.kind_choice(CarIds, kind), road, car_controls.box(CarIds, kind, settings=car_settings),
             html.Div([car, designs], id=CarIds.QUARTER, style=_shown(kind == "quarter"))]
 
 
@@ -124,10 +127,13 @@ def layout(**query) -> html.Div:
     """The page; ``query`` is the URL's query string (``?road=C&speed=20&k2=60000&...``; ``car=half``
     opens the half car)."""
     kind, refused = car_model.kind_from_query(query.pop("car", None))
+    car_query, refused_keys = link_query({k: query.pop(k) for k in list(query) if car_model.is_car_key(k)})
+    car, car_problems = car_model.settings_from_query(kind, car_query)
     state, problems = model.from_query(query)
-    problems = refused + problems
+    problems = refused + refused_keys + car_problems + problems
     return html.Div([
         dcc.Store(id=Ids.QUERY),
+        dcc.Store(id=CarIds.QUERY),
         dcc.Store(id=Ids.STUDY),
         dcc.Store(id=Ids.NETWORK, data=state["network"]),
         html.H2("Ride on a random road", className="h3"),
@@ -149,7 +155,7 @@ def layout(**query) -> html.Div:
                     dbc.Alert(id=CarIds.ALERT, color="danger", is_open=False, class_name="py-2 small"),
                     html.Div(id=CarIds.MEASURES),
                 ], className="ride-area-measures"),
-                html.Div(_controls(state, kind), className="ride-area-controls"),
+                html.Div(_controls(state, kind, car if kind != "quarter" else None), className="ride-area-controls"),
             ], className="ride-area-top"),
             html.Div([
                 html.Div([
@@ -179,9 +185,9 @@ sync_slider_and_text(Ids.SLIDER, Ids.TEXT)
 car_controls.register(CarIds)
 
 clientside_callback(
-    ClientsideFunction(namespace="inerterlab", function_name="writeQuery"),
+    ClientsideFunction(namespace="inerterlab", function_name="writeCarQuery"),
     Output(Ids.URL_SINK, "value"),
-    Input(Ids.QUERY, "data"),
+    Input(Ids.QUERY, "data"), Input(CarIds.QUERY, "data"), Input(CarIds.KIND, "value"),
 )
 
 
@@ -317,21 +323,25 @@ def show_kind(kind):
 
 @callback(
     Output(CarIds.MEASURES, "children"), Output(CarIds.ALERT, "children"), Output(CarIds.ALERT, "is_open"),
-    Output({"type": CarIds.TEXT, "param": ALL}, "invalid"),
+    Output({"type": CarIds.TEXT, "param": ALL}, "invalid"), Output(CarIds.QUERY, "data"),
     *car_controls.inputs(CarIds),
     Input(Ids.ROAD, "value"), Input(Ids.KAPPA, "value"), Input({"type": Ids.TEXT, "param": "speed"}, "value"),
 )
 def update_car(kind, texts, struts, tracks, text_ids, strut_ids, road, kappa, speed):
     """A half or full car's exact measures on the page's road (benchmarks/bench_car.py times it); on bad
-    input the alert names the box, which stays as typed and is marked red, and the last numbers stay."""
+    input the alert names the box, which stays as typed and is marked red, and the last numbers stay; the
+    link carries the last good car."""
     kind, fields, axles, tracks = car_controls.read(kind, texts, struts, tracks, text_ids, strut_ids)
     if kind == "quarter":
-        return [], None, False, [False] * len(text_ids)
+        return [], None, False, [False] * len(text_ids), dash.no_update
     car, measures, problems, bad = car_model.ride_measures(kind, fields, axles, tracks, road, kappa, speed)
     invalid = [i["param"] in bad for i in text_ids]
     if problems:
-        return dash.no_update, [html.Div(p) for p in problems], True, invalid
+        return dash.no_update, [html.Div(p) for p in problems], True, invalid, dash.no_update
     body, wheels = car_model.measure_rows(measures)
+    road_items = {"road": road, "kappa": kappa, "speed": speed} if road == model.CUSTOM_ROAD else {"road": road,
+                                                                                                    "speed": speed}
+    query = "?" + urlencode({**car_model.to_query(kind, fields, axles, tracks), **road_items})
     note = html.Small(f"{car_model.KIND_LABELS[kind]}: exact RMS values with the wheelbase delay "
                       f"τ = (lf + lr)/V = {car.delay(measures.road.speed):.3g} s (docs/car.md).", className="text-muted")
-    return [_table(*body), _table(*wheels), note], None, False, invalid
+    return [_table(*body), _table(*wheels), note], None, False, invalid, query

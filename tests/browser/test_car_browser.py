@@ -4,6 +4,7 @@ The numbers are checked against the engine (core.car) for the value typed; wirin
 """
 
 import os
+from urllib.parse import parse_qs, urlparse
 
 import pytest
 
@@ -53,6 +54,14 @@ def test_ride_half_car_follows_a_typed_inertia_and_keeps_a_bad_one(duo):
                timeout=20)
     assert fmt.quantity(expected.tyre_load["rear"], "N") in duo.find_element("#ride-car-measures").text
     shot(duo, "ride-half-car")
+
+    # The address carries the car; opened again, the page is that car with that value.
+    query = lambda: parse_qs(urlparse(duo.driver.current_url).query)  # noqa: E731
+    wait_until(lambda: query().get("body.pitch_inertia") == ["2400"] and query().get("car") == ["half"])
+    duo.driver.get(duo.driver.current_url)
+    wait_until(lambda: fmt.quantity(expected.pitch_acc, "rad/s²") in duo.find_element("#ride-car-measures").text,
+               timeout=20)
+    assert text_box(duo, "ride", "body.pitch_inertia").get_attribute("value") == "2400"
 
     # lf = 0: an alert names it, the box keeps what was typed and is marked, the numbers stay.
     shown = duo.find_element("#ride-car-measures").text

@@ -30,6 +30,7 @@ def _text(component) -> str:
 def call(kind="half", road="C", kappa="5e-7", speed="20", struts=None, tracks=None, **texts):
     settings = car_model.default_settings(kind)
     values = {**settings["texts"], **{k.replace("__", "."): v for k, v in texts.items()}}
+    values = {k: v for k, v in values.items() if v is not None}  # None: a box the strut no longer has
     ids = [{"type": CarIds.TEXT, "param": f} for f in values]
     struts = {**settings["struts"], **(struts or {})}
     sids = [{"type": CarIds.STRUT, "axle": a} for a in struts]
@@ -44,7 +45,7 @@ def test_the_half_car_with_iy_m_lf_lr_shows_two_quarter_cars():
     front = quarter_car_measures(40.0, m * lr / (lf + lr), 190e3, 30e3, 1800.0, 80.0, road)  # p(b,c) is S2
     rear = quarter_car_measures(35.0, m * lf / (lf + lr), 190e3, 25e3, 1700.0, 0.0, road)  # c is S1
     for seat, ref in (("1.2", front), ("-1.5", rear)):
-        (measures, alert, is_open, invalid), _ = call(body__pitch_inertia=fmt.typed(m * lf * lr), seat__x=seat)
+        (measures, alert, is_open, invalid, _query), _ = call(body__pitch_inertia=fmt.typed(m * lf * lr), seat__x=seat)
         assert not is_open and not any(invalid)
         body, wheels, _note = (_text(t) for t in measures)
         assert fmt.quantity(ref.J1, "m/s²") in body  # the seat over the axle moves as that quarter car's body
@@ -72,7 +73,7 @@ def test_the_road_scales_every_measure_by_root_v_kappa():
 
 
 def test_the_full_car_shows_roll_and_four_wheels():
-    (measures, alert, is_open, invalid), _ = call("full")
+    (measures, alert, is_open, invalid, _query), _ = call("full")
     assert not is_open
     body, wheels = _text(measures[0]), _text(measures[1])
     assert "roll acceleration" in body
@@ -87,14 +88,14 @@ def test_the_full_car_shows_roll_and_four_wheels():
     ("rear.k2", "", "number"),
 ])
 def test_bad_input_is_named_marked_and_kept(field, text, words):
-    (measures, alert, is_open, invalid), ids = call(**{field.replace(".", "__"): text})
+    (measures, alert, is_open, invalid, _query), ids = call(**{field.replace(".", "__"): text})
     assert measures is dash.no_update  # the last good numbers stay
     assert is_open and words in _text(alert)
     assert [i["param"] for i, bad in zip(ids, invalid) if bad] == [field]
 
 
 def test_a_bad_speed_is_named_too():
-    (measures, alert, is_open, _), _ = call(speed="0")
+    (measures, alert, is_open, *_), _ = call(speed="0")
     assert measures is dash.no_update and is_open and "speed" in _text(alert).lower()
 
 
@@ -114,7 +115,7 @@ def test_the_quarter_car_hides_the_car_and_shows_its_own():
     assert page().show_kind("quarter") == ({}, {}, {})
     assert page().show_kind("half") == ({"display": "none"},) * 3
     out = page().update_car("quarter", [], [], [], [], [], "C", "5e-7", "20")
-    assert out == ([], None, False, [])
+    assert out == ([], None, False, [], dash.no_update)
 
 
 def test_the_boxes_come_from_the_param_tables():
@@ -139,3 +140,32 @@ def test_a_bad_car_in_a_link_is_refused_by_name(value):
     text = _text(page().layout(car=value))
     assert "is not one of quarter, half, full" in text and "x" * 100 not in text
     assert _text(page().layout(car="full")).count("ride-car-tracks") >= 1
+
+
+def test_the_link_carries_the_car_and_opens_it_again():
+    from urllib.parse import parse_qsl
+
+    (measures, alert, is_open, invalid, query), _ = call("full", road="D", speed="18", body__lf="1.1",
+                                                          struts={"rear": "s(c,k)"}, tracks="identical",
+                                                          rear__values__b=None, rear__values__c="2500",
+                                                          rear__values__kb="30000")
+    items = dict(parse_qsl(query[1:]))
+    assert items["car"] == "full" and items["road"] == "D" and items["speed"] == "18" and "kappa" not in items
+    assert items["body.lf"] == "1.1" and items["rear.strut"] == "s(c,k)" and items["tracks"] == "identical"
+    kind, _ = car_model.kind_from_query(items.pop("car"))
+    settings, problems = car_model.settings_from_query(kind, {k: v for k, v in items.items()
+                                                              if car_model.is_car_key(k)})
+    assert problems == [] and settings["struts"] == {"front": "p(b,c)", "rear": "s(c,k)"}
+    assert settings["tracks"] == "identical"
+    assert settings["texts"]["body.lf"] == "1.1" and settings["texts"]["rear.values.kb"] == "30000"
+    text = _text(page().layout(**dict(parse_qsl(query[1:]))))
+    assert '"1.1"' in text and '"30000"' in text and "ride-link-alert" in text
+
+
+def test_a_bad_link_to_a_car_is_refused_by_name_and_a_bad_value_is_kept_for_the_page_to_mark():
+    settings, problems = car_model.settings_from_query("half", {"front.strut": "q(z)", "body.wings": "2",
+                                                               "body.lf": "zero"})
+    assert settings["struts"]["front"] == "p(b,c)" and settings["texts"]["body.lf"] == "zero"
+    assert any("front.strut 'q(z)'" in p for p in problems) and any("'body.wings'" in p for p in problems)
+    text = _text(page().layout(car="half", **{"body.lf": ["1", "2"]}))
+    assert "given 2 times" in text
