@@ -101,11 +101,16 @@ def _frames_data(g: _Geometry, offset: float = 0.0) -> list[list[dict]]:
         for name in ("rim", "tyre", "strut"):
             xs, ys = parts[name]
             rows.append((xs, np.round(ys, 4), parts["air"] if name != "strut" else None))
-    # Float32 typed arrays (plotly.js decodes them): the frames as lists of floats took longer to encode
-    # as JSON than the runs did to compute.
+    return _typed_frames(rows, g.k.size, offset)
+
+
+def _typed_frames(rows: list, n: int, offset: float = 0.0) -> list[list[dict]]:
+    """Frames from ``(xs, ys one row a frame, airborne mask or None)`` rows, as float32 typed arrays
+    (plotly.js decodes them): as lists of floats their JSON took longer to encode than the runs to compute.
+    A wheel's rim and tyre are red while it flies."""
     xs_typed = [typed_array(np.asarray(xs)) for xs, _, _ in rows]
     frames = []
-    for i in range(g.k.size):
+    for i in range(n):
         data = []
         for (xs, ys, air), x_typed in zip(rows, xs_typed):
             d = {"x": x_typed, "y": typed_array(ys[i] + offset)}
@@ -177,17 +182,7 @@ def _rear_frames(g: _Geometry) -> tuple[list[dict], list[list[dict]]]:
                 style.update(showlegend=False, opacity=alpha)
     for style in styles:
         style.update(xaxis="x2", yaxis="y2")
-    xs_typed = [typed_array(np.asarray(xs)) for xs, _, _ in rows]
-    frames = []
-    for i in range(k.size):
-        data = []
-        for (xs, ys, air), x_typed in zip(rows, xs_typed):
-            d = {"x": x_typed, "y": typed_array(ys[i])}
-            if air is not None:
-                d["line"] = {"color": AIR if air[i] else theme.COLOR_S1, "width": 3}
-            data.append(d)
-        frames.append(data)
-    return styles, frames
+    return styles, _typed_frames(rows, k.size)
 
 
 def side_view(view: CarRoadView, *others: CarRoadView, labels: tuple[str, ...] = ()) -> dict:
