@@ -251,6 +251,13 @@ def _flat_ride(test: RoadTest, link_problems) -> html.Div:
 STALE = "The run shown is still that of the last values that could run."
 
 
+def _row_styles(values: dict) -> dict:
+    """``{parameter: style}``: the rows the chosen road uses shown, the others hidden."""
+    road = values.get("road") or ROAD_TEST_PARAMS["road"].default
+    return {name: {} if ROAD_TEST_PARAMS[name].applies({"road": road}) else {"display": "none"}
+            for name in model.PAGE_PARAMS}
+
+
 def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_TUNING,
            contact: str = model.DEFAULT_CONTACT) -> dict:
     """Everything a control change shows, by output name; an ``"error"`` key instead on bad input.
@@ -258,11 +265,7 @@ def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_
     ``values`` are the controls' values by parameter name (None for an empty box); ``tuning`` one of
     ``model.TUNINGS``; ``contact`` one of ``model.CONTACTS``.
     """
-    shown = {}
-    road = values.get("road") or ROAD_TEST_PARAMS["road"].default
-    for name in model.PAGE_PARAMS:
-        applies = ROAD_TEST_PARAMS[name].applies({"road": road})
-        shown[name] = {} if applies else {"display": "none"}
+    shown = _row_styles(values)
     try:
         view = model.road_view(design_id, model.page_values(values), tuning, contact)
     except InerterLabError as exc:
@@ -293,12 +296,16 @@ def update(design_id: str, values: dict, mode: str, tuning: str = model.DEFAULT_
     Output({"type": Ids.ROW, "param": ALL}, "style"),
     Input(Ids.DESIGN, "value"), Input(Ids.TUNING, "value"), Input({"type": Ids.CONTROL, "param": ALL}, "value"),
     State({"type": Ids.CONTROL, "param": ALL}, "id"), State(Ids.MODE, "data"),
-    Input(Ids.CONTACT, "value"),
+    Input(Ids.CONTACT, "value"), Input(CarIds.KIND, "value"),
 )
-def recompute(design_id, tuning, control_values, control_ids, mode, contact=model.DEFAULT_CONTACT):
+def recompute(design_id, tuning, control_values, control_ids, mode, contact=model.DEFAULT_CONTACT, kind="quarter"):
     """Run both designs over the road of the controls; on bad input the alert names it and says that
-    the run shown is the last good one."""
+    the run shown is the last good one. With a half or full car chosen the quarter cars (hidden) are
+    not run, only the road's rows shown or hidden; choosing the quarter car again runs them."""
     values = {cid["param"]: value for cid, value in zip(control_ids, control_values)}
+    if kind not in (None, "quarter"):
+        shown = _row_styles(values)
+        return (dash.no_update,) * 11 + ([shown[cid["param"]] for cid in control_ids],)
     out = update(design_id, values, mode, tuning, contact)
     styles = [out["styles"][cid["param"]] for cid in control_ids]
     if "error" in out:

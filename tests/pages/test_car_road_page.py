@@ -176,3 +176,15 @@ def test_a_full_car_on_independent_tracks_is_drawn_from_behind_rolling_as_a_rigi
     identical = dataclasses.replace(car, tracks="identical")
     fig = figures.side_view(car_road.car_road_view(identical, RoadTest(**BUMP), 0.05))
     assert not any(t.get("xaxis") == "x2" for t in fig["data"])  # the same road both sides: no roll to show
+
+
+def test_the_hidden_quarter_cars_are_not_run_while_a_half_car_is_shown():
+    names = page().model.PAGE_PARAMS
+    cids = [{"type": page().Ids.CONTROL, "param": n} for n in names]
+    values = [{"road": "sine"}.get(n, ROAD_TEST_PARAMS[n].default) for n in names]
+    out = page().recompute("s2", "paper", values, cids, "lab", "unilateral", "half")
+    assert all(o is dash.no_update for o in out[:11])
+    shown = {c["param"] for c, style in zip(cids, out[11]) if style == {}}
+    assert "freq" in shown and "length" not in shown  # the sine's rows, still following the road
+    again = page().recompute("s2", "paper", values, cids, "lab", "unilateral", "quarter")
+    assert again[0] is not dash.no_update and again[11] == out[11]
