@@ -202,6 +202,7 @@ class RoadIds(StrEnum):
     LAB_LINK = "road-lab-link"
     TUNING = "road-tuning"  # how S1 and the design are tuned (pages._road_model.TUNINGS)
     TUNING_NOTE = "road-tuning-note"  # what that tuning optimises, and the values it gives
+    CONTACT = "road-contact"  # pages._road_model.CONTACTS: the tyre can leave the road, or the linear car
     # Drawn by assets/road.js (not Dash components); the browser tests find them by these ids.
     PLAY = "road-play"
     REPLAY = "road-replay"
@@ -297,3 +298,42 @@ class SynthesisIds(StrEnum):
     LINK_TOPOLOGY = "synthesis-link-topology"
     MEASURES = "synthesis-measures"
     MEASURE_ROW = "synthesis-measure-row"  # pattern-matching type: {"type": MEASURE_ROW, "measure": "J1"}
+
+
+class RideCarIds(StrEnum):
+    """/ride's half and full car (pages._car_controls). Pattern-matching types: {"type": TEXT, "param":
+    "body.mass"}, {"type": SLIDER, "param": ...}, {"type": STRUT, "axle": "front"}, {"type": VALUES,
+    "axle": "front"}, {"type": TRACKS, "param": "tracks"} (a full car only)."""
+
+    KIND = "ride-car-kind"  # "quarter", "half" or "full"
+    BOX = "ride-car-box"  # the half or full car's boxes, rebuilt when the kind changes
+    TEXT = "ride-car-text"
+    SLIDER = "ride-car-slider"
+    STRUT = "ride-car-strut"
+    VALUES = "ride-car-values"
+    TRACKS = "ride-car-tracks"
+    ALERT = "ride-car-alert"
+    MEASURES = "ride-car-measures"
+    QUARTER = "ride-quarter"  # the quarter car's own controls and results, hidden for a half or full car
+    QUARTER_RESULTS = "ride-quarter-results"
+    QUERY = "ride-car-query"  # the half or full car's query string (the link's when it is chosen)
+
+
+class RoadCarIds(StrEnum):
+    """/road's half and full car: the same parts as :class:`RideCarIds`."""
+
+    KIND = "road-car-kind"
+    BOX = "road-car-box"
+    TEXT = "road-car-text"
+    SLIDER = "road-car-slider"
+    STRUT = "road-car-strut"
+    VALUES = "road-car-values"
+    TRACKS = "road-car-tracks"
+    ALERT = "road-car-alert"
+    MEASURES = "road-car-measures"
+    QUARTER = "road-quarter"
+    QUARTER_RESULTS = "road-quarter-results"
+    QUARTER_STAGE = "road-quarter-stage"
+    SECTION = "road-car-section"  # the half or full car's drawing, numbers and series
+    FIGURE = "road-car-figure"  # the half car from the side, animated
+    GRAPH = "road-car-graph"  # its series over time, non-linear beside linear
