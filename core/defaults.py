@@ -48,6 +48,7 @@ DEFAULTS = MappingProxyType(
         "identify.search_samples": 20_000,  # samples a nonlinear (omega_n, gap) search runs on
         "identify.fit_samples": 200_000,  # samples of each recording a time-domain fit uses (a centred stretch)
         "identify.confidence": 0.95,  # level of the FRF confidence band
+        "identify.bootstrap": 20,  # bootstrap replicates of the rational model's uncertainty
         # Tolerances of the exact band peak (core/rational/response.py), all relative [-].
         "peak.leading_rtol": 1e-14,  # a leading coefficient this small is rounding noise
         "peak.root_imag_rtol": 1e-9,  # a root with a smaller imaginary part is real

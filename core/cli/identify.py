@@ -31,8 +31,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "f [Hz] with re, im or mag, phase of F/X [N/m] or F/V [N*s/m]")
     parser.add_argument("--model", choices=MODEL_CHOICES, default=None,
                         help="the model to fit; default: every physical model, the simplest adequate reported")
-    parser.add_argument("--order", type=int, default=None, help="order of the rational model (not available yet)")
-    parser.add_argument("--auto", action="store_true", help="choose the rational model's order (not available yet)")
+    parser.add_argument("--order", type=int, default=None, help="poles of the rational model, 0-7 (implies --model rational)")
+    parser.add_argument("--auto", action="store_true", help="the rational model, its order chosen (the default of --model rational)")
     parser.add_argument("--fmin", type=float, default=None, help="lowest frequency to use [Hz]")
     parser.add_argument("--fmax", type=float, default=None, help="highest frequency to use [Hz]")
     parser.add_argument("--resolution", type=float, default=None, help="Welch frequency resolution [Hz]")
@@ -60,28 +60,31 @@ def document(full: dict) -> dict:
         "band_hz": frf["band_hz"],
         "fit_error_pct": best["fit_error_pct"],
         "params": best["params"],
-        "uncertainty": {"stderr": best["stderr"], "method": UNCERTAINTY_METHOD},
+        "uncertainty": ({"stderr": best["stderr"], "method": best["uncertainty_method"], **best["uncertainty"]}
+                        if best["model"] == "rational" else {"stderr": best["stderr"], "method": UNCERTAINTY_METHOD}),
         "strut": best["strut"],
         "frf": {"f_hz": f, "re": [v.real for v in y], "im": [v.imag for v in y],
                 "coherence": [c for c, e in zip(frf["coherence"], excited) if e],
                 "quantity": "admittance F/V [N*s/m]", "method": frf["method"], "n_averages": frf["n_averages"]},
-        "models": {fit["model"]: {"fit_error_pct": fit["fit_error_pct"], "params": fit["params"],
-                                  "domain": fit["domain"]} for fit in full["fits"]},
+        "models": {fit["model"]: {"fit_error_pct": fit["fit_error_pct"], "frf_error_pct": fit["frf_error_pct"],
+                                  "params": fit["params"], "domain": fit["domain"]} for fit in full["fits"]},
+        **({"order": best["order"], "poles": best["poles"], "errors_by_order": best["errors_by_order"]}
+           if best["model"] == "rational" else {}),
         "warnings": full["warnings"],
     }
 
 
 def _identify(args: argparse.Namespace) -> dict:
+    if args.order is not None and args.auto:
+        raise InerterLabError("give --order N or --auto, not both", field="order")
     if (args.order is not None or args.auto) and args.model not in (None, "rational"):
         raise InerterLabError("--order and --auto belong to the rational model; leave them out with --model "
-                              f"{args.model}")
-    if args.model == "rational" or args.order is not None or args.auto:
-        raise InerterLabError("the rational model is not available yet; choose --model one of "
-                              f"{', '.join(MODELS)}", field="model")
+                              f"{args.model}", field="order")
+    model = "rational" if args.order is not None or args.auto else args.model
     band = None
     if args.fmin is not None or args.fmax is not None:
         band = (args.fmin if args.fmin is not None else 0.0, args.fmax if args.fmax is not None else float("inf"))
-    result = identify(args.files, args.model, band=band, resolution=args.resolution, quantity=args.quantity,
+    result = identify(args.files, model, order=args.order, band=band, resolution=args.resolution, quantity=args.quantity,
                       time_col=args.time_col, disp_col=args.disp_col, force_col=args.force_col,
                       time_unit=args.time_unit, disp_unit=args.disp_unit, force_unit=args.force_unit)
     return document(result.to_dict())
@@ -93,6 +96,7 @@ def _render(payload: dict) -> str:
     flat = {key: payload[key] for key in ("model", "num", "den", "positive_real", "band_hz", "fit_error_pct")}
     flat.update({f"param {k}": v for k, v in payload["params"].items()})
     flat.update({f"stderr {k}": v for k, v in payload["uncertainty"]["stderr"].items()})
-    flat["strut"] = payload["strut"]["expression"]
+    flat["strut"] = (payload["strut"] or {}).get("expression") or "(no series-parallel expression)"
     flat.update({f"error {name} [%]": m["fit_error_pct"] for name, m in payload["models"].items()})
+    flat.update({f"FRF error {name} [%]": m["frf_error_pct"] for name, m in payload["models"].items()})
     return default_render(flat)

@@ -326,6 +326,28 @@ def fit_time_domain(name: str, recordings: list[Recording], band: tuple[float, f
                     tuple(float(o) for o in sol.offsets), "time", sol.n, tuple(warnings))
 
 
+def weighted_error_pct(z_model: np.ndarray, z: np.ndarray, coherence: np.ndarray) -> float:
+    """``100 sqrt(sum g2 |Z_model - Z|^2 / sum g2 |Z|^2)`` [%], the error of every fit to a frequency response.
+
+    Parameters
+    ----------
+    z_model, z : numpy.ndarray
+        The model's and the measured F/X [N/m] (complex) at the same frequencies.
+    coherence : numpy.ndarray
+        The weights g2, 0 to 1.
+    """
+    g2 = np.clip(coherence, 1e-6, 1.0)
+    return float(100.0 * math.sqrt(np.sum(g2 * np.abs(z_model - z) ** 2) / np.sum(g2 * np.abs(z) ** 2)))
+
+
+def response_error_pct(num: list[float], den: list[float], frf: FrequencyResponse) -> float:
+    """:func:`weighted_error_pct` of Y = num/den [N*s/m] (ascending) against ``frf`` over its excited band [%]."""
+    e = frf.excited
+    s = 2j * math.pi * frf.f[e]
+    z = s * np.polyval(np.asarray(num, dtype=float)[::-1], s) / np.polyval(np.asarray(den, dtype=float)[::-1], s)
+    return weighted_error_pct(z, frf.h1[e], frf.coherence[e])
+
+
 def fit_frequency_response(name: str, frf: FrequencyResponse) -> ModelFit:
     """Fit a linear physical model to a measured F/X over its excited band (a table, or a time path's FRF).
 
@@ -379,6 +401,5 @@ def fit_frequency_response(name: str, frf: FrequencyResponse) -> ModelFit:
     if theta is not None:
         _derived(name, params, stderr, theta, _profile_stderr(lambda th: solve(th)[1], theta, sigma2))
     params = {n: params[n] for n in model.names}
-    z = dynamic_stiffness(name, params, f)
-    error = 100.0 * math.sqrt(np.sum(w**2 * np.abs(z - h) ** 2) / np.sum(w**2 * np.abs(h) ** 2))
+    error = weighted_error_pct(dynamic_stiffness(name, params, f), h, w**2)
     return ModelFit(name, params, _finite(stderr, model.names), error, (), "frequency", int(f.size))

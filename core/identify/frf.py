@@ -64,6 +64,9 @@ class FrequencyResponse:
         ``"welch"``, ``"sine"``, ``"stepped-sine"``, ``"multisine"`` or ``"table"``.
     warnings : tuple of str
         What was assumed or found doubtful.
+    blocks : (numpy.ndarray, numpy.ndarray) or None
+        Each average's ``conj(X) F`` and ``|X|^2`` (averages x frequencies), for a bootstrap over the
+        averages; None for a table. Not in :meth:`to_dict`.
     """
 
     f: np.ndarray = field(repr=False)
@@ -75,6 +78,7 @@ class FrequencyResponse:
     n_averages: int = 1
     method: str = "welch"
     warnings: tuple[str, ...] = ()
+    blocks: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     @property
     def band(self) -> tuple[float, float]:
@@ -305,10 +309,9 @@ def _welch(recording: Recording, fs: float, resolution: float | None):
         spectra.append(sfft.rfft(segments, axis=1))
     sx, sf = spectra
     f = sfft.rfftfreq(nperseg, 1.0 / fs)
-    gxx = np.mean(np.abs(sx) ** 2, axis=0)
-    gff = np.mean(np.abs(sf) ** 2, axis=0)
-    gxf = np.mean(np.conj(sx) * sf, axis=0)  # conj(X) F: H1 = Gxf / Gxx is F/X
-    return f, gxx, gff, gxf, averages
+    pxx = np.abs(sx) ** 2
+    cxf = np.conj(sx) * sf  # conj(X) F: H1 = Gxf / Gxx is F/X
+    return f, pxx.mean(axis=0), np.mean(np.abs(sf) ** 2, axis=0), cxf.mean(axis=0), averages, (cxf, pxx)
 
 
 def _check_band(fs: float, band: tuple[float, float] | None, name: str) -> None:
@@ -381,6 +384,8 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         h1 = np.concatenate([p[5] for p in parts])
         order = np.argsort(f)
         f, h1, h2, coh = f[order], h1[order], h2[order], coh[order]
+        xb, fb = (np.concatenate([p[i][:blocks] for p in parts], axis=1)[:, order] for i in (2, 3))
+        block_spectra = (np.conj(xb) * fb, np.abs(xb) ** 2)
         if blocks < 2:
             coh = np.ones_like(f)
             warnings.append("one block per line: no coherence or confidence band (record at least 4 periods)")
@@ -399,6 +404,7 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         blocks = sum(weights)
         keep = f > 0
         f, gxx, gff, gxf = f[keep], gxx[keep], gff[keep], gxf[keep]
+        block_spectra = tuple(np.concatenate([p[5][i][:, keep] for p in welch_parts]) for i in (0, 1))
         h1 = gxf / gxx
         h2 = gff / np.conj(gxf)
         coh = np.clip(np.abs(gxf) ** 2 / (gxx * gff), 0.0, 1.0)
@@ -419,4 +425,5 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         warnings.append(f"the coherence is low (median {np.median(coh[excited]):.2f} in the band): "
                         "noise or nonlinearity dominates; the fit is doubtful")
     return FrequencyResponse(f=f, h1=h1, h2=h2, coherence=coh, radius=confidence_radius(h1, coh, blocks),
-                             excited=excited, n_averages=int(blocks), method=method, warnings=tuple(warnings))
+                             excited=excited, n_averages=int(blocks), method=method, warnings=tuple(warnings),
+                             blocks=block_spectra)

@@ -8,9 +8,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from core.errors import InerterLabError
-from core.identify.fit import ModelFit, fit_frequency_response, fit_time_domain
+from core.identify.fit import ModelFit, fit_frequency_response, fit_time_domain, response_error_pct
 from core.identify.frf import FrequencyResponse, measure_frequency_response
 from core.identify.models import LINEAR, MODELS, model_of
+from core.identify.rational import fit_rational
 from core.identify.table import is_frf_table, read_frf_table
 from core.recording import Source, preview_table, read_recording
 
@@ -58,7 +59,8 @@ class Identification:
 
     def to_dict(self) -> dict[str, Any]:
         """Every attribute, JSON-ready (SI units)."""
-        return {"chosen": self.chosen, "best": self.best.to_dict(), "fits": [f.to_dict() for f in self.fits],
+        fits = [f.to_dict() | {"frf_error_pct": response_error_pct(*f.admittance, self.frf)} for f in self.fits]
+        return {"chosen": self.chosen, "best": next(f for f in fits if f["model"] == self.chosen), "fits": fits,
                 "frf": self.frf.to_dict(), "sources": list(self.sources), "warnings": list(self.warnings),
                 "uncertainty_method": UNCERTAINTY_METHOD}
 
@@ -77,7 +79,7 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
              resolution: float | None = None, quantity: str | None = None, time_col: str | int | None = None,
              disp_col: str | int | None = None, force_col: str | int | None = None, time_unit: str | None = None,
              disp_unit: str | None = None, force_unit: str | None = None,
-             max_bytes: int | None = None) -> Identification:
+             max_bytes: int | None = None, order: int | None = None, rational: bool = True) -> Identification:
     """Identify a device from rig recordings of x(t), F(t), or from one frequency-response table.
 
     Parameters
@@ -86,8 +88,8 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
         Recordings (``core.recording.read_recording`` reads each), or one table of f [Hz] with
         Re/Im or magnitude/phase (``core.identify.table.read_frf_table``).
     model : str, optional
-        One model of ``core.identify.models.MODELS``; default: every model, the simplest adequate
-        one reported (see :func:`choose`).
+        ``"rational"`` or one model of ``core.identify.models.MODELS``; default: every model, the
+        simplest adequate physical one reported (see :func:`choose`), the rational model beside them.
     band : (float, float), optional
         Band to use [Hz]; default: the excited band.
     resolution : float, optional
@@ -98,15 +100,19 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
         Column and unit choices of the recordings, as ``read_recording`` takes them.
     max_bytes : int, optional
         Size limit of each file [bytes].
+    order : int, optional
+        Poles of the rational model; default: chosen (``core.identify.rational.fit_rational``).
+    rational : bool
+        Fit the rational model beside the physical ones when ``model`` is None.
 
     Returns
     -------
     Identification
     """
-    if model is not None and model == "rational":
-        raise InerterLabError("the rational model is not available yet; choose one of "
-                              f"{', '.join(MODELS)}", field="model")
-    if model is not None:
+    if order is not None and model not in (None, "rational"):
+        raise InerterLabError(f"an order belongs to the rational model, not to {model}; leave it out or ask for "
+                              "the rational model", field="order")
+    if model is not None and model != "rational":
         model_of(model)
     if not sources:
         raise InerterLabError("no file given; give one or more recordings or one table", field="file")
@@ -123,7 +129,7 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
                                       "band it covers", field="band")
             frf = FrequencyResponse(frf.f, frf.h1, frf.h2, frf.coherence, frf.radius, keep, frf.n_averages,
                                     frf.method, frf.warnings)
-        names = [model] if model is not None else list(LINEAR)
+        names = [] if model == "rational" else [model] if model is not None else list(LINEAR)
         fits = tuple(fit_frequency_response(n, frf) for n in names)
         names_used = (preview_table(sources[0], n_rows=1, max_bytes=max_bytes).name,)
     else:
@@ -133,7 +139,7 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
         for rec in recordings:
             warnings += [f"{rec.name}: {w}" for w in rec.warnings]
         frf = measure_frequency_response(recordings, band=band, resolution=resolution)
-        names = [model] if model is not None else list(MODELS)
+        names = [] if model == "rational" else [model] if model is not None else list(MODELS)
         lo, hi = frf.band
         if hi <= lo * (1 + 1e-6):  # one frequency: k and b of a series spring are one apparent inertance
             if model in _NEED_TWO:
@@ -144,7 +150,10 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
             warnings.append(f"one frequency ({lo:.4g} Hz): {', '.join(_NEED_TWO)} not identifiable, left out")
         fits = tuple(fit_time_domain(n, recordings, frf.band) for n in names)
         names_used = tuple(r.name for r in recordings)
+    if model == "rational" or (model is None and rational):
+        fits += (fit_rational(frf, order),)
     warnings += list(frf.warnings)
     for fit in fits:
         warnings += list(fit.warnings)
-    return Identification(frf, fits, model or choose(fits), names_used, tuple(dict.fromkeys(warnings)))
+    physical = [f for f in fits if f.model != "rational"]
+    return Identification(frf, fits, model or choose(physical), names_used, tuple(dict.fromkeys(warnings)))

@@ -306,6 +306,6 @@ def test_cli_json_contract(cli):
 
 def test_cli_errors_exit_2(cli, tmp_path):
     run = cli("identify", EXAMPLES / "paper_eq9_eq12.csv", "--order", "3")
-    assert run.code == 2 and run.err.startswith("error: ") and "rational" in run.err
+    assert run.code == 2 and run.err.startswith("error: ") and "more than 1 frequencies" in run.err
     run = cli("identify", tmp_path / "missing.csv")
     assert run.code == 2 and "no such file" in run.err
