@@ -31,7 +31,6 @@ from scipy import fft as sfft
 
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
-from core.fitting.kinematics import _steps
 from core.fitting.sine import fit_sine_basis, sine_basis
 from core.recording import Recording
 
@@ -128,14 +127,21 @@ def confidence_radius(h: np.ndarray, coherence: np.ndarray, n_averages: int,
     numpy.ndarray
         ``|H| sqrt(2/(2 n_d - 2) F_{2, 2 n_d - 2; level} (1 - g2)/g2)`` [unit of h].
     """
-    from scipy.stats import f as f_dist
-
     if n_averages < 2:
         return np.full(np.shape(h), np.nan)
     level = DEFAULTS["identify.confidence"] if level is None else level
     dof = 2 * n_averages - 2
     g2 = np.clip(coherence, 1e-300, 1.0)
-    return np.abs(h) * np.sqrt(2.0 / dof * f_dist.ppf(level, 2, dof) * (1.0 - g2) / g2)
+    return np.abs(h) * np.sqrt(2.0 / dof * f_quantile_2(level, dof) * (1.0 - g2) / g2)
+
+
+def f_quantile_2(level: float, dof: int) -> float:
+    """The quantile ``F_{2, dof; level}`` of the F-distribution with 2 and ``dof`` degrees of freedom [-].
+
+    In closed form (its CDF is ``1 - (1 + 2 x / dof)^(-dof/2)``): ``dof/2 ((1 - level)^(-2/dof) - 1)``;
+    ``scipy.stats.f.ppf`` gives the same (a test checks) for a second of import time.
+    """
+    return dof / 2.0 * ((1.0 - level) ** (-2.0 / dof) - 1.0)
 
 
 def check_signals(recording: Recording) -> None:
@@ -254,6 +260,8 @@ def _lines(recording: Recording, uniform: bool):
         bins = _line_bins(x) if uniform else None
         if uniform and bins is None:
             return None  # broadband: no need to look for steps
+        from core.fitting.kinematics import _steps  # lazily: core.fitting's package is seconds of imports
+
         steps = _steps(recording)
         # Steps that hold most of the record: a stepped sine (a few short sinusoidal stretches are not).
         if len(steps) >= 2 and sum(sl.stop - sl.start for sl, _, _ in steps) >= _STEPPED_SHARE * t.size:
@@ -280,8 +288,6 @@ def _global_phasors(t: np.ndarray, x: np.ndarray, force: np.ndarray, omega: floa
 
 
 def _welch(recording: Recording, fs: float, resolution: float | None):
-    from scipy import signal
-
     n = recording.n_samples
     min_avg = DEFAULTS["identify.min_averages"]
     if resolution is not None and not (math.isfinite(resolution) and 0 < resolution < fs / 8):
@@ -301,7 +307,7 @@ def _welch(recording: Recording, fs: float, resolution: float | None):
     # window, half overlap, constant detrend, one-sided; the same H1, H2 and coherence (a test checks).
     from numpy.lib.stride_tricks import sliding_window_view
 
-    window = signal.get_window("hann", nperseg)
+    window = 0.5 - 0.5 * np.cos(2 * math.pi * np.arange(nperseg) / nperseg)  # get_window("hann"): periodic
     spectra = []
     for y in (recording.x, recording.force):
         segments = sliding_window_view(y, nperseg)[::nperseg // 2][:averages]

@@ -17,15 +17,18 @@ with e >= 0 the inerter [kg] and d the damping left at high frequency [N*s/m]. T
    Poles in Re s > 0 are reflected; the N smallest (conjugate pairs kept whole) are kept; short,
    real poles spread over the band fill in.
 3. **Refinement**: the poles, parameterised to stay in Re s < 0 (``-e^u`` or ``-e^u +- j e^v``), by
-   nonlinear least squares (``scipy.optimize.least_squares``), the partial-fraction coefficients
-   solved linearly at each trial (variable projection).
+   nonlinear least squares (``scipy.optimize.least_squares``, Levenberg-Marquardt), the
+   partial-fraction coefficients solved linearly at each trial (variable projection).
 4. **Passivity, enforced by the fit**: with those poles the coefficients are the least squares
    under the linear constraints e >= 0, d >= 0 and Re Y(j w_k) >= 0 at check frequencies over twelve
    decades (an LSI problem, solved exactly by NNLS: Lawson & Hanson, *Solving Least Squares Problems*,
    1974, ch. 23). The exact test (``core.synthesis.pr``) then names a frequency where Re Y < 0, if
    any; it joins the check frequencies and the fit is solved again (at most
-   :data:`_PASSIVE_ROUNDS`); what rounding leaves is closed by raising d by the deficit. Every
-   pole is in Re s < 0 by (3), so the result passes ``pr_test``, always.
+   :data:`_PASSIVE_ROUNDS`); what is left (a dip between check frequencies, or rounding) is
+   closed by raising d by the exact deficit (the least Re Y(j w), from the stationary points of
+   Re Y as a function of w^2). Every pole is in Re s < 0 by (3), so the result passes
+   ``pr_test``, always. Then e, d or both are held at 0 when that raises the error by less than
+   0.5 % of itself (no noise-sized inerter or damper in the network).
 
 **Order**: ``order`` poles, or (``order=None``) forward steps from order 0: from order n the
 fit goes to n + 1 when that lowers the error below 0.9 of n's, else to n + 2 when that lowers it
@@ -56,8 +59,11 @@ from core.identify.frf import FrequencyResponse
 #: Highest order tried by the automatic choice (the engine's admittances go to degree 8).
 MAX_ORDER = 6
 _PASSIVE_ROUNDS = 8
+_AAA_POINTS = 150  # starting poles from at most this many frequencies (evenly picked)
 #: A pole more is worth it when it lowers the error to this share of the order below's (two: its square).
 _ORDER_STEP = 0.9
+#: The inerter term e or the damper d is left out when that raises the error by less than this share.
+_PRUNE_REL = 0.005
 _CHECK_DECADES = 6  # the check frequencies span this many decades each side of the band's centre
 _BOOT_SEED = 0
 _POLE_RANGE = math.log(1e4)  # poles are kept within four decades of the band's centre (log parameters)
@@ -163,18 +169,17 @@ def _stacked(data: _Data, poles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def _lsi(e: np.ndarray, f: np.ndarray, g: np.ndarray) -> np.ndarray:
     """min ||e x - f|| subject to g x >= 0 (Lawson & Hanson ch. 23: LSI to LDP to NNLS)."""
-    from scipy.linalg import solve_triangular
     from scipy.optimize import nnls
 
     q, r = np.linalg.qr(e)
     f1 = q.T @ f
-    gt = solve_triangular(r, g.T, trans="T").T  # g r^-1
+    gt = np.linalg.solve(r.T, g.T).T  # g r^-1 (r is small: numpy's solve beats scipy's triangular call)
     ht = -gt @ f1  # constraints on z = r x - f1: gt z >= -gt f1
     n = r.shape[0]
     u, _ = nnls(np.vstack((gt.T, ht[None, :])), np.r_[np.zeros(n), 1.0], maxiter=50 * gt.shape[0])
     resid = np.vstack((gt.T, ht[None, :])) @ u - np.r_[np.zeros(n), 1.0]
     z = -resid[:n] / resid[n] if abs(resid[n]) > 1e-300 else np.zeros(n)
-    return solve_triangular(r, z + f1)
+    return np.linalg.solve(r, z + f1)
 
 
 def _polynomials(theta: np.ndarray, poles: np.ndarray, data: _Data) -> tuple[np.ndarray, np.ndarray]:
@@ -208,16 +213,21 @@ def _check_rows(poles: np.ndarray, omegas: np.ndarray) -> np.ndarray:
     return np.vstack((rows, bounds))
 
 
-def _passive(data: _Data, poles: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The coefficients under the passivity constraints, and num, den: positive real (module docstring, 4)."""
+def _passive(data: _Data, poles: np.ndarray, drop: tuple[int, ...] = ()) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The coefficients under the passivity constraints, and num, den: positive real (module docstring, 4).
+
+    ``drop``: e (0) and/or d (1) held at 0."""
     from core.synthesis.admittance import Admittance
     from core.synthesis.pr import negative_real_part, pr_test
 
     a, y = _stacked(data, poles)
-    omegas = np.r_[0.0, np.logspace(-_CHECK_DECADES, _CHECK_DECADES, 241)]
+    keep = np.array([i not in drop for i in range(a.shape[1])])
+    omegas = np.r_[0.0, np.logspace(-_CHECK_DECADES, _CHECK_DECADES, 20 * _CHECK_DECADES + 1)]
     size = float(np.max(np.abs(data.y)))
     for _ in range(_PASSIVE_ROUNDS):
-        theta = _lsi(a, y, _check_rows(poles, omegas))
+        rows = _check_rows(poles, omegas)[:, keep]
+        theta = np.zeros(a.shape[1])
+        theta[keep] = _lsi(a[:, keep], y, rows[np.any(rows != 0, axis=1)])
         theta[:2] = np.maximum(theta[:2], 0.0)  # e, d >= 0 hold to rounding in the LSI: exactly
         # e or d that moves Y by rounding's share over the band is none (no 1e-15 kg inerter to realise).
         theta[:2][np.abs(theta[:2]) * np.array([np.max(np.abs(data.sigma)), 1.0]) < 1e-9 * size] = 0.0
@@ -307,8 +317,9 @@ def _starting_poles(data: _Data, order: int) -> np.ndarray:
 
     if order == 0:
         return np.empty(0, dtype=complex)
-    points = np.r_[data.sigma, np.conj(data.sigma)]
-    values = np.r_[data.y, np.conj(data.y)]
+    pick = np.unique(np.linspace(0, data.sigma.size - 1, min(data.sigma.size, _AAA_POINTS)).astype(int))
+    points = np.r_[data.sigma[pick], np.conj(data.sigma[pick])]
+    values = np.r_[data.y[pick], np.conj(data.y[pick])]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         try:
@@ -337,12 +348,26 @@ def _error_pct(data: _Data, theta: np.ndarray, poles: np.ndarray) -> float:
     return weighted_error_pct(model * data.sigma, data.y * data.sigma, (data.weight * np.abs(data.y)) ** 2)
 
 
-def _fit_order(data: _Data, order: int, start: np.ndarray | None = None,
-               max_nfev: int = 60) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
-    """(poles, theta, num, den, error) of one order."""
+def _fit_order(data: _Data, order: int, start: np.ndarray | None = None, max_nfev: int = 60,
+               drop: tuple[int, ...] | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+    """(poles, theta, num, den, error) of one order; ``drop`` given: e, d held at 0 as said, not tried."""
     poles = _refine(data, _starting_poles(data, order) if start is None else start, max_nfev)
-    theta, num, den = _passive(data, poles)
-    return poles, theta, num, den, _error_pct(data, theta, poles)
+    theta, num, den = _passive(data, poles, drop or ())
+    error = _error_pct(data, theta, poles)
+    if drop is not None:
+        return poles, theta, num, den, error
+    # An inerter term e or a damper d that the error hardly needs is left out: no noise-sized element.
+    for drop in ((0,), (1,), (0, 1)):
+        if order == 0 and len(drop) == 2:
+            continue
+        try:
+            trial = _passive(data, poles, drop)
+        except InerterLabError:
+            continue
+        trial_error = _error_pct(data, trial[0], poles)
+        if trial_error <= error * (1 + _PRUNE_REL):
+            theta, num, den, error = (*trial, trial_error)
+    return poles, theta, num, den, error
 
 
 def _choose_order(fitted, most: int) -> int:
@@ -385,7 +410,8 @@ def _bootstrap(frf: FrequencyResponse, data: _Data, order: int, poles: np.ndarra
         else:
             y = model + resid * rng.choice((-1.0, 1.0), resid.size)
         try:
-            p, th, num, den, _ = _fit_order(_data(f, y, coh, data.w_s, data.y_s), order, start=poles, max_nfev=15)
+            p, th, num, den, _ = _fit_order(_data(f, y, coh, data.w_s, data.y_s), order, start=poles, max_nfev=15,
+                                            drop=tuple(i for i in (0, 1) if theta[i] == 0))
         except InerterLabError:
             continue
         out.append((_all_poles(p) * data.w_s, num, den, th[0] * data.y_s / data.w_s, th[1] * data.y_s))
@@ -464,7 +490,7 @@ def fit_rational(frf: FrequencyResponse, order: int | None = None, bootstrap: in
         "poles_im": _spread([(p.imag,) for p, *_ in norm], 0, chosen),
     }
     spread = [_spread([(np.array([r[k]]),) for r in norm], 0, 1)[0] for k in (3, 4)]
-    stderr = {"b": spread[0], "c": spread[1]}
+    stderr = {name: (None if theta[i] == 0 else spread[i]) for i, name in enumerate(("b", "c"))}  # held: none
     warnings = [] if len(norm) >= 2 or not count else ["rational: too few averages for a bootstrap; no uncertainty"]
     return RationalFit("rational", {"b": b, "c": c}, stderr, error, (), "frequency", int(f.size), tuple(warnings),
                        num=tuple(float(v) for v in y_norm.num), den=tuple(float(v) for v in y_norm.den),

@@ -168,6 +168,15 @@ def test_confidence_radius_formula():
     assert np.isnan(confidence_radius(np.array([2.0]), np.array([0.8]), 1)[0])
 
 
+@pytest.mark.parametrize("level, dof", [(0.95, 2), (0.95, 20), (0.99, 62), (0.5, 7)])
+def test_f_quantile_closed_form_is_scipys(level, dof):
+    from scipy.stats import f as f_dist
+
+    from core.identify.frf import f_quantile_2
+
+    assert f_quantile_2(level, dof) == pytest.approx(f_dist.ppf(level, 2, dof), rel=1e-12)
+
+
 # ---------------------------------------------------------------------------------- recordings to models
 
 
@@ -265,8 +274,16 @@ def test_bad_recordings_are_named():
         measure_frequency_response([_sine_rec()], band=(100.0, 200.0))
     with pytest.raises(InerterLabError, match="two or more frequencies"):
         identify([EXAMPLES / "paper_eq9_eq12.csv"], model="inerter-spring")
-    with pytest.raises(InerterLabError, match="not available yet"):
-        identify([EXAMPLES / "paper_eq9_eq12.csv"], model="rational")
+    with pytest.raises(InerterLabError, match="more than 1 frequencies"):
+        identify([EXAMPLES / "paper_eq9_eq12.csv"], model="rational", order=1)
+
+
+def test_one_sinusoid_gives_the_rational_model_of_order_0():
+    # One line: Y = d + e s exactly through it, e the inertance of the inerter-damper's fit.
+    rational = identify([EXAMPLES / "paper_eq9_eq12.csv"], model="rational").best
+    physical = identify([EXAMPLES / "paper_eq9_eq12.csv"], model="inerter-damper").best
+    assert rational.order == 0
+    assert rational.params["b"] == pytest.approx(physical.params["b"], rel=1e-3)
 
 
 def test_bad_tables_are_named(tmp_path):
