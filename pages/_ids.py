@@ -259,3 +259,23 @@ class RideIds(StrEnum):
     QUERY = "ride-query"  # the canonical query string of the last good state
     URL_SINK = "ride-url-sink"
     COPY = "ride-copy"
+
+
+class IdentifyIds(StrEnum):
+    """/fitting's broadband mode (issue 21): a real device from one recording or frequency-response table."""
+
+    UPLOAD = "identify-upload"
+    EXAMPLE = "identify-example"
+    LOAD_EXAMPLE = "identify-load-example"
+    ORDER = "identify-order"
+    FILE = "identify-file"  # {"name", "key"}: the file identified, its bytes in pages._upload_store
+    ALERT = "identify-alert"
+    SOURCE = "identify-source"  # which file is shown
+    TABLE = "identify-table"
+    LINKS = "identify-links"
+    USE_RIDE = "identify-use-ride"
+    USE_ROAD = "identify-use-road"
+    WARNINGS = "identify-warnings"
+    GRAPH_FRF = "identify-graph-frf"
+    GRAPH_RESIDUAL = "identify-graph-residual"
+    GRAPH_CAR = "identify-graph-car"

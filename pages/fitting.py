@@ -22,7 +22,10 @@ from core.recording import ROLES
 from pages import _fitting_figures as figures
 from pages import _fitting_model as model
 from pages._components import graph
+from pages import _identify_model as identify_model
+from pages import _identify_view as identify_view
 from pages._ids import FittingIds as Ids
+from pages._ids import IdentifyIds
 from pages._links import link_query, quoted
 
 dash.register_page(__name__, path="/fitting", name="Fitting", order=5, title="InerterLab · Rig-data fitting",
@@ -277,6 +280,7 @@ def layout(**query) -> html.Div:
                 class_name="g-3"),
         html.H3("Preview of the file", className="h6 mt-3"),
         html.Div(preview_table_view(pickers["preview"], settings.get(pickers["current"])), id=Ids.PREVIEW),
+        identify_view.section(),
     ])
 
 
@@ -459,3 +463,45 @@ def download_json(_clicks, result):
     if not result:
         return dash.no_update
     return dcc.send_string(result["json"] + "\n", model.download_name(result, "json"))
+
+
+# ------------------------------------------------------------------------------ the broadband mode
+
+
+@callback(
+    Output(IdentifyIds.FILE, "data"),
+    Output(IdentifyIds.ALERT, "children"),
+    Output(IdentifyIds.ALERT, "is_open"),
+    Output(IdentifyIds.UPLOAD, "contents"),
+    Output(IdentifyIds.SOURCE, "children"),
+    Output(IdentifyIds.TABLE, "children"),
+    Output(IdentifyIds.LINKS, "children"),
+    Output(IdentifyIds.WARNINGS, "children"),
+    Output(IdentifyIds.GRAPH_FRF, "figure"),
+    Output(IdentifyIds.GRAPH_RESIDUAL, "figure"),
+    Output(IdentifyIds.GRAPH_CAR, "figure"),
+    Input(IdentifyIds.UPLOAD, "contents"),
+    Input(IdentifyIds.LOAD_EXAMPLE, "n_clicks"),
+    Input(IdentifyIds.ORDER, "value"),
+    State(IdentifyIds.UPLOAD, "filename"),
+    State(IdentifyIds.EXAMPLE, "value"),
+    State(IdentifyIds.FILE, "data"),
+    prevent_initial_call=True,
+)
+def identify_broadband(contents, _clicks, order, filename, example, stored):
+    """Identify an uploaded file, an example, or the file shown at a new order. A file that cannot be
+    identified is named in the alert; the file and the results shown before stay."""
+    trigger = ctx.triggered_id
+    source = {IdentifyIds.UPLOAD: "upload", IdentifyIds.LOAD_EXAMPLE: "example"}.get(trigger, "stored")
+    if source == "upload" and not contents:
+        return (dash.no_update,) * 11
+    try:
+        name, raw = identify_model.chosen_file(source, contents, filename, example, stored)
+        full = identify_model.identify_file(raw, name, order)
+        kept = identify_model.keep(name, raw)
+    except InerterLabError as exc:
+        return (dash.no_update, [html.Strong("Cannot identify: "), str(exc),
+                                 " The file shown before (if any) stays."], True, None, *(dash.no_update,) * 7)
+    shown = identify_view.result_view(full)
+    return (kept, None, False, None, shown["source"], shown["table"], shown["links"], shown["warnings"],
+            *(shown["figures"][k] for k in ("frf", "residual", "car")))

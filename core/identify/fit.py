@@ -383,7 +383,11 @@ def fit_frequency_response(name: str, frf: FrequencyResponse) -> ModelFit:
             cols = [s_**2] + ([s_] if name == "inerter-damper" else [])
         a = np.column_stack([np.r_[(c * scale).real, (c * scale).imag] for c in cols])
         y = np.r_[(h * scale).real, (h * scale).imag]
-        coef = lsq_linear(a, y, bounds=(0.0, np.inf)).x
+        coef, *_ = np.linalg.lstsq(a, y, rcond=None)
+        if a.shape[1] == 1:  # one coefficient: its bound is the clip
+            coef = np.maximum(coef, 0.0)
+        elif np.any(coef < 0):  # only then the bounded solver (its call costs a hundred lstsq's)
+            coef = lsq_linear(a, y, bounds=(0.0, np.inf)).x
         resid = y - a @ coef
         return coef, float(resid @ resid), a
 

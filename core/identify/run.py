@@ -79,7 +79,8 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
              resolution: float | None = None, quantity: str | None = None, time_col: str | int | None = None,
              disp_col: str | int | None = None, force_col: str | int | None = None, time_unit: str | None = None,
              disp_unit: str | None = None, force_unit: str | None = None,
-             max_bytes: int | None = None, order: int | None = None, rational: bool = True) -> Identification:
+             max_bytes: int | None = None, order: int | None = None, rational: bool = True,
+             time_domain: bool = True, names: Sequence[str] | None = None) -> Identification:
     """Identify a device from rig recordings of x(t), F(t), or from one frequency-response table.
 
     Parameters
@@ -104,6 +105,11 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
         Poles of the rational model; default: chosen (``core.identify.rational.fit_rational``).
     rational : bool
         Fit the rational model beside the physical ones when ``model`` is None.
+    time_domain : bool
+        Fit the physical models to recordings in the time domain (all of them); False: only the
+        linear ones, to the measured frequency response (as a table's; a fraction of the time).
+    names : sequence of str, optional
+        A name for each source in messages (an upload's file name); default the path's.
 
     Returns
     -------
@@ -129,26 +135,30 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
                                       "band it covers", field="band")
             frf = FrequencyResponse(frf.f, frf.h1, frf.h2, frf.coherence, frf.radius, keep, frf.n_averages,
                                     frf.method, frf.warnings)
-        names = [] if model == "rational" else [model] if model is not None else list(LINEAR)
-        fits = tuple(fit_frequency_response(n, frf) for n in names)
-        names_used = (preview_table(sources[0], n_rows=1, max_bytes=max_bytes).name,)
+        wanted = [] if model == "rational" else [model] if model is not None else list(LINEAR)
+        fits = tuple(fit_frequency_response(n, frf) for n in wanted)
+        names_used = (names[0] if names else preview_table(sources[0], n_rows=1, max_bytes=max_bytes).name,)
     else:
         recordings = [read_recording(s, time_col=time_col, disp_col=disp_col, force_col=force_col,
                                      time_unit=time_unit, disp_unit=disp_unit, force_unit=force_unit,
-                                     max_bytes=max_bytes) for s in sources]
+                                     max_bytes=max_bytes, name=None if names is None else names[i])
+                      for i, s in enumerate(sources)]
         for rec in recordings:
             warnings += [f"{rec.name}: {w}" for w in rec.warnings]
         frf = measure_frequency_response(recordings, band=band, resolution=resolution)
-        names = [] if model == "rational" else [model] if model is not None else list(MODELS)
+        wanted = [] if model == "rational" else [model] if model is not None else list(MODELS)
         lo, hi = frf.band
         if hi <= lo * (1 + 1e-6):  # one frequency: k and b of a series spring are one apparent inertance
             if model in _NEED_TWO:
                 raise InerterLabError(f"the {model} model needs two or more frequencies (one sinusoid gives one "
                                       "apparent inertance); record a stepped sine, a multisine or broadband "
                                       "motion", field="model")
-            names = [n for n in names if n not in _NEED_TWO]
+            wanted = [n for n in wanted if n not in _NEED_TWO]
             warnings.append(f"one frequency ({lo:.4g} Hz): {', '.join(_NEED_TWO)} not identifiable, left out")
-        fits = tuple(fit_time_domain(n, recordings, frf.band) for n in names)
+        if time_domain:
+            fits = tuple(fit_time_domain(n, recordings, frf.band) for n in wanted)
+        else:
+            fits = tuple(fit_frequency_response(n, frf) for n in wanted if n in LINEAR)
         names_used = tuple(r.name for r in recordings)
     if model == "rational" or (model is None and rational):
         fits += (fit_rational(frf, order),)

@@ -1,0 +1,102 @@
+"""/fitting's broadband mode, its callback called directly: an example and an upload identified, the
+models' table and figures from the engine's numbers, the car links readable by /ride, bad files named
+with the previous file and results kept."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import dash
+import numpy as np
+import pytest
+
+from core.identify import identify
+from core.synthesis.admittance import Admittance
+from core.synthesis.pr import pr_test
+from pages import _identify_model as model
+from pages._ids import IdentifyIds as Ids
+from pages._links import linked_network
+from pages._upload_store import data_url
+from tests.browser.helpers import text_of
+from tests.pages.conftest import run_with_trigger
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def page():
+    from pages import fitting  # registered by app.py
+
+    return fitting
+
+
+def call(prop: str, contents=None, clicks=None, order="auto", filename=None, example=model.DEFAULT_EXAMPLE,
+         stored=None):
+    return run_with_trigger(prop, page().identify_broadband, contents, clicks, order, filename, example, stored)
+
+
+def test_an_example_is_identified_as_the_engine_identifies_it():
+    out = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1)
+    stored, alert, is_open = out[:3]
+    assert stored["name"] == "compliant.csv" and not is_open
+    engine = identify([EXAMPLES / model.DEFAULT_EXAMPLE], time_domain=False).to_dict()
+    table = text_of(out[5])
+    for fit in engine["fits"]:
+        assert f"{fit['frf_error_pct']:.3g} %" in table
+    # The FRF figure: measured |Y| is the engine's H1/(j w) over the excited band.
+    frf = out[8]
+    measured = next(t for t in frf.data if t.name == "measured")
+    keep = np.array(engine["frf"]["excited"])
+    f = np.array(engine["frf"]["f_hz"])[keep]
+    h = (np.array(engine["frf"]["h1_re"]) + 1j * np.array(engine["frf"]["h1_im"]))[keep]
+    assert np.asarray(measured.y) == pytest.approx(np.abs(h / (2j * math.pi * f)), rel=1e-12)
+    assert {t.name for t in frf.data} >= {"measured", "95 % confidence", "rational", "inerter-spring-damper"}
+
+
+def test_use_in_the_car_links_a_network_ride_reads_with_the_fitted_admittance():
+    full = model.identify_file(model.example_bytes("broadband/friction.csv"), "friction.csv")
+    fit = model.car_model(full)
+    links = model.car_links(fit)
+    network = linked_network(links["ride"].split("network=", 1)[1])
+    assert links["road"].split("network=", 1)[1] == links["ride"].split("network=", 1)[1]
+    # The strut between wheel (2) and body (3) beside k2 has the fitted Y, and Y is positive real.
+    from core.synthesis.strut import network_strut
+
+    strut = network_strut(network)
+    s = 2j * math.pi * np.geomspace(0.5, 30, 20)
+    y = Admittance(fit["num"], fit["den"])
+    assert np.max(np.abs(strut.admittance_at(s) - y(s)) / np.abs(y(s))) < 1e-6
+    assert pr_test(y).positive_real
+
+
+def test_an_order_change_refits_the_stored_file():
+    first = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1, example="broadband/backlash.csv")
+    again = call(f"{Ids.ORDER}.value", order="1", stored=first[0])
+    assert again[0] == first[0]
+    assert "1 poles" in text_of(again[5])
+
+
+@pytest.mark.parametrize("body, words", [
+    (b"t [s],x [mm],F [N]\n", "no data rows"),
+    (b"f [Hz],re [N/m]\n1,2\n2,3\n", "no time column"),  # no pair of re, im: not a table
+    (b"f [Hz],re [N/m],im [N/m]\n2,1,1\n1,1,1\n3,1,1\n", "increasing"),
+    (("t [s],x [mm],F [N]\n" + "".join(f"{i / 1000},1.0,{math.sin(i / 5)}\n" for i in range(3000))).encode(),
+     "constant"),
+])
+def test_a_bad_file_is_named_and_the_one_before_stays(body, words):
+    first = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1)
+    out = call(f"{Ids.UPLOAD}.contents", contents=data_url(body), filename="bad.csv", stored=first[0])
+    stored, alert, is_open = out[:3]
+    assert is_open and stored is dash.no_update
+    assert "bad.csv" in text_of(alert) and words in text_of(alert), text_of(alert)
+    assert all(o is dash.no_update for o in out[4:])
+
+
+def test_an_frf_table_upload_is_identified():
+    f = np.geomspace(0.5, 40, 60)
+    s = 2j * math.pi * f
+    y = 1 / (s / 1e5 + 1 / (25 * s + 200))
+    body = "f [Hz],re [N*s/m],im [N*s/m]\n" + "".join(f"{a:.17g},{b.real:.17g},{b.imag:.17g}\n" for a, b in zip(f, y))
+    out = call(f"{Ids.UPLOAD}.contents", contents=data_url(body.encode()), filename="table.csv")
+    assert out[0]["name"] == "table.csv" and not out[2]
+    assert "inerter-spring-damper" in text_of(out[5])
