@@ -67,7 +67,7 @@ def residual_figure(full: dict) -> go.Figure:
                                  hovertemplate=f"%{{x:.3g}} Hz: %{{y:.3g}} %<extra>{name}</extra>"))
     fig.update_xaxes(type="log", title_text="frequency [Hz]")
     fig.update_yaxes(type="log", title_text="|Y_model − Y| / |Y| [%]")
-    return theme.apply(fig, legend={"orientation": "h", "y": -0.25}, margin={"t": 20})
+    return theme.apply(fig, legend={"orientation": "h", "y": -0.4}, margin={"t": 20})
 
 
 def car_figure(fit: dict) -> go.Figure:
