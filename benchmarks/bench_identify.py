@@ -1,12 +1,16 @@
-"""Time to identify a device from a 1,000,000-sample broadband recording (issue 21: <= 3 s, whole process).
+"""Time to identify a device from a 1,000,000-sample broadband recording (issue 21: <= 3 s, whole process),
+and /fitting's broadband callback on a 100,000-sample file (<= 1 s).
 
 Writes a temporary CSV of 1,000,000 rows (t [s], x [mm], F [N], full precision) of random motion
 band-limited to 0.5-30 Hz at 2 kHz through a known device -- a spring k = 1e5 N/m in series with an
 inerter b = 25 kg and its damping c = 200 N*s/m -- (F = Z X bin by bin, exact), with noise, then times
 
 1. in this process: reading, the FRF (Welch H1, H2, coherence), and each model's fit (best of ``--repeat``);
-2. the whole process ``python -m core identify big.csv --model M --json`` for the FRF and one model,
-   and for every model (no ``--model``): interpreter start-up, imports, reading, FRF, fit, printing.
+2. the whole process ``python -m core identify big.csv --model M --json`` for the FRF and one model
+   (``rational``: the issue's figure), and for every model (no ``--model``): interpreter start-up,
+   imports, reading, FRF, fit, printing;
+3. /fitting's broadband callback (``pages.fitting.identify_broadband``: decode, FRF, the linear models
+   on the FRF, the rational model with its bootstrap, realisation, figures) on 100,000 rows.
 
 Wall time on a shared machine depends on the load, so the CPU time of the process (user + system) and
 the load average are printed too. Prints the figures; asserts nothing.
@@ -31,6 +35,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from core.identify import MODELS, fit_time_domain, measure_frequency_response  # noqa: E402
+from core.identify.rational import fit_rational  # noqa: E402
 from core.recording import read_recording  # noqa: E402
 
 TRUTH = {"b": 25.0, "k": 1e5, "c": 200.0}
@@ -76,11 +81,34 @@ def whole_process(path: Path, repeat: int, model: str | None) -> tuple[float, fl
     return min(walls), min(cpus), out
 
 
+def page_callback(path: Path, repeat: int) -> tuple[float, float]:
+    """Best wall and CPU time [s] of /fitting's broadband callback on an upload of ``path`` (no server)."""
+    import dash
+
+    from pages._upload_store import data_url
+    from tests.pages.conftest import run_with_trigger
+
+    dash.Dash(__name__, use_pages=True, pages_folder=str(ROOT / "pages"))  # registers pages.fitting
+    from pages import fitting
+
+    contents = data_url(path.read_bytes())
+    walls, cpus = [], []
+    for _ in range(repeat):
+        wall, cpu = time.perf_counter(), time.process_time()
+        out = run_with_trigger("identify-upload.contents", fitting.identify_broadband, contents, None, "auto",
+                               path.name, None, None)
+        walls.append(time.perf_counter() - wall)
+        cpus.append(time.process_time() - cpu)
+        assert out[2] is False, out[1]
+    return min(walls), min(cpus)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Print the figures."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rows", type=int, default=1_000_000)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--page-rows", type=int, default=100_000)
     args = parser.parse_args(argv)
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory() as tmp:
@@ -94,10 +122,18 @@ def main(argv: list[str] | None = None) -> None:
         for name in MODELS:
             t_fit, fit = best_of(1, lambda: fit_time_domain(name, [rec], frf.band))
             print(f"  fit {name:<22} {t_fit:6.3f} s  error {fit.fit_error_pct:7.3f} %  {fit.params}")
-        for model in ("inerter-spring-damper", "inerter-damper", None):
+        t_rat, fit = best_of(args.repeat, lambda: fit_rational(frf))
+        print(f"  fit rational (auto, {fit.uncertainty['replicates']} bootstrap refits) {t_rat:6.3f} s  "
+              f"order {fit.order}  error {fit.fit_error_pct:.3f} %")
+        for model in ("rational", "inerter-spring-damper", "inerter-damper", None):
             wall, cpu, out = whole_process(path, args.repeat, model)
             print(f"whole process, --model {model or '(every model)'}: {wall:.2f} s wall, {cpu:.2f} s CPU; "
                   f"chosen {out['model']} {out['params']}")
+        small = Path(tmp) / "page.csv"
+        write_recording(small, args.page_rows)
+        wall, cpu = page_callback(small, args.repeat)
+        print(f"/fitting broadband callback, {args.page_rows} rows: {wall:.3f} s wall, {cpu:.3f} s CPU (best of "
+              "the repeats, in process)")
 
 
 if __name__ == "__main__":
