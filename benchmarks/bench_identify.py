@@ -95,7 +95,7 @@ def page_callback(path: Path, repeat: int) -> tuple[float, float]:
     walls, cpus = [], []
     for _ in range(repeat):
         wall, cpu = time.perf_counter(), time.process_time()
-        out = run_with_trigger("identify-upload.contents", fitting.identify_broadband, contents, None, "auto",
+        out = run_with_trigger("identify-upload.contents", fitting.identify_broadband, contents, None, "auto", "8",
                                path.name, None, None)
         walls.append(time.perf_counter() - wall)
         cpus.append(time.process_time() - cpu)

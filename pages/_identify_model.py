@@ -38,6 +38,9 @@ EXAMPLES = {
 DEFAULT_EXAMPLE = "broadband/compliant.csv"
 #: The rational model's order: "auto" (chosen, docs/identify.md) or 0-6 poles.
 ORDERS = ("auto", "0", "1", "2", "3", "4", "5", "6")
+#: Welch averages the page offers. The page starts at 8 (a resolution fine enough for a lightly damped
+#: series resonance of the examples); the CLI's default is DEFAULTS['identify.averages'] (32).
+AVERAGES = ("8", "16", "32")
 
 LABELS = {"rational": "passive rational Y(s)", **{name: m.description for name, m in MODELS.items()}}
 
@@ -58,7 +61,17 @@ def parse_order(order: str | None) -> int | None:
     return int(order)
 
 
-def identify_file(raw: bytes, name: str, order: str | None = "auto") -> dict:
+def parse_averages(averages: str | None) -> int | None:
+    """``"32"`` -> 32 (one of :data:`AVERAGES`); nothing -> the engine's default."""
+    if averages in (None, ""):
+        return None
+    if averages not in AVERAGES:
+        raise InerterLabError(f"the Welch averages {averages!r} are not one of {', '.join(AVERAGES)}",
+                              field="averages")
+    return int(averages)
+
+
+def identify_file(raw: bytes, name: str, order: str | None = "auto", averages: str | None = AVERAGES[0]) -> dict:
     """Identify the device of one recording or frequency-response table (its bytes).
 
     Returns
@@ -72,7 +85,8 @@ def identify_file(raw: bytes, name: str, order: str | None = "auto") -> dict:
         The file cannot be read or identified; the message names the file and the problem.
     """
     try:
-        result = identify([raw], order=parse_order(order), time_domain=False, names=[name], max_bytes=MAX_BYTES)
+        result = identify([raw], order=parse_order(order), time_domain=False, names=[name], max_bytes=MAX_BYTES,
+                          averages=parse_averages(averages))
     except InerterLabError as exc:
         raise InerterLabError(f"{name}: {page_message(exc)}", field=exc.field) from exc
     full = result.to_dict()

@@ -93,6 +93,10 @@ def section() -> html.Div:
             dbc.Select(id=Ids.ORDER, value="auto", size="sm",
                        options=[{"label": "chosen from the data" if o == "auto" else o, "value": o}
                                 for o in model.ORDERS]),
+            dbc.Label("Welch averages (fewer: a finer resolution)", html_for=Ids.AVERAGES,
+                      class_name="small fw-semibold mb-0 mt-2"),
+            dbc.Select(id=Ids.AVERAGES, value=model.AVERAGES[0], size="sm",
+                       options=[{"label": a, "value": a} for a in model.AVERAGES]),
             html.Div("The page fits the linear models to the frequency response; friction and backlash need "
                      "the time-domain fits of python -m core identify.", className="small text-muted mt-2"),
         ]),

@@ -268,6 +268,7 @@ class IdentifyIds(StrEnum):
     EXAMPLE = "identify-example"
     LOAD_EXAMPLE = "identify-load-example"
     ORDER = "identify-order"
+    AVERAGES = "identify-averages"
     FILE = "identify-file"  # {"name", "key"}: the file identified, its bytes in pages._upload_store
     ALERT = "identify-alert"
     SOURCE = "identify-source"  # which file is shown

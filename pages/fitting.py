@@ -483,13 +483,14 @@ def download_json(_clicks, result):
     Input(IdentifyIds.UPLOAD, "contents"),
     Input(IdentifyIds.LOAD_EXAMPLE, "n_clicks"),
     Input(IdentifyIds.ORDER, "value"),
+    Input(IdentifyIds.AVERAGES, "value"),
     State(IdentifyIds.UPLOAD, "filename"),
     State(IdentifyIds.EXAMPLE, "value"),
     State(IdentifyIds.FILE, "data"),
     prevent_initial_call=True,
 )
-def identify_broadband(contents, _clicks, order, filename, example, stored):
-    """Identify an uploaded file, an example, or the file shown at a new order. A file that cannot be
+def identify_broadband(contents, _clicks, order, averages, filename, example, stored):
+    """Identify an uploaded file, an example, or the file shown at a new order or averaging. A file that cannot be
     identified is named in the alert; the file and the results shown before stay."""
     trigger = ctx.triggered_id
     source = {IdentifyIds.UPLOAD: "upload", IdentifyIds.LOAD_EXAMPLE: "example"}.get(trigger, "stored")
@@ -497,7 +498,7 @@ def identify_broadband(contents, _clicks, order, filename, example, stored):
         return (dash.no_update,) * 11
     try:
         name, raw = identify_model.chosen_file(source, contents, filename, example, stored)
-        full = identify_model.identify_file(raw, name, order)
+        full = identify_model.identify_file(raw, name, order, averages)
         kept = identify_model.keep(name, raw)
     except InerterLabError as exc:
         return (dash.no_update, [html.Strong("Cannot identify: "), str(exc),

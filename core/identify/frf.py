@@ -287,14 +287,15 @@ def _global_phasors(t: np.ndarray, x: np.ndarray, force: np.ndarray, omega: floa
     return _phasor(fit_sine_basis(t, x, basis=basis)[0]), _phasor(fit_sine_basis(t, force, basis=basis)[0])
 
 
-def _welch(recording: Recording, fs: float, resolution: float | None):
+def _welch(recording: Recording, fs: float, resolution: float | None, averages: int | None = None):
     n = recording.n_samples
     min_avg = DEFAULTS["identify.min_averages"]
     if resolution is not None and not (math.isfinite(resolution) and 0 < resolution < fs / 8):
         raise InerterLabError(f"the resolution must be a frequency above 0 and below fs/8 = {fs / 8:.4g} Hz, got "
                               f"{resolution!r}", field="resolution")
     if resolution is None:
-        nperseg = 2 ** int(math.floor(math.log2(max(2 * n / (DEFAULTS["identify.averages"] + 1), 8))))
+        aim = DEFAULTS["identify.averages"] if averages is None else averages
+        nperseg = 2 ** int(math.floor(math.log2(max(2 * n / (aim + 1), 8))))
     else:
         nperseg = int(round(fs / resolution))
     averages = (n - nperseg) // (nperseg // 2) + 1 if n >= nperseg else 0
@@ -338,7 +339,7 @@ def _check_band(fs: float, band: tuple[float, float] | None, name: str) -> None:
 
 
 def measure_frequency_response(recordings: list[Recording], band: tuple[float, float] | None = None,
-                               resolution: float | None = None) -> FrequencyResponse:
+                               resolution: float | None = None, averages: int | None = None) -> FrequencyResponse:
     """The dynamic stiffness F/X of a device from one or more recordings of x(t) and F(t).
 
     Periodic excitation (one sinusoid, a stepped sine, a multisine over whole periods) is read at its
@@ -354,7 +355,10 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         ``DEFAULTS['identify.excited_db']`` of its peak, with coherence at least
         ``DEFAULTS['identify.min_coherence']``).
     resolution : float, optional
-        Welch frequency resolution [Hz]; default: about ``DEFAULTS['identify.averages']`` segments.
+        Welch frequency resolution [Hz]; default: about ``averages`` segments.
+    averages : int, optional
+        Welch segments aimed at when no resolution is given (fewer: a finer resolution, for a sharp
+        resonance); default ``DEFAULTS['identify.averages']``, at least ``DEFAULTS['identify.min_averages']``.
 
     Returns
     -------
@@ -368,6 +372,9 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
     """
     if not recordings:
         raise InerterLabError("no recording given; give one or more files", field="file")
+    if averages is not None and not (isinstance(averages, int) and averages >= DEFAULTS["identify.min_averages"]):
+        raise InerterLabError(f"the Welch averages must be a whole number of at least "
+                              f"{DEFAULTS['identify.min_averages']}, got {averages!r}", field="averages")
     parts, welch_parts, warnings = [], [], []
     for rec in recordings:
         check_signals(rec)
@@ -377,7 +384,7 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         if lines is not None:
             parts.append(lines)
         else:
-            welch_parts.append(_welch(rec, _uniform_rate(rec), resolution))
+            welch_parts.append(_welch(rec, _uniform_rate(rec), resolution, averages))
     if parts and welch_parts:
         raise InerterLabError("some recordings are periodic (sinusoids, multisines) and some broadband; "
                               "identify them separately", field="file")

@@ -80,7 +80,8 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
              disp_col: str | int | None = None, force_col: str | int | None = None, time_unit: str | None = None,
              disp_unit: str | None = None, force_unit: str | None = None,
              max_bytes: int | None = None, order: int | None = None, rational: bool = True,
-             time_domain: bool = True, names: Sequence[str] | None = None) -> Identification:
+             time_domain: bool = True, names: Sequence[str] | None = None,
+             averages: int | None = None) -> Identification:
     """Identify a device from rig recordings of x(t), F(t), or from one frequency-response table.
 
     Parameters
@@ -110,6 +111,8 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
         linear ones, to the measured frequency response (as a table's; a fraction of the time).
     names : sequence of str, optional
         A name for each source in messages (an upload's file name); default the path's.
+    averages : int, optional
+        Welch segments aimed at without a ``resolution`` (``measure_frequency_response``).
 
     Returns
     -------
@@ -145,7 +148,7 @@ def identify(sources: Sequence[Source], model: str | None = None, *, band: tuple
                       for i, s in enumerate(sources)]
         for rec in recordings:
             warnings += [f"{rec.name}: {w}" for w in rec.warnings]
-        frf = measure_frequency_response(recordings, band=band, resolution=resolution)
+        frf = measure_frequency_response(recordings, band=band, resolution=resolution, averages=averages)
         wanted = [] if model == "rational" else [model] if model is not None else list(MODELS)
         lo, hi = frf.band
         if hi <= lo * (1 + 1e-6):  # one frequency: k and b of a series spring are one apparent inertance

@@ -31,15 +31,16 @@ def page():
 
 
 def call(prop: str, contents=None, clicks=None, order="auto", filename=None, example=model.DEFAULT_EXAMPLE,
-         stored=None):
-    return run_with_trigger(prop, page().identify_broadband, contents, clicks, order, filename, example, stored)
+         stored=None, averages="8"):
+    return run_with_trigger(prop, page().identify_broadband, contents, clicks, order, averages, filename, example,
+                            stored)
 
 
 def test_an_example_is_identified_as_the_engine_identifies_it():
     out = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1)
     stored, alert, is_open = out[:3]
     assert stored["name"] == "compliant.csv" and not is_open
-    engine = identify([EXAMPLES / model.DEFAULT_EXAMPLE], time_domain=False).to_dict()
+    engine = identify([EXAMPLES / model.DEFAULT_EXAMPLE], time_domain=False, averages=8).to_dict()
     table = text_of(out[5])
     for fit in engine["fits"]:
         assert f"{fit['frf_error_pct']:.3g} %" in table
@@ -69,11 +70,13 @@ def test_use_in_the_car_links_a_network_ride_reads_with_the_fitted_admittance():
     assert pr_test(y).positive_real
 
 
-def test_an_order_change_refits_the_stored_file():
+def test_an_order_or_averaging_change_refits_the_stored_file():
     first = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1, example="broadband/backlash.csv")
     again = call(f"{Ids.ORDER}.value", order="1", stored=first[0])
     assert again[0] == first[0]
     assert "1 poles" in text_of(again[5])
+    coarse = call(f"{Ids.AVERAGES}.value", averages="32", stored=first[0])
+    assert "45 averages" in text_of(coarse[4]) and "45 averages" not in text_of(first[4])
 
 
 @pytest.mark.parametrize("body, words", [
