@@ -21,9 +21,9 @@ from core.errors import InerterLabError
 from core.recording import ROLES
 from pages import _fitting_figures as figures
 from pages import _fitting_model as model
-from pages._components import graph
 from pages import _identify_model as identify_model
 from pages import _identify_view as identify_view
+from pages._components import graph
 from pages._ids import FittingIds as Ids
 from pages._ids import IdentifyIds
 from pages._links import link_query, quoted

@@ -357,11 +357,11 @@ def _fit_order(data: _Data, order: int, start: np.ndarray | None = None, max_nfe
     if drop is not None:
         return poles, theta, num, den, error
     # An inerter term e or a damper d that the error hardly needs is left out: no noise-sized element.
-    for drop in ((0,), (1,), (0, 1)):
-        if order == 0 and len(drop) == 2:
+    for held in ((0,), (1,), (0, 1)):
+        if order == 0 and len(held) == 2:
             continue
         try:
-            trial = _passive(data, poles, drop)
+            trial = _passive(data, poles, held)
         except InerterLabError:
             continue
         trial_error = _error_pct(data, trial[0], poles)

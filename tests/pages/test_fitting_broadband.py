@@ -38,7 +38,7 @@ def call(prop: str, contents=None, clicks=None, order="auto", filename=None, exa
 
 def test_an_example_is_identified_as_the_engine_identifies_it():
     out = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1)
-    stored, alert, is_open = out[:3]
+    stored, _, is_open = out[:3]
     assert stored["name"] == "compliant.csv" and not is_open
     engine = identify([EXAMPLES / model.DEFAULT_EXAMPLE], time_domain=False, averages=8).to_dict()
     table = text_of(out[5])
