@@ -76,10 +76,10 @@ def document(full: dict) -> dict:
 
 def _identify(args: argparse.Namespace) -> dict:
     if args.order is not None and args.auto:
-        raise InerterLabError("give --order N or --auto, not both", field="order")
+        raise InerterLabError("give --order N or --auto, not both")
     if (args.order is not None or args.auto) and args.model not in (None, "rational"):
         raise InerterLabError("--order and --auto belong to the rational model; leave them out with --model "
-                              f"{args.model}", field="order")
+                              f"{args.model}")
     model = "rational" if args.order is not None or args.auto else args.model
     band = None
     if args.fmin is not None or args.fmax is not None:
