@@ -55,6 +55,7 @@ from core.defaults import DEFAULTS
 from core.errors import InerterLabError
 from core.identify.fit import ModelFit, weighted_error_pct
 from core.identify.frf import FrequencyResponse
+from core.synthesis.admittance import Admittance
 
 #: Highest order tried by the automatic choice (the engine's admittances go to degree 8).
 MAX_ORDER = 6
@@ -107,7 +108,6 @@ class RationalFit(ModelFit):
     def strut(self) -> dict | None:
         """The realised network (``core.synthesis.realise``): ``{"expression", "terminals", "branches",
         "elements", "method"}``, or None when it cannot be realised to its tolerance."""
-        from core.synthesis.admittance import Admittance
         from core.synthesis.realise import realise
 
         try:
@@ -217,7 +217,6 @@ def _passive(data: _Data, poles: np.ndarray, drop: tuple[int, ...] = ()) -> tupl
     """The coefficients under the passivity constraints, and num, den: positive real (module docstring, 4).
 
     ``drop``: e (0) and/or d (1) held at 0."""
-    from core.synthesis.admittance import Admittance
     from core.synthesis.pr import negative_real_part, pr_test
 
     a, y = _stacked(data, poles)
@@ -475,9 +474,10 @@ def fit_rational(frf: FrequencyResponse, order: int | None = None, bootstrap: in
     else:
         chosen = _choose_order(fitted, min(MAX_ORDER, most))
     errors = {n: fit[4] for n, fit in sorted(fits.items()) if fit is not None}
+    if fits[chosen] is None:
+        raise InerterLabError("no order of the rational model could be fitted passive to these data; check the "
+                              "recording's excitation and coherence", field="order")
     poles, theta, num, den, error = fits[chosen]
-    from core.synthesis.admittance import Admittance
-
     y_norm = Admittance(num, den)
     count = DEFAULTS["identify.bootstrap"] if bootstrap is None else bootstrap
     replicates = _bootstrap(frf, data, chosen, poles, theta, count) if count else []
@@ -504,7 +504,5 @@ def _all_poles(poles: np.ndarray) -> np.ndarray:
 
 
 def _normalised(num: np.ndarray, den: np.ndarray) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    from core.synthesis.admittance import Admittance
-
     y = Admittance(num, den)
     return y.num, y.den
