@@ -337,3 +337,24 @@ class RoadCarIds(StrEnum):
     SECTION = "road-car-section"  # the half or full car's drawing, numbers and series
     FIGURE = "road-car-figure"  # the half car from the side, animated
     GRAPH = "road-car-graph"  # its series over time, non-linear beside linear
+
+
+class IdentifyIds(StrEnum):
+    """/fitting's broadband mode (issue 21): a real device from one recording or frequency-response table."""
+
+    UPLOAD = "identify-upload"
+    EXAMPLE = "identify-example"
+    LOAD_EXAMPLE = "identify-load-example"
+    ORDER = "identify-order"
+    AVERAGES = "identify-averages"
+    FILE = "identify-file"  # {"name", "key"}: the file identified, its bytes in pages._upload_store
+    ALERT = "identify-alert"
+    SOURCE = "identify-source"  # which file is shown
+    TABLE = "identify-table"
+    LINKS = "identify-links"
+    USE_RIDE = "identify-use-ride"
+    USE_ROAD = "identify-use-road"
+    WARNINGS = "identify-warnings"
+    GRAPH_FRF = "identify-graph-frf"
+    GRAPH_RESIDUAL = "identify-graph-residual"
+    GRAPH_CAR = "identify-graph-car"

@@ -31,7 +31,6 @@ from scipy import fft as sfft
 
 from core.defaults import DEFAULTS
 from core.errors import InerterLabError
-from core.fitting.kinematics import _steps
 from core.fitting.sine import fit_sine_basis, sine_basis
 from core.recording import Recording
 
@@ -64,6 +63,9 @@ class FrequencyResponse:
         ``"welch"``, ``"sine"``, ``"stepped-sine"``, ``"multisine"`` or ``"table"``.
     warnings : tuple of str
         What was assumed or found doubtful.
+    blocks : (numpy.ndarray, numpy.ndarray) or None
+        Each average's ``conj(X) F`` and ``|X|^2`` (averages x frequencies), for a bootstrap over the
+        averages; None for a table. Not in :meth:`to_dict`.
     """
 
     f: np.ndarray = field(repr=False)
@@ -75,6 +77,7 @@ class FrequencyResponse:
     n_averages: int = 1
     method: str = "welch"
     warnings: tuple[str, ...] = ()
+    blocks: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     @property
     def band(self) -> tuple[float, float]:
@@ -124,14 +127,21 @@ def confidence_radius(h: np.ndarray, coherence: np.ndarray, n_averages: int,
     numpy.ndarray
         ``|H| sqrt(2/(2 n_d - 2) F_{2, 2 n_d - 2; level} (1 - g2)/g2)`` [unit of h].
     """
-    from scipy.stats import f as f_dist
-
     if n_averages < 2:
         return np.full(np.shape(h), np.nan)
     level = DEFAULTS["identify.confidence"] if level is None else level
     dof = 2 * n_averages - 2
     g2 = np.clip(coherence, 1e-300, 1.0)
-    return np.abs(h) * np.sqrt(2.0 / dof * f_dist.ppf(level, 2, dof) * (1.0 - g2) / g2)
+    return np.abs(h) * np.sqrt(2.0 / dof * f_quantile_2(level, dof) * (1.0 - g2) / g2)
+
+
+def f_quantile_2(level: float, dof: int) -> float:
+    """The quantile ``F_{2, dof; level}`` of the F-distribution with 2 and ``dof`` degrees of freedom [-].
+
+    In closed form (its CDF is ``1 - (1 + 2 x / dof)^(-dof/2)``): ``dof/2 ((1 - level)^(-2/dof) - 1)``;
+    ``scipy.stats.f.ppf`` gives the same (a test checks) for a second of import time.
+    """
+    return dof / 2.0 * ((1.0 - level) ** (-2.0 / dof) - 1.0)
 
 
 def check_signals(recording: Recording) -> None:
@@ -250,6 +260,8 @@ def _lines(recording: Recording, uniform: bool):
         bins = _line_bins(x) if uniform else None
         if uniform and bins is None:
             return None  # broadband: no need to look for steps
+        from core.fitting.kinematics import _steps  # lazily: core.fitting's package is seconds of imports
+
         steps = _steps(recording)
         # Steps that hold most of the record: a stepped sine (a few short sinusoidal stretches are not).
         if len(steps) >= 2 and sum(sl.stop - sl.start for sl, _, _ in steps) >= _STEPPED_SHARE * t.size:
@@ -275,16 +287,15 @@ def _global_phasors(t: np.ndarray, x: np.ndarray, force: np.ndarray, omega: floa
     return _phasor(fit_sine_basis(t, x, basis=basis)[0]), _phasor(fit_sine_basis(t, force, basis=basis)[0])
 
 
-def _welch(recording: Recording, fs: float, resolution: float | None):
-    from scipy import signal
-
+def _welch(recording: Recording, fs: float, resolution: float | None, averages: int | None = None):
     n = recording.n_samples
     min_avg = DEFAULTS["identify.min_averages"]
     if resolution is not None and not (math.isfinite(resolution) and 0 < resolution < fs / 8):
         raise InerterLabError(f"the resolution must be a frequency above 0 and below fs/8 = {fs / 8:.4g} Hz, got "
                               f"{resolution!r}", field="resolution")
     if resolution is None:
-        nperseg = 2 ** int(math.floor(math.log2(max(2 * n / (DEFAULTS["identify.averages"] + 1), 8))))
+        aim = DEFAULTS["identify.averages"] if averages is None else averages
+        nperseg = 2 ** int(math.floor(math.log2(max(2 * n / (aim + 1), 8))))
     else:
         nperseg = int(round(fs / resolution))
     averages = (n - nperseg) // (nperseg // 2) + 1 if n >= nperseg else 0
@@ -297,7 +308,7 @@ def _welch(recording: Recording, fs: float, resolution: float | None):
     # window, half overlap, constant detrend, one-sided; the same H1, H2 and coherence (a test checks).
     from numpy.lib.stride_tricks import sliding_window_view
 
-    window = signal.get_window("hann", nperseg)
+    window = 0.5 - 0.5 * np.cos(2 * math.pi * np.arange(nperseg) / nperseg)  # get_window("hann"): periodic
     spectra = []
     for y in (recording.x, recording.force):
         segments = sliding_window_view(y, nperseg)[::nperseg // 2][:averages]
@@ -305,10 +316,9 @@ def _welch(recording: Recording, fs: float, resolution: float | None):
         spectra.append(sfft.rfft(segments, axis=1))
     sx, sf = spectra
     f = sfft.rfftfreq(nperseg, 1.0 / fs)
-    gxx = np.mean(np.abs(sx) ** 2, axis=0)
-    gff = np.mean(np.abs(sf) ** 2, axis=0)
-    gxf = np.mean(np.conj(sx) * sf, axis=0)  # conj(X) F: H1 = Gxf / Gxx is F/X
-    return f, gxx, gff, gxf, averages
+    pxx = np.abs(sx) ** 2
+    cxf = np.conj(sx) * sf  # conj(X) F: H1 = Gxf / Gxx is F/X
+    return f, pxx.mean(axis=0), np.mean(np.abs(sf) ** 2, axis=0), cxf.mean(axis=0), averages, (cxf, pxx)
 
 
 def _check_band(fs: float, band: tuple[float, float] | None, name: str) -> None:
@@ -329,7 +339,7 @@ def _check_band(fs: float, band: tuple[float, float] | None, name: str) -> None:
 
 
 def measure_frequency_response(recordings: list[Recording], band: tuple[float, float] | None = None,
-                               resolution: float | None = None) -> FrequencyResponse:
+                               resolution: float | None = None, averages: int | None = None) -> FrequencyResponse:
     """The dynamic stiffness F/X of a device from one or more recordings of x(t) and F(t).
 
     Periodic excitation (one sinusoid, a stepped sine, a multisine over whole periods) is read at its
@@ -345,7 +355,10 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         ``DEFAULTS['identify.excited_db']`` of its peak, with coherence at least
         ``DEFAULTS['identify.min_coherence']``).
     resolution : float, optional
-        Welch frequency resolution [Hz]; default: about ``DEFAULTS['identify.averages']`` segments.
+        Welch frequency resolution [Hz]; default: about ``averages`` segments.
+    averages : int, optional
+        Welch segments aimed at when no resolution is given (fewer: a finer resolution, for a sharp
+        resonance); default ``DEFAULTS['identify.averages']``, at least ``DEFAULTS['identify.min_averages']``.
 
     Returns
     -------
@@ -359,6 +372,9 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
     """
     if not recordings:
         raise InerterLabError("no recording given; give one or more files", field="file")
+    if averages is not None and not (isinstance(averages, int) and averages >= DEFAULTS["identify.min_averages"]):
+        raise InerterLabError(f"the Welch averages must be a whole number of at least "
+                              f"{DEFAULTS['identify.min_averages']}, got {averages!r}", field="averages")
     parts, welch_parts, warnings = [], [], []
     for rec in recordings:
         check_signals(rec)
@@ -368,7 +384,7 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         if lines is not None:
             parts.append(lines)
         else:
-            welch_parts.append(_welch(rec, _uniform_rate(rec), resolution))
+            welch_parts.append(_welch(rec, _uniform_rate(rec), resolution, averages))
     if parts and welch_parts:
         raise InerterLabError("some recordings are periodic (sinusoids, multisines) and some broadband; "
                               "identify them separately", field="file")
@@ -381,6 +397,8 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         h1 = np.concatenate([p[5] for p in parts])
         order = np.argsort(f)
         f, h1, h2, coh = f[order], h1[order], h2[order], coh[order]
+        xb, fb = (np.concatenate([p[i][:blocks] for p in parts], axis=1)[:, order] for i in (2, 3))
+        block_spectra = (np.conj(xb) * fb, np.abs(xb) ** 2)
         if blocks < 2:
             coh = np.ones_like(f)
             warnings.append("one block per line: no coherence or confidence band (record at least 4 periods)")
@@ -399,6 +417,7 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         blocks = sum(weights)
         keep = f > 0
         f, gxx, gff, gxf = f[keep], gxx[keep], gff[keep], gxf[keep]
+        block_spectra = tuple(np.concatenate([p[5][i][:, keep] for p in welch_parts]) for i in (0, 1))
         h1 = gxf / gxx
         h2 = gff / np.conj(gxf)
         coh = np.clip(np.abs(gxf) ** 2 / (gxx * gff), 0.0, 1.0)
@@ -419,4 +438,5 @@ def measure_frequency_response(recordings: list[Recording], band: tuple[float, f
         warnings.append(f"the coherence is low (median {np.median(coh[excited]):.2f} in the band): "
                         "noise or nonlinearity dominates; the fit is doubtful")
     return FrequencyResponse(f=f, h1=h1, h2=h2, coherence=coh, radius=confidence_radius(h1, coh, blocks),
-                             excited=excited, n_averages=int(blocks), method=method, warnings=tuple(warnings))
+                             excited=excited, n_averages=int(blocks), method=method, warnings=tuple(warnings),
+                             blocks=block_spectra)
