@@ -32,22 +32,29 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import schur
-from scipy.linalg.lapack import dtrsyl
+from scipy.linalg.lapack import dgebal, dgees, dtrsyl
 
 from core.car.linear import StateSpace
-from core.road.simulate import _expm as expm  # scipy's expm spends ms in BLAS thread start-up on these sizes
 
 # Real parts of eigenvalues this close to 0 (relative to |lambda|) are undamped: infinite RMS.
 _UNDAMPED_RTOL = 1e-9
 # H_f(0) + H_r(0) this small beside the terms that make it is rounding of an exact zero.
 _STATIC_RTOL = 1e-8
+# Higham (2005) Pade-13 coefficients and the 1-norm up to which it holds e^A to double precision.
+_PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
+           129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0, 40840800.0,
+           960960.0, 16380.0, 182.0, 1.0)
+_THETA13 = 5.371920351148152
+
+
+def _damped(lam: np.ndarray) -> bool:
+    """Whether every eigenvalue ``lam`` decays, with a margin for rounding."""
+    return bool(np.all(lam.real < -_UNDAMPED_RTOL * np.maximum(np.abs(lam), 1.0)))
 
 
 def is_damped(a: np.ndarray) -> bool:
     """Whether every mode of A decays (A Hurwitz, with a margin for rounding)."""
-    lam = np.linalg.eigvals(a)
-    return bool(np.all(lam.real < -_UNDAMPED_RTOL * np.maximum(np.abs(lam), 1.0)))
+    return _damped(np.linalg.eigvals(a))
 
 
 def _lyapunov(t: np.ndarray, u: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -56,6 +63,48 @@ def _lyapunov(t: np.ndarray, u: np.ndarray, q: np.ndarray) -> np.ndarray:
     if info < 0:
         raise ValueError(f"trsyl: argument {-info} is wrong")
     return u @ (y / scale) @ u.T
+
+
+def _no_sort(re: float, im: float) -> bool:
+    """gees's eigenvalue selector: no reordering of the Schur form."""
+    return False
+
+
+def expm_balanced(a: np.ndarray) -> np.ndarray:
+    """e^A of a small real matrix: balancing, Pade 13, scaling and squaring (Higham 2005).
+
+    A car's A spans its Wk filter's (2 pi 100 Hz)^2 and its identity blocks: LAPACK's balancing
+    (exact powers of two) brings its 1-norm down by orders of magnitude, so far fewer squarings are
+    needed; Pade 13 takes six products and one solve where a Taylor sum of degree 18 takes 18.
+    ``scipy.linalg.expm`` would do, but on a busy machine it spends ms in OpenBLAS's threads.
+
+    Parameters
+    ----------
+    a : ndarray, shape (n, n)
+        Real, e.g. A tau [-].
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        e^A [-].
+    """
+    ba, _, _, scale, info = dgebal(a, scale=1, permute=0)
+    if info != 0:
+        raise ValueError(f"gebal: argument {-info} is wrong")
+    norm = float(np.abs(ba).sum(axis=0).max())
+    squarings = max(0, int(math.ceil(math.log2(norm / _THETA13)))) if norm > _THETA13 else 0
+    x = ba / 2.0**squarings
+    b = _PADE13
+    eye = np.eye(a.shape[0])
+    x2 = x @ x
+    x4 = x2 @ x2
+    x6 = x4 @ x2
+    u = x @ (x6 @ (b[13] * x6 + b[11] * x4 + b[9] * x2) + b[7] * x6 + b[5] * x4 + b[3] * x2 + b[1] * eye)
+    v = x6 @ (b[12] * x6 + b[10] * x4 + b[8] * x2) + b[6] * x6 + b[4] * x4 + b[2] * x2 + b[0] * eye
+    out = np.linalg.solve(v - u, v + u)
+    for _ in range(squarings):
+        out = out @ out
+    return scale[:, None] * out / scale[None, :]  # undo B = D^-1 A D: e^A = D e^B D^-1
 
 
 def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float,
@@ -86,28 +135,30 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
         has no finite variance under a Brownian road (step 1 of the module docstring).
     """
     a, c = system.a, system.c
-    outputs = c.shape[0]
-    if not is_damped(a):
+    outputs, n = c.shape[0], a.shape[0]
+    t, _, wr, wi, u, _, info = dgees(_no_sort, a)  # one real Schur form: the modes and both equations
+    if info != 0 or not _damped(wr + 1j * wi):
         return np.full(outputs, math.inf)
     bf, br = system.b @ front, system.b @ rear  # one column a track
     df, dr = system.d @ front, system.d @ rear
-    ainv_bf, ainv_br = np.linalg.solve(a, bf), np.linalg.solve(a, br)
+    # One solve for every A^-1 needed: each LAPACK call into scipy's or numpy's OpenBLAS can wait ms
+    # for its threads on a busy machine, whatever the size.
+    tracks = bf.shape[1]
+    ainv_bf, ainv_br, ainv = np.split(np.linalg.solve(a, np.hstack([bf, br, np.eye(n)])), [tracks, 2 * tracks], axis=1)
     static_f, static_r = df - c @ ainv_bf, dr - c @ ainv_br  # H(0), shape (outputs, tracks)
     # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
-    scale = np.abs(np.linalg.inv(a))
-    scale = np.abs(df) + np.abs(dr) + np.abs(c) @ scale @ (np.abs(bf) + np.abs(br))
+    scale = np.abs(df) + np.abs(dr) + np.abs(c) @ np.abs(ainv) @ (np.abs(bf) + np.abs(br))
     unbounded = np.any(np.abs(static_f + static_r) > _STATIC_RTOL * np.maximum(scale, 1e-300), axis=1)
     known = np.array([name in static_zero for name in system.outputs])
     unbounded &= ~known
     static_f[known] = 0.0
-    t, u = schur(a, output="real")  # one factorisation for both equations A Y + Y A^T = -Q
     lyap = _lyapunov(t, u, ainv_bf @ ainv_bf.T + ainv_br @ ainv_br.T)
     cross = _lyapunov(t, u, ainv_bf @ ainv_br.T)
-    shift = expm(a * tau)
+    shift = expm_balanced(a * tau)
     ex = shift @ cross
     p = lyap + ex + ex.T
     var = np.einsum("ij,jk,ik->i", c, p, c)
-    window = c @ np.linalg.solve(a, (shift - np.eye(a.shape[0])) @ ainv_bf)  # int_0^tau C e^{As} b_f ds
+    window = c @ ((shift - np.eye(n)) @ (ainv @ ainv_bf))  # int_0^tau C e^{As} b_f ds (A^-1 and e^{As} commute)
     var += 2.0 * np.sum(static_f * window, axis=1) + tau * np.sum(static_f**2, axis=1)
     var = intensity * np.maximum(var, 0.0)
     var[unbounded] = math.inf

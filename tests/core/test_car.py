@@ -152,7 +152,10 @@ def test_a_symmetric_full_car_on_identical_tracks_is_the_doubled_half_car():
     f, h = car_measures(full, road), car_measures(half, road)
     for name in ("heave_acc", "pitch_acc", "seat_acc", "seat_acc_w"):
         assert getattr(f, name) == pytest.approx(getattr(h, name), rel=1e-9)
-    assert f.roll_acc == pytest.approx(0.0, abs=1e-9 * f.heave_acc)
+    # Zero roll is a variance that cancels: rounding leaves ~eps of the body's variance, so the RMS
+    # floor is sqrt(eps) ~ 1.5e-8 of the heave (at 10 m/s the engine before issue 19's speed-up
+    # gave 1.2e-8; 1e-9 held only where rounding made the variance negative, clamped to 0).
+    assert f.roll_acc == pytest.approx(0.0, abs=1e-7 * f.heave_acc)
     for wheel in ("front_left", "front_right", "rear_left", "rear_right"):
         axle = wheel.split("_")[0]
         assert f.tyre_load[wheel] == pytest.approx(h.tyre_load[axle] / 2, rel=1e-9)
