@@ -24,7 +24,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
-from scipy.signal import lfilter
 
 from core.car.linear import StateSpace
 from core.errors import InerterLabError
@@ -185,6 +184,8 @@ class _Modes:
         first-order filter a component (``scipy.signal.lfilter``: compiled code, no Python loop);
         None when Phi's eigenvectors are too ill-conditioned for that (the caller steps instead).
         """
+        from scipy.signal import lfilter  # here: scipy.signal takes a second to import
+
         phi, g0, g1 = self.step(mode, self.dt)
         if mode not in self._eig:
             lam, vec = np.linalg.eig(phi)

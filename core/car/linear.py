@@ -21,10 +21,10 @@ inerter the body, at once. ``core.car.variance`` turns this into exact RMS value
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import tf2ss
 
 from core.car.model import Car, StrutSpec
 from core.catalogue.measures import strut_stiffness
@@ -105,6 +105,8 @@ def impedance(n: list[float], d: list[float]) -> tuple[float, float, np.ndarray,
         rest = (rest - c_inf * den)[1:]
     if den.size == 1 or not np.any(np.abs(rest) > 1e-12 * max(1.0, np.abs(num).max())):
         return b_inf, c_inf, np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0))
+    from scipy.signal import tf2ss  # here: scipy.signal takes a second to import, most commands never need it
+
     a_q, b_q, c_q, _ = tf2ss(rest, den)
     return b_inf, c_inf, a_q, b_q, c_q
 
@@ -278,6 +280,7 @@ def car_system(car: Car) -> StateSpace:
     return mech.state_space(outputs, tuple(corners))
 
 
+@functools.cache
 def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """ISO 2631-1 Wk (``core.ride.wk_polynomials``) as a cascade of its four second-order sections.
 
@@ -290,6 +293,8 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     w1, w2, w3, w4, w5, w6 = (w[f"f{i}"] for i in range(1, 7))
     sections = (([1.0, 0.0, 0.0], [1.0, r2 * w1, w1 * w1]), ([w2 * w2], [1.0, r2 * w2, w2 * w2]),
                 ([w4 * w4 / w3, w4 * w4], [1.0, w4 / q4, w4 * w4]), ([1.0, w5 / q5, w5 * w5], [1.0, w6 / q6, w6 * w6]))
+    from scipy.signal import tf2ss  # here: scipy.signal takes a second to import
+
     a, b, c, d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
     for num, den in sections:
         a2, b2, c2, d2 = tf2ss(num, den)
@@ -305,17 +310,13 @@ def _series(a1, b1, c1, d1, a2, b2, c2, d2):
     return a, np.vstack([b1, b2 @ d1]), np.hstack([d2 @ c1, c2]), d2 @ d1
 
 
-#: Wk's realisation (A, B, C, D), built once.
-WK_SYSTEM = wk_state_space()
-
-
 def weighted(system: StateSpace, output: str, name: str) -> StateSpace:
     """``system`` with one more output, ``name``: its ``output`` through ISO 2631-1's Wk.
 
     The car's states come first and Wk's after them, so every output of ``system`` keeps its row.
     """
     row = system.outputs.index(output)
-    a, b, c, d = _series(system.a, system.b, system.c[row:row + 1], system.d[row:row + 1], *WK_SYSTEM)
+    a, b, c, d = _series(system.a, system.b, system.c[row:row + 1], system.d[row:row + 1], *wk_state_space())
     extra = a.shape[0] - system.a.shape[0]
     c_all = np.vstack([np.hstack([system.c, np.zeros((system.c.shape[0], extra))]), c])
     return StateSpace(a, b, c_all, np.vstack([system.d, d]), system.inputs, (*system.outputs, name))

@@ -12,7 +12,6 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
-from scipy.stats import qmc
 
 from core.errors import InerterLabError
 from core.network import Network
@@ -101,6 +100,8 @@ class NetworkRideProblem:
         lows, highs = model_box.values([0.35] * len(model_names)), model_box.values([0.65] * len(model_names))
         self._evaluate = _fast_or_exact(network, model_names, dict(zip(model_names, zip(lows, highs))),
                                         model_box.values([0.21 + 0.13 * i for i in range(len(model_names))]))
+        from scipy.stats import qmc  # here: scipy.stats takes a second to import, most commands never need it
+
         self.grid = qmc.Sobol(len(self.names), scramble=True, seed=seed).random_base2(
             max(1, math.ceil(math.log2(_SAMPLES_PER_PARAM * len(self.names)))))
 

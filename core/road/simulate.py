@@ -35,7 +35,6 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
-from scipy.signal import lfilter
 
 from core.errors import InerterLabError
 from core.network import Network
@@ -202,6 +201,8 @@ def chain_states(form: ChainForm, u: np.ndarray, dt: float, q0: np.ndarray | Non
     -------
     ndarray of complex, shape (n, N)
     """
+    from scipy.signal import lfilter  # here: scipy.signal takes a second to import
+
     phi, g0, g1 = discretise(form, dt)
     n = form.poles.size
     q0 = np.zeros(n, dtype=complex) if q0 is None else np.asarray(q0, dtype=complex)
