@@ -14,6 +14,8 @@ whichever has what the step removes; every step leaves a PR remainder of lower d
    Duffin's step (via Richards' theorem) writes F as two branches in series (in Y; in parallel for
    the dual), each one element plus a PR function of the same degree with a pole or zero at jw0,
    which step 1 removes: degree n becomes two functions of degree n - 2.
+   With ``bott_duffin="pantell"`` (Pantell 1954) the step's bridge, balanced, is rebuilt with one
+   reactive element fewer: 5 instead of 6 (docs/synthesis.md, "Element count").
 
 The element values come from a frequency- and magnitude-scaled copy of Y (s = Omega sigma, Y = M
 Y~, both from Y's own coefficients) so that the polynomial roots are found at unit scale.
@@ -43,7 +45,10 @@ MIN_TOL = 1e-9
 #: The realisation's admittance must match the input's to this relative error at every check frequency.
 MATCH_TOL = 1e-6
 
-Tree = tuple  # (element, value) for a leaf, ("s" | "p", (child, ...)) for a series or parallel join
+Tree = tuple  # (element, value) for a leaf, ("s" | "p", (child, ...)) for a series or parallel join,
+# ("w", (AP, AQ, PB, QB, PQ)) for a bridge of five arms between terminals A, B and joints P, Q
+#: Bott-Duffin's step as published, or with Pantell's reduction (one reactive element fewer a step).
+BOTT_DUFFIN = ("plain", "pantell")
 
 
 @dataclass
@@ -54,6 +59,8 @@ class _Scale:
     mag: float  # Y = mag * Y~
     axis_tol: float = AXIS_TOLS[0]
     bott_duffin_steps: int = 0
+    pantell: bool = False
+    pantell_steps: int = 0
 
 
 def _leaf(kind: str, coef: float, dual: bool, scale: _Scale) -> Tree:
@@ -72,6 +79,12 @@ def _join(add: bool, dual: bool, *parts: Tree | None) -> Tree | None:
     if len(parts) == 1:
         return parts[0]
     return ("p" if add != dual else "s", tuple(parts))
+
+
+def _bridge(dual: bool, ap: Tree, aq: Tree, pb: Tree, qb: Tree, pq: Tree) -> Tree:
+    """The bridge whose F-domain arms add as impedances do: as it stands in 1 / Y; in Y the planar
+    dual, again a bridge, with arms AQ and PB exchanged."""
+    return ("w", (ap, aq, pb, qb, pq) if dual else (ap, pb, aq, qb, pq))
 
 
 def _sub(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -183,10 +196,53 @@ def _bott_duffin(n: np.ndarray, d: np.ndarray, dual: bool, scale: _Scale, w0: fl
     rd = _sub(k * fk * d, P.polymulx(n))
     rn, _ = P.polydiv(rn, np.array([-k, 1.0]))
     rd, _ = P.polydiv(rd, np.array([-k, 1.0]))
+    if scale.pantell:
+        pantell = _pantell(rn, rd, dual, scale, w0, inductance, k, fk, depth)
+        if pantell is not None:
+            return pantell
     # F = 1 / (1 / (L s + F(k) R) + 1 / (F(k) k / s + F(k) / R))
     one = _join(True, dual, _leaf("s", inductance, dual, scale), _realise(fk * rn, rd, dual, scale, depth + 1))
     two = _join(True, dual, _leaf("i", fk * k, dual, scale), _realise(fk * rd, rn, dual, scale, depth + 1))
     return _join(False, dual, one, two)
+
+
+def _pantell(rn: np.ndarray, rd: np.ndarray, dual: bool, scale: _Scale, w0: float, inductance: float, k: float,
+             fk: float, depth: int) -> Tree | None:
+    """Pantell's (1954) reduction of Bott-Duffin's step; None when the remainder vanishes.
+
+    Bott-Duffin's network is the bridge A-L-P-Z1-B, A-Z2-Q-C-B with Z1 = F(k) R, Z2 = F(k) / R,
+    1 / (C s) = F(k) k / s: balanced (L / C = Z1 Z2 = F(k)^2), so P and Q move together. 1 / Z1 =
+    1 / (L1 s + 1 / (C1 s)) + y (the pole at +-jw0) and Z2 = F(k)^2 / Z1. The bridge with arms
+    AP = L s, PB = 1 / y, QB = 1 / (C' s), PQ = Lx s and AQ = F(k)^2 y in series with the tank
+    1 / (C2 s + 1 / (L2 s)) has F's impedance for every y when (solved symbolically)
+    C' = C + C1, Lx = L1 C1 / C', C2 = L L1 C' / (F(k)^2 (C1 L1 + L C')),
+    L2 = C1 F(k)^2 (C1 L1 + L C') / (L C'): L1, C1 and C become Lx and C', one element fewer.
+    """
+    quad = np.array([w0 * w0, 0.0, 1.0])
+    q, _ = P.polydiv(rn, quad)  # rn = (s^2 + w0^2) q: Z1 = F(k) R is zero at +-jw0
+    residue = float((P.polyval(1j * w0, rd) / P.polyval(1j * w0, fk * P.polyder(rn))).real)
+    if not residue > 0:
+        return None
+    # 1 / Z1 = rd / (F(k) rn) = 2 r s / (s^2 + w0^2) + rest / (F(k) q)
+    rest, _ = P.polydiv(_sub(rd, 2 * residue * fk * P.polymulx(q)), quad)
+    rest = trim(rest)
+    if not np.any(rest):
+        return None
+    l1, c1 = 1.0 / (2 * residue), 2 * residue / (w0 * w0)
+    c = 1.0 / (fk * k)
+    c_new = c + c1
+    lx = l1 * c1 / c_new
+    c2 = inductance * l1 * c_new / (fk * fk * (c1 * l1 + inductance * c_new))
+    l2 = c1 * fk * fk * (c1 * l1 + inductance * c_new) / (inductance * c_new)
+    scale.pantell_steps += 1
+    again = lambda nn, dd: _realise(nn, dd, dual, scale, depth + 1)  # noqa: E731
+    tank = _join(False, dual, _leaf("i", 1.0 / c2, dual, scale), _leaf("s", l2, dual, scale))
+    return _bridge(dual,
+                   _leaf("s", inductance, dual, scale),
+                   _join(True, dual, again(fk * rest, q), tank),  # F(k)^2 y
+                   again(fk * q, rest),  # 1 / y
+                   _leaf("i", 1.0 / c_new, dual, scale),
+                   _leaf("s", lx, dual, scale))
 
 
 def _scale_of(y: Admittance) -> _Scale:
@@ -201,6 +257,8 @@ def _scale_of(y: Admittance) -> _Scale:
 
 def _flatten(tree: Tree) -> Tree:
     """Like joins merged (``s(a, s(b, c))`` is ``s(a, b, c)``)."""
+    if tree[0] == "w":
+        return "w", tuple(map(_flatten, tree[1]))
     if tree[0] not in ("s", "p"):
         return tree
     op, children = tree
@@ -211,13 +269,20 @@ def _flatten(tree: Tree) -> Tree:
 
 
 def tree_strut(tree: Tree, terminals: tuple[int, int] = (2, 3)) -> Strut:
-    """The strut graph of a series-parallel tree: series chains through joints 4, 5, ...; with its expression."""
+    """The strut graph of a tree: series chains and bridges through joints 4, 5, ...; with its expression
+    (None when the tree holds a bridge)."""
     tree = _flatten(tree)
     branches: list[StrutBranch] = []
     joint = [max(terminals) + 1]
     counts: dict[str, int] = {}
 
-    def place(t: Tree, a: int, b: int, top: bool) -> str:
+    def place(t: Tree, a: int, b: int, top: bool) -> str | None:
+        if t[0] == "w":  # a bridge: joints P and Q, no series-parallel text
+            p, q = joint[0], joint[0] + 1
+            joint[0] += 2
+            for arm, ends in zip(t[1], ((a, p), (a, q), (p, b), (q, b), (p, q))):
+                place(arm, *ends, False)
+            return None
         if t[0] not in ("s", "p"):
             branches.append(StrutBranch(t[0], (a, b), float(t[1])))
             counts[t[0]] = counts.get(t[0], 0) + 1
@@ -233,6 +298,8 @@ def tree_strut(tree: Tree, terminals: tuple[int, int] = (2, 3)) -> Strut:
             joint[0] += there != b
             texts.append(place(child, here, there, False))
             here = there
+        if None in texts:
+            return None
         body = (" -- " if op == "s" else " || ").join(texts)
         return body if top else f"({body})"
 
@@ -250,6 +317,7 @@ class Realisation:
         Springs [N/m], dampers [N*s/m], inerters [kg] between terminals 2 and 3.
     method : str
         ``"foster-cauer"`` (steps 1-3 only), ``"bott-duffin"`` (step 4 was needed),
+        ``"bott-duffin-pantell"`` (step 4 with Pantell's reduction),
         ``"catalogue:<id>"`` or ``"bridge:<id>"`` (a smaller strut found by the search).
     admittance : Admittance
         The input.
@@ -292,7 +360,7 @@ def match_error(strut: Strut, y: Admittance, s: np.ndarray | None = None) -> flo
     return float(np.max(np.abs(got - target) / np.maximum(np.abs(target), 1e-300)))
 
 
-def realise(y: Admittance, search: bool = False) -> Realisation:
+def realise(y: Admittance, search: bool = False, bott_duffin: str = "plain") -> Realisation:
     """A strut of springs, dampers and inerters whose admittance is ``y``.
 
     Parameters
@@ -302,6 +370,9 @@ def realise(y: Admittance, search: bool = False) -> Realisation:
     search : bool
         Also look for a series-parallel strut of fewer elements (:func:`core.synthesis.search.smaller_equivalent`;
         seconds of CPU, so off by default).
+    bott_duffin : {"plain", "pantell"}
+        Bott-Duffin's step as published (6 reactive elements a step) or with Pantell's reduction
+        (5 a step, a bridge; :data:`BOTT_DUFFIN`).
 
     Returns
     -------
@@ -314,6 +385,9 @@ def realise(y: Admittance, search: bool = False) -> Realisation:
     InerterLabError
         When ``y`` is not PR (with the reason) or is zero (no strut).
     """
+    if bott_duffin not in BOTT_DUFFIN:
+        raise InerterLabError(f"bott_duffin must be one of {', '.join(BOTT_DUFFIN)}, not {bott_duffin!r}",
+                              field="bott_duffin")
     verdict = pr_test(y)
     if not verdict.positive_real:
         raise InerterLabError(f"Y is not positive real, so no passive strut realises it: {verdict.reason}",
@@ -324,6 +398,7 @@ def realise(y: Admittance, search: bool = False) -> Realisation:
     for tol in AXIS_TOLS:
         scale = _scale_of(y)
         scale.axis_tol = tol
+        scale.pantell = bott_duffin == "pantell"
         n = np.array(y.num) * scale.omega ** np.arange(len(y.num)) / scale.mag
         d = np.array(y.den) * scale.omega ** np.arange(len(y.den))
         try:
@@ -332,7 +407,8 @@ def realise(y: Admittance, search: bool = False) -> Realisation:
             if tol == AXIS_TOLS[-1] and result is None:
                 raise
             continue
-        method = "bott-duffin" if scale.bott_duffin_steps else "foster-cauer"
+        method = ("bott-duffin-pantell" if scale.pantell_steps else "bott-duffin") if scale.bott_duffin_steps \
+            else "foster-cauer"
         candidate = Realisation(strut, method, y, match_error(strut, y))
         if result is None or candidate.max_error < result.max_error:
             result = candidate
