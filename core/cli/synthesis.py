@@ -30,7 +30,7 @@ def _pr(args: argparse.Namespace) -> dict:
 def _realise(args: argparse.Namespace) -> dict:
     from core.synthesis.realise import realise
 
-    return realise(admittance_from_args(args), search=args.search).to_dict()
+    return realise(admittance_from_args(args), search=args.search, bott_duffin=args.bott_duffin).to_dict()
 
 
 def _ceiling(args: argparse.Namespace) -> dict:
@@ -99,6 +99,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--search", action="store_true",
                    help="then search the catalogue's series-parallel trees (up to five elements) for a smaller "
                         "strut of the same admittance (seconds of CPU)")
+    p.add_argument("--bott-duffin", choices=("plain", "pantell"), default="plain",
+                   help="Bott-Duffin's step as published (6 reactive elements a step) or with Pantell's "
+                        "reduction (5 a step, a bridge)")
     p.set_defaults(func=_realise, render=_render_realise)
     register_ceiling(subparsers)
     p = subparsers.add_parser("networks", help="every two-terminal network of up to N springs, dampers and "

@@ -218,6 +218,10 @@ def _pantell(rn: np.ndarray, rd: np.ndarray, dual: bool, scale: _Scale, w0: floa
     C' = C + C1, Lx = L1 C1 / C', C2 = L L1 C' / (F(k)^2 (C1 L1 + L C')),
     L2 = C1 F(k)^2 (C1 L1 + L C') / (L C'): L1, C1 and C become Lx and C', one element fewer.
     """
+    roots = companion_roots(trim(rn))
+    if not roots.size:
+        return None
+    w0 = float(abs(roots[np.argmin(np.abs(roots - 1j * w0))]))  # the zero itself, as step 1 would find it
     quad = np.array([w0 * w0, 0.0, 1.0])
     q, _ = P.polydiv(rn, quad)  # rn = (s^2 + w0^2) q: Z1 = F(k) R is zero at +-jw0
     residue = float((P.polyval(1j * w0, rd) / P.polyval(1j * w0, fk * P.polyder(rn))).real)

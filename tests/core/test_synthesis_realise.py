@@ -7,12 +7,14 @@ import numpy as np
 import pytest
 from numpy.polynomial import polynomial as P
 
+from core.errors import InerterLabError
 from core.catalogue.structures import Strut as CatalogueStrut, struts, text
 from core.network import Network
 from core.ride import ride_measures
 from core.road.spectrum import Road
 from core.synthesis.admittance import Admittance, catalogue_admittance
 from core.synthesis.pr import pr_test
+from core.synthesis import realise as realise_module
 from core.synthesis.realise import MATCH_TOL, realise
 from core.synthesis.search import _signature, bridge_strut, candidates, smaller_equivalent
 from core.synthesis.strut import STRUT_ELEMENTS, Strut, linked_network, network_strut
@@ -72,6 +74,83 @@ def test_random_pr_biquadratics_including_minimum_functions():
         methods.add(r.method)
         assert independent_error(r.strut, y) < 1e-5, (a0, a1, a2, d0, d1, d2)
     assert methods == {"foster-cauer", "bott-duffin"}
+
+
+def pantell_steps(y: Admittance, monkeypatch) -> tuple:
+    """(the Pantell realisation of y, how many reduced Bott-Duffin steps it took), counted at the step itself."""
+    steps = []
+    step = realise_module._pantell
+
+    def counted(*args, **kwargs):
+        tree = step(*args, **kwargs)
+        steps.append(tree is not None)
+        return tree
+
+    monkeypatch.setattr(realise_module, "_pantell", counted)
+    r = realise(y, bott_duffin="pantell")
+    monkeypatch.undo()
+    return r, sum(steps)
+
+
+def test_pantell_on_the_biquadratic_minimum_function(monkeypatch):
+    plain = realise(MINIMUM)
+    r, steps = pantell_steps(MINIMUM, monkeypatch)
+    assert steps == 1 and r.method == "bott-duffin-pantell"
+    assert (plain.elements, reactive(plain.strut)) == (8, 6)
+    assert (r.elements, reactive(r.strut)) == (7, 5)  # one reactive element fewer, the same two dampers
+    assert r.strut.expression is None  # a bridge: not series-parallel
+    assert independent_error(r.strut, MINIMUM) < 1e-9
+    # the values found by a least-squares fit of this graph (7 free values) to Y, done once by hand
+    values = sorted((b.element, round(b.value, 9)) for b in r.strut.branches)
+    assert values == [("damper", 1.0), ("damper", 4.0), ("inerter", round(5 / 9, 9)), ("inerter", 5.0),
+                      ("spring", round(10 / 9, 9)), ("spring", 2.0), ("spring", 10.0)]
+
+
+def test_pantell_on_random_biquadratics_one_element_fewer(monkeypatch):
+    rng = np.random.default_rng(7)
+    reduced = 0
+    for i in range(40):
+        a0, a2, d0, d2, d1 = 10 ** rng.uniform(-1, 1, 5)
+        edge = (math.sqrt(a0 * d2) - math.sqrt(a2 * d0)) ** 2 / d1
+        a1 = edge * (1.0 if i % 2 == 0 else 10 ** rng.uniform(0, 1)) + (1e-3 if edge == 0 else 0)
+        y = Admittance((a0, a1, a2), (d0, d1, d2))
+        plain = realise(y)
+        r, steps = pantell_steps(y, monkeypatch)
+        assert independent_error(r.strut, y) < 1e-5, (a0, a1, a2, d0, d1, d2)
+        assert plain.elements - r.elements == reactive(plain.strut) - reactive(r.strut) == steps
+        assert steps == (plain.method == "bott-duffin")
+        reduced += steps
+    assert reduced >= 15
+
+
+@pytest.mark.parametrize("size", [4, 5])
+def test_pantell_on_catalogue_struts_one_element_fewer_a_step(size, monkeypatch):
+    """Random values on catalogue struts (degree up to 4): every Bott-Duffin step, nested ones included,
+    loses exactly one reactive element."""
+    rng = np.random.default_rng(100 + size)
+    trees = [s for s in struts(size) if s.elements == size][:: 1 if size == 4 else 6]
+    steps_seen, unchecked = set(), []
+    for strut in trees:
+        y = catalogue_admittance(strut, 10 ** rng.uniform(1, 5, size))
+        try:
+            plain = realise(y)
+            r, steps = pantell_steps(y, monkeypatch)
+        except InerterLabError:  # ill-conditioned at these values (both forms checked, one missed 1e-6)
+            unchecked.append(strut.id)
+            continue
+        assert independent_error(r.strut, y) < 1e-5, strut.id
+        assert all(b.value > 0 for b in r.strut.branches) and r.max_error <= MATCH_TOL
+        assert plain.elements - r.elements == reactive(plain.strut) - reactive(r.strut) == steps, strut.id
+        assert np.allclose(r.strut.admittance()(1j * np.logspace(-2, 3, 30)), y(1j * np.logspace(-2, 3, 30)),
+                           rtol=1e-6), strut.id
+        steps_seen.add(steps)
+    assert max(steps_seen) >= 1 and len(unchecked) <= 1, unchecked
+
+
+def test_bott_duffin_option_is_checked():
+    with pytest.raises(InerterLabError) as err:
+        realise(MINIMUM, bott_duffin="brune")
+    assert err.value.field == "bott_duffin"
 
 
 def two_reactive(max_elements: int) -> list:
@@ -152,6 +231,14 @@ def test_realise_cli(cli):
     assert doc["method"] == "bott-duffin" and doc["elements"] == len(doc["strut"]["branches"]) == 8
     assert doc["strut"]["terminals"] == [2, 3]
     assert all(set(b) == {"element", "nodes", "value"} for b in doc["strut"]["branches"])
+    assert independent_error(Strut.from_dict(doc["strut"]), MINIMUM) < 1e-9
+
+
+def test_realise_cli_pantell(cli):
+    doc = cli("realise", "--num", "4,1,1", "--den", "1,1,1", "--bott-duffin", "pantell", "--json").json()
+    assert set(doc) == {"strut", "elements", "method", "expression"}
+    assert doc["method"] == "bott-duffin-pantell" and doc["elements"] == len(doc["strut"]["branches"]) == 7
+    assert doc["expression"] is None
     assert independent_error(Strut.from_dict(doc["strut"]), MINIMUM) < 1e-9
 
 
