@@ -418,6 +418,12 @@ def realise(y: Admittance, search: bool = False, bott_duffin: str = "plain") -> 
             result = candidate
         if result.max_error <= MATCH_TOL:
             break
+    if bott_duffin == "pantell" and result.method == "bott-duffin-pantell":
+        # the reduced step's remainders are realised from 1 / y, not from F(k) R: nested steps can then
+        # differ, and the plain form is kept on the rare inputs where it ends smaller
+        plain = realise(y, bott_duffin="plain")
+        if plain.elements < result.elements:
+            result = plain
     if search:
         from core.synthesis.search import smaller_equivalent
 

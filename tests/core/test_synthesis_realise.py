@@ -147,6 +147,25 @@ def test_pantell_on_catalogue_struts_one_element_fewer_a_step(size, monkeypatch)
     assert max(steps_seen) >= 1 and len(unchecked) <= 1, unchecked
 
 
+@pytest.mark.parametrize("c, parallel", [(10.0, True), (10.0, False), (0.2, True), (3.0, False)])
+def test_pantell_on_degree_four_minimum_functions_three_nested_steps(c, parallel, monkeypatch):
+    """Two minimum functions at frequencies c apart, in parallel or in series: degree 4, three Bott-Duffin steps."""
+    other = Admittance((4.0, c, c * c), (1.0, c, c * c))
+    y = MINIMUM + other if parallel else MINIMUM.series(other)
+    plain = realise(y)
+    r, steps = pantell_steps(y, monkeypatch)
+    assert independent_error(r.strut, y) < 1e-6 and independent_error(plain.strut, y) < 1e-6
+    assert steps == 3 and (plain.elements, r.elements) == (25, 22)
+    assert reactive(plain.strut) - reactive(r.strut) == 3
+
+
+def test_pantell_never_more_elements_than_plain(monkeypatch):
+    # here the reduced steps' remainders, realised from 1 / y, take more elements than the plain form's
+    y = MINIMUM + Admittance((4.0, 3.0, 9.0), (1.0, 3.0, 9.0))
+    plain, r = realise(y), realise(y, bott_duffin="pantell")
+    assert plain.elements == 17 and r.elements <= plain.elements and independent_error(r.strut, y) < 1e-6
+
+
 def test_bott_duffin_option_is_checked():
     with pytest.raises(InerterLabError) as err:
         realise(MINIMUM, bott_duffin="brune")
