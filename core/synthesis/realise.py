@@ -217,6 +217,7 @@ def _pantell(rn: np.ndarray, rd: np.ndarray, dual: bool, scale: _Scale, w0: floa
     1 / (C2 s + 1 / (L2 s)) has F's impedance for every y when (solved symbolically)
     C' = C + C1, Lx = L1 C1 / C', C2 = L L1 C' / (F(k)^2 (C1 L1 + L C')),
     L2 = C1 F(k)^2 (C1 L1 + L C') / (L C'): L1, C1 and C become Lx and C', one element fewer.
+    (The arrangement was found by search, the values solved; docs/synthesis.md says how.)
     """
     roots = companion_roots(trim(rn))
     if not roots.size:
