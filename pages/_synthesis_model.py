@@ -226,7 +226,8 @@ def measures(y: Admittance, state: Mapping, ceiling: Mapping | None = None) -> l
     list of dict
         Per measure: ``measure``, ``unit``, ``value``, ``s1`` (S1 optimised for that measure),
         ``vs_s1_pct``, ``ceiling`` (the ceiling strut's value; None without a matching ceiling),
-        ``vs_ceiling_pct``, ``optimised`` (whether the ceiling was optimised for this measure).
+        ``vs_ceiling_pct``, ``optimised`` (whether the ceiling was optimised for this measure), ``problem``
+        (why the value could not be computed, its value then NaN; None).
     """
     question = catalogue.question_of(state)
     top = ceiling if ceiling and ceiling_matches(ceiling, state) else None
@@ -235,12 +236,16 @@ def measures(y: Admittance, state: Mapping, ceiling: Mapping | None = None) -> l
     rows = []
     for m in SHOWN:
         q = Question(measure=m, car=question.car, road=question.road)
-        value = measure_of(y, m, q)
+        try:
+            value, problem = measure_of(y, m, q), None
+        except InerterLabError as exc:  # e.g. a band peak double precision cannot vouch for
+            value, problem = math.nan, str(exc)
         s1_value = optimise_strut(s1, q).value
         top_value = (top["value"] if top["objective"] == m else measure_of(top_y, m, q)) if top else None
         rows.append({"measure": m, "unit": MEASURE_TEXT[m][1], "value": value, "s1": s1_value,
                      "vs_s1_pct": _pct(value, s1_value), "ceiling": top_value,
-                     "vs_ceiling_pct": _pct(value, top_value), "optimised": bool(top and top["objective"] == m)})
+                     "vs_ceiling_pct": _pct(value, top_value), "optimised": bool(top and top["objective"] == m),
+                     "problem": problem})
     return rows
 
 

@@ -216,8 +216,9 @@ def show_measures(num, den, texts, text_ids, road, objective, top):
         head += [f"ceiling strut (degree {top['degree']}, best {top['objective']})", "vs ceiling"]
     body = []
     for r in rows:
-        cells = [r["measure"], fmt.quantity(r["value"], r["unit"], 5), fmt.quantity(r["s1"], r["unit"], 5),
-                 fmt.percent(r["vs_s1_pct"])]
+        value = (html.Span(fmt.quantity(r["value"], r["unit"], 5), title=r["problem"], className="text-danger")
+                 if r.get("problem") else fmt.quantity(r["value"], r["unit"], 5))
+        cells = [r["measure"], value, fmt.quantity(r["s1"], r["unit"], 5), fmt.percent(r["vs_s1_pct"])]
         if with_top:
             cells += [html.Strong(fmt.quantity(r["ceiling"], r["unit"], 5)) if r["optimised"]
                       else fmt.quantity(r["ceiling"], r["unit"], 5), fmt.percent(r["vs_ceiling_pct"])]
@@ -225,6 +226,8 @@ def show_measures(num, den, texts, text_ids, road, objective, top):
     note = ("" if with_top else "Compute the ceiling (above) for this car and road to compare with it. ")
     return [dbc.Table([html.Thead(html.Tr([html.Th(h) for h in head])), html.Tbody(body)], size="sm",
                       responsive=True, class_name="mb-1"),
+            *(html.P(f"{r['measure']} of this strut: {r['problem']}", className="text-danger small mb-1")
+              for r in rows if r.get("problem")),
             html.P(note + "Percentages: this strut's measure above (+) or below (−) the other's; lower is better.",
                    className="text-muted mb-0")]
 

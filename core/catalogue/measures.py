@@ -83,10 +83,10 @@ def _bridge(*arms: tuple[Poly, Poly]) -> tuple[Poly, Poly]:
     here over the product of the d_i (Z5 = 0: two series pairs in parallel; Z5 -> inf: P and Q one node).
     """
     (n1, d1), (n2, d2), (n3, d3), (n4, d4), (n5, d5) = arms
-    s13, s24 = _add(_mul(n1, d3), _mul(n3, d1)), _add(_mul(n2, d4), _mul(n4, d2))  # (Z1 + Z3) d1 d3, ...
-    s12, s34 = _add(_mul(n1, d2), _mul(n2, d1)), _add(_mul(n3, d4), _mul(n4, d3))
-    num = _add(_mul(_add(_mul(_mul(n1, n3), s24), _mul(_mul(n2, n4), s13)), d5), _mul(n5, _mul(s12, s34)))
-    den = _add(_mul(_mul(s13, s24), d5), _mul(n5, _add(_mul(s12, _mul(d3, d4)), _mul(s34, _mul(d1, d2)))))
+    s13, s24 = list_add(list_mul(n1, d3), list_mul(n3, d1)), list_add(list_mul(n2, d4), list_mul(n4, d2))  # (Z1 + Z3) d1 d3, ...
+    s12, s34 = list_add(list_mul(n1, d2), list_mul(n2, d1)), list_add(list_mul(n3, d4), list_mul(n4, d3))
+    num = list_add(list_mul(list_add(list_mul(list_mul(n1, n3), s24), list_mul(list_mul(n2, n4), s13)), d5), list_mul(n5, list_mul(s12, s34)))
+    den = list_add(list_mul(list_mul(s13, s24), d5), list_mul(n5, list_add(list_mul(s12, list_mul(d3, d4)), list_mul(s34, list_mul(d1, d2)))))
     return _cancel_s(num, den)
 
 

@@ -228,16 +228,46 @@ def test_any_json_gets_a_result_or_a_message_never_a_server_error(served, dep, c
     _fuzz(served, dep, True, caplog)
 
 
-def test_the_fuzz_catches_a_callback_that_raises():
-    app = dash.Dash(__name__)
-    app.layout = html.Div([html.Div(id="fz-in", children="1"), html.Div(id="fz-out")])
+#: The self-test's app, in a process of its own: a second Dash app in this process would change what
+#: the first one's pages and inline scripts are (tests/production/test_harden.py saw its hashes go).
+SELF_TEST = """
+import json, logging
+import dash
+from dash import Input, Output, html
+from pages._callback_errors import error_alert, on_callback_error
+from tests.pages.test_fuzz_callbacks import _fill, post, requests_of, server_callbacks
+
+seen = []
+logging.getLogger("inerterlab.callbacks").addHandler(type("H", (logging.Handler,), {"emit": lambda self, r: seen.append(r)})())
+out = {}
+for name, net in (("bare", None), ("net", on_callback_error)):
+    app = dash.Dash(name, on_error=net)
+    app.layout = html.Div([html.Div(id="fz-in", children="1"), html.Div(id="fz-out"), error_alert()])
 
     @app.callback(Output("fz-out", "children"), Input("fz-in", "children"))
     def breaks(value):
         return 1 / (float(value) - 1)  # ZeroDivisionError on the page's own value
 
-    client = app.server.test_client()
+    components = {"fz-in": app.layout.children[0], "fz-out": app.layout.children[1]}
     dep = server_callbacks(app)[0]
-    outputs, inputs, state = requests_of(dep, {"fz-in": app.layout.children[0], "fz-out": app.layout.children[1]})
-    filled = _fill(inputs, {"fz-in": app.layout.children[0]}, lambda strategy: True, False)  # the page's own value
-    assert post(client, dep, outputs, filled, state).status_code == 500
+    outputs, inputs, state = requests_of(dep, components)
+    filled = _fill(inputs, components, lambda strategy: True, False)  # the page's own value
+    response = post(app.server.test_client(), dep, outputs, filled, state)
+    out[name] = {"status": response.status_code, "body": response.get_data(as_text=True), "logged": len(seen)}
+print(json.dumps(out))
+"""
+
+
+def test_the_fuzz_catches_a_callback_that_raises():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    done = subprocess.run([sys.executable, "-c", SELF_TEST], cwd=root, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    out = json.loads(done.stdout.strip().splitlines()[-1])
+    assert out["bare"]["status"] == 500  # without the net: the server error the fuzz refuses
+    # With the net: a 200 whose answer opens the shell's alert, and the log record the typed fuzz refuses.
+    assert out["net"]["status"] == 200 and out["net"]["logged"] == 1
+    assert json.loads(out["net"]["body"])["sideUpdate"]["app-error"]["is_open"] is True

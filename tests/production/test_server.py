@@ -68,17 +68,21 @@ def test_production_serves_without_debug_mode(gunicorn_server):
     assert config["ui"] is False and config["props_check"] is False  # no dev tools, no debug menu
 
 
-def test_a_callback_that_raises_returns_500_without_a_traceback_and_the_server_keeps_serving(gunicorn_server):
+def test_a_callback_that_raises_says_so_on_the_page_without_a_traceback_and_the_server_keeps_serving(gunicorn_server):
     # A store that is not a dict makes the explorer's callback raise TypeError inside the page code.
+    # The shell's net (pages/_callback_errors) answers 200: no output changes, its alert opens.
     response = post(gunicorn_server.url, explorer_body(gunicorn_server.url, default_texts(), store="not a dict"))
-    assert response.status_code == 500
+    assert response.status_code == 200
     text = response.text
-    for leak in ("Traceback", 'File "', "TypeError", "explorer.py", "site-packages", "/work"):
+    for leak in ("Traceback", 'File "', "explorer.py", "site-packages", "/work"):
         assert leak not in text
-    assert "Internal server error" in text
+    answer = response.json()
+    assert answer["sideUpdate"]["app-error"]["is_open"] is True
+    assert "could not be updated" in answer["sideUpdate"]["app-error"]["children"]
+    assert "explorer-j1" not in answer.get("response", {})  # what was shown stays, said to be stale
     assert set(SECURITY_HEADERS) <= set(response.headers)
     assert post(gunicorn_server.url, explorer_body(gunicorn_server.url, default_texts())).status_code == 200
-    assert "TypeError" in gunicorn_server.log_text()  # the operator sees it in the log, not the user
+    assert "TypeError" in gunicorn_server.log_text()  # the operator sees the traceback in the log
 
 
 @pytest.mark.parametrize("texts, words", [
