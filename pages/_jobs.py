@@ -91,6 +91,12 @@ class Job:
     def ended(self) -> dict:
         return self._id("ended")
 
+    def watched(self, kind=Input) -> list:
+        """The dependencies :func:`view` reads, in its order: ``kind`` (``Input``, the default, or
+        ``State``) of the progress, running, outcome and cancelled stores."""
+        return [kind(self.progress, "data"), kind(self.running, "data"), kind(self.outcome, "data"),
+                kind(self.cancelled, "data")]
+
 
 def shell_stores() -> list[dcc.Store]:
     """The stores of every run, for the app's shell (they must never leave the layout)."""

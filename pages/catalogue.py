@@ -213,10 +213,7 @@ def forget_link(_clicks):
     Output(Ids.ROAD, "value"),
     Output(Ids.MEASURE, "value"),
     Output(Ids.N, "value"),
-    Input(JOB.progress, "data"),
-    Input(JOB.running, "data"),
-    Input(JOB.outcome, "data"),
-    Input(JOB.cancelled, "data"),
+    *JOB.watched(),
     State(Ids.LINK, "data"),
 )
 def show_run(progress, running, outcome, cancelled_run, linked):

@@ -230,10 +230,7 @@ table2_cancelled = jobs.note_cancel(TABLE2, Ids.CANCEL)
     Output(Ids.PROGRESS, "label"),
     Output(Ids.RUN, "disabled"),
     Output(Ids.CANCEL, "disabled"),
-    Input(TABLE2.progress, "data"),
-    Input(TABLE2.running, "data"),
-    Input(TABLE2.outcome, "data"),
-    Input(TABLE2.cancelled, "data"),
+    *TABLE2.watched(),
 )
 def show_table2_run(progress, running, outcome, cancelled):
     """The session's run of Tab. 2: its status and bar, here again after another page."""
@@ -276,10 +273,7 @@ def download_table2(_clicks, kept, table=None):
     Output(Ids.SWEEP_STOP, "value"),
     Output(Ids.SWEEP_N, "value"),
     Input(Ids.SWEEP_PARAM, "value"),
-    State(SWEEP.progress, "data"),
-    State(SWEEP.running, "data"),
-    State(SWEEP.outcome, "data"),
-    State(SWEEP.cancelled, "data"),
+    *SWEEP.watched(State),
 )
 def sweep_controls(param, progress, running, outcome, cancelled):
     """The page opens on the question of the session's sweep; another parameter takes its range."""
@@ -361,10 +355,7 @@ sweep_cancelled = jobs.note_cancel(SWEEP, Ids.SWEEP_CANCEL)
     Output(Ids.SWEEP_RUN, "disabled"),
     Output(Ids.SWEEP_CANCEL, "disabled"),
     Output(Ids.SWEEP_SHOWN, "data"),
-    Input(SWEEP.progress, "data"),
-    Input(SWEEP.running, "data"),
-    Input(SWEEP.outcome, "data"),
-    Input(SWEEP.cancelled, "data"),
+    *SWEEP.watched(),
 )
 def show_sweep_run(progress, running, outcome, cancelled):
     """The session's sweep: its status and bar, and its result when that answers the question asked."""
