@@ -42,7 +42,7 @@ import uuid
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from dash import Input, Output, State, callback, dcc, set_props
+from dash import Input, Output, State, callback, dcc, html, set_props
 from dash.exceptions import PreventUpdate
 
 from background import job_message
@@ -172,6 +172,14 @@ class JobView:
     @property
     def running(self) -> bool:
         return self.state in ("starting", "running", "finishing")
+
+    def status_line(self, text: str | None = None) -> html.Span:
+        """``text`` (default the status) in the view's tone, for the page's status line."""
+        return html.Span(self.status if text is None else text, className=_TONE_CLASS[self.tone])
+
+
+#: Bootstrap's text class of each :attr:`JobView.tone`.
+_TONE_CLASS = {"muted": "", "danger": "text-danger", "warning": "text-warning-emphasis"}
 
 
 def view(progress: Mapping | None, running: object, outcome: Mapping | None, cancelled: object,

@@ -231,8 +231,7 @@ def show_run(progress, running, outcome, cancelled_run, linked):
         question = view.question
         keep = ([fmt.typed(question[i["param"]]) for i in text_ids], question["road"], question["measure"],
                 str(question["n"]))
-    tone = {"muted": "", "danger": "text-danger", "warning": "text-warning-emphasis"}[view.tone]
-    return (html.Span(status, className=tone), view.bar[0], view.bar[1], view.running, not view.running, shown,
+    return (view.status_line(status), view.bar[0], view.bar[1], view.running, not view.running, shown,
             *keep)
 
 

@@ -187,10 +187,6 @@ TABLE2 = jobs.Job("table2")
 SWEEP = jobs.Job("sweep")
 
 
-def _tone(view: jobs.JobView) -> str:
-    return {"muted": "", "danger": "text-danger", "warning": "text-warning-emphasis"}[view.tone]
-
-
 @callback(Output(TABLE2.request, "data"), Input(Ids.RUN, "n_clicks"), prevent_initial_call=True)
 def ask_table2(clicks):
     """Run Tab. 2 again (a plain callback: the background one, in the shell, takes its request)."""
@@ -235,7 +231,7 @@ table2_cancelled = jobs.note_cancel(TABLE2, Ids.CANCEL)
 def show_table2_run(progress, running, outcome, cancelled):
     """The session's run of Tab. 2: its status and bar, here again after another page."""
     view = jobs.view(progress, running, outcome, cancelled, lambda _q: "Tab. 2")
-    return html.Span(view.status, className=_tone(view)), *view.bar, view.running, not view.running
+    return view.status_line(), *view.bar, view.running, not view.running
 
 
 @callback(
@@ -361,7 +357,7 @@ def show_sweep_run(progress, running, outcome, cancelled):
     """The session's sweep: its status and bar, and its result when that answers the question asked."""
     view = jobs.view(progress, running, outcome, cancelled, model.describe_sweep)
     shown = (outcome or {}).get("run") if view.show_result else None
-    return html.Span(view.status, className=_tone(view)), *view.bar, view.running, not view.running, shown
+    return view.status_line(), *view.bar, view.running, not view.running, shown
 
 
 @callback(
