@@ -120,7 +120,8 @@ def like(own, prop: str, component=None):
     if options:
         if isinstance(own, list) or getattr(component, "multi", False):
             return st.lists(st.sampled_from(options), max_size=len(options), unique=True)
-        clearable = getattr(component, "clearable", True) is not False and hasattr(component, "clearable")
+        # Only a dcc.Dropdown can be cleared (to None), and it can unless it says clearable=False.
+        clearable = isinstance(component, dcc.Dropdown) and getattr(component, "clearable", True) is not False
         return st.sampled_from(options + ([None] if clearable else []))
     low, high = getattr(component, "min", None), getattr(component, "max", None)
     if prop == "value" and isinstance(low, (int, float)) and isinstance(high, (int, float)):
