@@ -3,9 +3,10 @@ measure the output it is the RMS of (:data:`MEASURE_CURVES`).
 
 The explorer draws it in the browser: ``assets/explorer.js`` evaluates the two curves from the
 parameters on every slider move and fills :func:`explorer_frame` (the look, decided here in the one
-template) with them and with :func:`peak_markers` (the exact peaks, from the server). The home page
-draws the same figure on the server with :func:`explorer_figure`, which fills the same frame in
-Python, so both pages look alike.
+template) with them and with the band peaks' markers, which it computes too (``00-math.js``
+``peakMarkers``, held word for word to :func:`peak_markers` by tests/assets). The home page draws
+the same figure on the server with :func:`explorer_figure`, which fills the same frame in Python,
+so both pages look alike.
 """
 
 from __future__ import annotations
