@@ -73,7 +73,16 @@ def _options(parser: argparse.ArgumentParser, command: str | None) -> set[str]:
 def error_message(exc: InerterLabError, options: set[str]) -> str:
     """The CLI's words for an engine error: the message, and the flag of its field when it has one."""
     flag = "--" + exc.field.replace("_", "-") if exc.field else None
-    return f"{exc} ({flag})" if flag in options else str(exc)
+    return one_line(f"{exc} ({flag})" if flag in options else str(exc))
+
+
+def one_line(text: str) -> str:
+    """``text`` with every character that is not printable escaped (``\\n``, ``\\x1e``).
+
+    An error echoes what the user typed (a column name, a path); a line feed or a record separator in
+    it would break the one ``error: ...`` line that scripts read (``str.splitlines`` ends a line at both).
+    """
+    return "".join(ch if ch.isprintable() else ch.encode("unicode_escape").decode("ascii") for ch in text)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -105,6 +105,10 @@ def test_readable_output_without_json(capsys):
         (["topology", "--layout", "S9"], "unknown layout"),
         (["optimize", "--b-max", "-1"], "b_max"),
         (["nonsense"], "invalid choice"),
+        # What the user typed is echoed escaped: a record separator or a line feed in a column name
+        # ended the one line (str.splitlines breaks at both; found by tests/core/test_fuzz_cli.py).
+        (["fit", "examples/paper_eq9_eq12.csv", "--time-col", "0\x1e0"], "no column '0\\x1e0' for time"),
+        (["fit", "examples/paper_eq9_eq12.csv", "--force-col", "F\nx"], "no column 'F\\nx'"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(args, words):
