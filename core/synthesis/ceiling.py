@@ -37,7 +37,6 @@ from core.catalogue.optimise import Question
 from core.errors import InerterLabError
 from core.rational.response import band_peak
 from core.synthesis.admittance import Admittance
-from core.synthesis.pr import even_part
 from core.synthesis.realise import Realisation, realise
 
 #: Degrees the ceiling is computed for.
@@ -61,26 +60,43 @@ def parameter_count(degree: int, family: str) -> int:
 
 
 def family_a(theta: np.ndarray, degree: int) -> tuple[np.ndarray, np.ndarray]:
-    """(num, den) of family A at scaled parameters ``theta`` (s and Y in the car's units), ascending."""
+    """(num, den) of family A at scaled parameters ``theta`` (s and Y in the car's units), ascending.
+
+    The even part of num(s) den(-s) at s = jw (``core.synthesis.pr.even_part``) is linear in num: its
+    coefficient of x^k = w^{2k} is sum_j num_j (-1)^(j+k) den_(2k-j), the matrix solved here. Written
+    with ``np.convolve`` on these few coefficients: the ceiling's search calls this 30,000 times at
+    degree 2, where numpy.polynomial's checks cost 24 of its 38 s (cProfile).
+    """
     lin, quad, np_, nq = _sizes(degree)
-    it = iter(theta)
     den = np.ones(1)
+    i = 0
     for _ in range(lin):
-        den = P.polymul(den, [math.exp(next(it)), 1.0])
+        den = np.convolve(den, (math.exp(theta[i]), 1.0))
+        i += 1
     for _ in range(quad):
-        a, b = math.exp(next(it)), math.exp(next(it))
-        den = P.polymul(den, [b, a, 1.0])
-    p = np.array([next(it) for _ in range(np_)])
-    q = np.array([next(it) for _ in range(nq)]) if nq else np.zeros(1)
-    e = P.polyadd(P.polymul(p, p), P.polymulx(P.polymul(q, q)))
-    e = np.concatenate((e, np.zeros(degree + 1 - len(e))))[: degree + 1]
+        den = np.convolve(den, (math.exp(theta[i + 1]), math.exp(theta[i]), 1.0))
+        i += 2
+    p = np.asarray(theta[i:i + np_], dtype=float)
+    q = np.asarray(theta[i + np_:i + np_ + nq], dtype=float)
+    e = np.zeros(degree + 2)
+    e[: 2 * np_ - 1] = np.convolve(p, p)
+    if nq:
+        e[1:2 * nq] += np.convolve(q, q)
+    rows, cols, index, sign = _EVEN_PART[degree]
     basis = np.zeros((degree + 1, degree + 1))
-    for j in range(degree + 1):
-        unit = np.zeros(j + 1)
-        unit[j] = 1.0
-        col, _ = even_part(unit, den)
-        basis[: len(col), j] = col[: degree + 1]
-    return np.linalg.solve(basis, e), den
+    basis[rows, cols] = sign * den[index]
+    return np.linalg.solve(basis, e[: degree + 1]), den
+
+
+def _even_part_entries(degree: int) -> tuple[np.ndarray, ...]:
+    """(row k, column j, den's index 2k - j, sign (-1)^(j+k)) of the even-part matrix's entries."""
+    k, j = (a.ravel() for a in np.indices((degree + 1, degree + 1)))
+    inside = (2 * k - j >= 0) & (2 * k - j <= degree)
+    k, j = k[inside], j[inside]
+    return k, j, 2 * k - j, (-1.0) ** (j + k)
+
+
+_EVEN_PART = {n: _even_part_entries(n) for n in range(MAX_CEILING_DEGREE + 1)}
 
 
 def admittance_of(theta: np.ndarray, degree: int, family: str) -> tuple[np.ndarray, np.ndarray]:
@@ -92,7 +108,10 @@ def admittance_of(theta: np.ndarray, degree: int, family: str) -> tuple[np.ndarr
         c = math.exp(theta[1])  # Y0 a damper: family A of degree 0 is a constant
         return np.array([c, b]), np.ones(1)
     n0, d0 = family_a(theta[1:], degree - 1)
-    return P.polyadd(n0, b * P.polymulx(d0)), d0
+    num = np.zeros(len(d0) + 1)
+    num[: len(n0)] = n0
+    num[1:] += b * d0  # Y = b s + Y0
+    return num, d0
 
 
 @dataclass(frozen=True)
@@ -134,8 +153,7 @@ def _measure(num: np.ndarray, den: np.ndarray, question: Question, omega: float,
     powers = omega ** -np.arange(max(len(num), len(den)))
     n = mag * num * powers[: len(num)]
     d = den * powers[: len(den)]
-    z_num = P.polymulx(n)  # Z = s Y
-    polys = stiffness_polys(list(z_num), list(d), **question.car)
+    polys = stiffness_polys([0.0, *n.tolist()], d.tolist(), **question.car)  # Z = s Y
     if question.measure == "J":
         return band_peak(np.array(polys["x2"][::-1]), np.array(polys["den"][::-1]), question.fmin, question.fmax,
                          verify=False).J
