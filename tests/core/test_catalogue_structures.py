@@ -79,9 +79,54 @@ def _spring_path(tree) -> bool:
     return join(_spring_path(t) for t in tree[1:])
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 4, 5, pytest.param(6, marks=pytest.mark.slow)])
+@lru_cache(maxsize=None)
+def joined_forms(n: int) -> frozenset:
+    """The canonical forms of every binary tree of n leaves, joined from those of its two subtrees.
+
+    A tree's form (like operators flattened, parts sorted) is its root's operator over the parts of its
+    two subtrees' forms, so the set of forms of n leaves is built from the sets of fewer leaves without
+    listing the 979,776 labelled trees of six (88 s); held equal to the listing itself up to five below.
+    """
+    if n == 1:
+        return frozenset("kcb")
+    out = set()
+    for left in range(1, n):
+        for a, b in itertools.product(joined_forms(left), joined_forms(n - left)):
+            for op in "SP":
+                parts = [p for x in (a, b) for p in (x[1] if not isinstance(x, str) and x[0] == op else (x,))]
+                out.add((op, tuple(sorted(parts, key=repr))))
+    return frozenset(out)
+
+
+def _form_groups(form):
+    if isinstance(form, str):
+        return
+    yield form
+    for part in form[1]:
+        yield from _form_groups(part)
+
+
+def joined_count(n: int) -> int:
+    """:func:`brute_force_count` from :func:`joined_forms`: no like pair in a group, no spring path."""
+    def spring_path(form) -> bool:
+        if isinstance(form, str):
+            return form == "k"
+        return (all if form[0] == "S" else any)(spring_path(p) for p in form[1])
+
+    def like_pair(form) -> bool:
+        return any(group[1].count(leaf) > 1 for group in _form_groups(form) for leaf in "kcb")
+
+    return sum(1 for f in joined_forms(n) if not like_pair(f) and not spring_path(f))
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 5])
 def test_counts_match_an_independent_brute_force(n):
-    assert len(canonical_trees(n)) == brute_force_count(n)
+    assert len(canonical_trees(n)) == brute_force_count(n) == joined_count(n)
+    assert len(joined_forms(n)) == len({brute_canonical(t) for t in binary_trees(n)})
+
+
+def test_six_element_counts_match_the_forms_joined_from_smaller_trees():
+    assert len(canonical_trees(6)) == joined_count(6) == 1565
 
 
 def test_counts_are_the_issues_and_305_of_five_elements():
@@ -89,7 +134,7 @@ def test_counts_are_the_issues_and_305_of_five_elements():
     assert len(struts(4)) == 83
     assert len(canonical_trees(5)) == 305
     assert len(struts(5)) == 388
-    assert len(canonical_trees(6)) == 1565  # the brute force's (979,776 labelled trees), in the slow test
+    assert len(canonical_trees(6)) == 1565  # the forms joined from smaller trees (test below)
     assert len(struts(6)) == 1953
     assert len(struts(5, bridges=True)) == 448 and len(struts(6, bridges=True)) == 2013
     assert len(struts(4, bridges=True)) == 83  # bridges have five elements
