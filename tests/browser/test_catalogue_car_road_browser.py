@@ -38,7 +38,8 @@ def test_a_ranked_half_car_row_opens_road_with_its_strut_on_the_ranked_axle(duo,
     wait_until(lambda: urlparse(duo.driver.current_url).path == "/road", timeout=20)
     box = duo.wait_for_element('input[name="road-car-text-rear.values.c"]', timeout=30)
     assert fmt.typed(float(box.get_attribute("value"))) == fmt.typed(float(linked["rear.values.c"]))
-    rear = duo.find_element('#\\{\\"axle\\"\\:\\"rear\\"\\,\\"type\\"\\:\\"road-car-strut\\"\\}')
+    # the strut's menu comes with the car's controls, in a reply of its own (found missing at load 12)
+    rear = duo.wait_for_element('#\\{\\"axle\\"\\:\\"rear\\"\\,\\"type\\"\\:\\"road-car-strut\\"\\}', timeout=30)
     assert rear.text.startswith("c (S1: damper)")  # the browser shows the label's two spaces as one
     checked = duo.driver.execute_script(
         "return [...document.querySelectorAll('#road-car-kind input')].filter(i => i.checked).map(i => i.value)")
