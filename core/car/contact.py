@@ -40,6 +40,12 @@ CONTACT_PARAMS: Mapping[str, Param] = table((
 ))
 #: The most contact changes a run may have (a wheel chattering on the road).
 MAX_EVENTS = 20_000
+# A step's exact solution as Taylor series (_Modes.series): this many terms, the last three below this
+# fraction of the series' size, for modes no faster than this many rates per step (4^37 / 37! ~ 1e-21).
+_SERIES_TERMS, _SERIES_TOL, _SERIES_RATE = 40, 2.0**-56, 4.0
+# A mode's run of at most _SHORT samples goes by its recursion written out over _PIECE steps (fewer calls
+# than the filters'), as does a defective mode's run.
+_SHORT, _PIECE = 129, 16
 
 
 @dataclass(frozen=True)
@@ -114,6 +120,26 @@ def _mm(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.einsum("ij,jk->ik", a, b)
 
 
+@dataclass(frozen=True)
+class _Series:
+    """One step's exact solution as Taylor series in the step's fraction sigma in [0, 1]: the state
+    x(sigma h) = states @ sigma^k and each switching function g(sigma h) = guards @ sigma^k."""
+
+    states: np.ndarray
+    guards: np.ndarray
+
+    def state(self, sigma: float) -> np.ndarray:
+        """x(sigma h)."""
+        return self.states @ (sigma ** np.arange(self.states.shape[1]))
+
+    def guard(self, i: int, sigma: float) -> float:
+        """Switching function i at sigma h (Horner)."""
+        out = 0.0
+        for c in self.guards[i, ::-1].tolist():
+            out = out * sigma + c
+        return out
+
+
 class _Modes:
     """The car's affine equations under each combination of contacts, and their exact steps.
 
@@ -136,6 +162,17 @@ class _Modes:
         self._forces: dict = {}
         self._steps: dict = {}
         self._eig: dict = {}
+        self._unrolled: dict = {}
+        self._taylor: dict = {}
+        self._dynamics: dict = {}
+        # Each switching function is affine in the state and U = (roads, 1): g = gx x + gu U.
+        nw = self.nw
+        gx, gu = [-self.k[:, None] * self.cw], [np.hstack([np.diag(self.k), self.load[:, None]])]
+        if free_travel is not None:
+            for sign in (-1.0, 1.0):
+                gx.append(self.cs)
+                gu.append(np.hstack([np.zeros((nw, nw)), np.full((nw, 1), sign * free_travel)]))
+        self.gx, self.gu = np.vstack(gx), np.vstack(gu)
         self.dt = 1.0
 
     def forces(self, mode) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -155,14 +192,21 @@ class _Modes:
             self._forces[mode] = (fx, fr, fc)
         return self._forces[mode]
 
+    def dynamics(self, mode) -> tuple[np.ndarray, np.ndarray, float]:
+        """A_m, B_m of ``mode``'s x' = A_m x + B_m U, U = (roads, 1), and A_m's spectral radius [1/s]."""
+        if mode not in self._dynamics:
+            fx, fr, fc = self.forces(mode)
+            a = self.sys.a + self.sys.b @ fx
+            b = np.hstack([self.sys.b @ fr, (self.sys.b @ fc)[:, None]])
+            self._dynamics[mode] = (a, b, float(np.max(np.abs(np.linalg.eigvals(a)), initial=0.0)))
+        return self._dynamics[mode]
+
     def step(self, mode, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Phi, G_a - G_b and G_b of a step h [s] in ``mode`` (cached for the sampling step)."""
         key = (mode, h)
         if key in self._steps:
             return self._steps[key]
-        fx, fr, fc = self.forces(mode)
-        a = self.sys.a + self.sys.b @ fx
-        b = np.hstack([self.sys.b @ fr, (self.sys.b @ fc)[:, None]])
+        a, b, _ = self.dynamics(mode)
         n, m = a.shape[0], b.shape[1]
         big = np.zeros((n + 2 * m, n + 2 * m))
         big[:n, :n], big[:n, n:n + m], big[n:n + m, n + m:] = a * h, b * h, np.eye(m)
@@ -177,32 +221,116 @@ class _Modes:
         phi, g0, g1 = self.step(mode, h)
         return phi @ x + g0 @ np.append(r0, 1.0) + g1 @ np.append(r1, 1.0)
 
-    def block(self, mode, x, roads: np.ndarray) -> np.ndarray | None:
+    def taylor(self, mode) -> np.ndarray:
+        """(dt A_m)^j / j! for j < :data:`_SERIES_TERMS`, stacked (the series' matrices for the sampling step)."""
+        if mode not in self._taylor:
+            a = self.dynamics(mode)[0] * self.dt
+            powers = [np.eye(a.shape[0])]
+            for j in range(1, _SERIES_TERMS):
+                powers.append((a @ powers[-1]) / j)
+            self._taylor[mode] = np.vstack(powers)
+        return self._taylor[mode]
+
+    def series(self, mode, x, r0, r1, h: float) -> _Series | None:
+        """The exact solution over a step of h <= dt [s] from x, the roads going linearly from r0 to r1,
+        as its Taylor series in the step's fraction sigma (:class:`_Series`); None when ``mode`` is too
+        fast for :data:`_SERIES_TERMS` terms (then :meth:`advance` steps it).
+
+        It is the solution :meth:`advance` gives (a finite sum of exponentials is entire): with
+        v = A x + B U_0 and w = B (U_1 - U_0), the k-th term is
+        (h A)^(k-1) / (k-1)! v h / k + (h A)^(k-2) / (k-2)! w h / (k (k - 1)), kept when its last three
+        terms are below rounding of every state's and every switching function's series. A root search
+        evaluates a polynomial instead of one e^{Mh} a try, and no step of a new length needs its own e^{Mh}.
+        """
+        a, b, radius = self.dynamics(mode)
+        if radius * h > _SERIES_RATE or h > self.dt:
+            return None
+        n, count = x.size, _SERIES_TERMS
+        u0, du = np.append(r0, 1.0), np.append(r1 - r0, 0.0)
+        stacked = self.taylor(mode)  # (dt A)^j / j!, so (h A)^j / j! is rho^j times it
+        sv = (stacked @ (a @ x + b @ u0)).reshape(count, n)
+        sw = (stacked[:(count - 1) * n] @ (b @ du)).reshape(count - 1, n)
+        k = np.arange(1.0, count + 1.0)
+        rho = h / self.dt
+        states = np.empty((n, count + 1))
+        states[:, 0] = x
+        states[:, 1:] = (sv * (h / k * rho ** (k - 1.0))[:, None]).T
+        states[:, 2:] += (sw * (h / (k[1:] * (k[1:] - 1.0)) * rho ** (k[1:] - 2.0))[:, None]).T
+        guards = self.gx @ states
+        guards[:, 0] += self.gu @ u0
+        guards[:, 1] += self.gu @ du
+        if all(np.all(np.abs(c[:, -3:]) <= _SERIES_TOL * np.abs(c).sum(axis=1, keepdims=True))
+               for c in (states, guards)):
+            return _Series(states, guards)
+        return None
+
+    def block(self, mode, x, roads: np.ndarray) -> np.ndarray:
         """The states at every sample of ``roads`` (columns) from x at the first, staying in ``mode``.
 
-        The exact step's recursion x[k+1] = Phi x[k] + drive[k] in Phi's eigenvectors is one
-        first-order filter a component (``scipy.signal.lfilter``: compiled code, no Python loop);
-        None when Phi's eigenvectors are too ill-conditioned for that (the caller steps instead).
+        The exact step's recursion x[k+1] = Phi x[k] + drive[k]: a long run in Phi's eigenvectors, one
+        first-order filter a component (``scipy.signal.lfilter``: compiled code, but ~20 us a call);
+        a short one, or one whose eigenvectors are too ill-conditioned (a wheel in the air leaves the
+        body free to turn about the other axle: a defective Phi), :data:`_PIECE` samples at a time by
+        one product with the recursion written out (:meth:`unrolled`).
         """
         from scipy.signal import lfilter  # here: scipy.signal takes a second to import
 
         phi, g0, g1 = self.step(mode, self.dt)
-        if mode not in self._eig:
-            lam, vec = np.linalg.eig(phi)
-            self._eig[mode] = (lam, vec, np.linalg.inv(vec)) if np.linalg.cond(vec) < 1e8 else None
-        if self._eig[mode] is None:
-            return None
-        lam, vec, inv = self._eig[mode]
-        u = np.vstack([roads, np.ones(roads.shape[1])])
+        n = roads.shape[1]
+        modal = self.modal(mode, phi) if n > _SHORT else None
+        u = np.vstack([roads, np.ones(n)])
         real = _mm(g0, u[:, :-1]) + _mm(g1, u[:, 1:])
+        if n <= _SHORT or modal is None:
+            powers, toeplitz = self.unrolled(mode, phi)
+            size = x.size
+            out = np.empty((size, n))
+            out[:, 0] = x
+            for first in range(0, n - 1, _PIECE):
+                m = min(_PIECE, n - 1 - first) * size
+                piece = powers[:m] @ x + toeplitz[:m, :m] @ real[:, first:first + _PIECE].T.ravel()
+                out[:, first + 1:first + 1 + m // size] = piece.reshape(-1, size).T
+                x = out[:, first + m // size]
+            return out
+        lam, vec, inv = modal
         # complex products as real ones: numpy's complex matmul of these thin shapes is ~100x slower
         drive = _mm(inv.real, real) + 1j * _mm(inv.imag, real)
         z0 = inv @ x
-        z = np.empty((lam.size, roads.shape[1]), dtype=complex)
+        z = np.empty((lam.size, n), dtype=complex)
         z[:, 0] = z0
         for i, li in enumerate(lam):
             z[i, 1:], _ = lfilter([1.0], [1.0, -li], drive[i], zi=[li * z0[i]])
         return _mm(vec.real, z.real) - _mm(vec.imag, z.imag)
+
+    def unrolled(self, mode, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The recursion over :data:`_PIECE` steps as x[1..P] = powers x[0] + toeplitz drive[0..P-1], the
+        states and drives stacked: powers' blocks Phi^(i+1), toeplitz's block (i, j) Phi^(i-j) for j <= i."""
+        if mode not in self._unrolled:
+            size = phi.shape[0]
+            powers = [phi]
+            for _ in range(_PIECE - 1):
+                powers.append(phi @ powers[-1])
+            lower = [np.eye(size)] + powers[:-1]
+            toeplitz = np.zeros((_PIECE * size, _PIECE * size))
+            for i in range(_PIECE):
+                for j in range(i + 1):
+                    toeplitz[i * size:(i + 1) * size, j * size:(j + 1) * size] = lower[i - j]
+            self._unrolled[mode] = (np.vstack(powers), toeplitz)
+        return self._unrolled[mode]
+
+    def modal(self, mode, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """Phi's eigenvalues, eigenvectors and the rows of their inverse, one of each conjugate pair
+        (its vector doubled), or None when they are too ill-conditioned."""
+        if mode not in self._eig:
+            lam, vec = np.linalg.eig(phi)
+            if np.linalg.cond(vec) < 1e8:
+                # A real state's components on a conjugate pair of eigenvectors are conjugate: filter
+                # one of each pair (LAPACK's pairs are exact conjugates) and count it twice.
+                one = lam.imag >= 0
+                twice = np.where(lam.imag[one] > 0, 2.0, 1.0)
+                self._eig[mode] = (lam[one], vec[:, one] * twice, np.linalg.inv(vec)[one])
+            else:
+                self._eig[mode] = None
+        return self._eig[mode]
 
     def stays(self, mode, states: np.ndarray, roads: np.ndarray) -> np.ndarray:
         """Whether each column (state, road) keeps ``mode`` (no switching function has crossed)."""
@@ -238,6 +366,18 @@ class _Modes:
             over, under = g[nw + i], g[2 * nw + i]
             stop.append(1 if over > 0 else (-1 if under < 0 else 0))
         return contact, tuple(stop)
+
+
+def _crossing(gap, guard: int, h: float, g0: float, g1: float, series: _Series | None, xtol: float) -> float:
+    """Where within a step of h [s] switching function ``guard`` crosses zero: 0 when it is past zero at the
+    start already (g0, g1 its values at the ends, of the same sign), else Brent's root of its Taylor
+    series or, without one or when rounding leaves the series' ends of one sign, of ``gap(tau, guard)``
+    (the exact step by e^{Mh})."""
+    if g0 * g1 >= 0:
+        return 0.0
+    if series is not None and series.guard(guard, 0.0) * series.guard(guard, 1.0) < 0:
+        return h * brentq(lambda sigma: series.guard(guard, sigma), 0.0, 1.0, xtol=xtol / h)
+    return brentq(gap, 0.0, h, args=(guard,), xtol=xtol)
 
 
 def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start: np.ndarray | None = None,
@@ -296,32 +436,33 @@ def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start:
         states[:, j] = x
 
     record(0, mode, x)
-    j, chunk = 0, 32
+    j, chunk = 0, (32 if unilateral else t.size)  # the linear car never changes mode: one block
     while j < t.size - 1:
         # Run the mode ahead in one go (a chunk that doubles while nothing changes); keep it up to
         # the sample before its first change.
         run = modes.block(mode, x, roads[:, j:j + chunk + 1])
-        if run is not None:
-            ok = modes.stays(mode, run, roads[:, j:j + chunk + 1])
-            bad = np.flatnonzero(~ok)
-            last = (bad[0] - 1) if bad.size else run.shape[1] - 1  # columns 0..last keep the mode
-            chunk = 32 if bad.size else min(2 * chunk, 1 << 16)
-            if last > 0:
-                fx, fr, fc = modes.forces(mode)
-                cols = slice(j + 1, j + last + 1)
-                states[:, cols] = run[:, 1:last + 1]
-                u_all[:, cols] = _mm(fx, run[:, 1:last + 1]) + _mm(fr, roads[:, cols]) + fc[:, None]
-                airborne += (~np.array(mode[0])) * dt * last
-                x = run[:, last]
-                j += last
-                if j >= t.size - 1:
-                    break
+        ok = modes.stays(mode, run, roads[:, j:j + run.shape[1]])
+        bad = np.flatnonzero(~ok)
+        last = (bad[0] - 1) if bad.size else run.shape[1] - 1  # columns 0..last keep the mode
+        chunk = 32 if bad.size else min(2 * chunk, max(chunk, 1 << 16))
+        if last > 0:
+            fx, fr, fc = modes.forces(mode)
+            cols = slice(j + 1, j + last + 1)
+            states[:, cols] = run[:, 1:last + 1]
+            u_all[:, cols] = _mm(fx, run[:, 1:last + 1]) + _mm(fr, roads[:, cols]) + fc[:, None]
+            airborne += (~np.array(mode[0])) * dt * last
+            x = run[:, last]
+            j += last
+            if j >= t.size - 1:
+                break
         r0, r1 = roads[:, j], roads[:, j + 1]
         done = 0.0  # of this step
         while True:
             h = dt - done
             ra = r0 + (r1 - r0) * (done / dt)
-            x_end = modes.advance(mode, x, ra, r1, h)
+            # A whole step by its cached e^{M dt}; the rest of one after a change by the series
+            series = None if done == 0.0 else modes.series(mode, x, ra, r1, h)
+            x_end = modes.advance(mode, x, ra, r1, h) if series is None else series.state(1.0)
             g_end = modes.guards(mode, x_end, r1)
             after = modes.next_mode(mode, g_end)
             if after == mode:
@@ -343,14 +484,17 @@ def simulate_contact(car: ContactCar, t: np.ndarray, roads: np.ndarray, x_start:
                 rt = ra + (r1 - ra) * (tau / h)
                 return modes.guards(mode, modes.advance(mode, x, ra, rt, tau), rt)[guard]
 
+            g_start = modes.guards(mode, x, ra)
+            if series is None:
+                series = modes.series(mode, x, ra, r1, h)
             tau, change = h, candidates[0][1]
             for guard, what in candidates:
-                g0, g1 = gap(0.0, guard), g_end[guard]
-                root = brentq(gap, 0.0, h, args=(guard,), xtol=1e-12 * dt) if g0 * g1 < 0 else 0.0
+                root = _crossing(gap, guard, h, g_start[guard], g_end[guard], series, 1e-12 * dt)
                 if root < tau:
                     tau, change = root, what
-            rt = ra + (r1 - ra) * (tau / h)
-            x = modes.advance(mode, x, ra, rt, tau) if tau > 0 else x
+            if tau > 0:
+                rt = ra + (r1 - ra) * (tau / h)
+                x = modes.advance(mode, x, ra, rt, tau) if series is None else series.state(tau / h)
             airborne += (~np.array(mode[0])) * tau
             kind, i, value = change
             contact, stop = list(mode[0]), list(mode[1])
