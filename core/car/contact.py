@@ -322,7 +322,9 @@ class _Modes:
         (its vector doubled), or None when they are too ill-conditioned."""
         if mode not in self._eig:
             lam, vec = np.linalg.eig(phi)
-            if np.linalg.cond(vec) < 1e8:
+            # The modes' conditions are ~1e2 or, a wheel in the air, >= 1e6 (nearly defective): these
+            # lose digits in the eigenvectors (up to 1e-9 relative at 1e6) and run by the recursion.
+            if np.linalg.cond(vec) < 1e4:
                 # A real state's components on a conjugate pair of eigenvectors are conjugate: filter
                 # one of each pair (LAPACK's pairs are exact conjugates) and count it twice.
                 one = lam.imag >= 0
