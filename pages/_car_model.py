@@ -7,6 +7,7 @@ A box is named by its car-file field (``body.mass``, ``front.k2``, ``front.value
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import replace
 
@@ -38,6 +39,7 @@ def strut_choices() -> dict[str, str]:
     return {s.id: f"{s.id}  ({named.get(s.id, s.strut_expression)})" for s in struts(STRUT_ELEMENTS) if s.damped}
 
 
+@functools.cache  # a Car is immutable; the page read it some 16 times a callback (1 ms each)
 def example(kind: str) -> Car:
     """The car a kind starts with: docs/car.md's half car, examples/full_car.json's full car."""
     return example_full_car() if kind == "full" else example_half_car()

@@ -6,14 +6,14 @@ shows of them. Nothing here imports dash or plotly (the drawings are pages._car_
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from core.car.contact import CONTACT_PARAMS
 from core.car.flat_ride import FlatRide, flat_ride_pair
 from core.car.model import Car
-from core.car.runs import CarRun, simulate_car, time_step
+from core.car.runs import CarRun, simulate_car_pair
 from core.errors import InerterLabError
 from core.numbers import read_number
 from core.ride import GRAVITY
@@ -164,12 +164,9 @@ def car_road_view(car: Car, test: RoadTest, free_travel: float) -> CarRoadView:
     (a stiff element, e.g. a catalogue optimum on its spring's bound) runs at the step it needs
     (:func:`core.car.runs.time_step`), and the title says so.
     """
-    step = time_step(car, test.dt)
-    asked = test.dt if step < test.dt else None
-    if asked is not None:
-        test = replace(test, dt=step)
-    return CarRoadView(car, test, simulate_car(car, test, free_travel), simulate_car(car, test, linear=True),
-                       free_travel, asked)
+    run, linear = simulate_car_pair(car, test, free_travel, fit_step=True)
+    asked = test.dt if run.test.dt < test.dt else None
+    return CarRoadView(car, run.test, run, linear, free_travel, asked)
 
 
 def parse(kind: str, texts: Mapping[str, object], strut_ids: Mapping[str, object], tracks: object,

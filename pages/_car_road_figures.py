@@ -18,7 +18,7 @@ import numpy as np
 from pages import _theme as theme
 from pages._car_model import wheel_label
 from pages._car_road import CarRoadView
-from pages._figures import typed_array
+from pages._figures import typed_array, typed_rows
 
 #: Frames of the side view (plotly.js plays them; more would weigh on the page, fewer would judder).
 FRAMES = 90
@@ -116,11 +116,12 @@ def _typed_frames(rows: list, n: int, offset: float = 0.0) -> list[list[dict]]:
     as float32 typed arrays (plotly.js decodes them): as lists of floats their JSON took longer to encode
     than the runs to compute. A wheel's rim and tyre are red while it flies, a suspension orange on its stop."""
     xs_typed = [typed_array(np.asarray(xs)) for xs, _, _ in rows]
+    ys_typed = [typed_rows(np.asarray(ys)[:n] + offset) for _, ys, _ in rows]
     frames = []
     for i in range(n):
         data = []
-        for (xs, ys, mask), x_typed in zip(rows, xs_typed):
-            d = {"x": x_typed, "y": typed_array(ys[i] + offset)}
+        for (xs, ys, mask), x_typed, y_typed in zip(rows, xs_typed, ys_typed):
+            d = {"x": x_typed, "y": y_typed[i]}
             if mask is not None:
                 d["line"] = mask[1][0] if mask[0][i] else mask[1][1]
             data.append(d)

@@ -28,6 +28,14 @@ def typed_array(values: np.ndarray) -> dict:
     return {"dtype": "f4", "bdata": base64.b64encode(data.tobytes()).decode("ascii")}
 
 
+def typed_rows(values: np.ndarray) -> list[dict]:
+    """:func:`typed_array` of each row of a 2-D ``values``, converted in one go (an animation's frames)."""
+    data = np.ascontiguousarray(values, dtype="<f4")
+    raw, width = data.tobytes(), data.shape[1] * 4
+    return [{"dtype": "f4", "bdata": base64.b64encode(raw[i * width:(i + 1) * width]).decode("ascii")}
+            for i in range(data.shape[0])]
+
+
 def empty_figure(message: str) -> go.Figure:
     """A blank figure carrying ``message`` in its middle (before a run or a fit)."""
     # From one dict, validated once: the same figure built step by step took 16 ms of CPU, 2 ms

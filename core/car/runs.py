@@ -310,9 +310,37 @@ def simulate_car(car: Car, test: RoadTest | None = None, free_travel: float | No
     -------
     CarRun
     """
-    test = test or RoadTest()
+    return _runs(car, test or RoadTest(), free_travel, stop_stiffness, (linear,), fit_step=False)[0]
+
+
+def simulate_car_pair(car: Car, test: RoadTest | None = None, free_travel: float | None = None,
+                      stop_stiffness: float = CONTACT_PARAMS["stop_stiffness"].default,
+                      fit_step: bool = False) -> tuple[CarRun, CarRun]:
+    """The non-linear run of :func:`simulate_car` and the linear one beside it, the car's contact form,
+    its time-step check and its roads built once for both.
+
+    Parameters
+    ----------
+    car, test, free_travel, stop_stiffness
+        As :func:`simulate_car`'s.
+    fit_step : bool
+        True: a test whose dt the car does not take runs at :func:`time_step`'s step (the runs' ``test``
+        says which) instead of raising.
+
+    Returns
+    -------
+    tuple of CarRun
+        The non-linear run, the linear run.
+    """
+    return _runs(car, test or RoadTest(), free_travel, stop_stiffness, (False, True), fit_step)
+
+
+def _runs(car: Car, test: RoadTest, free_travel: float | None, stop_stiffness: float, linear: tuple[bool, ...],
+          fit_step: bool) -> list[CarRun]:
     contact = car_contact(car)
     longest = _longest_step(contact)
+    if fit_step and test.dt > longest:
+        test = replace(test, dt=step_within(test.dt, longest))
     if test.dt > longest:
         raise InerterLabError(
             f"dt = {test.dt:g} s is longer than a tenth of the fastest mode's period "
@@ -320,7 +348,10 @@ def simulate_car(car: Car, test: RoadTest | None = None, free_travel: float | No
             field="dt")
     t, roads, components, warnings = wheel_roads(car, test)
     start = steady_start(contact, *components) if components is not None else None
-    run = simulate_contact(contact, t, roads, start, None if linear else free_travel, stop_stiffness,
-                           unilateral=not linear)
-    return CarRun(car, test, run, roads, "linear" if linear else "unilateral", None if linear else free_travel,
-                  warnings)
+    out = []
+    for lin in linear:
+        run = simulate_contact(contact, t, roads, start, None if lin else free_travel, stop_stiffness,
+                               unilateral=not lin)
+        out.append(CarRun(car, test, run, roads, "linear" if lin else "unilateral", None if lin else free_travel,
+                          warnings))
+    return out

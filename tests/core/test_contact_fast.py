@@ -9,10 +9,10 @@ run of samples in one go (``_Modes.block``: the recursion written out, or Phi's 
 import numpy as np
 import pytest
 
-from core.car import load_car
-from core.car import contact
+from core.car import contact, load_car
 from core.car.contact import simulate_contact
-from core.car.runs import car_contact, simulate_car
+from core.car.runs import car_contact, simulate_car, simulate_car_pair, time_step
+from core.errors import InerterLabError
 from core.road.profiles import RoadTest
 from tests.core.test_car_runs import FULL, HALF
 
@@ -102,3 +102,19 @@ def test_the_linear_run_in_one_block_is_the_general_stepping(monkeypatch):
     slow = simulate_contact(car_contact(car), t, roads, unilateral=False)
     for name, series in slow.outputs.items():
         np.testing.assert_allclose(fast.outputs[name], series, rtol=0, atol=1e-10 * np.abs(series).max() + 1e-300)
+
+
+def test_the_pair_is_both_runs_and_fits_the_step():
+    car = load_car(HALF)
+    test = RoadTest(height=0.08, length=1.0, duration=1.0)
+    run, linear = simulate_car_pair(car, test, free_travel=0.05)
+    for got, want in ((run, simulate_car(car, test, free_travel=0.05)), (linear, simulate_car(car, test, linear=True))):
+        assert (got.contact, got.free_travel, got.test) == (want.contact, want.free_travel, want.test)
+        for name, series in want.run.outputs.items():
+            np.testing.assert_array_equal(got.run.outputs[name], series)
+    coarse = RoadTest(dt=0.02, duration=1.0)  # longer than a tenth of the wheel hop's period
+    with pytest.raises(InerterLabError) as err:
+        simulate_car_pair(car, coarse)
+    assert err.value.field == "dt"
+    run, linear = simulate_car_pair(car, coarse, fit_step=True)
+    assert run.test.dt == linear.test.dt == time_step(car, coarse.dt) < coarse.dt

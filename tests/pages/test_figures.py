@@ -9,7 +9,7 @@ import pytest
 from core.quarter_car.model import QuarterCar, dmf_closed_form
 from pages import _explorer_model as model
 from pages._explorer_figures import explorer_figure
-from pages._figures import typed_array
+from pages._figures import typed_array, typed_rows
 from pages._optimiser_figures import fig9_figure, fig10_figure, sweep_figure
 
 
@@ -23,6 +23,13 @@ def decode(array) -> np.ndarray:
 def test_typed_array_round_trips_to_float32():
     values = np.array([0.0, 1.5, 1e5, 3.14159265])
     assert decode(typed_array(values)) == pytest.approx(values, rel=1e-7)
+
+
+def test_typed_rows_are_each_rows_typed_array():
+    values = np.random.default_rng(3).normal(size=(5, 7)) * 10.0 ** np.arange(7)
+    rows = typed_rows(values)
+    assert rows == [typed_array(r) for r in values]
+    assert decode(rows[2]) == pytest.approx(values[2], rel=1e-7)
 
 
 def test_explorer_figure_carries_eq17_and_eq20_curves_and_the_exact_peaks():
