@@ -41,8 +41,9 @@ CONTACT_PARAMS: Mapping[str, Param] = table((
 #: The most contact changes a run may have (a wheel chattering on the road).
 MAX_EVENTS = 20_000
 # A step's exact solution as Taylor series (_Modes.series): this many terms, the last three below this
-# fraction of the series' size, for modes no faster than this many rates per step (4^37 / 37! ~ 1e-21).
-_SERIES_TERMS, _SERIES_TOL, _SERIES_RATE = 40, 2.0**-56, 4.0
+# fraction of the series' size (else e^{Mh}), tried for modes no faster than this many rates per step
+# (a 1e6 N/m stop's ~0.2 at 1 ms needs some 14 terms; 2^21 / 21! ~ 4e-14 needs more than these).
+_SERIES_TERMS, _SERIES_TOL, _SERIES_RATE = 24, 2.0**-56, 2.0
 # A mode's run of at most _SHORT samples goes by its recursion written out over _PIECE steps (fewer calls
 # than the filters'), as does a defective mode's run.
 _SHORT, _PIECE = 129, 16
@@ -251,17 +252,17 @@ class _Modes:
         sv = (stacked @ (a @ x + b @ u0)).reshape(count, n)
         sw = (stacked[:(count - 1) * n] @ (b @ du)).reshape(count - 1, n)
         k = np.arange(1.0, count + 1.0)
-        rho = h / self.dt
+        scaled = h * (h / self.dt) ** np.arange(count)  # h rho^(k-1), k = 1..count
         states = np.empty((n, count + 1))
         states[:, 0] = x
-        states[:, 1:] = (sv * (h / k * rho ** (k - 1.0))[:, None]).T
-        states[:, 2:] += (sw * (h / (k[1:] * (k[1:] - 1.0)) * rho ** (k[1:] - 2.0))[:, None]).T
-        guards = self.gx @ states
-        guards[:, 0] += self.gu @ u0
-        guards[:, 1] += self.gu @ du
-        if all(np.all(np.abs(c[:, -3:]) <= _SERIES_TOL * np.abs(c).sum(axis=1, keepdims=True))
-               for c in (states, guards)):
-            return _Series(states, guards)
+        states[:, 1:] = (sv * (scaled / k)[:, None]).T
+        states[:, 2:] += (sw * (scaled[:-1] / (k[1:] * (k[1:] - 1.0)))[:, None]).T
+        both = np.vstack([states, self.gx @ states])  # the states' series, then the switching functions'
+        both[n:, 0] += self.gu @ u0
+        both[n:, 1] += self.gu @ du
+        size = np.abs(both)
+        if np.all(size[:, -3:] <= _SERIES_TOL * size.sum(axis=1, keepdims=True)):
+            return _Series(states, both[n:])
         return None
 
     def block(self, mode, x, roads: np.ndarray) -> np.ndarray:
@@ -306,15 +307,13 @@ class _Modes:
         states and drives stacked: powers' blocks Phi^(i+1), toeplitz's block (i, j) Phi^(i-j) for j <= i."""
         if mode not in self._unrolled:
             size = phi.shape[0]
-            powers = [phi]
+            powers = [np.eye(size), phi]
             for _ in range(_PIECE - 1):
                 powers.append(phi @ powers[-1])
-            lower = [np.eye(size)] + powers[:-1]
-            toeplitz = np.zeros((_PIECE * size, _PIECE * size))
-            for i in range(_PIECE):
-                for j in range(i + 1):
-                    toeplitz[i * size:(i + 1) * size, j * size:(j + 1) * size] = lower[i - j]
-            self._unrolled[mode] = (np.vstack(powers), toeplitz)
+            lag = np.subtract.outer(np.arange(_PIECE), np.arange(_PIECE))  # i - j
+            blocks = np.where((lag >= 0)[:, :, None, None], np.stack(powers)[np.maximum(lag, 0)], 0.0)
+            toeplitz = blocks.transpose(0, 2, 1, 3).reshape(_PIECE * size, _PIECE * size)
+            self._unrolled[mode] = (np.vstack(powers[1:]), toeplitz)
         return self._unrolled[mode]
 
     def modal(self, mode, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
