@@ -120,7 +120,7 @@ def _typed_frames(rows: list, n: int, offset: float = 0.0) -> list[list[dict]]:
     frames = []
     for i in range(n):
         data = []
-        for (xs, ys, mask), x_typed, y_typed in zip(rows, xs_typed, ys_typed):
+        for (_, _, mask), x_typed, y_typed in zip(rows, xs_typed, ys_typed):
             d = {"x": x_typed, "y": y_typed[i]}
             if mask is not None:
                 d["line"] = mask[1][0] if mask[0][i] else mask[1][1]
