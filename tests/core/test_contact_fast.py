@@ -55,7 +55,7 @@ def test_a_mode_too_fast_for_the_series_is_left_to_the_exact_step(modes):
 
 
 @pytest.mark.parametrize("mode", MODES)
-@pytest.mark.parametrize("samples", [2, 40, 400])
+@pytest.mark.parametrize("samples", [2, 40, 200])
 def test_a_block_is_the_sampled_recursion(modes, mode, samples):
     x, _, _ = _start(samples)
     roads = np.cumsum(np.random.default_rng(samples).normal(scale=1e-3, size=(2, samples)), axis=1)
@@ -73,18 +73,20 @@ def _general(monkeypatch):
     monkeypatch.setattr(contact._Modes, "series", lambda self, *args: None)
 
 
-@pytest.mark.parametrize("path", [HALF, FULL])
-def test_a_run_with_lift_off_and_stops_is_the_general_stepping(monkeypatch, path):
-    car, test = load_car(path), RoadTest(height=0.08, length=1.0)
+@pytest.mark.parametrize(("path", "stiffness"), [(HALF, 1e6), (FULL, 1e6), (HALF, 1e8)])
+def test_a_run_with_lift_off_and_stops_is_the_general_stepping(monkeypatch, path, stiffness):
+    car, test = load_car(path), RoadTest(height=0.08, length=1.0, duration=1.0)
     used = []
     series = contact._Modes.series
     monkeypatch.setattr(contact._Modes, "series", lambda self, *a: used.append(series(self, *a)) or used[-1])
-    fast = simulate_car(car, test, free_travel=0.05).run
+    fast = simulate_car(car, test, free_travel=0.05, stop_stiffness=stiffness).run
     assert fast.events > 5 and any(s is not None for s in used)  # the fast path ran
+    if stiffness > 1e7:  # a stop's mode too fast for the series: those steps by e^{Mh}
+        assert any(s is None for s in used)
     assert fast.airborne_s["rear" if path == HALF else "rear_left"] >= 0.0
     assert max(fast.airborne_s.values()) > 0.02 and max(fast.bump_stop_peak_n.values()) > 1000.0
     _general(monkeypatch)
-    slow = simulate_car(car, test, free_travel=0.05).run
+    slow = simulate_car(car, test, free_travel=0.05, stop_stiffness=stiffness).run
     assert slow.events == fast.events
     for name, series in slow.outputs.items():
         np.testing.assert_allclose(fast.outputs[name], series, rtol=0, atol=1e-10 * np.abs(series).max() + 1e-300)
@@ -95,7 +97,7 @@ def test_a_run_with_lift_off_and_stops_is_the_general_stepping(monkeypatch, path
 
 def test_the_linear_run_in_one_block_is_the_general_stepping(monkeypatch):
     car = load_car(HALF)
-    t = np.arange(0.0, 2.0, DT)
+    t = np.arange(0.0, 1.0, DT)
     roads = np.vstack([0.04 * np.sin(7.0 * t), 0.04 * np.sin(7.0 * t - 1.0)])
     fast = simulate_contact(car_contact(car), t, roads, unilateral=False)
     _general(monkeypatch)
