@@ -16,7 +16,7 @@ from core.car.measures import car_measures
 from core.road.spectrum import Road
 from pages import _car_model as car_model
 from pages import _format as fmt
-from tests.browser.helpers import wait_until
+from tests.browser.helpers import as_phone, wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -73,7 +73,7 @@ def test_ride_half_car_follows_a_typed_inertia_and_keeps_a_bad_one(duo):
     assert "lf" in duo.find_element("#ride-car-alert").text
     assert lf.get_attribute("value") == "0" and "is-invalid" in lf.get_attribute("class")
     assert duo.find_element("#ride-car-measures").text == shown
-    duo.driver.set_window_size(390, 2400)
+    as_phone(duo, 2400)
     shot(duo, "ride-half-car-phone")
     assert duo.get_logs() == []
 
@@ -104,7 +104,7 @@ def test_road_half_car_flies_over_a_sharp_bump_and_says_for_how_long(duo):
     wait_until(lambda: duo.driver.execute_script(body) != before, timeout=10)
     assert "NaN" not in duo.driver.execute_script(body) and "null" not in duo.driver.execute_script(body)
     shot(duo, "road-half-car")
-    duo.driver.set_window_size(390, 2400)
+    as_phone(duo, 2400)
     shot(duo, "road-half-car-phone")
     assert duo.get_logs() == []
 
@@ -153,7 +153,7 @@ def test_ride_full_car_takes_the_coherent_tracks_from_the_list(duo):
     # The address bar is written once the values rest (assets/clientside.js, 250 ms).
     wait_until(lambda: parse_qs(urlparse(duo.driver.current_url).query).get("tracks") == ["isotropic"], timeout=10)
     shot(duo, "ride-full-car-isotropic")
-    duo.driver.set_window_size(390, 2400)
+    as_phone(duo, 2400)
     shot(duo, "ride-full-car-isotropic-phone")
     assert duo.get_logs() == []
 
@@ -205,7 +205,7 @@ def test_road_link_carries_the_half_car_and_the_free_travel_through_a_reload(duo
     assert duo.driver.find_element("css selector", '#road-car-kind input[value="half"]').is_selected()
     assert text_box(duo, "road", "body.pitch_inertia").get_attribute("value") == "2100"
     assert text_box(duo, "road", "contact.free_travel").get_attribute("value") == "0.04"
-    duo.driver.set_window_size(390, 2400)
+    as_phone(duo, 2400)
     fits = ("const gd = document.querySelector('#road-car-figure .js-plotly-plot');"
             "return gd.getBoundingClientRect().right <= document.documentElement.clientWidth + 1;")
     wait_until(lambda: duo.driver.execute_script(fits), timeout=10)  # plotly.js follows the narrower screen
