@@ -23,6 +23,7 @@ the same degree can never be below the true ceiling (tested: nor below this one)
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -60,26 +61,35 @@ def parameter_count(degree: int, family: str) -> int:
     return lin + 2 * quad + np_ + nq
 
 
+@functools.cache
+def _even_part_basis(degree: int) -> tuple[np.ndarray, np.ndarray]:
+    """(sign, index): column j of ``sign * den[index]`` is ``even_part(s^j, den)``'s E, for a den of
+    ``degree``. E's coefficient i is (-1)^i times s^(2i)'s in s^j den(-s), (-1)^i (-1)^k den[k] with
+    k = 2i - j (0 where k is outside den); family A solves with it at every step of its search."""
+    i, j = np.indices((degree + 1, degree + 1))
+    k = 2 * i - j
+    sign = np.where((k >= 0) & (k <= degree), (-1.0) ** (i + k), 0.0)
+    return sign, np.clip(k, 0, degree)
+
+
 def family_a(theta: np.ndarray, degree: int) -> tuple[np.ndarray, np.ndarray]:
     """(num, den) of family A at scaled parameters ``theta`` (s and Y in the car's units), ascending."""
     lin, quad, np_, nq = _sizes(degree)
-    it = iter(theta)
+    theta = np.asarray(theta, dtype=float)
     den = np.ones(1)
-    for _ in range(lin):
-        den = P.polymul(den, [math.exp(next(it)), 1.0])
-    for _ in range(quad):
-        a, b = math.exp(next(it)), math.exp(next(it))
-        den = P.polymul(den, [b, a, 1.0])
-    p = np.array([next(it) for _ in range(np_)])
-    q = np.array([next(it) for _ in range(nq)]) if nq else np.zeros(1)
-    e = P.polyadd(P.polymul(p, p), P.polymulx(P.polymul(q, q)))
-    e = np.concatenate((e, np.zeros(degree + 1 - len(e))))[: degree + 1]
-    basis = np.zeros((degree + 1, degree + 1))
-    for j in range(degree + 1):
-        unit = np.zeros(j + 1)
-        unit[j] = 1.0
-        col, _ = even_part(unit, den)
-        basis[: len(col), j] = col[: degree + 1]
+    for c in np.exp(theta[:lin]):
+        den = np.convolve(den, [c, 1.0])
+    for a, b in np.exp(theta[lin:lin + 2 * quad]).reshape(quad, 2):
+        den = np.convolve(den, [b, a, 1.0])
+    p, q = theta[lin + 2 * quad:lin + 2 * quad + np_], theta[lin + 2 * quad + np_:lin + 2 * quad + np_ + nq]
+    e = np.zeros(degree + 1)
+    pp = np.convolve(p, p)
+    e[: len(pp)] += pp
+    if nq:
+        qq = np.convolve(q, q)
+        e[1: 1 + len(qq)] += qq  # x q(x)^2
+    sign, index = _even_part_basis(degree)
+    basis = sign * den[index]
     return np.linalg.solve(basis, e), den
 
 
