@@ -176,8 +176,10 @@ def _trees(n: int, not_op: str) -> tuple[Tree, ...]:
     return tuple(sorted(out, key=text))
 
 
+@lru_cache(maxsize=None)
 def canonical_trees(n: int) -> tuple[Tree, ...]:
-    """Every admissible canonical strut tree of exactly ``n`` elements, sorted by text."""
+    """Every admissible canonical strut tree of exactly ``n`` elements, sorted by text (kept: the N
+    selector's counts, the car's strut choices and every catalogue run ask again; six takes a second)."""
     return tuple(t for t in _trees(n, "") if admissible(t))
 
 
@@ -384,6 +386,12 @@ def struts(max_elements: int, bridges: bool = False) -> tuple[Strut, ...]:
     if isinstance(max_elements, bool) or not isinstance(max_elements, int) or not 1 <= max_elements <= MAX_ELEMENTS:
         raise InerterLabError(f"max_elements must be an integer from 1 to {MAX_ELEMENTS}, got {max_elements!r}",
                               field="max_elements")
+    return _struts(max_elements, bool(bridges))
+
+
+@lru_cache(maxsize=None)
+def _struts(max_elements: int, bridges: bool) -> tuple[Strut, ...]:
+    # The same (immutable) struts each time: their cached properties (Z, symbols, damped) are kept too.
     out = []
     for n in range(1, max_elements + 1):
         out += [Strut(t) for t in canonical_trees(n)]

@@ -204,7 +204,8 @@ def test_each_ranked_row_opens_road_with_the_half_car_and_its_strut_on_the_ranke
         step = time_step(want, RoadTest().dt)
         assert (step < RoadTest().dt) is stiff
         assert (f"run at dt = {step:g} s, not 0.001 s" in str(out)) is stiff
-        simulate_car(want, RoadTest(dt=step))  # the engine takes the step the page chose
+        if stiff:  # the engine takes the step the page chose (a non-stiff car ran at 1 ms above)
+            simulate_car(want, RoadTest(dt=step))
         ran += not stiff
         assert not problems and shown.rear == want.rear and shown.mass == want.mass
         got = car_measures(shown, Road()).seat_acc_w
