@@ -34,10 +34,11 @@ def test_s1_optimum_beats_a_dense_brute_force():
 @pytest.mark.parametrize("k2, fmax", [(50e3, 50.0), (100e3, 50.0), (30e3, 10.0)])
 def test_s2_optimum_beats_a_brute_force_grid(k2, fmax):
     result = optimise("S2", k2=k2, fmax=fmax)
-    # Coarse global grid, then a fine grid around its best cell.
-    J0, c0, b0 = _grid_min(30, 350, 230e3, k2, 0, fmax, np.geomspace(100, 1e5, 60), np.linspace(0, 2000, 81))
-    fine = _grid_min(30, 350, 230e3, k2, 0, fmax, np.linspace(c0 * 0.8, c0 * 1.2, 61),
-                     np.linspace(max(b0 - 50, 0), b0 + 50, 61))
+    # Coarse global grid, then a fine grid around its best cell. These sizes land within 7e-4 of the
+    # optimum in all three cases (60 x 81 and 61 x 61, four times the work, within 5e-4).
+    J0, c0, b0 = _grid_min(30, 350, 230e3, k2, 0, fmax, np.geomspace(100, 1e5, 30), np.linspace(0, 2000, 41))
+    fine = _grid_min(30, 350, 230e3, k2, 0, fmax, np.linspace(c0 * 0.8, c0 * 1.2, 31),
+                     np.linspace(max(b0 - 50, 0), b0 + 50, 31))
     assert result.J <= fine[0] * (1 + 1e-12)
     assert result.J == pytest.approx(fine[0], rel=2e-3)
 
