@@ -42,7 +42,13 @@ def assert_solve_matches(net, reference):
     h = np.abs(net.solve(S))
     k = net.stiffness_matrix(S)
     free = [i - 1 for i in net.free_nodes]
-    cond = np.linalg.cond(k[:, free][:, :, free])
+    k_ff = k[:, free][:, :, free]
+    # The 2-norm condition number (an SVD a frequency, most of this check's time) only where it can
+    # pass 1e-10 / (64 eps): it is at most the Frobenius one, which an inverse gives, so elsewhere the
+    # bound is 1e-10 whatever the SVD would say.
+    cond = np.linalg.cond(k_ff, "fro")
+    near = ~(cond <= 1e-10 / (64 * np.finfo(float).eps))
+    cond[near] = np.linalg.cond(k_ff[near]) if near.any() else cond[near]
     rtol = np.maximum(1e-10, 64 * np.finfo(float).eps * cond)
     assert np.all(np.abs(h - reference) <= rtol * np.abs(reference)), np.max(np.abs(h - reference) / reference / rtol)
 
