@@ -1,10 +1,5 @@
 """The network optimiser against brute-force grids, fixed parameters and the paper's Tab. 2."""
 
-import json
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -12,8 +7,6 @@ from core.errors import InerterLabError
 from core.network import Network
 from core.optimise.network import band_peak_of, optimise_network, resolve_bounds
 from core.presets import PRESET_DIR, load_preset
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 def grid_minimum(network, names, axes, fmin, fmax):
@@ -98,14 +91,10 @@ def test_all_undamped_bounds_are_an_error():
         optimise_network(load_preset("s1").network, {"B": (0.0, 0.0)})
 
 
-def test_cli_optimise_network_json():
-    proc = subprocess.run(
-        [sys.executable, "-m", "core", "optimize-network", "--network", str(PRESET_DIR / "s1.json"),
-         "--free", "B", "--bounds", "B=2000:20000", "--fmax", "20", "--json"],
-        capture_output=True, text=True, cwd=ROOT,
-    )
-    assert proc.returncode == 0, proc.stderr
-    payload = json.loads(proc.stdout)
+def test_cli_optimise_network_json(cli):
+    # In process: test_cli_core's smoke test runs the real entry point.
+    payload = cli("optimize-network", "--network", PRESET_DIR / "s1.json", "--free", "B", "--bounds", "B=2000:20000",
+                  "--fmax", "20", "--json").json()
     assert payload["bounds"] == {"B": [2000.0, 20000.0]}
     optimum = Network.from_dict(payload["network"])
     assert optimum.branch("B").value == payload["values"]["B"]
