@@ -24,14 +24,29 @@ def node() -> str:
 
 @pytest.fixture(scope="session")
 def run_js(node):
-    """``run_js("assets/00-math.js", [[function, *args], ...])`` -> each call's result, from one node process.
+    """``run_js("assets/00-math.js", [[function, *args], ...])`` -> each call's result, from one node process
+    for the session (a node start is 0.1 s of CPU; the tests ask a dozen times).
 
     Typed arrays come back as lists; numbers keep every bit (JSON's shortest round-trip form).
     """
-    def run(module: str, calls: list) -> list:
-        done = subprocess.run([node, str(DRIVER), str(ROOT / module)], input=json.dumps(calls),
-                              capture_output=True, text=True, timeout=120, check=False)
-        assert done.returncode == 0, done.stderr
-        return json.loads(done.stdout)
+    process = subprocess.Popen([node, str(DRIVER)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, bufsize=1)
 
-    return run
+    def run(module: str, calls: list) -> list:
+        process.stdin.write(json.dumps({"module": str(ROOT / module), "calls": calls}) + "\n")
+        process.stdin.flush()
+        line = process.stdout.readline()
+        assert line, f"node ended: {process.stderr.read()}"
+        answer = json.loads(line)
+        assert not isinstance(answer, dict), answer["error"]  # a call that threw
+        return answer
+
+    yield run
+    process.stdin.close()
+    try:
+        process.wait(timeout=30)
+    finally:
+        if process.poll() is None:
+            process.kill()
+        process.stdout.close()
+        process.stderr.close()
