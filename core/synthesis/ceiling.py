@@ -38,7 +38,6 @@ from core.catalogue.optimise import Question
 from core.errors import InerterLabError
 from core.rational.response import band_peak
 from core.synthesis.admittance import Admittance
-from core.synthesis.pr import even_part
 from core.synthesis.realise import Realisation, realise
 
 #: Degrees the ceiling is computed for.

@@ -6,9 +6,6 @@ from __future__ import annotations
 import json
 import math
 import re
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -32,7 +29,6 @@ from core.devices import (
 from core.errors import InerterLabError
 from tests.conftest import CliRun, run_cli
 
-ROOT = Path(__file__).resolve().parents[2]
 TWO_PI = 2.0 * math.pi
 REL = 1e-12
 
@@ -451,12 +447,11 @@ def device_cli(*args: str) -> CliRun:
     return run_cli("device", *args)
 
 
-def test_cli_device_smoke_test_in_a_real_process():
-    # The one subprocess of the device commands: the entry point, stdout and exit status for real.
-    proc = subprocess.run([sys.executable, "-m", "core", "device", "ballscrew", "--json"], cwd=ROOT,
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, proc.stderr
-    assert json.loads(proc.stdout)["inertance_kg"] == pytest.approx(design("ballscrew").inertance, rel=REL)
+def test_cli_device_defaults_are_the_engines():
+    # In process: test_cli_core's smoke test runs the real entry point.
+    out = device_cli("ballscrew", "--json")
+    assert out.code == 0, out.err
+    assert json.loads(out.out)["inertance_kg"] == pytest.approx(design("ballscrew").inertance, rel=REL)
 
 
 def test_cli_ballscrew_contract():

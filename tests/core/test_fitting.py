@@ -16,8 +16,6 @@ import importlib.util
 import io
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -501,16 +499,14 @@ def test_cli_fits_a_headerless_file_by_column_index(cli, tmp_path):
     assert out["friction_N"] == pytest.approx(f_c, rel=0.05)
 
 
-def test_one_real_process_fits_the_paper_file_and_exits_2_on_a_bad_one(tmp_path):
-    # The fit command's one subprocess smoke test: the entry point, stdout and the exit status for real.
-    proc = subprocess.run([sys.executable, "-m", "core", "fit", str(EXAMPLES / "paper_eq9_eq12.csv"), "--json"],
-                          capture_output=True, text=True, cwd=ROOT, timeout=120)
-    assert proc.returncode == 0 and proc.stderr == ""
-    assert json.loads(proc.stdout)["paper_method"]["inertance_kg"] == pytest.approx(PAPER_MI, rel=1e-5)
+def test_the_fit_command_fits_the_paper_file_and_exits_2_on_a_bad_one(cli, tmp_path):
+    # In process: test_cli_core's smoke test runs the real entry point (two processes here cost 2 s of CPU).
+    run = fit_cli(cli, EXAMPLES / "paper_eq9_eq12.csv", "--json")
+    assert run.code == 0 and run.err == ""
+    assert json.loads(run.out)["paper_method"]["inertance_kg"] == pytest.approx(PAPER_MI, rel=1e-5)
     (tmp_path / "bad.csv").write_bytes(b"t,x,F\n")
-    proc = subprocess.run([sys.executable, "-m", "core", "fit", str(tmp_path / "bad.csv")], capture_output=True,
-                          text=True, cwd=ROOT, timeout=120)
-    assert proc.returncode == 2 and proc.stdout == "" and proc.stderr.startswith("error: ")
+    run = fit_cli(cli, tmp_path / "bad.csv")
+    assert run.code == 2 and run.out == "" and run.err.startswith("error: ")
 
 
 @pytest.mark.parametrize("scale", [1e300, 1e160])

@@ -1,8 +1,6 @@
 """Networks from JSON: the contract, closed forms derived by hand (every node), every validation error, the CLI."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -329,7 +327,7 @@ def test_not_an_object():
     assert "must be a JSON object" in error_of([1, 2])
 
 
-# ------------------------------------------------------------------ CLI (in process, one real subprocess)
+# ------------------------------------------------------------------ CLI (in process)
 
 
 @pytest.fixture
@@ -339,12 +337,11 @@ def s2_file(tmp_path):
     return str(path)
 
 
-def test_cli_network_file_smoke_test_in_a_real_process(s2_file):
-    # The one subprocess of this file: --network through the real entry point, stdout and exit status.
-    proc = subprocess.run([sys.executable, "-m", "core", "peak", "--network", s2_file, "--json"],
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, proc.stderr
-    assert json.loads(proc.stdout)["J"] == pytest.approx(1.24519649, rel=1e-7)
+def test_cli_network_file_gives_the_paper_peak(cli, s2_file):
+    # In process: test_cli_core's smoke test runs the real entry point.
+    run = cli("peak", "--network", s2_file, "--json")
+    assert run.code == 0, run.err
+    assert json.loads(run.out)["J"] == pytest.approx(1.24519649, rel=1e-7)
 
 
 def test_cli_dmf_network_equals_layout(cli, s2_file):
