@@ -8,6 +8,7 @@ print one line ``error: ...`` on stderr and exit 2.
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
 import sys
 from collections.abc import Sequence
@@ -61,6 +62,14 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+@functools.cache
+def _parser(command: str | None) -> argparse.ArgumentParser:
+    """:func:`build_parser` of ``command`` (None: every command), built once a process: parsing leaves a
+    parser as it was, and the pages' tests and the fuzzers run :func:`main` thousands of times in one
+    process (argparse's construction, its gettext look-ups included, took 5 ms a call)."""
+    return build_parser(command)
+
+
 def _options(parser: argparse.ArgumentParser, command: str | None) -> set[str]:
     """The option strings (``--k2`` ...) of ``command``'s subparser."""
     for action in parser._subparsers._group_actions if parser._subparsers else ():
@@ -90,7 +99,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser, options = None, set()
     try:
         argv = list(sys.argv[1:] if argv is None else argv)
-        parser = build_parser(argv[0] if argv else None)
+        parser = _parser(argv[0] if argv and argv[0] in COMMANDS else None)
         options = _options(parser, argv[0] if argv else None)
         args = parser.parse_args(argv)
         payload = args.func(args)
