@@ -36,8 +36,21 @@ def call(prop: str, contents=None, clicks=None, order="auto", filename=None, exa
                             stored)
 
 
-def test_an_example_is_identified_as_the_engine_identifies_it():
-    out = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1)
+@pytest.fixture(scope="module")
+def loaded():
+    """The default example loaded (the quick step: a second of CPU), shared by the tests that start from
+    it; the callbacks return new stores and never change their inputs."""
+    return call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1)
+
+
+@pytest.fixture(scope="module")
+def backlash_loaded():
+    """The backlash example loaded, shared as :func:`loaded` is."""
+    return call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1, example="broadband/backlash.csv")
+
+
+def test_an_example_is_identified_as_the_engine_identifies_it(loaded):
+    out = loaded
     stored, _, is_open = out[:3]
     assert stored["name"] == "compliant.csv" and not is_open
     engine = identify([EXAMPLES / model.DEFAULT_EXAMPLE], time_domain=False, averages=8).to_dict()
@@ -70,8 +83,8 @@ def test_use_in_the_car_links_a_network_ride_reads_with_the_fitted_admittance():
     assert pr_test(y).positive_real
 
 
-def test_an_order_or_averaging_change_refits_the_stored_file():
-    first = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1, example="broadband/backlash.csv")
+def test_an_order_or_averaging_change_refits_the_stored_file(backlash_loaded):
+    first = backlash_loaded
     again = call(f"{Ids.ORDER}.value", order="1", stored=first[0])
     assert again[0] == first[0] | {"order": "1"}  # the same file; the store says the order the next step uses
     assert "1 poles" in text_of(again[5])
@@ -86,8 +99,8 @@ def test_an_order_or_averaging_change_refits_the_stored_file():
     (("t [s],x [mm],F [N]\n" + "".join(f"{i / 1000},1.0,{math.sin(i / 5)}\n" for i in range(3000))).encode(),
      "constant"),
 ])
-def test_a_bad_file_is_named_and_the_one_before_stays(body, words):
-    first = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1)
+def test_a_bad_file_is_named_and_the_one_before_stays(body, words, loaded):
+    first = loaded
     out = call(f"{Ids.UPLOAD}.contents", contents=data_url(body), filename="bad.csv", stored=first[0])
     stored, alert, is_open = out[:3]
     assert is_open and stored is dash.no_update
@@ -105,8 +118,8 @@ def test_an_frf_table_upload_is_identified():
     assert "inerter-spring-damper" in text_of(out[5])
 
 
-def test_the_time_domain_step_shows_the_engines_numbers_and_the_best_supported_model():
-    first = call(f"{Ids.LOAD_EXAMPLE}.n_clicks", clicks=1, example="broadband/backlash.csv")
+def test_the_time_domain_step_shows_the_engines_numbers_and_the_best_supported_model(backlash_loaded):
+    first = backlash_loaded
     assert "time domain" in text_of(first[12])  # the quick step says the time-domain fits are running
     source, table, _links, _warnings, frf, _residual, _car, force, status = page().identify_in_time(first[0])
     engine = identify([EXAMPLES / "broadband" / "backlash.csv"], averages=8, check=True).to_dict()
