@@ -35,8 +35,10 @@ def newton(car: QuarterCar, road, t_eval):
         f1 = fs - car.k1 * (x1 - road(t))
         return [v1, v2, i11 * f1 - i12 * fs, i21 * f1 - i22 * fs]
 
+    # max_step: a tenth of the tests' 0.2 s bump, so no step passes over it; 1 ms steps gave the same
+    # response to 3e-11 of its peak with five times the right-hand side's calls.
     sol = solve_ivp(rhs, (t_eval[0], t_eval[-1]), [0.0, 0.0, 0.0, 0.0], t_eval=t_eval, method="DOP853",
-                    rtol=1e-12, atol=1e-14, max_step=1e-3)
+                    rtol=1e-12, atol=1e-14, max_step=0.02)
     x1, x2, v1, v2 = sol.y
     acc = np.array([rhs(t, y)[3] for t, y in zip(t_eval, sol.y.T.tolist())])
     return x1, x2, acc
@@ -76,8 +78,10 @@ def test_every_output_equals_lsim_of_its_transfer_function_on_the_same_grid(pres
     net = load_preset(preset).network
     polys = ride_polynomials(net)
     sim = simulate(net, RoadTest(road="sweep", freq=0.5, freq_end=12.0, height=0.02, duration=4.0, dt=5e-4))
-    for name, ride_name in (("body", "body"), ("wheel", "wheel"), ("body_acc", "body_acc"),
-                            ("travel", "travel"), ("tyre_force", "tyre_load")):
+    outputs = (("body", "body"), ("wheel", "wheel"), ("body_acc", "body_acc"), ("travel", "travel"),
+               ("tyre_force", "tyre_load"))
+    rows, feedthrough = [], []
+    for _, ride_name in outputs:
         num, den = (p[::-1] for p in polys.displacement_transfer(ride_name))  # ascending: highest power first for np.polyval
         num = np.trim_zeros(np.asarray(num) / den[0], "f")
         den = np.asarray(den) / den[0]
@@ -88,7 +92,16 @@ def test_every_output_equals_lsim_of_its_transfer_function_on_the_same_grid(pres
                 num = num[1:]
         else:
             d = 0.0
-        _, ref, _ = signal.lsim((num, den), sim.road, sim.t)
+        rows.append(np.pad(num, (len(den) - 1 - len(num), 0)))
+        feedthrough.append(d)
+    # The five share one denominator: one state-space run gives them all (lsim steps in Python; the
+    # realisation, tf2ss's, is the one lsim makes of each alone).
+    rows = np.array(rows)
+    while not rows[:, 0].any():  # the padding's zero columns (tf2ss would warn of them)
+        rows = rows[:, 1:]
+    a, b, c, _ = signal.tf2ss(rows, den)
+    _, refs, _ = signal.lsim((a, b, c, np.zeros((len(rows), 1))), sim.road, sim.t)
+    for (name, _), ref, d in zip(outputs, refs.T, feedthrough):
         ref = ref + d * sim.road
         assert np.abs(getattr(sim, name) - ref).max() <= 1e-9 * np.abs(ref).max(), name
 
