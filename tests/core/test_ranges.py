@@ -85,18 +85,30 @@ def test_a_band_beyond_its_table_range_is_refused_by_every_command_that_takes_on
 
 # ------------------------------------------------------------------------- the reference
 
+def reference_dmfs(car: dict):
+    """``f_hz -> |x2/x0|`` from the equations of motion in 50 digits, the car's numbers converted once."""
+    m1, m2, k1, k2, c, b = (mp.mpf(car[k]) for k in CAR)
+    two_pi_j = 2j * mp.pi
+
+    def dmf(f_hz: float) -> mp.mpf:
+        s = two_pi_j * mp.mpf(f_hz)
+        s2 = s**2
+        z = k2 + c * s + b * s2
+        return abs(k1 * z / ((m1 * s2 + k1) * (m2 * s2 + z) + z * m2 * s2))
+
+    return dmf
+
+
 def reference_dmf(car: dict, f_hz: float) -> mp.mpf:
     """|x2/x0| at ``f_hz`` from the equations of motion in 50 digits."""
-    m1, m2, k1, k2, c, b = (mp.mpf(car[k]) for k in CAR)
-    s = 2j * mp.pi * mp.mpf(f_hz)
-    z = k2 + c * s + b * s**2
-    return abs(k1 * z / ((m1 * s**2 + k1) * (m2 * s**2 + z) + z * m2 * s**2))
+    return reference_dmfs(car)(f_hz)
 
 
 def reference_grid_max(car: dict, fmin: float, fmax: float, n: int = 400) -> float:
     """The largest reference DMF on a grid (linear and geometric) of the band: a lower bound of J."""
     f = np.unique(np.concatenate((np.linspace(fmin, fmax, n), np.geomspace(max(fmin, fmax * 1e-5), fmax, n))))
-    return max(float(reference_dmf(car, x)) for x in f)
+    dmf = reference_dmfs(car)
+    return max(float(dmf(x)) for x in f)
 
 
 def check_peak(car: dict, J: float, f_peak: float, fmin: float, fmax: float, unbounded: bool) -> None:
