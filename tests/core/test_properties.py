@@ -3,6 +3,7 @@ the network JSON raises only InerterLabError (with a message), never another exc
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -120,13 +121,19 @@ preamble_lines = st.lists(st.text(alphabet="abcdefghijklmnopqrstuvwxyz ABCXYZ:.-
                           min_size=1, max_size=6)
 
 
+@functools.cache
+def _head_and_recording(path: Path):
+    """An example's first 20 kB up to a line end, and its recording (read once a file, not once an example)."""
+    raw = path.read_bytes()[:20000]
+    raw = raw[: raw.rindex(b"\n") + 1]
+    return raw, read_recording(raw)
+
+
 @PROPERTY
 @given(st.sampled_from(EXAMPLES), preamble_lines)
 def test_a_preamble_of_words_before_the_header_changes_nothing(path, lines):
     """A data-acquisition export's preamble (words, blank lines) is skipped to the header row."""
-    raw = path.read_bytes()[:20000]
-    raw = raw[: raw.rindex(b"\n") + 1]
-    plain = read_recording(raw)
+    raw, plain = _head_and_recording(path)
     with_preamble = read_recording("\n".join(lines).encode() + b"\n" + raw)
     for name in ("t", "x", "force"):
         np.testing.assert_array_equal(getattr(with_preamble, name), getattr(plain, name))
