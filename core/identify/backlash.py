@@ -88,7 +88,8 @@ def search_gap(rss: Callable[[float, int], float], bounds: tuple[float, float], 
     if 0 < i < trials.size - 1:  # the vertex of the parabola through the best three, in log(gap)
         z, r = np.log(trials[i - 1:i + 2]), values[i - 1:i + 2]
         denominator = (z[0] - z[1]) * (z[0] - z[2]) * (z[1] - z[2])
-        a = (z[2] * (r[1] - r[0]) + z[1] * (r[0] - r[2]) + z[0] * (r[2] - r[1])) / denominator
+        # Trials clipped to a bound coincide: no parabola through them (0/0 warned and gave NaN).
+        a = (z[2] * (r[1] - r[0]) + z[1] * (r[0] - r[2]) + z[0] * (r[2] - r[1])) / denominator if denominator else 0.0
         if a > 0:
             b = (z[2] ** 2 * (r[0] - r[1]) + z[1] ** 2 * (r[2] - r[0]) + z[0] ** 2 * (r[1] - r[2])) / denominator
             vertex = float(np.exp(np.clip(-b / (2 * a), z[0], z[2])))

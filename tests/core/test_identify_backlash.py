@@ -162,3 +162,23 @@ def test_best_supported_is_the_simplest_within_ten_percent_of_the_least():
     assert best_supported(errors, {"inerter": 1, "backlash": 2, "rational": 6, "friction": 3}) == "backlash"
     assert best_supported(errors | {"backlash": 5.7}, {"inerter": 1, "backlash": 2, "rational": 6,
                                                       "friction": 3}) == "friction"
+
+
+def test_the_play_search_at_a_bound_takes_the_bound_without_a_parabola_through_coinciding_trials():
+    """A residual falling to the upper bound: the trials clipped there coincide, and no 0/0 vertex is
+    tried (it warned 'invalid value' and asked for the residual at NaN; found by the CLI fuzz test)."""
+    import warnings
+
+    from core.identify.backlash import search_gap
+
+    asked = []
+
+    def rss(gap: float, q: int) -> float:
+        asked.append(gap)
+        return (gap - 1e-2) ** 2  # least beyond hi
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        best = search_gap(rss, (1e-4, 1e-3), q=4)
+    assert best == pytest.approx(1e-3, rel=1e-12)
+    assert all(np.isfinite(asked))
