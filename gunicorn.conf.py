@@ -40,3 +40,19 @@ loglevel = os.environ.get("GUNICORN_LOGLEVEL", "info")
 # answered such a link with a bare 400. 8,190 is the most gunicorn takes short of "unlimited".
 limit_request_line = int(os.environ.get("GUNICORN_LIMIT_REQUEST_LINE", "8190"))
 forwarded_allow_ips = os.environ.get("FORWARDED_ALLOW_IPS", "127.0.0.1")
+
+
+def post_worker_init(worker):
+    """A worker's first visitor is served as fast as its hundredth.
+
+    Dash sets itself up on a process's first request: every page's layout is built and checked,
+    /catalogue counts its struts, /optimizer computes Tab. 2 (1.4-2.7 s of CPU measured, in each of
+    the three workers, and again in each worker that ``max_requests`` starts anew). It runs here,
+    through Flask's test client, before the worker takes a connection.
+    """
+    import time
+
+    start = time.process_time()
+    status = worker.wsgi.test_client().get("/_dash-dependencies").status_code
+    worker.log.info("worker %s ready: Dash's first-request setup ran before serving (HTTP %s, %.2f s of CPU)",
+                    worker.pid, status, time.process_time() - start)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import base64
 import json
+import re
 
 import pytest
 import requests
@@ -167,3 +168,11 @@ def test_a_link_with_a_large_network_opens_under_gunicorn(gunicorn_server):
     value = "A" * 7000  # the page itself judges the value (pages._links); the server must let it through
     response = requests.get(f"{gunicorn_server.url}/ride?network={value}", timeout=30)
     assert response.status_code == 200 and "<title>" in response.text
+
+
+def test_each_worker_sets_dash_up_before_its_first_visitor(gunicorn_server):
+    """gunicorn.conf.py's post_worker_init: Dash's first-request setup (every layout built, Tab. 2) is
+    paid by the worker before it serves, not by the first visitor of each of the three workers."""
+    ready = re.findall(r"worker (\d+) ready: Dash's first-request setup ran before serving \(HTTP (\d+)",
+                       gunicorn_server.log_text())
+    assert len({pid for pid, _ in ready}) == 3 and {status for _, status in ready} == {"200"}
