@@ -106,13 +106,36 @@ def impedance(n: list[float], d: list[float]) -> tuple[float, float, np.ndarray,
     noise = 1e-12 * max(1.0, np.abs(num).max())  # what the subtractions above leave of a zero
     if den.size == 1 or not np.any(np.abs(rest) > noise):
         return b_inf, c_inf, np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0))
-    from scipy.signal import tf2ss  # here: scipy.signal takes a second to import, most commands never need it
-
-    # The rest's highest powers that are such noise go: tf2ss would strip them too, with a "badly
-    # conditioned" warning that says nothing here (a five-element strut's rest has them).
+    # The rest's highest powers that are such noise go (a five-element strut's rest has them).
     rest = rest[np.flatnonzero(np.abs(rest) > noise)[0]:]
-    a_q, b_q, c_q, _ = tf2ss(rest, den)
+    a_q, b_q, c_q = controllable_form(rest, den)
     return b_inf, c_inf, a_q, b_q, c_q
+
+
+def controllable_form(num: np.ndarray, den: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A, B, C of the strictly proper num / den in controller canonical form, as ``scipy.signal.tf2ss``
+    gives them (the same matrices, without its checks and conversions: a car is built thousands of
+    times in a search).
+
+    Parameters
+    ----------
+    num, den : ndarray
+        Descending powers, ``den`` monic, ``num`` shorter than ``den``, its first coefficient non-zero.
+
+    Returns
+    -------
+    a, b, c : ndarray
+        Shapes (k, k), (k, 1) and (1, k), k = ``len(den) - 1``.
+    """
+    k = den.size - 1
+    a = np.zeros((k, k))
+    a[0] = -den[1:]
+    a[np.arange(1, k), np.arange(k - 1)] = 1.0
+    b = np.zeros((k, 1))
+    b[0, 0] = 1.0
+    c = np.zeros((1, k))
+    c[0, k - num.size:] = num
+    return a, b, c
 
 
 def strut_impedance(spec: StrutSpec) -> tuple[float, float, np.ndarray, np.ndarray, np.ndarray]:
@@ -315,8 +338,11 @@ def car_system(car: Car, reuse: bool = True) -> StateSpace:
         return mech.state_space(_car_outputs(car, corners, body), tuple(corners))
     frame = _strutless_frame(_Geometry(car))
     mech = frame.mech.copy()
+    realised: dict[tuple[str, str], tuple] = {}  # both corners of an axle carry one strut: realised once
     for e, side, attribute in frame.struts:
-        mech.strut(e, getattr(getattr(car, side), attribute))
+        if (side, attribute) not in realised:
+            realised[side, attribute] = strut_impedance(getattr(getattr(car, side), attribute))
+        mech.element(e, realised[side, attribute])
     return mech.state_space(frame.outputs, frame.inputs)
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from core.car.linear import FULL_WHEELS, HALF_WHEELS, StateSpace, car_system, weighted
 from core.car.model import Car
-from core.car.variance import delayed_variances, filtered_variances, scaled_schur
+from core.car.variance import delayed_variances, highpassed_variances
 from core.ride import GRAVITY
 from core.road.coherence import COHERENCE_MODELS, lorentzians
 from core.road.spectrum import Road
@@ -179,23 +179,11 @@ def coherent_variances(system: StateSpace, car: Car, road: Road,
         is negative beyond rounding (values too extreme for the solves).
     """
     fit = lorentzians(car.tracks, car.coherence_params)
-    omega = 2.0 * np.pi * road.speed * fit.corners  # [rad/s]: n_k at speed V
-    sym_f, sym_r = np.array([1.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0])
-    anti_f, anti_r = np.array([1.0, -1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, -1.0])
-    groups: tuple[list, list] = ([(sym_f, sym_r, "none", 0.0, 0.5)], [])
-    for r, w in zip(fit.weights, omega):
-        if r != 0.0:
-            group = groups[0] if r > 0 else groups[1]
-            group += [(sym_f, sym_r, "low", w, abs(r) / 2), (anti_f, anti_r, "high", w, abs(r) / 2)]
-    tau, phi = car.delay(road.speed), road.velocity_psd
-    scaled, schur = scaled_schur(system)  # the car's Schur form, once for both solves
-    plus = filtered_variances(scaled, groups[0], tau, phi, static_zero, schur=schur)
-    minus = filtered_variances(scaled, groups[1], tau, phi, static_zero, schur=schur) if groups[1] else 0.0 * plus
-    diff = plus - minus
-    # the difference of two variances is one only if it is >= 0 beyond their rounding: else NaN, not a clamp
-    diff[diff < -1e-9 * (np.abs(plus) + np.abs(minus))] = math.nan
-    return np.where(np.isfinite(plus) & np.isfinite(minus), np.maximum(diff, 0.0),
-                    np.where(np.isnan(plus) | np.isnan(minus), math.nan, plus))
+    sym = (np.array([1.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0]))
+    anti = (np.array([1.0, -1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, -1.0]))
+    weights = np.stack([-fit.weights / 2, fit.weights / 2], axis=1)  # (corners, [sym, anti])
+    return highpassed_variances(system, sym, [sym, anti], 2.0 * np.pi * road.speed * fit.corners, weights,
+                                car.delay(road.speed), road.velocity_psd, static_zero)
 
 
 def car_measures(car: Car, road: Road | None = None, system: StateSpace | None = None) -> CarMeasures:

@@ -48,6 +48,9 @@ _PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353
            129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0, 40840800.0,
            960960.0, 16380.0, 182.0, 1.0)
 _THETA13 = 5.371920351148152
+# The rows u1, u2, v1, v2 over (I, x^2, x^4, x^6): u1 = b13 x^6 + b11 x^4 + b9 x^2, u2 = b7 x^6 + ... + b1 I, ...
+_PADE13_MIX = np.array([[0.0, _PADE13[9], _PADE13[11], _PADE13[13]], [_PADE13[1], _PADE13[3], _PADE13[5], _PADE13[7]],
+                        [0.0, _PADE13[8], _PADE13[10], _PADE13[12]], [_PADE13[0], _PADE13[2], _PADE13[4], _PADE13[6]]])
 
 
 def _damped(lam: np.ndarray) -> bool:
@@ -60,12 +63,14 @@ def is_damped(a: np.ndarray) -> bool:
     return _damped(np.linalg.eigvals(a))
 
 
-def _lyapunov(t: np.ndarray, u: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Y with A Y + Y A^T + Q = 0, A = U T U^T its real Schur form (Bartels-Stewart: LAPACK trsyl)."""
-    y, scale, info = dtrsyl(t, t, -(u.T @ q @ u), trana="N", tranb="T", isgn=1)
+def _lyapunov(t: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Y with T Y + Y T^T + Q = 0, T a real Schur form (Bartels-Stewart: LAPACK trsyl). In the Schur
+    basis of A = U T U^T: the callers take their right-hand sides and outputs there (C U, U^T B)
+    rather than transform each solution back."""
+    y, scale, info = dtrsyl(t, t, -q, trana="N", tranb="T", isgn=1)
     if info < 0:
         raise ValueError(f"trsyl: argument {-info} is wrong")
-    return u @ (y / scale) @ u.T
+    return y if scale == 1.0 else y / scale
 
 
 def _no_sort(re: float, im: float) -> bool:
@@ -91,23 +96,80 @@ def expm_balanced(a: np.ndarray) -> np.ndarray:
     ndarray, shape (n, n)
         e^A [-].
     """
+    return expm_coupled(a, np.zeros((a.shape[0], 0)), np.zeros(0))[0]
+
+
+def expm_coupled(a: np.ndarray, w: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The upper blocks of e^M, M = [[A, W], [0, diag(z)]]: e^A and F = int_0^1 e^{A (1 - s)} W e^{diag(z) s} ds.
+
+    :func:`expm_balanced`'s algorithm on M, with its products taken block by block (an upper block
+    triangle over a diagonal stays one): the cost of e^A plus that of the columns of W, not of a
+    matrix of size n + m. Column j of F is what the first-order state of pole z_j, fed to A through
+    W_j, adds over the step; it is exact where A and -z_j share a pole, where the Sylvester form
+    (A - z_j) F_j = e^A W_j - e^{z_j} W_j is singular.
+
+    Parameters
+    ----------
+    a : ndarray, shape (n, n)
+        Real, e.g. A tau [-].
+    w : ndarray, shape (n, m)
+        The coupling [-].
+    z : ndarray, shape (m,)
+        The diagonal block [-].
+
+    Returns
+    -------
+    expa : ndarray, shape (n, n)
+        e^A [-].
+    f : ndarray, shape (n, m)
+        F [-].
+    """
+    n, m = w.shape
     ba, _, _, scale, info = dgebal(a, scale=1, permute=0)
     if info != 0:
         raise ValueError(f"gebal: argument {-info} is wrong")
-    norm = float(np.abs(ba).sum(axis=0).max())
+    # M's balancing: D^-1 A D from gebal, and each column of D^-1 W scaled to a 1-norm of 1 (exact;
+    # undone on F's columns), so that W adds at most 1 to the norm that sets the squarings
+    bw = w / scale[:, None]
+    cols = np.abs(bw).sum(axis=0)
+    cols[cols == 0.0] = 1.0
+    norm = max(float(np.abs(ba).sum(axis=0).max()), 1.0 + float(np.abs(z).max(initial=0.0)) if m else 0.0)
     squarings = max(0, int(math.ceil(math.log2(norm / _THETA13)))) if norm > _THETA13 else 0
-    x = ba / 2.0**squarings
-    b = _PADE13
-    eye = np.eye(a.shape[0])
-    x2 = x @ x
-    x4 = x2 @ x2
-    x6 = x4 @ x2
-    u = x @ (x6 @ (b[13] * x6 + b[11] * x4 + b[9] * x2) + b[7] * x6 + b[5] * x4 + b[3] * x2 + b[1] * eye)
-    v = x6 @ (b[12] * x6 + b[10] * x4 + b[8] * x2) + b[6] * x6 + b[4] * x4 + b[2] * x2 + b[0] * eye
-    out = np.linalg.solve(v - u, v + u)
+    if m:  # [[X, Y], [0, diag(d)]] as one (n + 1, n + m) array: rows [X | Y] and [0 | d]
+        x = np.zeros((n + 1, n + m))
+        x[:n, :n], x[:n, n:], x[n, n:] = ba, bw / cols, z
+        eye = np.zeros((n + 1, n + m))
+        eye[:n, :n], eye[n, n:] = np.eye(n), 1.0
+
+        def product(g, h):
+            out = np.empty_like(h)
+            out[:n] = g[:n, :n] @ h[:n]
+            out[:n, n:] += g[:n, n:] * h[n, n:]
+            out[n] = g[n] * h[n]
+            return out
+    else:
+        x, eye, product = ba, np.eye(n), np.matmul
+    x = x / 2.0**squarings
+    x2 = product(x, x)
+    x4 = product(x2, x2)
+    x6 = product(x4, x2)
+    # the four polynomials in x2, x4, x6 of Pade 13's u = x (x6 u1 + u2) and v = x6 v1 + v2, in one product
+    u1, u2, v1, v2 = (_PADE13_MIX @ np.stack([eye, x2, x4, x6]).reshape(4, -1)).reshape(4, *x.shape)
+    u = product(x, product(x6, u1) + u2)
+    v = product(x6, v1) + v2
+    p, q = v - u, v + u
+    if m:  # (p)^-1 q block by block: the diagonal, then one solve for [X | Y]
+        out = np.empty_like(q)
+        out[n, :n], out[n, n:] = 0.0, q[n, n:] / p[n, n:]
+        rhs = q[:n].copy()
+        rhs[:, n:] -= p[:n, n:] * out[n, n:]
+        out[:n] = np.linalg.solve(p[:n, :n], rhs)
+    else:
+        out = np.linalg.solve(p, q)
     for _ in range(squarings):
-        out = out @ out
-    return scale[:, None] * out / scale[None, :]  # undo B = D^-1 A D: e^A = D e^B D^-1
+        out = product(out, out)
+    # undo B = D^-1 A D: e^A = D e^B D^-1, F = D F_B (and the columns' scales)
+    return scale[:, None] * out[:n, :n] / scale[None, :], scale[:, None] * out[:n, n:] * cols[None, :]
 
 
 def scaled_schur(system: StateSpace) -> tuple[StateSpace, tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -135,7 +197,7 @@ def scaled_schur(system: StateSpace) -> tuple[StateSpace, tuple[np.ndarray, np.n
 
 def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float,
                       intensity: float, static_zero: tuple[str, ...] = (), checked: bool = True,
-                      schur: tuple | None = None) -> np.ndarray:
+                      schur: tuple | None = None, shift: np.ndarray | None = None) -> np.ndarray:
     """Var of every output of ``system`` when the columns ``front`` and ``rear`` see one road, ``rear`` tau later.
 
     Parameters
@@ -164,9 +226,10 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
         included. False: the raw closed form, clamped at 0.
     schur : tuple, optional
         ``(T, U, eigenvalues)``, the real Schur form of ``system.a`` as it stands (``system`` then
-        taken as scaled already): a caller that has it (:func:`filtered_variances`, whose larger A
-        is block triangular over the car's) saves the gees of the whole. Default
-        :func:`scaled_schur` of ``system``.
+        taken as scaled already), for a caller that has it. Default :func:`scaled_schur` of ``system``.
+    shift : ndarray, optional
+        e^{A tau} of ``system.a`` as it stands, for a caller that has it (:func:`highpassed_variances`
+        gets it with its own exponential). Default :func:`expm_balanced`.
 
     Returns
     -------
@@ -176,66 +239,109 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
     """
     if schur is None:
         system, schur = scaled_schur(system)
-    a, b, c = system.a, system.b, system.c
-    t, u, lam = schur
-    outputs, n = c.shape[0], a.shape[0]
+    t, _, lam = schur
+    outputs = system.c.shape[0]
     if t is None or not _damped(lam):
         return np.full(outputs, math.inf)
-    if checked and np.any(-lam.real < _LIGHT_DAMPING * np.abs(lam)):
+    if checked and _lightly_damped(lam):
         return np.full(outputs, math.nan)
-    bf, br = b @ front, b @ rear  # one column a track
-    df, dr = system.d @ front, system.d @ rear
-    # One solve for every A^-1 needed: each LAPACK call into scipy's or numpy's OpenBLAS can wait ms
-    # for its threads on a busy machine, whatever the size.
-    tracks = bf.shape[1]
-    ainv_bf, ainv_br, ainv = np.split(np.linalg.solve(a, np.hstack([bf, br, np.eye(n)])), [tracks, 2 * tracks], axis=1)
-    static_f, static_r = df - c @ ainv_bf, dr - c @ ainv_br  # H(0), shape (outputs, tracks)
-    # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
-    scale = np.abs(df) + np.abs(dr) + np.abs(c) @ np.abs(ainv) @ (np.abs(bf) + np.abs(br))
-    unbounded = np.any(np.abs(static_f + static_r) > _STATIC_RTOL * np.maximum(scale, 1e-300), axis=1)
-    known = np.array([name in static_zero for name in system.outputs])
-    unbounded &= ~known
-    static_f[known] = 0.0
-    lyap = _lyapunov(t, u, ainv_bf @ ainv_bf.T + ainv_br @ ainv_br.T)
-    cross = _lyapunov(t, u, ainv_bf @ ainv_br.T)
-    shift = expm_balanced(a * tau)
-    ex = shift @ cross
-    own = np.einsum("ij,jk,ik->i", c, lyap, c)
-    shared = 2.0 * np.einsum("ij,jk,ik->i", c, ex, c)
-    window = c @ ((shift - np.eye(n)) @ (ainv @ ainv_bf))  # int_0^tau C e^{As} b_f ds (A^-1 and e^{As} commute)
-    rise = 2.0 * np.sum(static_f * window, axis=1) + tau * np.sum(static_f**2, axis=1)
+    own, shared, rise, rounding, unbounded = _delayed_terms(system, front, rear, tau, static_zero, schur, shift)
     total = own + shared + rise
     var = intensity * np.maximum(total, 0.0)
     if checked:
-        # rounding: of the terms themselves, and of what cancels in C P C^T (an exact zero, such as the
-        # roll on identical tracks, is left ~1e-16 of |C| |P| |C|^T in any sign)
-        rounding = 1e-9 * (np.abs(own) + np.abs(shared) + np.abs(rise)) + 1e-12 * np.einsum(
-            "ij,jk,ik->i", np.abs(c), np.abs(lyap), np.abs(c))
         var[(own < -rounding) | (np.abs(shared) > own + rounding) | (total < -rounding)] = math.nan
     var[unbounded] = math.inf
     return var
 
 
-def filtered_variances(system: StateSpace, columns: list[tuple[np.ndarray, np.ndarray, str, float, float]],
-                       tau: float, intensity: float, static_zero: tuple[str, ...] = (),
-                       checked: bool = True, schur: tuple | None = None) -> np.ndarray:
-    """Var of every output when independent roads, each through a first-order filter, drive the car.
+def _lightly_damped(lam: np.ndarray) -> bool:
+    """Whether a mode's damping ratio is below the solves' trust (``_LIGHT_DAMPING``)."""
+    return bool(np.any(-lam.real < _LIGHT_DAMPING * np.abs(lam)))
 
-    Column j is a road w_j (white velocity of PSD ``intensity``) seen through a filter F_j: the
-    inputs get ``front_j`` F_j w_j(t) + ``rear_j`` F_j w_j(t - tau). F_j is ``"none"`` (1), ``"low"``
-    1 / (1 + s / omega_j) or ``"high"`` (s / omega_j) / (1 + s / omega_j), whose |F(j w)|^2 are
-    1 / (1 + (w / omega_j)^2) and its complement. The car with the filters in front is one larger
-    state space (the filter states beside the car's, fed to its road inputs), so
-    :func:`delayed_variances` applies as it stands and the delay stays exact.
+
+def _delayed_terms(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float, static_zero: tuple[str, ...],
+                   schur: tuple, shift: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    """The terms of :func:`delayed_variances` per unit Phi: ``own`` C P_0 C^T, ``shared`` the delayed
+    cross term, ``rise`` the static part, ``rounding`` the size of their rounding, and ``unbounded``."""
+    a, b, c, d = system.a, system.b, system.c, system.d
+    t, u, _ = schur
+    n, tracks = a.shape[0], front.shape[1]
+    bf, br = b @ front, b @ rear  # one column a track
+    dfr = np.hstack([d @ front, d @ rear])
+    # One solve for every A^-1 needed: each LAPACK call into scipy's or numpy's OpenBLAS can wait ms
+    # for its threads on a busy machine, whatever the size.
+    solved = np.linalg.solve(a, np.hstack([bf, br, np.eye(n)]))
+    ainv_b, ainv = solved[:, :2 * tracks], solved[:, 2 * tracks:]
+    static = dfr - c @ ainv_b  # H(0) [front | rear], shape (outputs, 2 tracks)
+    # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
+    scale = (np.abs(dfr[:, :tracks]) + np.abs(dfr[:, tracks:])
+             + np.abs(c) @ (np.abs(ainv) @ (np.abs(bf) + np.abs(br))))
+    static_f = static[:, :tracks]
+    unbounded = np.any(np.abs(static_f + static[:, tracks:]) > _STATIC_RTOL * np.maximum(scale, 1e-300), axis=1)
+    known = np.array([name in static_zero for name in system.outputs])
+    unbounded &= ~known
+    static_f[known] = 0.0
+    # In the Schur basis: x = U x_s, so C -> C U, b -> U^T b, and e^{A tau} X -> (C e^{A tau} U) X_s
+    cs, bs = c @ u, u.T @ ainv_b
+    lyap = _lyapunov(t, bs @ bs.T)  # b_f b_f^T + b_r b_r^T
+    cross = _lyapunov(t, bs[:, :tracks] @ bs[:, tracks:].T)
+    shift = expm_balanced(a * tau) if shift is None else shift
+    ce = c @ shift
+    own = np.sum((cs @ lyap) * cs, axis=1)
+    shared = 2.0 * np.sum(((ce @ u) @ cross) * cs, axis=1)
+    window = (ce - c) @ (ainv @ ainv_b[:, :tracks])  # int_0^tau C e^{As} b_f ds (A^-1 and e^{As} commute)
+    rise = 2.0 * np.sum(static_f * window, axis=1) + tau * np.sum(static_f**2, axis=1)
+    # rounding: of the terms themselves, and of what cancels in C P C^T (an exact zero, such as the
+    # roll on identical tracks, is left ~1e-16 of |C| |P| |C|^T in any sign)
+    acs = np.abs(cs)
+    rounding = 1e-9 * (np.abs(own) + np.abs(shared) + np.abs(rise)) + 1e-12 * np.sum((acs @ np.abs(lyap)) * acs, axis=1)
+    return own, shared, rise, rounding, unbounded
+
+
+def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray],
+                         columns: list[tuple[np.ndarray, np.ndarray]], corners: np.ndarray, weights: np.ndarray,
+                         tau: float, intensity: float, static_zero: tuple[str, ...] = (), checked: bool = True,
+                         schur: tuple | None = None) -> np.ndarray:
+    """Var(base) + sum_k sum_j weights[k, j] Var_kj of every output, Var_kj with the road of column j
+    high-passed at corner k: what a coherence model's tracks need (``core.car.measures.coherent_variances``).
+
+    Each column (and ``base``) is ``(front, rear)``, shape (inputs,): how one road drives the inputs
+    now and tau later. Column j's road through (s / omega_k) / (1 + s / omega_k) is a stationary
+    Ornstein-Uhlenbeck displacement v, v' = -omega_k v + u (u the white road velocity), of spectrum
+    Phi / (w^2 + omega_k^2). With the car's x' = A x + B_f v(t) + B_r v(t - tau) and
+    R(s) = E[v(t) v(t - s)] = e^{-omega |s|} / (2 omega), per unit Phi:
+
+    - p_f = E[x v(t)] = (omega - A)^-1 (B_f + e^{-omega tau} B_r) / (2 omega), and
+      p_r = E[x v(t - tau)] = [J B_f + (omega - A)^-1 (e^{A tau} B_f + B_r)] / (2 omega) with
+      J = int_0^tau e^{A (tau - s)} e^{-omega s} ds (the window where v(t - tau) and the front's
+      input overlap; :func:`expm_coupled`, exact where a car pole is -omega);
+    - A P + P A^T + B_f p_f^T + p_f B_f^T + B_r p_r^T + p_r B_r^T = 0 (x is differentiable);
+    - Var y = C P C^T + 2 (D_f C p_f + D_r C p_r) + (D_f^2 + D_r^2 + 2 D_f D_r e^{-omega tau}) / (2 omega).
+
+    Below the car's modes x follows v, whose variance grows as 1 / omega: those corners (omega_k
+    under the median |pole|) take the same steps in the quasi-static-free state xi = x + A^-1 (B_f
+    v(t) + B_r v(t - tau)) (the state of G in :func:`delayed_variances`), where nothing of size
+    1 / omega cancels: with b = A^-1 B, K = D - C A^-1 B and v' = u - omega v,
+    E[xi v(t)] = omega p_f(b), E[xi v(t - tau)] = [(omega - A)^-1 (e^{A tau} b_f + b_r) - J b_f] / 2,
+    P_xi = P_G - omega^2 P(b) (P_G the white road's: ``b_f b_f^T + b_r b_r^T + e^{A tau} b_f b_r^T +
+    its transpose`` on the right) and the static part (K_f^2 + K_r^2 + 2 K_f K_r e^{-omega tau}) / (2 omega)
+    written as ((K_f + K_r)^2 + 2 K_f K_r expm1(-omega tau)) / (2 omega).
+
+    Every corner's right-hand side is summed before one Lyapunov solve for the positive weights and
+    one for the negative: two car-sized solves, whatever the number of corners and columns.
 
     Parameters
     ----------
     system : StateSpace
         Over the road displacements under the wheels.
-    columns : list of (front, rear, kind, omega, weight)
-        ``front``, ``rear``: shape (inputs,) how the filtered road drives the inputs now and tau later;
-        ``kind`` ``"none"``, ``"low"`` or ``"high"``; ``omega`` the corner [rad/s]; ``weight`` >= 0 the
-        factor on that column's variance [-].
+    base : tuple of ndarray
+        The unfiltered road's ``(front, rear)`` (:func:`delayed_variances` with one column).
+    columns : list of tuple of ndarray
+        The high-passed roads' ``(front, rear)``.
+    corners : ndarray, shape (K,)
+        omega_k > 0 [rad/s].
+    weights : ndarray, shape (K, len(columns))
+        Of any sign [-].
     tau : float
         The wheelbase delay [s].
     intensity : float
@@ -243,53 +349,85 @@ def filtered_variances(system: StateSpace, columns: list[tuple[np.ndarray, np.nd
     static_zero : tuple of str
         As for :func:`delayed_variances`.
     checked : bool
-        As for :func:`delayed_variances` (NaN where the closed form's terms are not a covariance's).
+        As for :func:`delayed_variances`, and NaN where the sum over the positive or the negative
+        weights is below zero beyond rounding, or the total is (values too extreme for the solves).
     schur : tuple, optional
-        As for :func:`delayed_variances`, of the car's ``system.a`` (``system`` then taken as scaled):
-        a caller with several column sets (``core.car.measures.coherent_variances``) factors the car
-        once. The larger A is block upper triangular, the car's block over the filters' diagonal one,
-        so its real Schur form is the car's with the filters' poles appended: no gees of the whole.
+        As for :func:`delayed_variances`.
 
     Returns
     -------
     ndarray
-        sum_j weight_j Var_j of each output [output unit^2].
+        The variance of each output [output unit^2].
     """
     if schur is None:
         system, schur = scaled_schur(system)
-    a, b, c, d = system.a, system.b, system.c, system.d
-    n, m = a.shape[0], b.shape[1]
-    filtered = [j for j, col in enumerate(columns) if col[2] != "none"]
-    nz = 2 * len(filtered)  # one state now and one tau later for each filtered column
-    count = len(columns)
-    # u = M (C_z z + D_z v): v the 2 count filter inputs (front block, rear block), z the filter states
-    mix = np.zeros((m, 2 * count))
-    az, bz = np.zeros((nz, nz)), np.zeros((nz, 2 * count))
-    cz, dz = np.zeros((2 * count, nz)), np.eye(2 * count)
-    for j, (front, rear, _, _, _) in enumerate(columns):
-        mix[:, j], mix[:, count + j] = front, rear
-    for i, j in enumerate(filtered):
-        kind, omega = columns[j][2], columns[j][3]
-        for side, (state, inp) in enumerate(((2 * i, j), (2 * i + 1, count + j))):
-            az[state, state], bz[state, inp] = -omega, omega  # z' = omega (v - z): z is the low-pass
-            if kind == "low":
-                cz[inp, state], dz[inp, inp] = 1.0, 0.0
-            else:  # the high-pass: v - z
-                cz[inp, state] = -1.0
-    bm = b @ mix
-    big_a = np.block([[a, bm @ cz], [np.zeros((nz, n)), az]])
-    big_b = np.vstack([bm @ dz, bz])
-    big_c = np.hstack([c, d @ mix @ cz])
-    big_d = d @ mix @ dz
-    scale = np.sqrt(np.array([col[4] for col in columns], dtype=float))
-    eye = np.diag(scale)
-    zero = np.zeros((count, count))
-    big = StateSpace(big_a, big_b, big_c, big_d, tuple(f"road_{k}" for k in range(2 * count)), system.outputs)
+    a, c, d = system.a, system.c, system.d
     t, u, lam = schur
-    big_schur = None
-    if t is not None:  # diag(U, I)^T A_big diag(U, I) = [[T, U^T B M C_z], [0, A_z]]: quasi-triangular, A_z diagonal
-        big_t = np.block([[t, u.T @ big_a[:n, n:]], [np.zeros((nz, n)), az]])
-        big_u = np.block([[u, np.zeros((n, nz))], [np.zeros((nz, n)), np.eye(nz)]])
-        big_schur = (big_t, big_u, np.concatenate([lam, np.diag(az).astype(complex)]))
-    return delayed_variances(big, np.vstack([eye, zero]), np.vstack([zero, eye]), tau, intensity, static_zero,
-                             checked, big_schur or (None, None, lam))
+    outputs, n = c.shape[0], a.shape[0]
+    if t is None or not _damped(lam):
+        return np.full(outputs, math.inf)
+    if checked and _lightly_damped(lam):
+        return np.full(outputs, math.nan)
+    omega = np.asarray(corners, dtype=float)
+    ncol = len(columns)
+    fronts, rears = np.array([f for f, _ in columns]).T, np.array([r for _, r in columns]).T
+    big_f, big_r, d_f, d_r = system.b @ fronts, system.b @ rears, d @ fronts, d @ rears  # (n | outputs, columns)
+    b_f, b_r = np.split(np.linalg.solve(a, np.hstack([big_f, big_r])), 2, axis=1)
+    k_f, k_r = d_f - c @ b_f, d_r - c @ b_r  # static gains
+    known = np.array([name in static_zero for name in system.outputs])
+    k_f[known] = k_r[known] = 0.0
+    slow = omega < np.median(np.abs(lam))  # the corners taken in xi
+    decay = np.exp(-omega * tau)
+    beta_f = np.where(slow[:, None, None], b_f, big_f)  # (K, n, columns): what multiplies v in each form
+    beta_r = np.where(slow[:, None, None], b_r, big_r)
+    shift, window = expm_coupled(a * tau, beta_f.transpose(1, 0, 2).reshape(n, -1) * tau, np.repeat(-omega * tau, ncol))
+    window = window.reshape(n, omega.size, ncol).transpose(1, 0, 2)  # J beta_f
+    own, shared, rise, rounding, unbounded = _delayed_terms(system, base[0][:, None], base[1][:, None], tau,
+                                                            static_zero, schur, shift)
+    base_var = own + shared + rise
+    if checked:
+        base_var[(own < -rounding) | (np.abs(shared) > own + rounding) | (base_var < -rounding)] = math.nan
+    base_var[unbounded] = math.inf
+    # (omega - A)^-1 for every corner at once: well conditioned, the poles of A and omega > 0 are apart
+    solved = np.linalg.solve(omega[:, None, None] * np.eye(n) - a,
+                             np.concatenate([beta_f + decay[:, None, None] * beta_r, shift @ beta_f + beta_r], axis=2))
+    half = 0.5 / omega[:, None, None]
+    # p_f, p_r (the car's form) and q_r = E[xi v(t - tau)] / omega (the xi form's), each (K, n, columns)
+    terms = np.stack([solved[..., :ncol], window + solved[..., ncol:], solved[..., ncol:] - window]) * half
+    # The two sums, over the positive weights and over the negative: g = 0, 1
+    w = np.maximum(np.stack([weights, -weights]), 0.0)  # (2, K, columns)
+    fast, xi = w * ~slow[None, :, None], w * slow[None, :, None]
+    om = omega[None, :, None]
+    coef = np.stack([fast, xi * om**2, xi * om])  # on (p_f, p_r), (p_f, p_r), (p_f, q_r)
+    sums = np.einsum("cgkj,vknj->gcvnj", coef, terms)  # (2, 3, 3, n, columns)
+    white = xi.sum(axis=1)[:, None, :]  # (2, 1, columns)
+    left = np.concatenate([np.broadcast_to(np.hstack([big_f, big_r, b_f, b_r]), (2, n, 4 * ncol)),
+                           0.5 * white * b_f, 0.5 * white * b_r, white * (shift @ b_f)], axis=2)
+    right = np.concatenate([sums[:, 0, 0], sums[:, 0, 1], -sums[:, 1, 0], -sums[:, 1, 1],
+                            np.broadcast_to(np.hstack([b_f, b_r, b_r]), (2, n, 3 * ncol))], axis=2)
+    rhs = (u.T @ left) @ (u.T @ right).transpose(0, 2, 1)  # the right-hand side in the Schur basis
+    cov = np.stack([_lyapunov(t, rhs[g] + rhs[g].T) for g in range(2)])
+    cs = c @ u
+    own = np.sum((cs @ cov) * cs, axis=2)  # (2, outputs)
+    moments = np.concatenate([sums[:, 0, 0], sums[:, 0, 1], sums[:, 2, 0], sums[:, 2, 2]], axis=2)  # (2, n, 4 columns)
+    gains = np.hstack([d_f, d_r, k_f, k_r])  # what multiplies each in C x's covariance with v
+    cross = 2.0 * np.sum(gains * (c @ moments), axis=2)
+    inv = 0.5 / omega[None, :, None]
+    direct = (np.sum((fast * inv).sum(axis=1)[:, None, :] * (d_f**2 + d_r**2), axis=2)
+              + 2.0 * np.sum((fast * inv * decay[None, :, None]).sum(axis=1)[:, None, :] * (d_f * d_r), axis=2)
+              + np.sum((xi * inv).sum(axis=1)[:, None, :] * (k_f + k_r) ** 2, axis=2)
+              + 2.0 * np.sum((xi * inv * np.expm1(-omega * tau)[None, :, None]).sum(axis=1)[:, None, :] * (k_f * k_r), axis=2))
+    part = own + cross + direct
+    # rounding: of the terms, and of what cancels in them (an exact zero, the roll under common roads
+    # alone, is left ~1e-16 of their absolute values)
+    acs = np.abs(cs)
+    error = (1e-9 * (np.abs(own) + np.abs(cross) + np.abs(direct))
+             + 1e-12 * (np.sum((acs @ np.abs(cov)) * acs, axis=2)
+                        + 2.0 * np.sum(np.abs(gains) * (np.abs(c) @ np.abs(moments)), axis=2)))
+    plus, minus = base_var + part[0], part[1]
+    total = plus - minus
+    if checked:  # each sum is a variance; their difference is one only if >= 0 beyond their rounding
+        bad = np.any(part < -error, axis=0) | (total < -(1e-9 * (np.abs(plus) + np.abs(minus)) + rounding
+                                                       + error.sum(axis=0)))
+        total[bad] = math.nan
+    return intensity * np.where(np.isnan(total), math.nan, np.maximum(total, 0.0))
