@@ -260,9 +260,10 @@ def _lightly_damped(lam: np.ndarray) -> bool:
 
 
 def _delayed_terms(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float, static_zero: tuple[str, ...],
-                   schur: tuple, shift: np.ndarray | None) -> tuple[np.ndarray, ...]:
+                   schur: tuple, shift: np.ndarray | None, solved: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
     """The terms of :func:`delayed_variances` per unit Phi: ``own`` C P_0 C^T, ``shared`` the delayed
-    cross term, ``rise`` the static part, ``rounding`` the size of their rounding, and ``unbounded``."""
+    cross term, ``rise`` the static part, ``rounding`` the size of their rounding, and ``unbounded``.
+    ``solved``: A^-1 [B front, B rear, I] when the caller has it."""
     a, b, c, d = system.a, system.b, system.c, system.d
     t, u, _ = schur
     n, tracks = a.shape[0], front.shape[1]
@@ -270,7 +271,8 @@ def _delayed_terms(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau:
     dfr = np.hstack([d @ front, d @ rear])
     # One solve for every A^-1 needed: each LAPACK call into scipy's or numpy's OpenBLAS can wait ms
     # for its threads on a busy machine, whatever the size.
-    solved = np.linalg.solve(a, np.hstack([bf, br, np.eye(n)]))
+    if solved is None:
+        solved = np.linalg.solve(a, np.hstack([bf, br, np.eye(n)]))
     ainv_b, ainv = solved[:, :2 * tracks], solved[:, 2 * tracks:]
     static = dfr - c @ ainv_b  # H(0) [front | rear], shape (outputs, 2 tracks)
     # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
@@ -327,8 +329,8 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     its transpose`` on the right) and the static part (K_f^2 + K_r^2 + 2 K_f K_r e^{-omega tau}) / (2 omega)
     written as ((K_f + K_r)^2 + 2 K_f K_r expm1(-omega tau)) / (2 omega).
 
-    Every corner's right-hand side is summed before one Lyapunov solve for the positive weights and
-    one for the negative: two car-sized solves, whatever the number of corners and columns.
+    Every corner's right-hand side is summed, with its weight, before one car-sized Lyapunov solve,
+    whatever the number of corners and columns.
 
     Parameters
     ----------
@@ -349,8 +351,8 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     static_zero : tuple of str
         As for :func:`delayed_variances`.
     checked : bool
-        As for :func:`delayed_variances`, and NaN where the sum over the positive or the negative
-        weights is below zero beyond rounding, or the total is (values too extreme for the solves).
+        As for :func:`delayed_variances` (on ``base``'s terms), and NaN where the total is below zero
+        beyond the rounding of its terms (values too extreme for the solves).
     schur : tuple, optional
         As for :func:`delayed_variances`.
 
@@ -370,9 +372,12 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
         return np.full(outputs, math.nan)
     omega = np.asarray(corners, dtype=float)
     ncol = len(columns)
-    fronts, rears = np.array([f for f, _ in columns]).T, np.array([r for _, r in columns]).T
-    big_f, big_r, d_f, d_r = system.b @ fronts, system.b @ rears, d @ fronts, d @ rears  # (n | outputs, columns)
-    b_f, b_r = np.split(np.linalg.solve(a, np.hstack([big_f, big_r])), 2, axis=1)
+    fronts = np.array([base[0], *(f for f, _ in columns)]).T  # (inputs, 1 + columns): base first
+    rears = np.array([base[1], *(r for _, r in columns)]).T
+    big_f, big_r, d_f, d_r = system.b @ fronts, system.b @ rears, d @ fronts[:, 1:], d @ rears[:, 1:]
+    solved = np.linalg.solve(a, np.hstack([big_f, big_r, np.eye(n)]))  # every A^-1 product in one solve
+    b_f, b_r = solved[:, 1:ncol + 1], solved[:, ncol + 2:2 * ncol + 2]
+    big_f, big_r = big_f[:, 1:], big_r[:, 1:]
     k_f, k_r = d_f - c @ b_f, d_r - c @ b_r  # static gains
     known = np.array([name in static_zero for name in system.outputs])
     k_f[known] = k_r[known] = 0.0
@@ -382,52 +387,43 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     beta_r = np.where(slow[:, None, None], b_r, big_r)
     shift, window = expm_coupled(a * tau, beta_f.transpose(1, 0, 2).reshape(n, -1) * tau, np.repeat(-omega * tau, ncol))
     window = window.reshape(n, omega.size, ncol).transpose(1, 0, 2)  # J beta_f
+    base_solved = solved[:, [0, ncol + 1, *range(2 * ncol + 2, 2 * ncol + 2 + n)]]
     own, shared, rise, rounding, unbounded = _delayed_terms(system, base[0][:, None], base[1][:, None], tau,
-                                                            static_zero, schur, shift)
+                                                            static_zero, schur, shift, base_solved)
     base_var = own + shared + rise
     if checked:
         base_var[(own < -rounding) | (np.abs(shared) > own + rounding) | (base_var < -rounding)] = math.nan
     base_var[unbounded] = math.inf
     # (omega - A)^-1 for every corner at once: well conditioned, the poles of A and omega > 0 are apart
-    solved = np.linalg.solve(omega[:, None, None] * np.eye(n) - a,
-                             np.concatenate([beta_f + decay[:, None, None] * beta_r, shift @ beta_f + beta_r], axis=2))
+    resolved = np.linalg.solve(omega[:, None, None] * np.eye(n) - a,
+                               np.concatenate([beta_f + decay[:, None, None] * beta_r, shift @ beta_f + beta_r], axis=2))
     half = 0.5 / omega[:, None, None]
     # p_f, p_r (the car's form) and q_r = E[xi v(t - tau)] / omega (the xi form's), each (K, n, columns)
-    terms = np.stack([solved[..., :ncol], window + solved[..., ncol:], solved[..., ncol:] - window]) * half
-    # The two sums, over the positive weights and over the negative: g = 0, 1
-    w = np.maximum(np.stack([weights, -weights]), 0.0)  # (2, K, columns)
-    fast, xi = w * ~slow[None, :, None], w * slow[None, :, None]
-    om = omega[None, :, None]
-    coef = np.stack([fast, xi * om**2, xi * om])  # on (p_f, p_r), (p_f, p_r), (p_f, q_r)
-    sums = np.einsum("cgkj,vknj->gcvnj", coef, terms)  # (2, 3, 3, n, columns)
-    white = xi.sum(axis=1)[:, None, :]  # (2, 1, columns)
-    left = np.concatenate([np.broadcast_to(np.hstack([big_f, big_r, b_f, b_r]), (2, n, 4 * ncol)),
-                           0.5 * white * b_f, 0.5 * white * b_r, white * (shift @ b_f)], axis=2)
-    right = np.concatenate([sums[:, 0, 0], sums[:, 0, 1], -sums[:, 1, 0], -sums[:, 1, 1],
-                            np.broadcast_to(np.hstack([b_f, b_r, b_r]), (2, n, 3 * ncol))], axis=2)
-    rhs = (u.T @ left) @ (u.T @ right).transpose(0, 2, 1)  # the right-hand side in the Schur basis
-    cov = np.stack([_lyapunov(t, rhs[g] + rhs[g].T) for g in range(2)])
+    terms = np.stack([resolved[..., :ncol], window + resolved[..., ncol:], resolved[..., ncol:] - window]) * half
+    fast, xi = weights * ~slow[:, None], weights * slow[:, None]
+    om = omega[:, None]
+    # sums[c, v] = sum_k coef_c terms_v: coef fast (on p_f, p_r), xi omega^2 (p_f, p_r), xi omega (p_f, q_r)
+    sums = np.einsum("ckj,vknj->cvnj", np.stack([fast, xi * om**2, xi * om]), terms)
+    white = xi.sum(axis=0)
+    left = np.hstack([big_f, big_r, b_f, b_r, 0.5 * white * b_f, 0.5 * white * b_r, white * (shift @ b_f)])
+    right = np.hstack([sums[0, 0], sums[0, 1], -sums[1, 0], -sums[1, 1], b_f, b_r, b_r])
+    rhs = (u.T @ left) @ (right.T @ u)  # in the Schur basis
+    cov = _lyapunov(t, rhs + rhs.T)
     cs = c @ u
-    own = np.sum((cs @ cov) * cs, axis=2)  # (2, outputs)
-    moments = np.concatenate([sums[:, 0, 0], sums[:, 0, 1], sums[:, 2, 0], sums[:, 2, 2]], axis=2)  # (2, n, 4 columns)
-    gains = np.hstack([d_f, d_r, k_f, k_r])  # what multiplies each in C x's covariance with v
-    cross = 2.0 * np.sum(gains * (c @ moments), axis=2)
-    inv = 0.5 / omega[None, :, None]
-    direct = (np.sum((fast * inv).sum(axis=1)[:, None, :] * (d_f**2 + d_r**2), axis=2)
-              + 2.0 * np.sum((fast * inv * decay[None, :, None]).sum(axis=1)[:, None, :] * (d_f * d_r), axis=2)
-              + np.sum((xi * inv).sum(axis=1)[:, None, :] * (k_f + k_r) ** 2, axis=2)
-              + 2.0 * np.sum((xi * inv * np.expm1(-omega * tau)[None, :, None]).sum(axis=1)[:, None, :] * (k_f * k_r), axis=2))
-    part = own + cross + direct
-    # rounding: of the terms, and of what cancels in them (an exact zero, the roll under common roads
-    # alone, is left ~1e-16 of their absolute values)
-    acs = np.abs(cs)
-    error = (1e-9 * (np.abs(own) + np.abs(cross) + np.abs(direct))
-             + 1e-12 * (np.sum((acs @ np.abs(cov)) * acs, axis=2)
-                        + 2.0 * np.sum(np.abs(gains) * (np.abs(c) @ np.abs(moments)), axis=2)))
-    plus, minus = base_var + part[0], part[1]
-    total = plus - minus
-    if checked:  # each sum is a variance; their difference is one only if >= 0 beyond their rounding
-        bad = np.any(part < -error, axis=0) | (total < -(1e-9 * (np.abs(plus) + np.abs(minus)) + rounding
-                                                       + error.sum(axis=0)))
-        total[bad] = math.nan
+    own = np.sum((cs @ cov) * cs, axis=1)
+    moments = np.hstack([sums[0, 0], sums[0, 1], sums[2, 0], sums[2, 2]])  # E[x v(t)], E[x v(t - tau)] per form
+    gains = np.hstack([d_f, d_r, k_f, k_r])  # what multiplies each
+    cross = 2.0 * np.sum(gains * (c @ moments), axis=1)
+    # the variance of D v (or K v) itself: over (d_f^2 + d_r^2, 2 d_f d_r, (k_f + k_r)^2, 2 k_f k_r)
+    inv = 0.5 / om
+    direct = np.hstack([d_f**2 + d_r**2, 2.0 * d_f * d_r, (k_f + k_r) ** 2, 2.0 * k_f * k_r]) @ np.concatenate(
+        [(fast * inv).sum(axis=0), (fast * inv * decay[:, None]).sum(axis=0), (xi * inv).sum(axis=0),
+         (xi * inv * np.expm1(-omega * tau)[:, None]).sum(axis=0)])
+    total = base_var + own + cross + direct
+    if checked:  # beyond rounding: of the terms, and of what cancels in them (~1e-16 of their absolute values)
+        acs = np.abs(cs)
+        error = (1e-9 * (np.abs(base_var) + np.abs(own) + np.abs(cross) + np.abs(direct)) + rounding
+                 + 1e-12 * (np.sum((acs @ np.abs(cov)) * acs, axis=1)
+                            + 2.0 * np.sum(np.abs(gains) * (np.abs(c) @ np.abs(moments)), axis=1)))
+        total[total < -error] = math.nan
     return intensity * np.where(np.isnan(total), math.nan, np.maximum(total, 0.0))
