@@ -25,6 +25,7 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg.lapack import dgesv
 
 from core.car.model import Car, StrutSpec
 from core.catalogue.measures import strut_stiffness
@@ -92,24 +93,36 @@ def impedance(n: list[float], d: list[float]) -> tuple[float, float, np.ndarray,
     a_q, b_q, c_q : ndarray
         A realisation of the strictly proper rest [1/s, -, N s/m] (0 states for e.g. ``p(b,c)``).
     """
-    num = np.array(n[1:][::-1], dtype=float)  # n / s, descending
-    den = np.array(d[::-1], dtype=float)
-    num, den = num / den[0], den / den[0]
+    # Python floats: a strut's polynomials have a handful of coefficients, and a search builds a car
+    # thousands of times (the same IEEE operations as numpy's, so the same values)
+    lead = float(d[-1])
+    num = [float(x) / lead for x in reversed(n[1:])]  # n / s, descending
+    den = [float(x) / lead for x in reversed(d)]
     b_inf = c_inf = 0.0
     rest = num
-    if rest.size == den.size + 1:  # degree one above: an inerter at high frequency
-        b_inf = float(rest[0])
-        rest = (rest - b_inf * np.append(den, 0.0))[1:]
-    if rest.size == den.size:  # equal degrees: a damper at high frequency
-        c_inf = float(rest[0])
-        rest = (rest - c_inf * den)[1:]
-    noise = 1e-12 * max(1.0, np.abs(num).max())  # what the subtractions above leave of a zero
-    if den.size == 1 or not np.any(np.abs(rest) > noise):
-        return b_inf, c_inf, np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0))
+    if len(rest) == len(den) + 1:  # degree one above: an inerter at high frequency
+        b_inf = rest[0]
+        rest = [r - b_inf * q for r, q in zip(rest, [*den, 0.0])][1:]
+    if len(rest) == len(den):  # equal degrees: a damper at high frequency
+        c_inf = rest[0]
+        rest = [r - c_inf * q for r, q in zip(rest, den)][1:]
+    noise = 1e-12 * max(1.0, max(abs(x) for x in num))  # what the subtractions above leave of a zero
+    big = [i for i, r in enumerate(rest) if abs(r) > noise]
+    if len(den) == 1 or not big:
+        return b_inf, c_inf, _NO_STATES[0], _NO_STATES[1], _NO_STATES[2]
     # The rest's highest powers that are such noise go (a five-element strut's rest has them).
-    rest = rest[np.flatnonzero(np.abs(rest) > noise)[0]:]
-    a_q, b_q, c_q = controllable_form(rest, den)
+    a_q, b_q, c_q = controllable_form(np.array(rest[big[0]:]), np.array(den))
     return b_inf, c_inf, a_q, b_q, c_q
+
+
+def _read_only(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    for array in arrays:
+        array.flags.writeable = False
+    return arrays
+
+
+#: An element without states of its own: A_q, B_q, C_q of size 0.
+_NO_STATES = _read_only(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)))
 
 
 def controllable_form(num: np.ndarray, den: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -179,8 +192,10 @@ class Mechanics:
         """An element of impedance ``realised`` (:func:`impedance`) on the deflection e^T q."""
         b_inf, c_inf, a_q, b_q, c_q = realised
         ee = e[:, None] * e[None, :]
-        self.m += b_inf * ee
-        self.damp += c_inf * ee
+        if b_inf:  # (adding 0 e e^T changes nothing)
+            self.m += b_inf * ee
+        if c_inf:
+            self.damp += c_inf * ee
         if a_q.size:
             self.internal.append((e, a_q, b_q, c_q))
 
@@ -192,52 +207,78 @@ class Mechanics:
         self.tyres.append((e, k))
 
     def state_space(self, outputs: dict[str, tuple[str, np.ndarray]], inputs: tuple[str, ...],
-                    forces: tuple[np.ndarray, ...] = ()) -> StateSpace:
+                    forces: tuple[np.ndarray, ...] = (), plan: tuple | None = None) -> StateSpace:
         """Outputs by name: ``("acc", e)`` the acceleration e^T q'', ``("pos", e)`` the displacement
         e^T q, ``("tyre", index)`` the dynamic load k_t (w - x_w) of tyre ``index`` (+ presses harder).
 
-        Inputs: the roads under the tyres, then one force [N] a generalised-force vector of ``forces``."""
+        Inputs: the roads under the tyres, then one force [N] a generalised-force vector of ``forces``.
+        ``plan``: ``output_plan(outputs)`` when the caller keeps it (a car's frame does)."""
+        names, acc_rows, acc_e, pos_rows, pos_e, tyre_rows = plan or output_plan(outputs)
         n = self.m.shape[0]
         sizes = [a_q.shape[0] for _, a_q, _, _ in self.internal]
         ns = 2 * n + sum(sizes)
-        minv = np.linalg.inv(self.m)
-        a = np.zeros((ns, ns))
         width = len(self.tyres) + len(forces)
-        b = np.zeros((ns, width))
-        a[:n, n:2 * n] = np.eye(n)
-        force_x = np.zeros((n, ns))  # generalised force = force_x x + force_w w
-        force_x[:, :n] = -self.k
-        force_x[:, n:2 * n] = -self.damp
-        force_w = np.zeros((n, width))
-        for j, (e, k) in enumerate(self.tyres):
-            force_w[:, j] = k * e
+        force = np.zeros((n, ns + width))  # the generalised force over [x | w]
+        force[:, :n] = -self.k
+        force[:, n:2 * n] = -self.damp
+        if self.tyres:
+            force[:, ns:ns + len(self.tyres)] = np.array([k * e for e, k in self.tyres]).T
         for j, e in enumerate(forces):
-            force_w[:, len(self.tyres) + j] = e
+            force[:, ns + len(self.tyres) + j] = e
+        a = np.zeros((ns, ns))
+        a[:n, n:2 * n] = np.eye(n)
         at = 2 * n
         for (e, a_q, b_q, c_q), size in zip(self.internal, sizes):
             block = slice(at, at + size)
             a[block, block] = a_q
             a[block, n:2 * n] = np.outer(b_q[:, 0], e)
-            force_x[:, block] = -np.outer(e, c_q[0])
+            force[:, block] = -np.outer(e, c_q[0])
             at += size
-        acc_x, acc_w = minv @ force_x, minv @ force_w
-        a[n:2 * n] = acc_x
-        b[n:2 * n] = acc_w
-        c = np.zeros((len(outputs), ns))
-        d = np.zeros((len(outputs), width))
-        rows: dict[str, list[int]] = {"acc": [], "pos": [], "tyre": []}
-        for i, (kind, _) in enumerate(outputs.values()):
-            rows[kind].append(i)
-        what = list(outputs.values())
-        if rows["acc"]:  # every acceleration row in one product
-            e = np.array([what[i][1] for i in rows["acc"]])
-            c[rows["acc"]], d[rows["acc"]] = e @ acc_x, e @ acc_w
-        if rows["pos"]:
-            c[rows["pos"], :n] = np.array([what[i][1] for i in rows["pos"]])
-        for i in rows["tyre"]:
-            e, k = self.tyres[what[i][1]]
-            c[i, :n], d[i, what[i][1]] = -k * e, k
-        return StateSpace(a, b, c, d, inputs, tuple(outputs))
+        acc = solve(self.m, force)  # M^-1 [force_x | force_w]: the accelerations
+        a[n:2 * n] = acc[:, :ns]
+        b = np.zeros((ns, width))
+        b[n:2 * n] = acc[:, ns:]
+        c = np.zeros((len(names), ns))
+        d = np.zeros((len(names), width))
+        if acc_rows:  # every acceleration row in one product
+            rows = acc_e @ acc
+            c[acc_rows], d[acc_rows] = rows[:, :ns], rows[:, ns:]
+        if pos_rows:
+            c[pos_rows, :n] = pos_e
+        for i, j in tyre_rows:
+            e, k = self.tyres[j]
+            c[i, :n], d[i, j] = -k * e, k
+        return StateSpace(a, b, c, d, inputs, names)
+
+
+def output_plan(outputs: dict[str, tuple[str, np.ndarray]]) -> tuple:
+    """:meth:`Mechanics.state_space`'s reading of ``outputs``: the names, the acceleration rows and
+    their e (stacked), the displacement rows and theirs, and ``(row, tyre)`` of each tyre load."""
+    what = list(outputs.values())
+    acc = [i for i, (kind, _) in enumerate(what) if kind == "acc"]
+    pos = [i for i, (kind, _) in enumerate(what) if kind == "pos"]
+    acc_e = np.array([what[i][1] for i in acc]) if acc else None
+    pos_e = np.array([what[i][1] for i in pos]) if pos else None
+    return tuple(outputs), acc, acc_e, pos, pos_e, [(i, e) for i, (kind, e) in enumerate(what) if kind == "tyre"]
+
+
+def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """A^-1 B by LAPACK's gesv (LU with partial pivoting), as ``numpy.linalg.solve`` without its
+    overhead (10 against 25 us at n = 16 here: a car's measures take a dozen solves).
+
+    Parameters
+    ----------
+    a : ndarray, shape (n, n)
+    b : ndarray, shape (n, k)
+
+    Returns
+    -------
+    ndarray, shape (n, k)
+    """
+    _, _, x, info = dgesv(a, b)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"gesv: {'singular matrix' if info > 0 else f'argument {-info} is wrong'}")
+    return x
 
 
 def car_frame(car: Car, tyres: bool = True, struts: bool = True) -> tuple[Mechanics, dict[str, np.ndarray], int]:
@@ -343,7 +384,7 @@ def car_system(car: Car, reuse: bool = True) -> StateSpace:
         if (side, attribute) not in realised:
             realised[side, attribute] = strut_impedance(getattr(getattr(car, side), attribute))
         mech.element(e, realised[side, attribute])
-    return mech.state_space(frame.outputs, frame.inputs)
+    return mech.state_space(frame.outputs, frame.inputs, plan=frame.plan)
 
 
 def _car_outputs(car: Car, corners: dict[str, np.ndarray], body: int) -> dict[str, tuple[str, np.ndarray]]:
@@ -379,13 +420,15 @@ class _Frame:
     struts: tuple[tuple[np.ndarray, str, str], ...]
     outputs: dict[str, tuple[str, np.ndarray]]
     inputs: tuple[str, ...]
+    plan: tuple
 
 
 @functools.lru_cache(maxsize=16)
 def _strutless_frame(geometry: _Geometry) -> _Frame:
     car = geometry.car
     mech, corners, body = car_frame(car, struts=False)
-    return _Frame(mech, strut_deflections(car, corners), _car_outputs(car, corners, body), tuple(corners))
+    outputs = _car_outputs(car, corners, body)
+    return _Frame(mech, strut_deflections(car, corners), outputs, tuple(corners), output_plan(outputs))
 
 
 @functools.cache

@@ -29,12 +29,13 @@ equation and one matrix exponential serve every output. Tests check it against t
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 from scipy.linalg.lapack import dgebal, dgees, dtrsyl
 
-from core.car.linear import StateSpace
+from core.car.linear import StateSpace, solve
 
 # Real parts of eigenvalues this close to 0 (relative to |lambda|) are undamped: infinite RMS.
 _UNDAMPED_RTOL = 1e-9
@@ -51,11 +52,12 @@ _THETA13 = 5.371920351148152
 # The rows u1, u2, v1, v2 over (I, x^2, x^4, x^6): u1 = b13 x^6 + b11 x^4 + b9 x^2, u2 = b7 x^6 + ... + b1 I, ...
 _PADE13_MIX = np.array([[0.0, _PADE13[9], _PADE13[11], _PADE13[13]], [_PADE13[1], _PADE13[3], _PADE13[5], _PADE13[7]],
                         [0.0, _PADE13[8], _PADE13[10], _PADE13[12]], [_PADE13[0], _PADE13[2], _PADE13[4], _PADE13[6]]])
+_PADE13_POWERS = np.ascontiguousarray(_PADE13_MIX[:, 1:])
 
 
 def _damped(lam: np.ndarray) -> bool:
     """Whether every eigenvalue ``lam`` decays, with a margin for rounding."""
-    return bool(np.all(lam.real < -_UNDAMPED_RTOL * np.maximum(np.abs(lam), 1.0)))
+    return bool((lam.real < -_UNDAMPED_RTOL * np.maximum(np.abs(lam), 1.0)).all())
 
 
 def is_damped(a: np.ndarray) -> bool:
@@ -130,46 +132,58 @@ def expm_coupled(a: np.ndarray, w: np.ndarray, z: np.ndarray) -> tuple[np.ndarra
         raise ValueError(f"gebal: argument {-info} is wrong")
     # M's balancing: D^-1 A D from gebal, and each column of D^-1 W scaled to a 1-norm of 1 (exact;
     # undone on F's columns), so that W adds at most 1 to the norm that sets the squarings
-    bw = w / scale[:, None]
-    cols = np.abs(bw).sum(axis=0)
-    cols[cols == 0.0] = 1.0
-    norm = max(float(np.abs(ba).sum(axis=0).max()), 1.0 + float(np.abs(z).max(initial=0.0)) if m else 0.0)
+    norm = float(np.abs(ba).sum(axis=0).max())
+    if m:
+        bw = w / scale[:, None]
+        cols = np.abs(bw).sum(axis=0)
+        cols[cols == 0.0] = 1.0
+        norm = max(norm, 1.0 + float(np.abs(z).max()))
     squarings = max(0, int(math.ceil(math.log2(norm / _THETA13)))) if norm > _THETA13 else 0
     if m:  # [[X, Y], [0, diag(d)]] as one (n + 1, n + m) array: rows [X | Y] and [0 | d]
         x = np.zeros((n + 1, n + m))
         x[:n, :n], x[:n, n:], x[n, n:] = ba, bw / cols, z
-        eye = np.zeros((n + 1, n + m))
-        eye[:n, :n], eye[n, n:] = np.eye(n), 1.0
 
-        def product(g, h):
-            out = np.empty_like(h)
-            out[:n] = g[:n, :n] @ h[:n]
+        def product(g, h, out=None):
+            out = np.empty_like(h) if out is None else out
+            np.matmul(g[:n, :n], h[:n], out=out[:n])
             out[:n, n:] += g[:n, n:] * h[n, n:]
-            out[n] = g[n] * h[n]
+            np.multiply(g[n], h[n], out=out[n])
             return out
     else:
-        x, eye, product = ba, np.eye(n), np.matmul
-    x = x / 2.0**squarings
-    x2 = product(x, x)
-    x4 = product(x2, x2)
-    x6 = product(x4, x2)
-    # the four polynomials in x2, x4, x6 of Pade 13's u = x (x6 u1 + u2) and v = x6 v1 + v2, in one product
-    u1, u2, v1, v2 = (_PADE13_MIX @ np.stack([eye, x2, x4, x6]).reshape(4, -1)).reshape(4, *x.shape)
-    u = product(x, product(x6, u1) + u2)
-    v = product(x6, v1) + v2
+        x, product = ba, np.matmul
+    x = x * 2.0**-squarings
+    powers = np.empty((3, *x.shape))  # x^2, x^4, x^6
+    product(x, x, out=powers[0])
+    product(powers[0], powers[0], out=powers[1])
+    product(powers[1], powers[0], out=powers[2])
+    # the four polynomials of Pade 13's u = x (x6 u1 + u2) and v = x6 v1 + v2, in one product
+    u1, u2, v1, v2 = (_PADE13_POWERS @ powers.reshape(3, -1)).reshape(4, *x.shape) + _pade_identity(n, m)
+    u = product(x, product(powers[2], u1) + u2)
+    v = product(powers[2], v1) + v2
     p, q = v - u, v + u
     if m:  # (p)^-1 q block by block: the diagonal, then one solve for [X | Y]
         out = np.empty_like(q)
         out[n, :n], out[n, n:] = 0.0, q[n, n:] / p[n, n:]
-        rhs = q[:n].copy()
+        rhs = q[:n]
         rhs[:, n:] -= p[:n, n:] * out[n, n:]
-        out[:n] = np.linalg.solve(p[:n, :n], rhs)
+        out[:n] = solve(p[:n, :n], rhs)
     else:
-        out = np.linalg.solve(p, q)
+        out = solve(p, q)
     for _ in range(squarings):
         out = product(out, out)
     # undo B = D^-1 A D: e^A = D e^B D^-1, F = D F_B (and the columns' scales)
-    return scale[:, None] * out[:n, :n] / scale[None, :], scale[:, None] * out[:n, n:] * cols[None, :]
+    expa = scale[:, None] * out[:n, :n] / scale[None, :]
+    return expa, (scale[:, None] * out[:n, n:] * cols[None, :] if m else out[:n, n:])
+
+
+@functools.lru_cache(maxsize=8)
+def _pade_identity(n: int, m: int) -> np.ndarray:
+    """The identity's share of Pade 13's u1, u2, v1, v2 (:data:`_PADE13_MIX`'s first column times I,
+    or :func:`expm_coupled`'s block form of I), shape (4, n [+ 1], n [+ m]); read only."""
+    eye = np.eye(n) if not m else np.block([[np.eye(n), np.zeros((n, m))], [np.zeros((1, n)), np.ones((1, m))]])
+    out = _PADE13_MIX[:, 0, None, None] * eye
+    out.flags.writeable = False
+    return out
 
 
 def scaled_schur(system: StateSpace) -> tuple[StateSpace, tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -254,9 +268,17 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
     return var
 
 
+@functools.lru_cache(maxsize=32)
+def _known(outputs: tuple[str, ...], static_zero: tuple[str, ...]) -> np.ndarray:
+    """Which of ``outputs`` are in ``static_zero``, as a read-only mask."""
+    out = np.array([name in static_zero for name in outputs], dtype=bool)
+    out.flags.writeable = False
+    return out
+
+
 def _lightly_damped(lam: np.ndarray) -> bool:
     """Whether a mode's damping ratio is below the solves' trust (``_LIGHT_DAMPING``)."""
-    return bool(np.any(-lam.real < _LIGHT_DAMPING * np.abs(lam)))
+    return bool((-lam.real < _LIGHT_DAMPING * np.abs(lam)).any())
 
 
 def _delayed_terms(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float, static_zero: tuple[str, ...],
@@ -267,21 +289,21 @@ def _delayed_terms(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau:
     a, b, c, d = system.a, system.b, system.c, system.d
     t, u, _ = schur
     n, tracks = a.shape[0], front.shape[1]
-    bf, br = b @ front, b @ rear  # one column a track
-    dfr = np.hstack([d @ front, d @ rear])
+    inputs = np.hstack([front, rear])
+    bfr, dfr = b @ inputs, d @ inputs  # one column a track, front then rear
     # One solve for every A^-1 needed: each LAPACK call into scipy's or numpy's OpenBLAS can wait ms
     # for its threads on a busy machine, whatever the size.
     if solved is None:
-        solved = np.linalg.solve(a, np.hstack([bf, br, np.eye(n)]))
+        solved = solve(a, np.hstack([bfr, np.eye(n)]))
     ainv_b, ainv = solved[:, :2 * tracks], solved[:, 2 * tracks:]
     static = dfr - c @ ainv_b  # H(0) [front | rear], shape (outputs, 2 tracks)
     # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
-    scale = (np.abs(dfr[:, :tracks]) + np.abs(dfr[:, tracks:])
-             + np.abs(c) @ (np.abs(ainv) @ (np.abs(bf) + np.abs(br))))
+    abs_b = np.abs(bfr)
+    scale = np.abs(dfr[:, :tracks]) + np.abs(dfr[:, tracks:]) + np.abs(c) @ (np.abs(ainv) @ (abs_b[:, :tracks]
+                                                                                          + abs_b[:, tracks:]))
     static_f = static[:, :tracks]
-    unbounded = np.any(np.abs(static_f + static[:, tracks:]) > _STATIC_RTOL * np.maximum(scale, 1e-300), axis=1)
-    known = np.array([name in static_zero for name in system.outputs])
-    unbounded &= ~known
+    known = _known(system.outputs, static_zero)
+    unbounded = (np.abs(static_f + static[:, tracks:]) > _STATIC_RTOL * np.maximum(scale, 1e-300)).any(axis=1) & ~known
     static_f[known] = 0.0
     # In the Schur basis: x = U x_s, so C -> C U, b -> U^T b, and e^{A tau} X -> (C e^{A tau} U) X_s
     cs, bs = c @ u, u.T @ ainv_b
@@ -289,14 +311,15 @@ def _delayed_terms(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau:
     cross = _lyapunov(t, bs[:, :tracks] @ bs[:, tracks:].T)
     shift = expm_balanced(a * tau) if shift is None else shift
     ce = c @ shift
-    own = np.sum((cs @ lyap) * cs, axis=1)
-    shared = 2.0 * np.sum(((ce @ u) @ cross) * cs, axis=1)
+    own = ((cs @ lyap) * cs).sum(axis=1)
+    shared = 2.0 * (((ce @ u) @ cross) * cs).sum(axis=1)
     window = (ce - c) @ (ainv @ ainv_b[:, :tracks])  # int_0^tau C e^{As} b_f ds (A^-1 and e^{As} commute)
-    rise = 2.0 * np.sum(static_f * window, axis=1) + tau * np.sum(static_f**2, axis=1)
+    rise = (static_f * (2.0 * window + tau * static_f)).sum(axis=1)
     # rounding: of the terms themselves, and of what cancels in C P C^T (an exact zero, such as the
-    # roll on identical tracks, is left ~1e-16 of |C| |P| |C|^T in any sign)
-    acs = np.abs(cs)
-    rounding = 1e-9 * (np.abs(own) + np.abs(shared) + np.abs(rise)) + 1e-12 * np.sum((acs @ np.abs(lyap)) * acs, axis=1)
+    # roll on identical tracks, is left ~1e-16 of |C| |U| |P_s| |U^T| |C^T| in any sign: |C U| alone can
+    # miss the Schur vectors the roll's zero is made of)
+    acs = np.abs(c) @ np.abs(u)
+    rounding = 1e-9 * (np.abs(own) + np.abs(shared) + np.abs(rise)) + 1e-12 * ((acs @ np.abs(lyap)) * acs).sum(axis=1)
     return own, shared, rise, rounding, unbounded
 
 
@@ -375,11 +398,11 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     fronts = np.array([base[0], *(f for f, _ in columns)]).T  # (inputs, 1 + columns): base first
     rears = np.array([base[1], *(r for _, r in columns)]).T
     big_f, big_r, d_f, d_r = system.b @ fronts, system.b @ rears, d @ fronts[:, 1:], d @ rears[:, 1:]
-    solved = np.linalg.solve(a, np.hstack([big_f, big_r, np.eye(n)]))  # every A^-1 product in one solve
+    solved = solve(a, np.hstack([big_f, big_r, np.eye(n)]))  # every A^-1 product in one solve
     b_f, b_r = solved[:, 1:ncol + 1], solved[:, ncol + 2:2 * ncol + 2]
     big_f, big_r = big_f[:, 1:], big_r[:, 1:]
     k_f, k_r = d_f - c @ b_f, d_r - c @ b_r  # static gains
-    known = np.array([name in static_zero for name in system.outputs])
+    known = _known(system.outputs, static_zero)
     k_f[known] = k_r[known] = 0.0
     slow = omega < np.median(np.abs(lam))  # the corners taken in xi
     decay = np.exp(-omega * tau)
@@ -421,7 +444,7 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
          (xi * inv * np.expm1(-omega * tau)[:, None]).sum(axis=0)])
     total = base_var + own + cross + direct
     if checked:  # beyond rounding: of the terms, and of what cancels in them (~1e-16 of their absolute values)
-        acs = np.abs(cs)
+        acs = np.abs(c) @ np.abs(u)
         error = (1e-9 * (np.abs(base_var) + np.abs(own) + np.abs(cross) + np.abs(direct)) + rounding
                  + 1e-12 * (np.sum((acs @ np.abs(cov)) * acs, axis=1)
                             + 2.0 * np.sum(np.abs(gains) * (np.abs(c) @ np.abs(moments)), axis=1)))
