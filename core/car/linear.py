@@ -213,20 +213,21 @@ class Mechanics:
 
         Inputs: the roads under the tyres, then one force [N] a generalised-force vector of ``forces``.
         ``plan``: ``output_plan(outputs)`` when the caller keeps it (a car's frame does)."""
-        names, acc_rows, acc_e, pos_rows, pos_e, tyre_rows = plan or output_plan(outputs)
+        names, acc_rows, acc_e, pos_rows, pos_e, tyre_rows, tyre_index = plan or output_plan(outputs)
         n = self.m.shape[0]
         sizes = [a_q.shape[0] for _, a_q, _, _ in self.internal]
         ns = 2 * n + sum(sizes)
-        width = len(self.tyres) + len(forces)
+        count = len(self.tyres)
+        width = count + len(forces)
         force = np.zeros((n, ns + width))  # the generalised force over [x | w]
         force[:, :n] = -self.k
         force[:, n:2 * n] = -self.damp
-        if self.tyres:
-            force[:, ns:ns + len(self.tyres)] = np.array([k * e for e, k in self.tyres]).T
+        tyre_force = np.array([k * e for e, k in self.tyres]).T if count else np.zeros((n, 0))  # column j: k_j e_j
+        force[:, ns:ns + count] = tyre_force
         for j, e in enumerate(forces):
-            force[:, ns + len(self.tyres) + j] = e
+            force[:, ns + count + j] = e
         a = np.zeros((ns, ns))
-        a[:n, n:2 * n] = np.eye(n)
+        a.ravel()[n:n * (ns + 1):ns + 1] = 1.0  # q' = q': the identity at [:n, n:2 n]
         at = 2 * n
         for (e, a_q, b_q, c_q), size in zip(self.internal, sizes):
             block = slice(at, at + size)
@@ -240,26 +241,32 @@ class Mechanics:
         b[n:2 * n] = acc[:, ns:]
         c = np.zeros((len(names), ns))
         d = np.zeros((len(names), width))
-        if acc_rows:  # every acceleration row in one product
+        if acc_e is not None:  # every acceleration row in one product
             rows = acc_e @ acc
             c[acc_rows], d[acc_rows] = rows[:, :ns], rows[:, ns:]
-        if pos_rows:
+        if pos_e is not None:
             c[pos_rows, :n] = pos_e
-        for i, j in tyre_rows:
-            e, k = self.tyres[j]
-            c[i, :n], d[i, j] = -k * e, k
+        if tyre_index:
+            c[tyre_rows, :n] = -tyre_force[:, tyre_index].T
+            d[tyre_rows, tyre_index] = [self.tyres[j][1] for j in tyre_index]
         return StateSpace(a, b, c, d, inputs, names)
 
 
 def output_plan(outputs: dict[str, tuple[str, np.ndarray]]) -> tuple:
-    """:meth:`Mechanics.state_space`'s reading of ``outputs``: the names, the acceleration rows and
-    their e (stacked), the displacement rows and theirs, and ``(row, tyre)`` of each tyre load."""
+    """:meth:`Mechanics.state_space`'s reading of ``outputs``: the names; the acceleration rows and
+    their e (stacked), the displacement rows and theirs (a slice where they follow one another: it
+    assigns faster than a list); the tyre-load rows and their tyres."""
     what = list(outputs.values())
-    acc = [i for i, (kind, _) in enumerate(what) if kind == "acc"]
-    pos = [i for i, (kind, _) in enumerate(what) if kind == "pos"]
+
+    def rows(kind):
+        found = [i for i, (k, _) in enumerate(what) if k == kind]
+        return slice(found[0], found[-1] + 1) if found and found == list(range(found[0], found[-1] + 1)) else found
+
+    acc, pos = [i for i, (k, _) in enumerate(what) if k == "acc"], [i for i, (k, _) in enumerate(what) if k == "pos"]
     acc_e = np.array([what[i][1] for i in acc]) if acc else None
     pos_e = np.array([what[i][1] for i in pos]) if pos else None
-    return tuple(outputs), acc, acc_e, pos, pos_e, [(i, e) for i, (kind, e) in enumerate(what) if kind == "tyre"]
+    return (tuple(outputs), rows("acc"), acc_e, rows("pos"), pos_e,
+            [i for i, (k, _) in enumerate(what) if k == "tyre"], [e for kind, e in what if kind == "tyre"])
 
 
 def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -467,7 +474,13 @@ def weighted(system: StateSpace, output: str, name: str) -> StateSpace:
     The car's states come first and Wk's after them, so every output of ``system`` keeps its row.
     """
     row = system.outputs.index(output)
-    a, b, c, d = _series(system.a, system.b, system.c[row:row + 1], system.d[row:row + 1], *wk_state_space())
-    extra = a.shape[0] - system.a.shape[0]
-    c_all = np.vstack([np.hstack([system.c, np.zeros((system.c.shape[0], extra))]), c])
-    return StateSpace(a, b, c_all, np.vstack([system.d, d]), system.inputs, (*system.outputs, name))
+    wa, wb, wc, wd = wk_state_space()
+    n, extra, outs = system.a.shape[0], wa.shape[0], system.c.shape[0]
+    # _series of the system's row and Wk, written into the larger matrices directly
+    a = np.zeros((n + extra, n + extra))
+    a[:n, :n], a[n:, :n], a[n:, n:] = system.a, wb @ system.c[row:row + 1], wa
+    b = np.vstack([system.b, wb @ system.d[row:row + 1]])
+    c = np.zeros((outs + 1, n + extra))
+    c[:outs, :n], c[outs, :n], c[outs, n:] = system.c, wd @ system.c[row:row + 1], wc
+    d = np.vstack([system.d, wd @ system.d[row:row + 1]])
+    return StateSpace(a, b, c, d, system.inputs, (*system.outputs, name))

@@ -46,12 +46,19 @@ def track_inputs(car: Car) -> tuple[np.ndarray, np.ndarray]:
     coherence model is :func:`coherent_variances`' columns, not these.)
     """
     if not car.full:
-        return np.array([[1.0], [0.0]]), np.array([[0.0], [1.0]])
-    if car.tracks == "identical":
-        return np.array([[1.0], [1.0], [0.0], [0.0]]), np.array([[0.0], [0.0], [1.0], [1.0]])
-    eye = np.eye(2)
-    zero = np.zeros((2, 2))
-    return np.vstack([eye, zero]), np.vstack([zero, eye])
+        return _HALF_TRACK
+    return _IDENTICAL_TRACKS if car.tracks == "identical" else _TWO_TRACKS
+
+
+def _constant(*rows) -> np.ndarray:
+    out = np.array(rows, dtype=float)
+    out.flags.writeable = False
+    return out
+
+
+_HALF_TRACK = _constant([1.0], [0.0]), _constant([0.0], [1.0])
+_IDENTICAL_TRACKS = _constant([1.0], [1.0], [0.0], [0.0]), _constant([0.0], [0.0], [1.0], [1.0])
+_TWO_TRACKS = _constant([1, 0], [0, 1], [0, 0], [0, 0]), _constant([0, 0], [0, 0], [1, 0], [0, 1])
 
 
 @dataclass(frozen=True)
@@ -214,16 +221,15 @@ def car_measures(car: Car, road: Road | None = None, system: StateSpace | None =
         front, rear = track_inputs(car)
         var = delayed_variances(system, front, rear, car.delay(road.speed), road.velocity_psd, ("seat_acc_w",),
                                 checked=True)
-    rms = dict(zip(system.outputs, np.sqrt(var)))
+    rms = dict(zip(system.outputs, np.sqrt(var).tolist()))
     wheels = wheels_of(car)
     loads = car.static_loads(GRAVITY)
     static = {w: loads["front" if w.startswith("front") else "rear"] for w in wheels}
-    tyre = {w: float(rms[f"tyre_load_{w}"]) for w in wheels}
+    tyre = {w: rms[f"tyre_load_{w}"] for w in wheels}
     return CarMeasures(
-        car.kind, float(rms["heave_acc"]), float(rms["pitch_acc"]),
-        float(rms["roll_acc"]) if car.full else None, float(rms["seat_acc"]), float(rms["seat_acc_w"]), tyre,
-        {w: tyre[w] / static[w] for w in wheels}, {w: float(rms[f"travel_{w}"]) for w in wheels}, static,
-        road, car.tracks if car.full else None, car.coherence_params or None)
+        car.kind, rms["heave_acc"], rms["pitch_acc"], rms["roll_acc"] if car.full else None, rms["seat_acc"],
+        rms["seat_acc_w"], tyre, {w: tyre[w] / static[w] for w in wheels}, {w: rms[f"travel_{w}"] for w in wheels},
+        static, road, car.tracks if car.full else None, car.coherence_params or None)
 
 
 def car_measure(car: Car, name: str, road: Road | None = None) -> float:

@@ -344,7 +344,7 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     - Var y = C P C^T + 2 (D_f C p_f + D_r C p_r) + (D_f^2 + D_r^2 + 2 D_f D_r e^{-omega tau}) / (2 omega).
 
     Below the car's modes x follows v, whose variance grows as 1 / omega: those corners (omega_k
-    under the median |pole|) take the same steps in the quasi-static-free state xi = x + A^-1 (B_f
+    under the median |pole|, the upper of the middle two) take the same steps in the quasi-static-free state xi = x + A^-1 (B_f
     v(t) + B_r v(t - tau)) (the state of G in :func:`delayed_variances`), where nothing of size
     1 / omega cancels: with b = A^-1 B, K = D - C A^-1 B and v' = u - omega v,
     E[xi v(t)] = omega p_f(b), E[xi v(t - tau)] = [(omega - A)^-1 (e^{A tau} b_f + b_r) - J b_f] / 2,
@@ -404,7 +404,7 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     k_f, k_r = d_f - c @ b_f, d_r - c @ b_r  # static gains
     known = _known(system.outputs, static_zero)
     k_f[known] = k_r[known] = 0.0
-    slow = omega < np.median(np.abs(lam))  # the corners taken in xi
+    slow = omega < np.sort(np.abs(lam))[n // 2]  # the corners taken in xi: below the median mode
     decay = np.exp(-omega * tau)
     beta_f = np.where(slow[:, None, None], b_f, big_f)  # (K, n, columns): what multiplies v in each form
     beta_r = np.where(slow[:, None, None], b_r, big_r)
