@@ -55,14 +55,9 @@ _PADE13_MIX = np.array([[0.0, _PADE13[9], _PADE13[11], _PADE13[13]], [_PADE13[1]
 _PADE13_POWERS = np.ascontiguousarray(_PADE13_MIX[:, 1:])
 
 
-def _damped(lam: np.ndarray) -> bool:
-    """Whether every eigenvalue ``lam`` decays, with a margin for rounding."""
-    return bool((lam.real < -_UNDAMPED_RTOL * np.maximum(np.abs(lam), 1.0)).all())
-
-
 def is_damped(a: np.ndarray) -> bool:
     """Whether every mode of A decays (A Hurwitz, with a margin for rounding)."""
-    return _damped(np.linalg.eigvals(a))
+    return _damping(np.linalg.eigvals(a))[0]
 
 
 def _lyapunov(t: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -255,17 +250,24 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
         system, schur = scaled_schur(system)
     t, _, lam = schur
     outputs = system.c.shape[0]
-    if t is None or not _damped(lam):
+    damped, light = _damping(lam)
+    if t is None or not damped:
         return np.full(outputs, math.inf)
-    if checked and _lightly_damped(lam):
+    if checked and light:
         return np.full(outputs, math.nan)
-    own, shared, rise, rounding, unbounded = _delayed_terms(system, front, rear, tau, static_zero, schur, shift)
-    total = own + shared + rise
+    total, bad, unbounded = _delayed_terms(system, front, rear, tau, static_zero, schur, shift)
     var = intensity * np.maximum(total, 0.0)
     if checked:
-        var[(own < -rounding) | (np.abs(shared) > own + rounding) | (total < -rounding)] = math.nan
+        var[bad] = math.nan
     var[unbounded] = math.inf
     return var
+
+
+def _damping(lam: np.ndarray) -> tuple[bool, bool]:
+    """Whether every eigenvalue ``lam`` decays (with a margin for rounding), and whether a mode's
+    damping ratio is below the solves' trust (``_LIGHT_DAMPING``)."""
+    re, mag = lam.real, np.abs(lam)
+    return bool((re < -_UNDAMPED_RTOL * np.maximum(mag, 1.0)).all()), bool((-re < _LIGHT_DAMPING * mag).any())
 
 
 @functools.lru_cache(maxsize=32)
@@ -276,51 +278,57 @@ def _known(outputs: tuple[str, ...], static_zero: tuple[str, ...]) -> np.ndarray
     return out
 
 
-def _lightly_damped(lam: np.ndarray) -> bool:
-    """Whether a mode's damping ratio is below the solves' trust (``_LIGHT_DAMPING``)."""
-    return bool((-lam.real < _LIGHT_DAMPING * np.abs(lam)).any())
-
-
 def _delayed_terms(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float, static_zero: tuple[str, ...],
-                   schur: tuple, shift: np.ndarray | None, solved: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
-    """The terms of :func:`delayed_variances` per unit Phi: ``own`` C P_0 C^T, ``shared`` the delayed
-    cross term, ``rise`` the static part, ``rounding`` the size of their rounding, and ``unbounded``.
-    ``solved``: A^-1 [B front, B rear, I] when the caller has it."""
+                   schur: tuple, shift: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    """:func:`delayed_variances` per unit Phi, unchecked: the ``total`` C P C^T + the static part;
+    ``bad``, where its terms are not a covariance's beyond their rounding (C P_0 C^T < 0, the delayed
+    cross term larger than it, the total below zero); and ``unbounded``."""
     a, b, c, d = system.a, system.b, system.c, system.d
     t, u, _ = schur
     n, tracks = a.shape[0], front.shape[1]
     inputs = np.hstack([front, rear])
     bfr, dfr = b @ inputs, d @ inputs  # one column a track, front then rear
-    # One solve for every A^-1 needed: each LAPACK call into scipy's or numpy's OpenBLAS can wait ms
-    # for its threads on a busy machine, whatever the size.
-    if solved is None:
-        solved = solve(a, np.hstack([bfr, np.eye(n)]))
+    # One solve for every A^-1 needed (each LAPACK call costs some 10 us, whatever the size)
+    solved = solve(a, np.hstack([bfr, np.eye(n)]))
     ainv_b, ainv = solved[:, :2 * tracks], solved[:, 2 * tracks:]
-    static = dfr - c @ ainv_b  # H(0) [front | rear], shape (outputs, 2 tracks)
-    # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
-    abs_b = np.abs(bfr)
-    scale = np.abs(dfr[:, :tracks]) + np.abs(dfr[:, tracks:]) + np.abs(c) @ (np.abs(ainv) @ (abs_b[:, :tracks]
-                                                                                          + abs_b[:, tracks:]))
-    static_f = static[:, :tracks]
-    known = _known(system.outputs, static_zero)
-    unbounded = (np.abs(static_f + static[:, tracks:]) > _STATIC_RTOL * np.maximum(scale, 1e-300)).any(axis=1) & ~known
-    static_f[known] = 0.0
+    shift = expm_balanced(a * tau) if shift is None else shift
+    ce = c @ shift
+    rise, unbounded = _rise(system, bfr, dfr, ainv_b, ainv, ce, tau, static_zero)
     # In the Schur basis: x = U x_s, so C -> C U, b -> U^T b, and e^{A tau} X -> (C e^{A tau} U) X_s
     cs, bs = c @ u, u.T @ ainv_b
     lyap = _lyapunov(t, bs @ bs.T)  # b_f b_f^T + b_r b_r^T
     cross = _lyapunov(t, bs[:, :tracks] @ bs[:, tracks:].T)
-    shift = expm_balanced(a * tau) if shift is None else shift
-    ce = c @ shift
     own = ((cs @ lyap) * cs).sum(axis=1)
     shared = 2.0 * (((ce @ u) @ cross) * cs).sum(axis=1)
-    window = (ce - c) @ (ainv @ ainv_b[:, :tracks])  # int_0^tau C e^{As} b_f ds (A^-1 and e^{As} commute)
-    rise = (static_f * (2.0 * window + tau * static_f)).sum(axis=1)
+    total = own + shared + rise
     # rounding: of the terms themselves, and of what cancels in C P C^T (an exact zero, such as the
     # roll on identical tracks, is left ~1e-16 of |C| |U| |P_s| |U^T| |C^T| in any sign: |C U| alone can
-    # miss the Schur vectors the roll's zero is made of)
-    acs = np.abs(c) @ np.abs(u)
-    rounding = 1e-9 * (np.abs(own) + np.abs(shared) + np.abs(rise)) + 1e-12 * ((acs @ np.abs(lyap)) * acs).sum(axis=1)
-    return own, shared, rise, rounding, unbounded
+    # miss the Schur vectors the roll's zero is made of). The second only where the first fails a check:
+    # a larger rounding only passes more.
+    rounding = 1e-9 * (np.abs(own) + np.abs(shared) + np.abs(rise))
+    bad = (own < -rounding) | (np.abs(shared) > own + rounding) | (total < -rounding)
+    if bad.any():
+        acs = np.abs(c) @ np.abs(u)
+        rounding = rounding + 1e-12 * ((acs @ np.abs(lyap)) * acs).sum(axis=1)
+        bad = (own < -rounding) | (np.abs(shared) > own + rounding) | (total < -rounding)
+    return total, bad, unbounded
+
+
+def _rise(system: StateSpace, bfr: np.ndarray, dfr: np.ndarray, ainv_b: np.ndarray, ainv: np.ndarray, ce: np.ndarray,
+          tau: float, static_zero: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Step 4's static part, 2 K C A^-1 (e^{A tau} - I) b_f + K^2 tau per output (``ce`` = C e^{A tau}),
+    and which outputs are unbounded (step 1), for the tracks' columns ``bfr`` = B [front | rear]."""
+    c, tracks = system.c, bfr.shape[1] // 2
+    static = dfr - c @ ainv_b  # H(0) [front | rear], shape (outputs, 2 tracks)
+    # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
+    abs_b, abs_d = np.abs(bfr), np.abs(dfr)
+    scale = abs_d[:, :tracks] + abs_d[:, tracks:] + np.abs(c) @ (np.abs(ainv) @ (abs_b[:, :tracks] + abs_b[:, tracks:]))
+    static_f = static[:, :tracks]
+    known = _known(system.outputs, static_zero)
+    unbounded = (np.abs(static_f + static[:, tracks:]) > _STATIC_RTOL * scale).any(axis=1) & ~known
+    static_f[known] = 0.0
+    window = (ce - c) @ (ainv @ ainv_b[:, :tracks])  # int_0^tau C e^{As} b_f ds (A^-1 and e^{As} commute)
+    return (static_f * (2.0 * window + tau * static_f)).sum(axis=1), unbounded
 
 
 def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray],
@@ -389,9 +397,10 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     a, c, d = system.a, system.c, system.d
     t, u, lam = schur
     outputs, n = c.shape[0], a.shape[0]
-    if t is None or not _damped(lam):
+    damped, light = _damping(lam)
+    if t is None or not damped:
         return np.full(outputs, math.inf)
-    if checked and _lightly_damped(lam):
+    if checked and light:
         return np.full(outputs, math.nan)
     omega = np.asarray(corners, dtype=float)
     ncol = len(columns)
@@ -410,13 +419,12 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     beta_r = np.where(slow[:, None, None], b_r, big_r)
     shift, window = expm_coupled(a * tau, beta_f.transpose(1, 0, 2).reshape(n, -1) * tau, np.repeat(-omega * tau, ncol))
     window = window.reshape(n, omega.size, ncol).transpose(1, 0, 2)  # J beta_f
-    base_solved = solved[:, [0, ncol + 1, *range(2 * ncol + 2, 2 * ncol + 2 + n)]]
-    own, shared, rise, rounding, unbounded = _delayed_terms(system, base[0][:, None], base[1][:, None], tau,
-                                                            static_zero, schur, shift, base_solved)
-    base_var = own + shared + rise
-    if checked:
-        base_var[(own < -rounding) | (np.abs(shared) > own + rounding) | (base_var < -rounding)] = math.nan
-    base_var[unbounded] = math.inf
+    # the unfiltered road: its static part here, its white part (b_f b_f^T + b_r b_r^T + e^{A tau} b_f b_r^T and
+    # its transpose) in the one Lyapunov below, beside the xi form's
+    base_b = solved[:, [0, ncol + 1]]
+    base_inputs = np.stack(base, axis=1)
+    rise, unbounded = _rise(system, system.b @ base_inputs, d @ base_inputs, base_b, solved[:, 2 * ncol + 2:], c @ shift,
+                            tau, static_zero)
     # (omega - A)^-1 for every corner at once: well conditioned, the poles of A and omega > 0 are apart
     resolved = np.linalg.solve(omega[:, None, None] * np.eye(n) - a,
                                np.concatenate([beta_f + decay[:, None, None] * beta_r, shift @ beta_f + beta_r], axis=2))
@@ -427,9 +435,11 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     om = omega[:, None]
     # sums[c, v] = sum_k coef_c terms_v: coef fast (on p_f, p_r), xi omega^2 (p_f, p_r), xi omega (p_f, q_r)
     sums = np.einsum("ckj,vknj->cvnj", np.stack([fast, xi * om**2, xi * om]), terms)
-    white = xi.sum(axis=0)
-    left = np.hstack([big_f, big_r, b_f, b_r, 0.5 * white * b_f, 0.5 * white * b_r, white * (shift @ b_f)])
-    right = np.hstack([sums[0, 0], sums[0, 1], -sums[1, 0], -sums[1, 1], b_f, b_r, b_r])
+    white = np.concatenate([xi.sum(axis=0), [1.0]])  # the xi form's corners' and the base road's
+    whites_f, whites_r = np.hstack([b_f, base_b[:, :1]]), np.hstack([b_r, base_b[:, 1:]])
+    left = np.hstack([big_f, big_r, b_f, b_r, 0.5 * white * whites_f, 0.5 * white * whites_r,
+                      white * (shift @ whites_f)])
+    right = np.hstack([sums[0, 0], sums[0, 1], -sums[1, 0], -sums[1, 1], whites_f, whites_r, whites_r])
     rhs = (u.T @ left) @ (right.T @ u)  # in the Schur basis
     cov = _lyapunov(t, rhs + rhs.T)
     cs = c @ u
@@ -442,11 +452,13 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     direct = np.hstack([d_f**2 + d_r**2, 2.0 * d_f * d_r, (k_f + k_r) ** 2, 2.0 * k_f * k_r]) @ np.concatenate(
         [(fast * inv).sum(axis=0), (fast * inv * decay[:, None]).sum(axis=0), (xi * inv).sum(axis=0),
          (xi * inv * np.expm1(-omega * tau)[:, None]).sum(axis=0)])
-    total = base_var + own + cross + direct
+    total = own + cross + direct + rise
     if checked:  # beyond rounding: of the terms, and of what cancels in them (~1e-16 of their absolute values)
         acs = np.abs(c) @ np.abs(u)
-        error = (1e-9 * (np.abs(base_var) + np.abs(own) + np.abs(cross) + np.abs(direct)) + rounding
+        error = (1e-9 * (np.abs(own) + np.abs(cross) + np.abs(direct) + np.abs(rise))
                  + 1e-12 * (np.sum((acs @ np.abs(cov)) * acs, axis=1)
                             + 2.0 * np.sum(np.abs(gains) * (np.abs(c) @ np.abs(moments)), axis=1)))
         total[total < -error] = math.nan
-    return intensity * np.where(np.isnan(total), math.nan, np.maximum(total, 0.0))
+    out = intensity * np.where(np.isnan(total), math.nan, np.maximum(total, 0.0))
+    out[unbounded] = math.inf
+    return out
