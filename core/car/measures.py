@@ -165,9 +165,11 @@ def coherent_variances(system: StateSpace, car: Car, road: Road,
         1/2 [V_sym + sum_k r_k V_sym(low-pass k) + sum_k r_k V_anti(high-pass k)],
 
     V_sym driven by c on both sides, V_anti by d with opposite signs, each term through a first-order
-    filter (:func:`core.car.variance.filtered_variances`). The r_k > 0 terms and the r_k < 0 ones are
-    two solves whose difference is the variance. The difference road is high-passed: it has a finite
-    variance, so no measure is unbounded as it is on independent tracks of different widths.
+    filter. As |L_k|^2 + |1 - L_k|^2 = 1 this is V_sym - 1/2 sum_k r_k [V_sym(high k) - V_anti(high k)]:
+    the unfiltered road and high-passed ones only (:func:`core.car.variance.highpassed_variances`,
+    the columns sym and anti with the weights -r_k / 2 and r_k / 2). The difference road is
+    high-passed: it has a finite variance, so no measure is unbounded as it is on independent tracks
+    of different widths.
 
     Parameters
     ----------
@@ -182,8 +184,8 @@ def coherent_variances(system: StateSpace, car: Car, road: Road,
     Returns
     -------
     ndarray
-        The variance of each output [output unit^2]; NaN where either solve is NaN or their difference
-        is negative beyond rounding (values too extreme for the solves).
+        The variance of each output [output unit^2]; NaN where the unfiltered road's terms are not a
+        covariance's or the total is negative beyond its terms' rounding (values too extreme for the solves).
     """
     fit = lorentzians(car.tracks, car.coherence_params)
     sym = (np.array([1.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0]))

@@ -352,16 +352,16 @@ def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray]
     - Var y = C P C^T + 2 (D_f C p_f + D_r C p_r) + (D_f^2 + D_r^2 + 2 D_f D_r e^{-omega tau}) / (2 omega).
 
     Below the car's modes x follows v, whose variance grows as 1 / omega: those corners (omega_k
-    under the median |pole|, the upper of the middle two) take the same steps in the quasi-static-free state xi = x + A^-1 (B_f
-    v(t) + B_r v(t - tau)) (the state of G in :func:`delayed_variances`), where nothing of size
+    under the median |pole|, the upper of the middle two) take the same steps in the quasi-static-free
+    state xi = x + A^-1 (B_f v(t) + B_r v(t - tau)) (the state of G in :func:`delayed_variances`), where nothing of size
     1 / omega cancels: with b = A^-1 B, K = D - C A^-1 B and v' = u - omega v,
     E[xi v(t)] = omega p_f(b), E[xi v(t - tau)] = [(omega - A)^-1 (e^{A tau} b_f + b_r) - J b_f] / 2,
     P_xi = P_G - omega^2 P(b) (P_G the white road's: ``b_f b_f^T + b_r b_r^T + e^{A tau} b_f b_r^T +
     its transpose`` on the right) and the static part (K_f^2 + K_r^2 + 2 K_f K_r e^{-omega tau}) / (2 omega)
     written as ((K_f + K_r)^2 + 2 K_f K_r expm1(-omega tau)) / (2 omega).
 
-    Every corner's right-hand side is summed, with its weight, before one car-sized Lyapunov solve,
-    whatever the number of corners and columns.
+    Every corner's right-hand side is summed, with its weight, before one car-sized Lyapunov solve
+    that also takes the unfiltered road's white part, whatever the number of corners and columns.
 
     Parameters
     ----------

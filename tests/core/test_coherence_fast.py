@@ -83,7 +83,8 @@ def _big_route(system: StateSpace, columns, weights, tau, static_zero=("seat_acc
 
 
 def _isotropic_columns(car, speed):
-    """The route's columns and weights for the isotropic road: 1/2 [V_sym + sum r_k V_sym(low k) + sum r_k V_anti(high k)]."""
+    """The route's columns and weights for the isotropic road:
+    1/2 [V_sym + sum r_k V_sym(low k) + sum r_k V_anti(high k)]."""
     fit = lorentzians(car.tracks, car.coherence_params)
     omega = 2 * np.pi * speed * fit.corners
     columns, weights = [(*SYM, "none", 0.0)], [0.5]
