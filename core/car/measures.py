@@ -16,7 +16,7 @@ import numpy as np
 
 from core.car.linear import FULL_WHEELS, HALF_WHEELS, StateSpace, car_system, weighted
 from core.car.model import Car
-from core.car.variance import delayed_variances, filtered_variances, scaled_schur
+from core.car.variance import delayed_variances, highpassed_variances
 from core.ride import GRAVITY
 from core.road.coherence import COHERENCE_MODELS, lorentzians
 from core.road.spectrum import Road
@@ -46,12 +46,19 @@ def track_inputs(car: Car) -> tuple[np.ndarray, np.ndarray]:
     coherence model is :func:`coherent_variances`' columns, not these.)
     """
     if not car.full:
-        return np.array([[1.0], [0.0]]), np.array([[0.0], [1.0]])
-    if car.tracks == "identical":
-        return np.array([[1.0], [1.0], [0.0], [0.0]]), np.array([[0.0], [0.0], [1.0], [1.0]])
-    eye = np.eye(2)
-    zero = np.zeros((2, 2))
-    return np.vstack([eye, zero]), np.vstack([zero, eye])
+        return _HALF_TRACK
+    return _IDENTICAL_TRACKS if car.tracks == "identical" else _TWO_TRACKS
+
+
+def _constant(*rows) -> np.ndarray:
+    out = np.array(rows, dtype=float)
+    out.flags.writeable = False
+    return out
+
+
+_HALF_TRACK = _constant([1.0], [0.0]), _constant([0.0], [1.0])
+_IDENTICAL_TRACKS = _constant([1.0], [1.0], [0.0], [0.0]), _constant([0.0], [0.0], [1.0], [1.0])
+_TWO_TRACKS = _constant([1, 0], [0, 1], [0, 0], [0, 0]), _constant([0, 0], [0, 0], [1, 0], [0, 1])
 
 
 @dataclass(frozen=True)
@@ -158,9 +165,11 @@ def coherent_variances(system: StateSpace, car: Car, road: Road,
         1/2 [V_sym + sum_k r_k V_sym(low-pass k) + sum_k r_k V_anti(high-pass k)],
 
     V_sym driven by c on both sides, V_anti by d with opposite signs, each term through a first-order
-    filter (:func:`core.car.variance.filtered_variances`). The r_k > 0 terms and the r_k < 0 ones are
-    two solves whose difference is the variance. The difference road is high-passed: it has a finite
-    variance, so no measure is unbounded as it is on independent tracks of different widths.
+    filter. As |L_k|^2 + |1 - L_k|^2 = 1 this is V_sym - 1/2 sum_k r_k [V_sym(high k) - V_anti(high k)]:
+    the unfiltered road and high-passed ones only (:func:`core.car.variance.highpassed_variances`,
+    the columns sym and anti with the weights -r_k / 2 and r_k / 2). The difference road is
+    high-passed: it has a finite variance, so no measure is unbounded as it is on independent tracks
+    of different widths.
 
     Parameters
     ----------
@@ -175,27 +184,15 @@ def coherent_variances(system: StateSpace, car: Car, road: Road,
     Returns
     -------
     ndarray
-        The variance of each output [output unit^2]; NaN where either solve is NaN or their difference
-        is negative beyond rounding (values too extreme for the solves).
+        The variance of each output [output unit^2]; NaN where the unfiltered road's terms are not a
+        covariance's or the total is negative beyond its terms' rounding (values too extreme for the solves).
     """
     fit = lorentzians(car.tracks, car.coherence_params)
-    omega = 2.0 * np.pi * road.speed * fit.corners  # [rad/s]: n_k at speed V
-    sym_f, sym_r = np.array([1.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0])
-    anti_f, anti_r = np.array([1.0, -1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, -1.0])
-    groups: tuple[list, list] = ([(sym_f, sym_r, "none", 0.0, 0.5)], [])
-    for r, w in zip(fit.weights, omega):
-        if r != 0.0:
-            group = groups[0] if r > 0 else groups[1]
-            group += [(sym_f, sym_r, "low", w, abs(r) / 2), (anti_f, anti_r, "high", w, abs(r) / 2)]
-    tau, phi = car.delay(road.speed), road.velocity_psd
-    scaled, schur = scaled_schur(system)  # the car's Schur form, once for both solves
-    plus = filtered_variances(scaled, groups[0], tau, phi, static_zero, schur=schur)
-    minus = filtered_variances(scaled, groups[1], tau, phi, static_zero, schur=schur) if groups[1] else 0.0 * plus
-    diff = plus - minus
-    # the difference of two variances is one only if it is >= 0 beyond their rounding: else NaN, not a clamp
-    diff[diff < -1e-9 * (np.abs(plus) + np.abs(minus))] = math.nan
-    return np.where(np.isfinite(plus) & np.isfinite(minus), np.maximum(diff, 0.0),
-                    np.where(np.isnan(plus) | np.isnan(minus), math.nan, plus))
+    sym = (np.array([1.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0]))
+    anti = (np.array([1.0, -1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0, -1.0]))
+    weights = np.stack([-fit.weights / 2, fit.weights / 2], axis=1)  # (corners, [sym, anti])
+    return highpassed_variances(system, sym, [sym, anti], 2.0 * np.pi * road.speed * fit.corners, weights,
+                                car.delay(road.speed), road.velocity_psd, static_zero)
 
 
 def car_measures(car: Car, road: Road | None = None, system: StateSpace | None = None) -> CarMeasures:
@@ -226,16 +223,15 @@ def car_measures(car: Car, road: Road | None = None, system: StateSpace | None =
         front, rear = track_inputs(car)
         var = delayed_variances(system, front, rear, car.delay(road.speed), road.velocity_psd, ("seat_acc_w",),
                                 checked=True)
-    rms = dict(zip(system.outputs, np.sqrt(var)))
+    rms = dict(zip(system.outputs, np.sqrt(var).tolist()))
     wheels = wheels_of(car)
     loads = car.static_loads(GRAVITY)
     static = {w: loads["front" if w.startswith("front") else "rear"] for w in wheels}
-    tyre = {w: float(rms[f"tyre_load_{w}"]) for w in wheels}
+    tyre = {w: rms[f"tyre_load_{w}"] for w in wheels}
     return CarMeasures(
-        car.kind, float(rms["heave_acc"]), float(rms["pitch_acc"]),
-        float(rms["roll_acc"]) if car.full else None, float(rms["seat_acc"]), float(rms["seat_acc_w"]), tyre,
-        {w: tyre[w] / static[w] for w in wheels}, {w: float(rms[f"travel_{w}"]) for w in wheels}, static,
-        road, car.tracks if car.full else None, car.coherence_params or None)
+        car.kind, rms["heave_acc"], rms["pitch_acc"], rms["roll_acc"] if car.full else None, rms["seat_acc"],
+        rms["seat_acc_w"], tyre, {w: tyre[w] / static[w] for w in wheels}, {w: rms[f"travel_{w}"] for w in wheels},
+        static, road, car.tracks if car.full else None, car.coherence_params or None)
 
 
 def car_measure(car: Car, name: str, road: Road | None = None) -> float:

@@ -29,12 +29,13 @@ equation and one matrix exponential serve every output. Tests check it against t
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 from scipy.linalg.lapack import dgebal, dgees, dtrsyl
 
-from core.car.linear import StateSpace
+from core.car.linear import StateSpace, solve
 
 # Real parts of eigenvalues this close to 0 (relative to |lambda|) are undamped: infinite RMS.
 _UNDAMPED_RTOL = 1e-9
@@ -48,24 +49,25 @@ _PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353
            129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0, 40840800.0,
            960960.0, 16380.0, 182.0, 1.0)
 _THETA13 = 5.371920351148152
-
-
-def _damped(lam: np.ndarray) -> bool:
-    """Whether every eigenvalue ``lam`` decays, with a margin for rounding."""
-    return bool(np.all(lam.real < -_UNDAMPED_RTOL * np.maximum(np.abs(lam), 1.0)))
+# The rows u1, u2, v1, v2 over (I, x^2, x^4, x^6): u1 = b13 x^6 + b11 x^4 + b9 x^2, u2 = b7 x^6 + ... + b1 I, ...
+_PADE13_MIX = np.array([[0.0, _PADE13[9], _PADE13[11], _PADE13[13]], [_PADE13[1], _PADE13[3], _PADE13[5], _PADE13[7]],
+                        [0.0, _PADE13[8], _PADE13[10], _PADE13[12]], [_PADE13[0], _PADE13[2], _PADE13[4], _PADE13[6]]])
+_PADE13_POWERS = np.ascontiguousarray(_PADE13_MIX[:, 1:])
 
 
 def is_damped(a: np.ndarray) -> bool:
     """Whether every mode of A decays (A Hurwitz, with a margin for rounding)."""
-    return _damped(np.linalg.eigvals(a))
+    return _damping(np.linalg.eigvals(a))[0]
 
 
-def _lyapunov(t: np.ndarray, u: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Y with A Y + Y A^T + Q = 0, A = U T U^T its real Schur form (Bartels-Stewart: LAPACK trsyl)."""
-    y, scale, info = dtrsyl(t, t, -(u.T @ q @ u), trana="N", tranb="T", isgn=1)
+def _lyapunov(t: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Y with T Y + Y T^T + Q = 0, T a real Schur form (Bartels-Stewart: LAPACK trsyl). In the Schur
+    basis of A = U T U^T: the callers take their right-hand sides and outputs there (C U, U^T B)
+    rather than transform each solution back."""
+    y, scale, info = dtrsyl(t, t, -q, trana="N", tranb="T", isgn=1)
     if info < 0:
         raise ValueError(f"trsyl: argument {-info} is wrong")
-    return u @ (y / scale) @ u.T
+    return y if scale == 1.0 else y / scale
 
 
 def _no_sort(re: float, im: float) -> bool:
@@ -91,23 +93,92 @@ def expm_balanced(a: np.ndarray) -> np.ndarray:
     ndarray, shape (n, n)
         e^A [-].
     """
+    return expm_coupled(a, np.zeros((a.shape[0], 0)), np.zeros(0))[0]
+
+
+def expm_coupled(a: np.ndarray, w: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The upper blocks of e^M, M = [[A, W], [0, diag(z)]]: e^A and F = int_0^1 e^{A (1 - s)} W e^{diag(z) s} ds.
+
+    :func:`expm_balanced`'s algorithm on M, with its products taken block by block (an upper block
+    triangle over a diagonal stays one): the cost of e^A plus that of the columns of W, not of a
+    matrix of size n + m. Column j of F is what the first-order state of pole z_j, fed to A through
+    W_j, adds over the step; it is exact where A and -z_j share a pole, where the Sylvester form
+    (A - z_j) F_j = e^A W_j - e^{z_j} W_j is singular.
+
+    Parameters
+    ----------
+    a : ndarray, shape (n, n)
+        Real, e.g. A tau [-].
+    w : ndarray, shape (n, m)
+        The coupling [-].
+    z : ndarray, shape (m,)
+        The diagonal block [-].
+
+    Returns
+    -------
+    expa : ndarray, shape (n, n)
+        e^A [-].
+    f : ndarray, shape (n, m)
+        F [-].
+    """
+    n, m = w.shape
     ba, _, _, scale, info = dgebal(a, scale=1, permute=0)
     if info != 0:
         raise ValueError(f"gebal: argument {-info} is wrong")
+    # M's balancing: D^-1 A D from gebal, and each column of D^-1 W scaled to a 1-norm of 1 (exact;
+    # undone on F's columns), so that W adds at most 1 to the norm that sets the squarings
     norm = float(np.abs(ba).sum(axis=0).max())
+    if m:
+        bw = w / scale[:, None]
+        cols = np.abs(bw).sum(axis=0)
+        cols[cols == 0.0] = 1.0
+        norm = max(norm, 1.0 + float(np.abs(z).max()))
     squarings = max(0, int(math.ceil(math.log2(norm / _THETA13)))) if norm > _THETA13 else 0
-    x = ba / 2.0**squarings
-    b = _PADE13
-    eye = np.eye(a.shape[0])
-    x2 = x @ x
-    x4 = x2 @ x2
-    x6 = x4 @ x2
-    u = x @ (x6 @ (b[13] * x6 + b[11] * x4 + b[9] * x2) + b[7] * x6 + b[5] * x4 + b[3] * x2 + b[1] * eye)
-    v = x6 @ (b[12] * x6 + b[10] * x4 + b[8] * x2) + b[6] * x6 + b[4] * x4 + b[2] * x2 + b[0] * eye
-    out = np.linalg.solve(v - u, v + u)
+    if m:  # [[X, Y], [0, diag(d)]] as one (n + 1, n + m) array: rows [X | Y] and [0 | d]
+        x = np.zeros((n + 1, n + m))
+        x[:n, :n], x[:n, n:], x[n, n:] = ba, bw / cols, z
+
+        def product(g, h, out=None):
+            out = np.empty_like(h) if out is None else out
+            np.matmul(g[:n, :n], h[:n], out=out[:n])
+            out[:n, n:] += g[:n, n:] * h[n, n:]
+            np.multiply(g[n], h[n], out=out[n])
+            return out
+    else:
+        x, product = ba, np.matmul
+    x = x * 2.0**-squarings
+    powers = np.empty((3, *x.shape))  # x^2, x^4, x^6
+    product(x, x, out=powers[0])
+    product(powers[0], powers[0], out=powers[1])
+    product(powers[1], powers[0], out=powers[2])
+    # the four polynomials of Pade 13's u = x (x6 u1 + u2) and v = x6 v1 + v2, in one product
+    u1, u2, v1, v2 = (_PADE13_POWERS @ powers.reshape(3, -1)).reshape(4, *x.shape) + _pade_identity(n, m)
+    u = product(x, product(powers[2], u1) + u2)
+    v = product(powers[2], v1) + v2
+    p, q = v - u, v + u
+    if m:  # (p)^-1 q block by block: the diagonal, then one solve for [X | Y]
+        out = np.empty_like(q)
+        out[n, :n], out[n, n:] = 0.0, q[n, n:] / p[n, n:]
+        rhs = q[:n]
+        rhs[:, n:] -= p[:n, n:] * out[n, n:]
+        out[:n] = solve(p[:n, :n], rhs)
+    else:
+        out = solve(p, q)
     for _ in range(squarings):
-        out = out @ out
-    return scale[:, None] * out / scale[None, :]  # undo B = D^-1 A D: e^A = D e^B D^-1
+        out = product(out, out)
+    # undo B = D^-1 A D: e^A = D e^B D^-1, F = D F_B (and the columns' scales)
+    expa = scale[:, None] * out[:n, :n] / scale[None, :]
+    return expa, (scale[:, None] * out[:n, n:] * cols[None, :] if m else out[:n, n:])
+
+
+@functools.lru_cache(maxsize=8)
+def _pade_identity(n: int, m: int) -> np.ndarray:
+    """The identity's share of Pade 13's u1, u2, v1, v2 (:data:`_PADE13_MIX`'s first column times I,
+    or :func:`expm_coupled`'s block form of I), shape (4, n [+ 1], n [+ m]); read only."""
+    eye = np.eye(n) if not m else np.block([[np.eye(n), np.zeros((n, m))], [np.zeros((1, n)), np.ones((1, m))]])
+    out = _PADE13_MIX[:, 0, None, None] * eye
+    out.flags.writeable = False
+    return out
 
 
 def scaled_schur(system: StateSpace) -> tuple[StateSpace, tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -135,7 +206,7 @@ def scaled_schur(system: StateSpace) -> tuple[StateSpace, tuple[np.ndarray, np.n
 
 def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float,
                       intensity: float, static_zero: tuple[str, ...] = (), checked: bool = True,
-                      schur: tuple | None = None) -> np.ndarray:
+                      schur: tuple | None = None, shift: np.ndarray | None = None) -> np.ndarray:
     """Var of every output of ``system`` when the columns ``front`` and ``rear`` see one road, ``rear`` tau later.
 
     Parameters
@@ -164,9 +235,10 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
         included. False: the raw closed form, clamped at 0.
     schur : tuple, optional
         ``(T, U, eigenvalues)``, the real Schur form of ``system.a`` as it stands (``system`` then
-        taken as scaled already): a caller that has it (:func:`filtered_variances`, whose larger A
-        is block triangular over the car's) saves the gees of the whole. Default
-        :func:`scaled_schur` of ``system``.
+        taken as scaled already), for a caller that has it. Default :func:`scaled_schur` of ``system``.
+    shift : ndarray, optional
+        e^{A tau} of ``system.a`` as it stands, for a caller that has it (:func:`highpassed_variances`
+        gets it with its own exponential). Default :func:`expm_balanced`.
 
     Returns
     -------
@@ -176,66 +248,133 @@ def delayed_variances(system: StateSpace, front: np.ndarray, rear: np.ndarray, t
     """
     if schur is None:
         system, schur = scaled_schur(system)
-    a, b, c = system.a, system.b, system.c
-    t, u, lam = schur
-    outputs, n = c.shape[0], a.shape[0]
-    if t is None or not _damped(lam):
+    t, _, lam = schur
+    outputs = system.c.shape[0]
+    damped, light = _damping(lam)
+    if t is None or not damped:
         return np.full(outputs, math.inf)
-    if checked and np.any(-lam.real < _LIGHT_DAMPING * np.abs(lam)):
+    if checked and light:
         return np.full(outputs, math.nan)
-    bf, br = b @ front, b @ rear  # one column a track
-    df, dr = system.d @ front, system.d @ rear
-    # One solve for every A^-1 needed: each LAPACK call into scipy's or numpy's OpenBLAS can wait ms
-    # for its threads on a busy machine, whatever the size.
-    tracks = bf.shape[1]
-    ainv_bf, ainv_br, ainv = np.split(np.linalg.solve(a, np.hstack([bf, br, np.eye(n)])), [tracks, 2 * tracks], axis=1)
-    static_f, static_r = df - c @ ainv_bf, dr - c @ ainv_br  # H(0), shape (outputs, tracks)
-    # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
-    scale = np.abs(df) + np.abs(dr) + np.abs(c) @ np.abs(ainv) @ (np.abs(bf) + np.abs(br))
-    unbounded = np.any(np.abs(static_f + static_r) > _STATIC_RTOL * np.maximum(scale, 1e-300), axis=1)
-    known = np.array([name in static_zero for name in system.outputs])
-    unbounded &= ~known
-    static_f[known] = 0.0
-    lyap = _lyapunov(t, u, ainv_bf @ ainv_bf.T + ainv_br @ ainv_br.T)
-    cross = _lyapunov(t, u, ainv_bf @ ainv_br.T)
-    shift = expm_balanced(a * tau)
-    ex = shift @ cross
-    own = np.einsum("ij,jk,ik->i", c, lyap, c)
-    shared = 2.0 * np.einsum("ij,jk,ik->i", c, ex, c)
-    window = c @ ((shift - np.eye(n)) @ (ainv @ ainv_bf))  # int_0^tau C e^{As} b_f ds (A^-1 and e^{As} commute)
-    rise = 2.0 * np.sum(static_f * window, axis=1) + tau * np.sum(static_f**2, axis=1)
-    total = own + shared + rise
+    total, bad, unbounded = _delayed_terms(system, front, rear, tau, static_zero, schur, shift)
     var = intensity * np.maximum(total, 0.0)
     if checked:
-        # rounding: of the terms themselves, and of what cancels in C P C^T (an exact zero, such as the
-        # roll on identical tracks, is left ~1e-16 of |C| |P| |C|^T in any sign)
-        rounding = 1e-9 * (np.abs(own) + np.abs(shared) + np.abs(rise)) + 1e-12 * np.einsum(
-            "ij,jk,ik->i", np.abs(c), np.abs(lyap), np.abs(c))
-        var[(own < -rounding) | (np.abs(shared) > own + rounding) | (total < -rounding)] = math.nan
+        var[bad] = math.nan
     var[unbounded] = math.inf
     return var
 
 
-def filtered_variances(system: StateSpace, columns: list[tuple[np.ndarray, np.ndarray, str, float, float]],
-                       tau: float, intensity: float, static_zero: tuple[str, ...] = (),
-                       checked: bool = True, schur: tuple | None = None) -> np.ndarray:
-    """Var of every output when independent roads, each through a first-order filter, drive the car.
+def _damping(lam: np.ndarray) -> tuple[bool, bool]:
+    """Whether every eigenvalue ``lam`` decays (with a margin for rounding), and whether a mode's
+    damping ratio is below the solves' trust (``_LIGHT_DAMPING``)."""
+    re, mag = lam.real, np.abs(lam)
+    return bool((re < -_UNDAMPED_RTOL * np.maximum(mag, 1.0)).all()), bool((-re < _LIGHT_DAMPING * mag).any())
 
-    Column j is a road w_j (white velocity of PSD ``intensity``) seen through a filter F_j: the
-    inputs get ``front_j`` F_j w_j(t) + ``rear_j`` F_j w_j(t - tau). F_j is ``"none"`` (1), ``"low"``
-    1 / (1 + s / omega_j) or ``"high"`` (s / omega_j) / (1 + s / omega_j), whose |F(j w)|^2 are
-    1 / (1 + (w / omega_j)^2) and its complement. The car with the filters in front is one larger
-    state space (the filter states beside the car's, fed to its road inputs), so
-    :func:`delayed_variances` applies as it stands and the delay stays exact.
+
+@functools.lru_cache(maxsize=32)
+def _known(outputs: tuple[str, ...], static_zero: tuple[str, ...]) -> np.ndarray:
+    """Which of ``outputs`` are in ``static_zero``, as a read-only mask."""
+    out = np.array([name in static_zero for name in outputs], dtype=bool)
+    out.flags.writeable = False
+    return out
+
+
+def _delayed_terms(system: StateSpace, front: np.ndarray, rear: np.ndarray, tau: float, static_zero: tuple[str, ...],
+                   schur: tuple, shift: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    """:func:`delayed_variances` per unit Phi, unchecked: the ``total`` C P C^T + the static part;
+    ``bad``, where its terms are not a covariance's beyond their rounding (C P_0 C^T < 0, the delayed
+    cross term larger than it, the total below zero); and ``unbounded``."""
+    a, b, c, d = system.a, system.b, system.c, system.d
+    t, u, _ = schur
+    n, tracks = a.shape[0], front.shape[1]
+    inputs = np.hstack([front, rear])
+    bfr, dfr = b @ inputs, d @ inputs  # one column a track, front then rear
+    # One solve for every A^-1 needed (each LAPACK call costs some 10 us, whatever the size)
+    solved = solve(a, np.hstack([bfr, np.eye(n)]))
+    ainv_b, ainv = solved[:, :2 * tracks], solved[:, 2 * tracks:]
+    shift = expm_balanced(a * tau) if shift is None else shift
+    ce = c @ shift
+    rise, unbounded = _rise(system, bfr, dfr, ainv_b, ainv, ce, tau, static_zero)
+    # In the Schur basis: x = U x_s, so C -> C U, b -> U^T b, and e^{A tau} X -> (C e^{A tau} U) X_s
+    cs, bs = c @ u, u.T @ ainv_b
+    lyap = _lyapunov(t, bs @ bs.T)  # b_f b_f^T + b_r b_r^T
+    cross = _lyapunov(t, bs[:, :tracks] @ bs[:, tracks:].T)
+    own = ((cs @ lyap) * cs).sum(axis=1)
+    shared = 2.0 * (((ce @ u) @ cross) * cs).sum(axis=1)
+    total = own + shared + rise
+    # rounding: of the terms themselves, and of what cancels in C P C^T (an exact zero, such as the
+    # roll on identical tracks, is left ~1e-16 of |C| |U| |P_s| |U^T| |C^T| in any sign: |C U| alone can
+    # miss the Schur vectors the roll's zero is made of). The second only where the first fails a check:
+    # a larger rounding only passes more.
+    rounding = 1e-9 * (np.abs(own) + np.abs(shared) + np.abs(rise))
+    bad = (own < -rounding) | (np.abs(shared) > own + rounding) | (total < -rounding)
+    if bad.any():
+        acs = np.abs(c) @ np.abs(u)
+        rounding = rounding + 1e-12 * ((acs @ np.abs(lyap)) * acs).sum(axis=1)
+        bad = (own < -rounding) | (np.abs(shared) > own + rounding) | (total < -rounding)
+    return total, bad, unbounded
+
+
+def _rise(system: StateSpace, bfr: np.ndarray, dfr: np.ndarray, ainv_b: np.ndarray, ainv: np.ndarray, ce: np.ndarray,
+          tau: float, static_zero: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Step 4's static part, 2 K C A^-1 (e^{A tau} - I) b_f + K^2 tau per output (``ce`` = C e^{A tau}),
+    and which outputs are unbounded (step 1), for the tracks' columns ``bfr`` = B [front | rear]."""
+    c, tracks = system.c, bfr.shape[1] // 2
+    static = dfr - c @ ainv_b  # H(0) [front | rear], shape (outputs, 2 tracks)
+    # The size of what cancels in D - C A^-1 B, entry by entry: rounding leaves ~1e-16 of it.
+    abs_b, abs_d = np.abs(bfr), np.abs(dfr)
+    scale = abs_d[:, :tracks] + abs_d[:, tracks:] + np.abs(c) @ (np.abs(ainv) @ (abs_b[:, :tracks] + abs_b[:, tracks:]))
+    static_f = static[:, :tracks]
+    known = _known(system.outputs, static_zero)
+    unbounded = (np.abs(static_f + static[:, tracks:]) > _STATIC_RTOL * scale).any(axis=1) & ~known
+    static_f[known] = 0.0
+    window = (ce - c) @ (ainv @ ainv_b[:, :tracks])  # int_0^tau C e^{As} b_f ds (A^-1 and e^{As} commute)
+    return (static_f * (2.0 * window + tau * static_f)).sum(axis=1), unbounded
+
+
+def highpassed_variances(system: StateSpace, base: tuple[np.ndarray, np.ndarray],
+                         columns: list[tuple[np.ndarray, np.ndarray]], corners: np.ndarray, weights: np.ndarray,
+                         tau: float, intensity: float, static_zero: tuple[str, ...] = (), checked: bool = True,
+                         schur: tuple | None = None) -> np.ndarray:
+    """Var(base) + sum_k sum_j weights[k, j] Var_kj of every output, Var_kj with the road of column j
+    high-passed at corner k: what a coherence model's tracks need (``core.car.measures.coherent_variances``).
+
+    Each column (and ``base``) is ``(front, rear)``, shape (inputs,): how one road drives the inputs
+    now and tau later. Column j's road through (s / omega_k) / (1 + s / omega_k) is a stationary
+    Ornstein-Uhlenbeck displacement v, v' = -omega_k v + u (u the white road velocity), of spectrum
+    Phi / (w^2 + omega_k^2). With the car's x' = A x + B_f v(t) + B_r v(t - tau) and
+    R(s) = E[v(t) v(t - s)] = e^{-omega |s|} / (2 omega), per unit Phi:
+
+    - p_f = E[x v(t)] = (omega - A)^-1 (B_f + e^{-omega tau} B_r) / (2 omega), and
+      p_r = E[x v(t - tau)] = [J B_f + (omega - A)^-1 (e^{A tau} B_f + B_r)] / (2 omega) with
+      J = int_0^tau e^{A (tau - s)} e^{-omega s} ds (the window where v(t - tau) and the front's
+      input overlap; :func:`expm_coupled`, exact where a car pole is -omega);
+    - A P + P A^T + B_f p_f^T + p_f B_f^T + B_r p_r^T + p_r B_r^T = 0 (x is differentiable);
+    - Var y = C P C^T + 2 (D_f C p_f + D_r C p_r) + (D_f^2 + D_r^2 + 2 D_f D_r e^{-omega tau}) / (2 omega).
+
+    Below the car's modes x follows v, whose variance grows as 1 / omega: those corners (omega_k
+    under the median |pole|, the upper of the middle two) take the same steps in the quasi-static-free
+    state xi = x + A^-1 (B_f v(t) + B_r v(t - tau)) (the state of G in :func:`delayed_variances`), where nothing of size
+    1 / omega cancels: with b = A^-1 B, K = D - C A^-1 B and v' = u - omega v,
+    E[xi v(t)] = omega p_f(b), E[xi v(t - tau)] = [(omega - A)^-1 (e^{A tau} b_f + b_r) - J b_f] / 2,
+    P_xi = P_G - omega^2 P(b) (P_G the white road's: ``b_f b_f^T + b_r b_r^T + e^{A tau} b_f b_r^T +
+    its transpose`` on the right) and the static part (K_f^2 + K_r^2 + 2 K_f K_r e^{-omega tau}) / (2 omega)
+    written as ((K_f + K_r)^2 + 2 K_f K_r expm1(-omega tau)) / (2 omega).
+
+    Every corner's right-hand side is summed, with its weight, before one car-sized Lyapunov solve
+    that also takes the unfiltered road's white part, whatever the number of corners and columns.
 
     Parameters
     ----------
     system : StateSpace
         Over the road displacements under the wheels.
-    columns : list of (front, rear, kind, omega, weight)
-        ``front``, ``rear``: shape (inputs,) how the filtered road drives the inputs now and tau later;
-        ``kind`` ``"none"``, ``"low"`` or ``"high"``; ``omega`` the corner [rad/s]; ``weight`` >= 0 the
-        factor on that column's variance [-].
+    base : tuple of ndarray
+        The unfiltered road's ``(front, rear)`` (:func:`delayed_variances` with one column).
+    columns : list of tuple of ndarray
+        The high-passed roads' ``(front, rear)``.
+    corners : ndarray, shape (K,)
+        omega_k > 0 [rad/s].
+    weights : ndarray, shape (K, len(columns))
+        Of any sign [-].
     tau : float
         The wheelbase delay [s].
     intensity : float
@@ -243,53 +382,83 @@ def filtered_variances(system: StateSpace, columns: list[tuple[np.ndarray, np.nd
     static_zero : tuple of str
         As for :func:`delayed_variances`.
     checked : bool
-        As for :func:`delayed_variances` (NaN where the closed form's terms are not a covariance's).
+        As for :func:`delayed_variances` (on ``base``'s terms), and NaN where the total is below zero
+        beyond the rounding of its terms (values too extreme for the solves).
     schur : tuple, optional
-        As for :func:`delayed_variances`, of the car's ``system.a`` (``system`` then taken as scaled):
-        a caller with several column sets (``core.car.measures.coherent_variances``) factors the car
-        once. The larger A is block upper triangular, the car's block over the filters' diagonal one,
-        so its real Schur form is the car's with the filters' poles appended: no gees of the whole.
+        As for :func:`delayed_variances`.
 
     Returns
     -------
     ndarray
-        sum_j weight_j Var_j of each output [output unit^2].
+        The variance of each output [output unit^2].
     """
     if schur is None:
         system, schur = scaled_schur(system)
-    a, b, c, d = system.a, system.b, system.c, system.d
-    n, m = a.shape[0], b.shape[1]
-    filtered = [j for j, col in enumerate(columns) if col[2] != "none"]
-    nz = 2 * len(filtered)  # one state now and one tau later for each filtered column
-    count = len(columns)
-    # u = M (C_z z + D_z v): v the 2 count filter inputs (front block, rear block), z the filter states
-    mix = np.zeros((m, 2 * count))
-    az, bz = np.zeros((nz, nz)), np.zeros((nz, 2 * count))
-    cz, dz = np.zeros((2 * count, nz)), np.eye(2 * count)
-    for j, (front, rear, _, _, _) in enumerate(columns):
-        mix[:, j], mix[:, count + j] = front, rear
-    for i, j in enumerate(filtered):
-        kind, omega = columns[j][2], columns[j][3]
-        for side, (state, inp) in enumerate(((2 * i, j), (2 * i + 1, count + j))):
-            az[state, state], bz[state, inp] = -omega, omega  # z' = omega (v - z): z is the low-pass
-            if kind == "low":
-                cz[inp, state], dz[inp, inp] = 1.0, 0.0
-            else:  # the high-pass: v - z
-                cz[inp, state] = -1.0
-    bm = b @ mix
-    big_a = np.block([[a, bm @ cz], [np.zeros((nz, n)), az]])
-    big_b = np.vstack([bm @ dz, bz])
-    big_c = np.hstack([c, d @ mix @ cz])
-    big_d = d @ mix @ dz
-    scale = np.sqrt(np.array([col[4] for col in columns], dtype=float))
-    eye = np.diag(scale)
-    zero = np.zeros((count, count))
-    big = StateSpace(big_a, big_b, big_c, big_d, tuple(f"road_{k}" for k in range(2 * count)), system.outputs)
+    a, c, d = system.a, system.c, system.d
     t, u, lam = schur
-    big_schur = None
-    if t is not None:  # diag(U, I)^T A_big diag(U, I) = [[T, U^T B M C_z], [0, A_z]]: quasi-triangular, A_z diagonal
-        big_t = np.block([[t, u.T @ big_a[:n, n:]], [np.zeros((nz, n)), az]])
-        big_u = np.block([[u, np.zeros((n, nz))], [np.zeros((nz, n)), np.eye(nz)]])
-        big_schur = (big_t, big_u, np.concatenate([lam, np.diag(az).astype(complex)]))
-    return delayed_variances(big, np.vstack([eye, zero]), np.vstack([zero, eye]), tau, intensity, static_zero,
-                             checked, big_schur or (None, None, lam))
+    outputs, n = c.shape[0], a.shape[0]
+    damped, light = _damping(lam)
+    if t is None or not damped:
+        return np.full(outputs, math.inf)
+    if checked and light:
+        return np.full(outputs, math.nan)
+    omega = np.asarray(corners, dtype=float)
+    ncol = len(columns)
+    fronts = np.array([base[0], *(f for f, _ in columns)]).T  # (inputs, 1 + columns): base first
+    rears = np.array([base[1], *(r for _, r in columns)]).T
+    big_f, big_r, d_f, d_r = system.b @ fronts, system.b @ rears, d @ fronts[:, 1:], d @ rears[:, 1:]
+    solved = solve(a, np.hstack([big_f, big_r, np.eye(n)]))  # every A^-1 product in one solve
+    b_f, b_r = solved[:, 1:ncol + 1], solved[:, ncol + 2:2 * ncol + 2]
+    big_f, big_r = big_f[:, 1:], big_r[:, 1:]
+    k_f, k_r = d_f - c @ b_f, d_r - c @ b_r  # static gains
+    known = _known(system.outputs, static_zero)
+    k_f[known] = k_r[known] = 0.0
+    slow = omega < np.sort(np.abs(lam))[n // 2]  # the corners taken in xi: below the median mode
+    decay = np.exp(-omega * tau)
+    beta_f = np.where(slow[:, None, None], b_f, big_f)  # (K, n, columns): what multiplies v in each form
+    beta_r = np.where(slow[:, None, None], b_r, big_r)
+    shift, window = expm_coupled(a * tau, beta_f.transpose(1, 0, 2).reshape(n, -1) * tau, np.repeat(-omega * tau, ncol))
+    window = window.reshape(n, omega.size, ncol).transpose(1, 0, 2)  # J beta_f
+    # the unfiltered road: its static part here, its white part (b_f b_f^T + b_r b_r^T + e^{A tau} b_f b_r^T and
+    # its transpose) in the one Lyapunov below, beside the xi form's
+    base_b = solved[:, [0, ncol + 1]]
+    base_inputs = np.stack(base, axis=1)
+    rise, unbounded = _rise(system, system.b @ base_inputs, d @ base_inputs, base_b, solved[:, 2 * ncol + 2:], c @ shift,
+                            tau, static_zero)
+    # (omega - A)^-1 for every corner at once: well conditioned, the poles of A and omega > 0 are apart
+    resolved = np.linalg.solve(omega[:, None, None] * np.eye(n) - a,
+                               np.concatenate([beta_f + decay[:, None, None] * beta_r, shift @ beta_f + beta_r], axis=2))
+    half = 0.5 / omega[:, None, None]
+    # p_f, p_r (the car's form) and q_r = E[xi v(t - tau)] / omega (the xi form's), each (K, n, columns)
+    terms = np.stack([resolved[..., :ncol], window + resolved[..., ncol:], resolved[..., ncol:] - window]) * half
+    fast, xi = weights * ~slow[:, None], weights * slow[:, None]
+    om = omega[:, None]
+    # sums[c, v] = sum_k coef_c terms_v: coef fast (on p_f, p_r), xi omega^2 (p_f, p_r), xi omega (p_f, q_r)
+    sums = np.einsum("ckj,vknj->cvnj", np.stack([fast, xi * om**2, xi * om]), terms)
+    white = np.concatenate([xi.sum(axis=0), [1.0]])  # the xi form's corners' and the base road's
+    whites_f, whites_r = np.hstack([b_f, base_b[:, :1]]), np.hstack([b_r, base_b[:, 1:]])
+    left = np.hstack([big_f, big_r, b_f, b_r, 0.5 * white * whites_f, 0.5 * white * whites_r,
+                      white * (shift @ whites_f)])
+    right = np.hstack([sums[0, 0], sums[0, 1], -sums[1, 0], -sums[1, 1], whites_f, whites_r, whites_r])
+    rhs = (u.T @ left) @ (right.T @ u)  # in the Schur basis
+    cov = _lyapunov(t, rhs + rhs.T)
+    cs = c @ u
+    own = np.sum((cs @ cov) * cs, axis=1)
+    moments = np.hstack([sums[0, 0], sums[0, 1], sums[2, 0], sums[2, 2]])  # E[x v(t)], E[x v(t - tau)] per form
+    gains = np.hstack([d_f, d_r, k_f, k_r])  # what multiplies each
+    cross = 2.0 * np.sum(gains * (c @ moments), axis=1)
+    # the variance of D v (or K v) itself: over (d_f^2 + d_r^2, 2 d_f d_r, (k_f + k_r)^2, 2 k_f k_r)
+    inv = 0.5 / om
+    direct = np.hstack([d_f**2 + d_r**2, 2.0 * d_f * d_r, (k_f + k_r) ** 2, 2.0 * k_f * k_r]) @ np.concatenate(
+        [(fast * inv).sum(axis=0), (fast * inv * decay[:, None]).sum(axis=0), (xi * inv).sum(axis=0),
+         (xi * inv * np.expm1(-omega * tau)[:, None]).sum(axis=0)])
+    total = own + cross + direct + rise
+    if checked:  # beyond rounding: of the terms, and of what cancels in them (~1e-16 of their absolute values)
+        acs = np.abs(c) @ np.abs(u)
+        error = (1e-9 * (np.abs(own) + np.abs(cross) + np.abs(direct) + np.abs(rise))
+                 + 1e-12 * (np.sum((acs @ np.abs(cov)) * acs, axis=1)
+                            + 2.0 * np.sum(np.abs(gains) * (np.abs(c) @ np.abs(moments)), axis=1)))
+        total[total < -error] = math.nan
+    out = intensity * np.where(np.isnan(total), math.nan, np.maximum(total, 0.0))
+    out[unbounded] = math.inf
+    return out
