@@ -152,7 +152,36 @@ def browser_session(request, inerterlab_app, tmp_path_factory):
             composite.wait_for_element("#react-entry-point ._dash-undo-redo, #app-navbar", timeout=10)
 
         composite.open = open_path
+        composite.find_element = patient_find(composite)
         yield composite
+
+
+#: How long ``duo.find_element`` looks for an element that is not there yet [s].
+FIND_WAIT_S = 20
+
+
+def patient_find(composite):
+    """``composite.find_element`` that looks again for up to :data:`FIND_WAIT_S` before it fails.
+
+    An element a test means to use is one a person would wait to see: a dcc.Dropdown's code comes in
+    a chunk of its own after the page's other controls (twice found missing under load, 2026-12-18),
+    and a callback's output lands a moment after its input. ``find_elements`` (plural) does not wait:
+    it is how a test sees that something is absent.
+    """
+    from selenium.common.exceptions import NoSuchElementException
+    from selenium.webdriver.common.by import By
+
+    at_once = composite.find_element
+
+    def find_element(selector, attribute="CSS_SELECTOR"):
+        try:
+            return at_once(selector, attribute)
+        except NoSuchElementException:
+            by = getattr(By, attribute.upper())
+            return composite._wait_for(lambda driver: driver.find_element(by, selector), FIND_WAIT_S,
+                                       f"no element {selector!r} after {FIND_WAIT_S} s")
+
+    return find_element
 
 
 def reset_browser(composite) -> None:
