@@ -27,7 +27,7 @@ Each kind of run (:data:`JOBS`) has these stores, JSON only:
 - ``outcome``: the finished run, ``{"run", "question", "status"}``;
 - ``result``: its document (large: the pages read it as State);
 
-``outcome`` and ``result`` are written with ``set_props`` at the end of the job, which has no
+``result`` and then ``outcome`` are written with ``set_props`` at the end of the job, which has no
 Outputs: Dash holds back every callback whose Input is an Output of a callback still running, so
 a page reading them as Inputs would not see the progress until the end.
 
@@ -116,10 +116,16 @@ def new_run() -> str:
 
 
 def finish(job: Job, run: str, question: Mapping, status: str, result: object) -> str:
-    """The job's last step: its outcome and its document into the shell's stores; returns
-    ``run``, for the job's ``ended`` Output."""
-    set_props(job.outcome, {"data": {"run": run, "question": dict(question), "status": status}})
+    """The job's last step: its document and then its outcome into the shell's stores; returns
+    ``run``, for the job's ``ended`` Output.
+
+    The document first: each ``set_props`` of a background job reaches the page with the next poll,
+    and a poll between the two delivered the outcome alone. The page then showed "Done" and drew its
+    ranking from the result store (a State) before the document was there: an empty table that no
+    later change redrew (seen once at load 7). The outcome is what pages react to, so it comes last.
+    """
     set_props(job.result, {"data": result})
+    set_props(job.outcome, {"data": {"run": run, "question": dict(question), "status": status}})
     return run
 
 

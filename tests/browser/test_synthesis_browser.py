@@ -52,10 +52,13 @@ def test_a_non_pr_admittance_is_shaded_and_a_bad_box_is_named(duo):
     duo.open("/synthesis?num=1,-1,1&den=1,1,1")
     duo.wait_for_contains_text("#synthesis-verdict", "Not positive real", timeout=20)
     assert "Re Y(jw) < 0" in duo.find_element("#synthesis-verdict").text
-    shapes = duo.driver.execute_script(
-        "const gd = document.querySelector('#synthesis-re-graph .js-plotly-plot');"
-        "return gd && gd.layout ? (gd.layout.shapes || []).map(s => s.type) : [];")
-    assert "rect" in shapes and "line" in shapes
+    def shapes():
+        return duo.driver.execute_script(
+            "const gd = document.querySelector('#synthesis-re-graph .js-plotly-plot');"
+            "return gd && gd.layout ? (gd.layout.shapes || []).map(s => s.type) : [];")
+
+    # the verdict's text can come before plotly.js has drawn the figure of the same reply (found at load 7)
+    wait_until(lambda: "rect" in shapes() and "line" in shapes(), timeout=20)
     assert "not positive real" in duo.find_element("#synthesis-realised").text
     shot(duo, "not-pr")
     type_into(duo, "#synthesis-den", "1, x")

@@ -246,3 +246,15 @@ def test_a_request_not_made_by_ask_is_checked_again():
     _, written = in_callback(page.run, steps.append, {"run": "r9", "question": catalogue_question(n=9, m2=-1.0)})
     notice = written[stringify_id(page.JOB.progress)]["data"]["notice"]
     assert "number of elements must be 1 to 6" in notice and "m₂ body mass" in notice and steps == []
+
+
+def test_a_finished_job_writes_its_document_before_its_outcome(monkeypatch):
+    """Each set_props of a background job reaches the page with the next poll: the outcome (what the
+    pages react to, "Done" and the shown run) must not arrive before the document it shows."""
+    written = []
+    monkeypatch.setattr(jobs, "set_props", lambda component, props: written.append((component, props)))
+    job = jobs.Job("catalogue")
+    assert jobs.finish(job, "r1", {"n": 2}, "Done: 6 networks.", {"networks": []}) == "r1"
+    assert [component for component, _ in written] == [job.result, job.outcome]
+    assert written[0][1] == {"data": {"networks": []}}
+    assert written[1][1]["data"]["run"] == "r1"
