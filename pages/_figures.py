@@ -24,16 +24,19 @@ def graph_config(filename: str) -> dict:
 
 def typed_array(values: np.ndarray) -> dict:
     """``values`` as a plotly.js typed array of float32 (7 significant digits, 4 bytes a number)."""
-    data = np.ascontiguousarray(values, dtype="<f4")
-    return {"dtype": "f4", "bdata": base64.b64encode(data.tobytes()).decode("ascii")}
+    return _typed(np.ascontiguousarray(values, dtype="<f4").tobytes())
 
 
 def typed_rows(values: np.ndarray) -> list[dict]:
     """:func:`typed_array` of each row of a 2-D ``values``, converted in one go (an animation's frames)."""
     data = np.ascontiguousarray(values, dtype="<f4")
     raw, width = data.tobytes(), data.shape[1] * 4
-    return [{"dtype": "f4", "bdata": base64.b64encode(raw[i * width:(i + 1) * width]).decode("ascii")}
-            for i in range(data.shape[0])]
+    return [_typed(raw[i * width:(i + 1) * width]) for i in range(data.shape[0])]
+
+
+def _typed(raw: bytes) -> dict:
+    """float32 bytes as plotly.js's typed-array JSON."""
+    return {"dtype": "f4", "bdata": base64.b64encode(raw).decode("ascii")}
 
 
 def empty_figure(message: str) -> go.Figure:
