@@ -18,6 +18,19 @@ def wait_until(predicate, timeout: float = 10.0):
     raise AssertionError("condition not met in time")
 
 
+SETTLED = """
+const plots = Array.from(document.querySelectorAll('.js-plotly-plot'));
+return document.querySelectorAll('.dash-graph-spinner, [data-dash-is-loading="true"]').length === 0
+    && plots.every((gd) => gd._fullLayout && gd.querySelector('.main-svg'));
+"""
+
+
+def settle(duo, timeout: float = 60.0) -> None:
+    """Waits until the page has stopped laying out: every figure's code loaded and drawn, no callback
+    pending. A click before that can land on whatever a figure arriving above pushes under it."""
+    wait_until(lambda: duo.driver.execute_script(SETTLED), timeout=timeout)
+
+
 def in_sight(duo, element) -> bool:
     """Scrolls ``element`` to the bottom of the window; whether it is then wholly in sight (not under a
     part of the page that sticks to the top of a phone's screen)."""

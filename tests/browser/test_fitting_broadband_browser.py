@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.browser.helpers import wait_until
+from tests.browser.helpers import settle, wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -23,9 +23,12 @@ def _traces(duo, graph_id: str) -> int:
         "return gd && gd._fullData ? gd._fullData.length : 0;")
 
 
-def _click(duo, selector: str) -> None:
+def _click(duo, selector: str, timeout: float = 30.0) -> None:
     """Scroll ``selector`` to the middle of the screen and click it once it is there (the page may still
-    be laying out below the fold, so a click at once can land on whatever moved over it)."""
+    be laying out below the fold, so a click at once can land on whatever moved over it); the last
+    refusal is named if it never takes."""
+    refused: list[str] = []
+
     def clicked() -> bool:
         try:
             element = duo.find_element(selector)
@@ -33,15 +36,20 @@ def _click(duo, selector: str) -> None:
                                       element)
             element.click()
             return True
-        except Exception:  # noqa: BLE001  (intercepted while the layout settles: try again)
+        except Exception as error:  # noqa: BLE001  (intercepted while the layout settles: try again)
+            refused[:] = [f"{type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}"]
             return False
 
-    wait_until(clicked, timeout=10)
+    try:
+        wait_until(clicked, timeout=timeout)
+    except AssertionError:
+        raise AssertionError(f"{selector} could not be clicked in {timeout:g} s: {refused}") from None
 
 
 def _load_example(duo) -> None:
     duo.open("/fitting")
     duo.wait_for_element("#identify-load-example", timeout=10)
+    settle(duo)
     _click(duo, "#identify-load-example")
     duo.wait_for_contains_text("#identify-table", "passive rational", timeout=60)
 
