@@ -17,6 +17,7 @@ so an operator's or a test's change is seen by the next job; modules that need a
 | ``INERTERLAB_MAX_JOBS`` | ``max_jobs``: jobs the server runs at once | 16 |
 | ``INERTERLAB_FIT_CACHE_MB`` | ``fit_cache_bytes``: the fitting page's cache of fits | 32 MB |
 | ``INERTERLAB_BLOB_BUDGET_MB`` | ``blob_budget_bytes``: uploads Redis keeps at most | 512 MB |
+| ``INERTERLAB_BLAS_THREADS`` | ``blas_threads``: OpenBLAS threads a process (0: its default; background/threads.py) | 1 |
 | ``DASH_SECRET_KEY`` | ``secret_key``: signs job handles; one value on every host | random |
 | ``HOST``, ``PORT``, ``DASH_DEBUG`` | the development server's address and debug mode | 127.0.0.1:8050 |
 """
@@ -50,6 +51,7 @@ class Settings:
     max_jobs: int
     fit_cache_bytes: int
     blob_budget_bytes: int
+    blas_threads: int
     secret_key: str | None
     host: str
     port: int
@@ -71,11 +73,24 @@ class Settings:
             max_jobs=int(environ.get("INERTERLAB_MAX_JOBS", "16")),
             fit_cache_bytes=mb("INERTERLAB_FIT_CACHE_MB", 32),
             blob_budget_bytes=mb("INERTERLAB_BLOB_BUDGET_MB", 512),
+            blas_threads=_count(environ, "INERTERLAB_BLAS_THREADS", 1),
             secret_key=environ.get("DASH_SECRET_KEY") or None,
             host=environ.get("HOST", "127.0.0.1"),
             port=int(environ.get("PORT", "8050")),
             debug=environ.get("DASH_DEBUG") == "1",
         )
+
+
+def _count(environ: Mapping[str, str], name: str, default: int) -> int:
+    """A whole number >= 0 from ``environ[name]``; a ValueError that names the variable otherwise."""
+    text = environ.get(name, str(default)).strip() or str(default)
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise ValueError(f"{name}={text!r}: give a whole number of threads, 1 or more (0: the library's default)")
+    return value
 
 
 def settings() -> Settings:
