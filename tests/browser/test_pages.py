@@ -14,6 +14,21 @@ pytestmark = pytest.mark.browser
 PHONE_WIDTH = 390  # an iPhone 12-15 in CSS pixels
 
 
+# The figures whose toolbar (shown) overlaps their drawing, and how many toolbars are shown.
+TOOLBAR_OVER_FIGURE = """
+const shown = Array.from(document.querySelectorAll('.js-plotly-plot')).filter((gd) => {
+  const bar = gd.querySelector('.modebar');
+  return bar && bar.getBoundingClientRect().height > 0 && getComputedStyle(bar.firstElementChild || bar).opacity !== '0';
+});
+const over = shown.filter((gd) => {
+  const bar = gd.querySelector('.modebar').getBoundingClientRect();
+  const svg = gd.querySelector('.main-svg').getBoundingClientRect();
+  return bar.bottom > svg.top + 1;
+}).map((gd) => (gd.closest('[id]') || gd).id);
+return [over, shown.length];
+"""
+
+
 def registered_pages():
     return sorted(dash.page_registry.values(), key=lambda p: p["order"])
 
@@ -69,6 +84,10 @@ def test_no_page_scrolls_sideways_on_a_phone(duo, path):
     )
     assert width == PHONE_WIDTH
     assert scroll_width <= PHONE_WIDTH, f"{path} is {scroll_width} px wide: {too_wide}"
+    # A phone cannot hover, so plotly.js shows each figure's toolbar all the time: above the figure,
+    # not over its legend or curves (assets/style.css).
+    covered = duo.driver.execute_script(TOOLBAR_OVER_FIGURE)
+    assert covered[0] == [], f"{path}: the toolbar lies over the figure {covered[0]} (of {covered[1]} shown)"
     assert duo.get_logs() == []
 
 
