@@ -15,7 +15,7 @@ from dash import ClientsideFunction, Dash, Input, Output, State, clientside_call
 
 from background import make_background_manager
 from background.settings import settings
-from background.threads import limit_blas_threads
+from background.threads import follow_settings
 from pages._callback_errors import error_alert, on_callback_error
 from pages._ids import AppIds
 from pages._jobs import shell_stores
@@ -116,7 +116,7 @@ def create_app() -> Dash:
 
 # One OpenBLAS thread a process (INERTERLAB_BLAS_THREADS): the engine's matrices are small and the
 # server runs several processes; the workers and jobs fork from here and keep it.
-limit_blas_threads(settings().blas_threads)
+follow_settings()
 app = create_app()
 # Security headers, a request-body cap, no tracebacks; server.secret_key from DASH_SECRET_KEY.
 server = harden(app.server)

@@ -81,11 +81,10 @@ def page_calls():
 
 
 def main() -> None:
-    from background.settings import settings
-    from background.threads import limit_blas_threads
+    from background.threads import follow_settings
 
     # As the app runs the engine (INERTERLAB_BLAS_THREADS, default 1; 0: OpenBLAS's own default).
-    print(f"BLAS threads: {limit_blas_threads(settings().blas_threads)} (INERTERLAB_BLAS_THREADS, as in the app)")
+    print(f"BLAS threads: {follow_settings()} (INERTERLAB_BLAS_THREADS, as in the app)")
     half = load_car(ROOT / "examples" / "half_car.json")
     full = load_car(ROOT / "examples" / "full_car.json")
     identical = dataclasses.replace(full, tracks="identical")

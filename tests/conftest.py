@@ -44,6 +44,13 @@ os.environ.setdefault("SE_OFFLINE", "true")
 if os.path.exists(CHROMIUM):
     os.environ.setdefault("DASH_TEST_CHROMEPATH", CHROMIUM)
 
+# Every test process runs BLAS with the threads the app's processes use (background/threads.py): the
+# count changes the order of BLAS's sums, and the production tests compare a worker's answers with
+# ones computed here to the last bit.
+from background.threads import follow_settings
+
+follow_settings()
+
 
 def browser_available() -> bool:
     """Whether Chromium and chromedriver are installed."""

@@ -96,6 +96,9 @@ def one_line(text: str) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one command; return the process exit status (0 ok, 2 bad input)."""
+    from background.threads import follow_settings
+
+    follow_settings()  # the BLAS threads the app's processes run with, so their answers agree to the bit
     parser, options = None, set()
     try:
         argv = list(sys.argv[1:] if argv is None else argv)

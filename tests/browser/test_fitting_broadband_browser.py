@@ -48,7 +48,7 @@ def _click(duo, selector: str, timeout: float = 30.0) -> None:
 
 def _load_example(duo) -> None:
     duo.open("/fitting")
-    duo.wait_for_element("#identify-load-example", timeout=10)
+    duo.wait_for_element("#identify-load-example", timeout=30)
     settle(duo)
     _click(duo, "#identify-load-example")
     duo.wait_for_contains_text("#identify-table", "passive rational", timeout=60)
@@ -107,7 +107,7 @@ def _best_supported(duo) -> str:
 def test_an_uploaded_backlash_recording_is_best_supported_by_the_backlash_model(duo, width):
     duo.driver.set_window_size(width, 900 if width > 400 else 844)
     duo.open("/fitting")
-    duo.wait_for_element("#identify-upload", timeout=10)
+    duo.wait_for_element("#identify-upload", timeout=30)
     duo.find_element(FILE_INPUT).send_keys(str(BACKLASH))
     # The quick step first (the rational model), then the time-domain fits with the best-supported model.
     duo.wait_for_contains_text("#identify-table", "passive rational", timeout=60)

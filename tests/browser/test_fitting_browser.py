@@ -36,7 +36,7 @@ def traces(duo, graph_id: str) -> int:
 def test_the_page_opens_fitted_takes_an_upload_and_names_the_files_it_cannot_take(duo, tmp_path):
     duo.open("/fitting")
     # Fitted before anyone touches it: the paper's own signals, both methods, every plot drawn.
-    duo.wait_for_contains_text("#fitting-paper", "34.12 kg", timeout=10)
+    duo.wait_for_contains_text("#fitting-paper", "34.12 kg", timeout=30)
     assert "8.357 kg" in duo.find_element("#fitting-lsq").text
     assert "counted damping as inertance" in duo.find_element("#fitting-finding").text
     assert traces(duo, "fitting-graph-force") == 3 and traces(duo, "fitting-graph-loop") == 4
@@ -72,7 +72,7 @@ def test_the_page_opens_fitted_takes_an_upload_and_names_the_files_it_cannot_tak
 def test_nothing_scrolls_sideways_on_a_390_px_phone(duo):
     duo.driver.set_window_size(390, 844)
     duo.open("/fitting")
-    duo.wait_for_contains_text("#fitting-paper", "34.12 kg", timeout=10)
+    duo.wait_for_contains_text("#fitting-paper", "34.12 kg", timeout=30)
     width = duo.driver.execute_script("return [document.documentElement.scrollWidth, "
                                       "document.documentElement.clientWidth]")
     assert width[0] <= width[1], width

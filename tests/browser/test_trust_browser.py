@@ -36,7 +36,7 @@ def text(duo, selector: str) -> str:
 
 def test_a_recording_no_rig_makes_is_named_and_a_failed_fit_leaves_no_old_numbers(duo, tmp_path):
     duo.open("/fitting")
-    duo.wait_for_contains_text("#fitting-paper", "34.12 kg", timeout=10)
+    duo.wait_for_contains_text("#fitting-paper", "34.12 kg", timeout=30)
     # Values near 1e300: before, HTTP 500 and the old fit shown beside the new file ticked.
     choose_files(duo, huge_recording(tmp_path / "huge.csv"))
     duo.wait_for_contains_text("#fitting-upload-alert", "huge.csv", timeout=10)

@@ -37,7 +37,7 @@ def _probe(threads: str | None) -> dict:
     env = {k: v for k, v in os.environ.items() if k not in ("INERTERLAB_BLAS_THREADS", "OPENBLAS_NUM_THREADS")}
     if threads is not None:
         env["INERTERLAB_BLAS_THREADS"] = threads
-    done = subprocess.run([sys.executable, "-c", PROBE], cwd=ROOT, env=env, capture_output=True, text=True,
+    done = subprocess.run([sys.executable, "-c", PROBE], cwd=ROOT, env=env, capture_output=True, text=True, check=False,
                           timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
     return json.loads(done.stdout.strip().splitlines()[-1])
