@@ -10,6 +10,8 @@ the shipped presets and examples mutated byte by byte, and random JSON.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
 import signal
@@ -218,12 +220,43 @@ def private_store(tmp_path, monkeypatch):
 HEAVY = {"optimize-network", "compare-layouts", "table2", "pareto", "catalogue", "ceiling"}
 
 
+#: Commands whose answer depends on nothing but their parsed arguments (the catalogue's reads its store,
+#: so a repeat reaches code the first call did not).
+STATELESS = set(COMMANDS) - {"catalogue"}
+
+
+def parsed_key(command: str, argv: list[str], tmp: Path) -> tuple | None:
+    """What the engine is asked (the parsed arguments) when that alone decides the outcome; else None.
+
+    Two calls that parse to the same namespace run the same function on the same arguments: the
+    second checks nothing the first did not (``realise ... --search``, drawn 14 times in 40 examples,
+    costs 8-12 s of CPU each time). A call naming a fuzzed file is never keyed (its path is reused
+    with other bytes), nor one that the parser refuses or answers itself (``--help``).
+    """
+    if command not in STATELESS or any(str(tmp) in a for a in argv):
+        return None
+    try:
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            namespace = build_parser(command).parse_args(argv)
+    except BaseException:  # noqa: BLE001 - refused or answered by the parser: cheap, always run
+        return None
+    return tuple(sorted((k, repr(v)) for k, v in vars(namespace).items()))
+
+
 @pytest.mark.parametrize("command", FUZZED)
 def test_any_arguments_give_a_result_or_an_error_with_exit_2(command, tmp_path):
+    passed: set[tuple] = set()  # the parsed calls checked already, in this test
+
     @settings(FUZZ, max_examples=max(8, FUZZ.max_examples // 4) if command in HEAVY else FUZZ.max_examples)
     @given(st.data())
     def fuzz(data):
-        check_run(data.draw(argvs(command, tmp_path)))
+        argv = data.draw(argvs(command, tmp_path))
+        key = parsed_key(command, argv, tmp_path)
+        if key is not None and key in passed:
+            return
+        check_run(argv)
+        if key is not None:
+            passed.add(key)
 
     fuzz()
 
