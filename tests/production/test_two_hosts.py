@@ -29,13 +29,18 @@ EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "paper_eq9_eq12.csv
 
 @pytest.fixture(scope="module")
 def hosts(redis_server, tmp_path_factory):
-    """(host a, host b, the worker): separate cache folders, one Redis, one key."""
+    """(host a, host b, the worker): separate cache folders, one Redis, one key.
+
+    One gunicorn worker a host (``GUNICORN_WORKERS``, which production's config reads): what crosses
+    here is a host, each a process of its own; a worker costs 2-4 s of CPU to start and warm up, and
+    three of them a host served the same two requests. Workers of one host sharing jobs are
+    test_worker_loss.py's (three, as deployed)."""
     procs = []
     try:
         for name in ("a", "b"):
             tmp = tmp_path_factory.mktemp(f"host-{name}")
-            procs.append(start_gunicorn(tmp, app_env(tmp, REDIS_URL=redis_server.url, DASH_SECRET_KEY=SECRET),
-                                        name=f"gunicorn-{name}"))
+            env = app_env(tmp, REDIS_URL=redis_server.url, DASH_SECRET_KEY=SECRET, GUNICORN_WORKERS="1")
+            procs.append(start_gunicorn(tmp, env, name=f"gunicorn-{name}"))
         tmp = tmp_path_factory.mktemp("worker")
         procs.append(start_worker(tmp, app_env(tmp, REDIS_URL=redis_server.url, DASH_SECRET_KEY=SECRET)))
         yield procs
