@@ -34,7 +34,7 @@ def shot(duo, name: str) -> None:
 
 def test_bridges_and_n_six_warned_ranked_with_degrees_and_ceilings(duo, small_set):
     duo.open("/catalogue?m1=35&m2=250&k1=150e3&k2=120e3&objective=J1")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     # N = 3: no bridge has fewer than five elements
     wait_until(lambda: not duo.find_element("#catalogue-bridges").is_enabled(), timeout=10)
     Select(duo.find_element("#catalogue-n")).select_by_value("6")

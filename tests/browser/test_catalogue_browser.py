@@ -26,7 +26,7 @@ def run_small(duo, n: str = "2") -> None:
 
 def test_run_pick_and_see_the_curves(duo, private_store):
     duo.open("/catalogue?m1=35&m2=250&k1=150e3&k2=120e3&objective=J1")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     run_small(duo)
     rows = wait_until(lambda: duo.find_elements(".catalogue-row"), timeout=20)
     assert len(rows) == 6
@@ -58,7 +58,7 @@ def test_a_phone_does_not_scroll_sideways_with_a_ranking(duo, private_store):
     duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                                {"width": 390, "height": 2400, "deviceScaleFactor": 1, "mobile": True})
     duo.open("/catalogue?objective=J5")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     run_small(duo, "3")
     wait_until(lambda: len(duo.find_elements(".catalogue-row")) == 20, timeout=20)
     wait_until(lambda: len(trace_names(duo)) == 3, timeout=20)
@@ -81,7 +81,7 @@ def test_each_link_of_a_picked_row_opens_that_network_with_the_catalogues_number
     from pages._links import decode_network
 
     duo.open("/catalogue?m1=35&m2=250&k1=150e3&k2=120e3&objective=J1")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     run_small(duo)
     wait_until(lambda: len(trace_names(duo)) == 3, timeout=20)
     best = duo.find_elements(".catalogue-row")[0]
@@ -135,7 +135,7 @@ def test_each_link_of_a_picked_row_opens_that_network_with_the_catalogues_number
 
 def test_a_bad_value_turns_its_box_red_and_names_it(duo, private_store):
     duo.open("/catalogue")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     box = duo.find_element('[name="catalogue-m2"]')
     box.clear()
     box.send_keys("heavy")

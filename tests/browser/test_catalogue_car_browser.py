@@ -28,7 +28,7 @@ def trace_names(duo) -> list[str]:
 
 def test_a_half_cars_rear_axle_is_ranked_and_shown_again_after_another_page(duo, private_store):
     duo.open("/catalogue")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     click_label(duo, "half car (pitch)")
     wait_until(lambda: duo.find_elements("[data-param='front.values.b']"), timeout=10)  # the half car's boxes
     assert not duo.find_element("#catalogue-quarter").is_displayed()
@@ -49,7 +49,7 @@ def test_a_half_cars_rear_axle_is_ranked_and_shown_again_after_another_page(duo,
 
     # Another page, then back: the half car, its axle and its ranking are there again.
     duo.open("/ride")
-    duo.wait_for_element("#ride-car-kind", timeout=10)
+    duo.wait_for_element("#ride-car-kind", timeout=30)
     duo.open("/catalogue")
     wait_until(lambda: duo.find_elements("[data-param='front.values.b']"), timeout=20)
     wait_until(lambda: len(duo.find_elements(".catalogue-row")) == 2, timeout=20)

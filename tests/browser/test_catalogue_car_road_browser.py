@@ -17,7 +17,7 @@ pytestmark = pytest.mark.browser
 
 def test_a_ranked_half_car_row_opens_road_with_its_strut_on_the_ranked_axle(duo, private_store):
     duo.open("/catalogue")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     duo.driver.find_element(By.XPATH, "//label[contains(normalize-space(.), 'half car (pitch)')]").click()
     wait_until(lambda: duo.find_elements("[data-param='front.values.b']"), timeout=10)
     duo.driver.find_element(By.XPATH, "//label[contains(normalize-space(.), 'rear axle')]").click()

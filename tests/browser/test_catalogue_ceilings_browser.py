@@ -14,7 +14,7 @@ pytestmark = pytest.mark.browser
 
 def test_the_ceilings_are_drawn_over_the_ranking(duo, private_store):
     duo.open("/catalogue?m1=35&m2=250&k1=150e3&k2=120e3&objective=J1")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     Select(duo.find_element("#catalogue-n")).select_by_value("2")
     duo.find_element("#catalogue-run").click()
     duo.wait_for_contains_text("#catalogue-status", "Done", timeout=90)

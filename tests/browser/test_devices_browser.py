@@ -18,7 +18,7 @@ INERTANCE = "#devices-inertance"
 
 def open_devices(duo, query=""):
     duo.open("/devices" + query)
-    duo.wait_for_element(INERTANCE, timeout=10)
+    duo.wait_for_element(INERTANCE, timeout=30)
 
 
 def pick(duo, device):

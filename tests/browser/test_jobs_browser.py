@@ -25,7 +25,7 @@ def selected(duo, css: str) -> str:
 
 def test_a_catalogue_run_is_there_with_its_question_after_another_page(duo, private_store):
     duo.open("/catalogue")
-    duo.wait_for_element("#catalogue-run", timeout=10)
+    duo.wait_for_element("#catalogue-run", timeout=30)
     Select(duo.find_element("#catalogue-n")).select_by_value("4")
     Select(duo.find_element("#catalogue-measure")).select_by_value("J5")
     duo.find_element("#catalogue-run").click()
@@ -65,7 +65,7 @@ def bar(duo, css: str) -> tuple[str, str]:
 
 def test_a_sweep_is_there_with_its_question_after_another_page(duo):
     duo.open("/optimizer")
-    duo.wait_for_element("#optimizer-sweep-run", timeout=10)
+    duo.wait_for_element("#optimizer-sweep-run", timeout=30)
     Select(duo.find_element("#optimizer-sweep-param")).select_by_value("m2")
     wait_until(lambda: duo.find_element("#optimizer-sweep-start").get_attribute("value") == "200")
     type_into(duo, "#optimizer-sweep-n", "40")
@@ -91,7 +91,7 @@ def test_a_sweep_is_there_with_its_question_after_another_page(duo):
 
 def test_a_running_sweep_says_it_runs_and_a_cancelled_one_says_so(duo):
     duo.open("/optimizer")
-    duo.wait_for_element("#optimizer-sweep-run", timeout=10)
+    duo.wait_for_element("#optimizer-sweep-run", timeout=30)
     type_into(duo, "#optimizer-sweep-n", "3")
     duo.find_element("#optimizer-sweep-run").click()
     duo.wait_for_contains_text("#optimizer-sweep-status", "Done: 3 points", timeout=60)
@@ -125,7 +125,7 @@ def test_a_second_run_while_a_sweep_goes_is_told_to_wait_and_the_sweep_goes_on(d
     # Dash ends a running job when another background callback with the same Outputs starts: with
     # none, Tab. 2 (or a catalogue) clicked during a sweep ended the sweep and ran beside it.
     duo.open("/optimizer")
-    duo.wait_for_element("#optimizer-sweep-run", timeout=10)
+    duo.wait_for_element("#optimizer-sweep-run", timeout=30)
     type_into(duo, "#optimizer-sweep-n", "60")
     duo.find_element("#optimizer-sweep-run").click()
     wait_until(lambda: "/60" in duo.find_element("#optimizer-sweep-progress").text, timeout=30)

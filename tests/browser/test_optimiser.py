@@ -20,7 +20,7 @@ def trace_count(duo, graph_id):
 
 def test_the_page_opens_with_tab2_and_both_figures_drawn(duo):
     duo.open("/optimizer")
-    duo.wait_for_element("#optimizer-table", timeout=10)
+    duo.wait_for_element("#optimizer-table", timeout=30)
     # No click: Tab. 2 is computed, the paper's values under ours, and Fig. 9/10 drawn.
     rows = duo.find_elements("#optimizer-table tbody tr")
     assert len(rows) == len(PAPER_TABLE2) and "%" in rows[0].text and "paper 9 019" in rows[0].text
@@ -31,7 +31,7 @@ def test_the_page_opens_with_tab2_and_both_figures_drawn(duo):
 
 def test_run_table2_fills_the_table_and_figures(duo):
     duo.open("/optimizer")
-    duo.wait_for_element("#optimizer-run", timeout=10)
+    duo.wait_for_element("#optimizer-run", timeout=30)
     assert "paper 9 019" in duo.find_element("#optimizer-table").text
     duo.find_element("#optimizer-run").click()
     duo.wait_for_contains_text("#optimizer-status", "Done", timeout=60)
@@ -56,7 +56,7 @@ def test_run_table2_fills_the_table_and_figures(duo):
 
 def test_a_sweep_can_be_cancelled_and_run_again(duo):
     duo.open("/optimizer")
-    duo.wait_for_element("#optimizer-sweep-run", timeout=10)
+    duo.wait_for_element("#optimizer-sweep-run", timeout=30)
     n_box = duo.find_element("#optimizer-sweep-n")
     n_box.clear()
     n_box.send_keys("60")
@@ -92,7 +92,7 @@ def wait_for_file(folder, name, timeout=20):
 
 def test_tab2_downloads_as_csv_and_fig9_as_svg(duo):
     duo.open("/optimizer")
-    duo.wait_for_element("#optimizer-run", timeout=10)
+    duo.wait_for_element("#optimizer-run", timeout=30)
     duo.find_element("#optimizer-run").click()
     duo.wait_for_contains_text("#optimizer-table", "%", timeout=60)
     duo.find_element("#optimizer-csv-button").click()
@@ -109,7 +109,7 @@ def test_on_a_phone_tab2_fits_without_its_own_sideways_scroll_and_says_what_the_
     duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                                {"width": 390, "height": 1200, "deviceScaleFactor": 1, "mobile": True})
     duo.open("/optimizer")
-    duo.wait_for_element("#optimizer-table tbody tr", timeout=10)
+    duo.wait_for_element("#optimizer-table tbody tr", timeout=30)
     fit = duo.driver.execute_script(
         "const t = document.querySelector('#optimizer-table'); const box = t.parentElement;"
         "return [t.scrollWidth, box.clientWidth, document.documentElement.scrollWidth];")

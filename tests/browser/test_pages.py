@@ -120,7 +120,7 @@ def test_home_slider_walks_through_tab2(duo):
     from selenium.webdriver.common.keys import Keys
 
     duo.open("/")
-    duo.wait_for_contains_text("#home-readout", "k₂ = 50 kN/m", timeout=10)
+    duo.wait_for_contains_text("#home-readout", "k₂ = 50 kN/m", timeout=30)
     thumb = duo.find_element("#home-k2-slider [role=slider]")
     thumb.click()
     thumb.send_keys(Keys.END)

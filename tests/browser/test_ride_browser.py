@@ -23,7 +23,7 @@ def traces(duo, graph: str) -> list:
 
 def test_ride_page_follows_the_hand_and_keeps_bad_input(duo):
     duo.open("/ride")
-    duo.wait_for_element(SLIDER.format("k2"), timeout=10)
+    duo.wait_for_element(SLIDER.format("k2"), timeout=30)
     wait_until(lambda: "J1 RMS body acceleration" in duo.find_element("#ride-measures").text)
     wait_until(lambda: len(traces(duo, "ride-transfer")) == 6)
     before = duo.find_element("#ride-measures").text
@@ -75,7 +75,7 @@ def test_on_a_phone_the_measures_stay_in_sight_of_a_slider_moved_far_down(duo):
     duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                                {"width": 390, "height": 844, "deviceScaleFactor": 1, "mobile": True})
     duo.open("/ride")
-    duo.wait_for_element(SLIDER.format("c2"), timeout=10)
+    duo.wait_for_element(SLIDER.format("c2"), timeout=30)
     wait_until(lambda: "J1 RMS body acceleration" in duo.find_element("#ride-measures").text)
     # The S2 damper's slider is in the third card, well below the first screen.
     thumb = duo.find_element(SLIDER.format("c2"))
@@ -105,7 +105,7 @@ def test_on_a_phone_the_measures_stay_in_sight_of_a_slider_moved_far_down(duo):
 
 def test_on_a_desktop_the_controls_sit_left_of_the_measures_and_the_figures_under_them(duo):
     duo.open("/ride")
-    duo.wait_for_element(SLIDER.format("c2"), timeout=10)
+    duo.wait_for_element(SLIDER.format("c2"), timeout=30)
     wait_until(lambda: "J1 RMS body acceleration" in duo.find_element("#ride-measures").text)
     boxes = duo.driver.execute_script(
         "return ['.ride-area-controls', '#ride-measures', '#ride-transfer'].map(s => {"

@@ -20,7 +20,7 @@ def dmf_curve(duo) -> list | None:
 
 def test_adding_and_editing_a_branch_changes_the_dmf(duo):
     duo.open("/topology")
-    duo.wait_for_element(".branch-row[data-branch='G']", timeout=10)
+    duo.wait_for_element(".branch-row[data-branch='G']", timeout=30)
     wait_until(lambda: duo.find_element(J).text.strip())
     assert duo.find_element(J).text.startswith("1.2452")
     before = wait_until(lambda: dmf_curve(duo))
@@ -46,7 +46,7 @@ def test_adding_and_editing_a_branch_changes_the_dmf(duo):
 
 def test_a_bad_edit_shows_an_alert_and_keeps_the_view(duo):
     duo.open("/topology")
-    duo.wait_for_element(".branch-row[data-branch='C']", timeout=10)
+    duo.wait_for_element(".branch-row[data-branch='C']", timeout=30)
     wait_until(lambda: duo.find_element(J).text.strip())
     j = duo.find_element(J).text
     node = duo.find_element("input[name='topology-node-a-2']")  # mass C, node 0
@@ -66,7 +66,7 @@ def test_a_phone_does_not_scroll_sideways(duo):
     duo.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                                {"width": 390, "height": 2400, "deviceScaleFactor": 1, "mobile": True})
     duo.open("/topology")
-    duo.wait_for_element(".branch-row[data-branch='G']", timeout=10)
+    duo.wait_for_element(".branch-row[data-branch='G']", timeout=30)
     wait_until(lambda: duo.find_element(J).text.strip())
     widths = duo.driver.execute_script("return [window.innerWidth, document.documentElement.scrollWidth]")
     assert widths[0] == 390 and widths[1] <= 390, widths

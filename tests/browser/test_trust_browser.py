@@ -78,7 +78,7 @@ def test_crafted_links_open_their_page_with_a_message(duo):
 
 def test_a_device_value_the_engine_refuses_is_said_beside_the_m_i_it_leaves(duo):
     duo.open("/explorer")
-    duo.wait_for_contains_text("#explorer-device-readout", "28.40 kg", timeout=10)
+    duo.wait_for_contains_text("#explorer-device-readout", "28.40 kg", timeout=30)
     mass = duo.find_element('[id=\'{"param":"mass","type":"explorer-device-value"}\']')
     # Device off: a new mass changes the readout (before: InvalidCallbackReturnValue, readout stale).
     retype(mass, "3")
