@@ -21,7 +21,7 @@
     }
 
     function build(v, xscale, yscale, measure, frame) {
-        const logX = xscale === "log", logY = yscale === "log";
+        const logX = xscale === "log";
         const kind = frame.measures[measure] ? measure : "J";
         const band = calc.bandPeaks(v, frame.peak_rtol);
         const peaks = calc.peakMarkers(v, frame.peak_colors, frame.peak_rtol, band);
@@ -40,10 +40,16 @@
             // The band peaks mark J only: a ride measure is an RMS over all frequencies, not a peak.
             markerTrace(kind === "J" ? peaks : null, frame),
         ];
+        return {data: data, kind: kind, numbers: kind === "J" ? calc.bandNumbers(v, frame.peak_rtol, band) : null};
+    }
+
+    // The figure's layout for the scales and the measure ``kind`` shown. A drag's moves do without it
+    // (the page's width is a layout of the page to read, a millisecond a move).
+    function layoutOf(xscale, yscale, kind, frame) {
         const layout = Object.assign({}, frame.layout, {
-            xaxis: Object.assign({}, frame.layout.xaxis, {type: logX ? "log" : "linear"}),
-            yaxis: Object.assign({}, frame.layout.yaxis, {type: logY ? "log" : "linear",
-                title: Object.assign({}, frame.layout.yaxis.title, {text: look.y})}),
+            xaxis: Object.assign({}, frame.layout.xaxis, {type: xscale === "log" ? "log" : "linear"}),
+            yaxis: Object.assign({}, frame.layout.yaxis, {type: yscale === "log" ? "log" : "linear",
+                title: Object.assign({}, frame.layout.yaxis.title, {text: frame.measures[kind].y})}),
             // Keeps a user's zoom while sliders move; a change of axis type resets it.
             uirevision: xscale + "-" + yscale + "-" + kind,
         });
@@ -51,7 +57,7 @@
             layout.margin = frame.narrow.margin;
             layout.legend = Object.assign({}, layout.legend, frame.narrow.legend);
         }
-        return {data: data, layout: layout, numbers: kind === "J" ? calc.bandNumbers(v, frame.peak_rtol, band) : null};
+        return layout;
     }
 
     // The four number cards (pages/explorer.CARDS); a text that is already there is not written again.
@@ -101,61 +107,138 @@
         }
         if (gd) {
             drag.pending = drag.pending || fast;
-            if (fast && fitsAxes(gd, fig.data)) {
-                // plotly.js's animate without a redraw: the traces' paths only, no axes, ticks,
-                // legend or margins drawn again (a full redraw took 60-100 ms a move here, so the
-                // thumb itself lagged). The drag's end draws the whole figure, its ranges found again.
-                window.Plotly.animate(gd, {data: fig.data, traces: [0, 1, 2]},
-                                      {mode: "immediate", transition: {duration: 0}, frame: {duration: 0, redraw: false}});
-            } else {
-                window.Plotly.react(gd, fig.data, fig.layout, gd._context);
+            // In a drag, the curves and markers only, moved on the paths plotly.js drew (a full
+            // redraw took 60-100 ms a move here, so the thumb itself lagged). The drag's end draws
+            // the whole figure, its ranges found again.
+            if (!(fast && fitsAxes(gd, fig.data, values) && movePaths(gd, fig.data))) {
+                const layout = layoutOf(xscale, yscale, fig.kind, frame);
+                if (fast) {
+                    withRoom(gd, fig.data, layout, values);
+                }
+                window.Plotly.react(gd, fig.data, layout, gd._context);
             }
             return window.dash_clientside.no_update;
         }
-        return fig;
+        return {data: fig.data, layout: layoutOf(xscale, yscale, fig.kind, frame)};
     }
 
     // A slider dragged with the pointer: while it is in the hand show() draws the curves only, of
     // fewer points (frame.drag_n); when it is let go, the whole figure once, of frame.n points and
     // with the axes' ranges for the curves now shown. A change of scale, measure or width meanwhile
-    // is drawn whole.
-    const drag = {on: false, gd: null, look: null, pending: false};
+    // is drawn whole. ``band``: the frequency band of the last whole drawing; ``room``: whether
+    // that drawing's y range is the drag's own (withRoom) rather than plotly.js's or the user's.
+    const drag = {on: false, gd: null, look: null, pending: false, band: null, room: false};
 
-    // Whether the curves of ``data`` fill the axes as drawn: within their ranges, the x range the
-    // band's (a drag of fmin or fmax moves it), and the y range not more than twice what the curves
-    // span (in the axis's own units: decades on a log axis). A zoom of the user's is kept as it is.
-    function fitsAxes(gd, data) {
-        const xa = gd._fullLayout.xaxis, ya = gd._fullLayout.yaxis;
-        const own = function (axis, v) { return axis.type === "log" ? Math.log10(v) : v; };
-        const span = function (axis, lo, hi) {
-            const [r0, r1] = axis.range;
-            return {r0: r0, r1: r1, lo: own(axis, lo), hi: own(axis, hi), width: r1 - r0};
-        };
+    // Room above the curves, as a part of what they span, when the drag draws the whole figure
+    // because they left the y axis: so that the next moves fit again (a k2 drag of the bench's
+    // drew whole 10-20 times in 3 s without it, 40-120 ms each).
+    const ROOM = 0.25;
+
+    // The curves' lowest and highest value on ``axis`` in its own units (decades on a log axis).
+    function extent(axis, data) {
         let lo = Infinity, hi = -Infinity;
         data.slice(0, 2).forEach(function (trace) {
             trace.y.forEach(function (v) {
-                if (Number.isFinite(v) && (ya.type !== "log" || v > 0)) {
+                if (Number.isFinite(v) && (axis.type !== "log" || v > 0)) {
                     lo = Math.min(lo, v);
                     hi = Math.max(hi, v);
                 }
             });
         });
-        const f = data[0].x;
-        const x = span(xa, f[0], f[f.length - 1]), y = span(ya, lo, hi);
-        const xFits = !xa.autorange || (Math.abs(x.lo - x.r0) <= 0.02 * x.width && Math.abs(x.hi - x.r1) <= 0.02 * x.width);
-        const yFits = !ya.autorange || (y.lo >= y.r0 && y.hi <= y.r1 && y.hi - y.lo >= 0.5 * y.width);
-        return Number.isFinite(lo) && xFits && yFits;
+        return axis.type === "log" ? [Math.log10(lo), Math.log10(hi)] : [lo, hi];
     }
 
+    // Whether the curves of ``data`` fill the axes as drawn: the x range the band's (the band of the
+    // last whole drawing, or within 2 % of the range: a drag of fmin or fmax moves it; plotly.js pads
+    // the range for the markers' size), and within the y range, spanning at least half of it. A zoom
+    // of the user's is kept as it is.
+    function fitsAxes(gd, data, values) {
+        const xa = gd._fullLayout.xaxis, ya = gd._fullLayout.yaxis;
+        const own = function (v) { return xa.type === "log" ? Math.log10(v) : v; };
+        const f = data[0].x;
+        const [x0, x1] = xa.range, width = x1 - x0;
+        const sameBand = Boolean(drag.band) && drag.band[0] === values.fmin && drag.band[1] === values.fmax;
+        const xFits = !xa.autorange || sameBand
+            || (Math.abs(own(f[0]) - x0) <= 0.02 * width && Math.abs(own(f[f.length - 1]) - x1) <= 0.02 * width);
+        const [lo, hi] = extent(ya, data), [y0, y1] = ya.range;
+        const yFits = !(ya.autorange || drag.room) || (lo >= y0 && hi <= y1 && hi - lo >= 0.5 * (y1 - y0));
+        return Number.isFinite(lo) && Number.isFinite(hi) && xFits && yFits;
+    }
+
+    // The whole figure drawn in a drag: its y range (unless the user's zoom) with ROOM above the curves.
+    function withRoom(gd, data, layout, values) {
+        drag.band = [values.fmin, values.fmax];
+        const ya = gd._fullLayout.yaxis;
+        const [lo, hi] = extent(ya, data);
+        if ((ya.autorange || drag.room) && Number.isFinite(lo) && Number.isFinite(hi) && hi > lo) {
+            const span = hi - lo;
+            layout.yaxis = Object.assign({}, layout.yaxis, {autorange: false,
+                                             range: [lo - 0.05 * span, hi + ROOM * span]});
+            drag.room = true;
+        }
+    }
+
+    // Put the curves and markers of ``data`` on the paths plotly.js drew for them, at the pixels its
+    // axes give (c2p: the subplot's own pixels, a log axis's log taken): the points plotly.js's
+    // animate without a redraw put there, without its defaults and transition machinery (a frame of
+    // 500-point curves: 23-26 ms of main thread with animate, 5-6 ms so, painting included, at load 9;
+    // tests/browser/test_explorer.py holds the two pictures equal). plotly.js's _fullData is left as
+    // drawn last: nothing reads it in a drag, and the drag's end draws the whole figure.
+    // False (nothing moved) when the figure does not hold one line a curve and a marker a peak.
+    function movePaths(gd, data) {
+        const xa = gd._fullLayout.xaxis, ya = gd._fullLayout.yaxis;
+        const traces = gd.querySelectorAll(".cartesianlayer .subplot.xy .scatterlayer > g.trace");
+        const lines = Array.from(traces).slice(0, 2).map(function (trace) {
+            return trace.querySelectorAll("path.js-line");
+        });
+        const points = traces.length === 3 ? traces[2].querySelectorAll("path.point") : [];
+        if (traces.length !== 3 || lines.some(function (line) { return line.length !== 1; })
+            || points.length !== data[2].x.length) {
+            return false;
+        }
+        lines.forEach(function (line, i) {
+            line[0].setAttribute("d", linePath(data[i].x, data[i].y, xa, ya));
+        });
+        points.forEach(function (point, i) {
+            point.setAttribute("transform", "translate(" + px(xa.c2p(data[2].x[i])) + "," + px(ya.c2p(data[2].y[i])) + ")");
+        });
+        return true;
+    }
+
+    // A pixel as plotly.js writes it (two decimals).
+    function px(v) {
+        return Math.round(v * 100) / 100;
+    }
+
+    // The SVG path of a curve on the axes xa, ya; a point with no pixel (NaN, a value <= 0 on a log
+    // axis) breaks the line, as plotly.js's gaps do (connectgaps is off).
+    function linePath(x, y, xa, ya) {
+        const parts = [];
+        let move = "M";
+        for (let i = 0; i < x.length; i++) {
+            const u = xa.c2p(x[i]), v = ya.c2p(y[i]);
+            if (Number.isFinite(u) && Number.isFinite(v)) {
+                parts.push(move + px(u) + "," + px(v));
+                move = "L";
+            } else {
+                move = "M";
+            }
+        }
+        return parts.join("");
+    }
+
+    // What a drag's moves must share with its start to be drawn on the axes as they are; the window's
+    // width (a resize draws whole) rather than the page's, which is a layout to read each move.
     function lookKey(xscale, yscale, measure) {
-        return [xscale, yscale, measure, document.documentElement.clientWidth].join("|");
+        return [xscale, yscale, measure, window.innerWidth].join("|");
     }
 
     document.addEventListener("pointerdown", function (event) {
         const target = event.target;
         if (target && target.closest && target.closest(".explorer-controls .param-row") && graphDiv()) {
             Object.assign(drag, {on: true, gd: graphDiv(), look: lookKey(shown.xscale, shown.yscale, shown.measure),
-                                 pending: false});
+                                 pending: false, room: false,
+                                 band: shown.values ? [shown.values.fmin, shown.values.fmax] : null});
         }
     }, true);
 
@@ -164,7 +247,7 @@
             return;
         }
         const redraw = drag.pending && shown.values && graphDiv() === drag.gd;
-        Object.assign(drag, {on: false, gd: null, look: null, pending: false});
+        Object.assign(drag, {on: false, gd: null, look: null, pending: false, band: null, room: false});
         if (redraw) {
             shown.key = null;  // draw it whole, though it shows these values
             show(shown.values, shown.xscale, shown.yscale, shown.measure, shown.frame);

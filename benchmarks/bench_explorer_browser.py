@@ -8,7 +8,8 @@ afterplot after it. Between presses the script waits until the page is quiet (th
 callback answered, no redraw for ``--settle-ms``), so presses do not overlap. Prints median and p90,
 and, for issue 18, the time from the key to the settled figure (its last redraw or the last change
 of the J1 card's text, whichever is later: a write of the text already shown is no change), the
-redraws a key press causes, and the redraws a second while the thumb is dragged for about 3 s.
+redraws a key press causes, and the redraws a second while the thumb is dragged for about 3 s (each
+task that changed the curves' lines on the page, however they were drawn).
 
 Issue 12's goal: median <= 25 ms (73 ms, p90 83 ms before the curves were drawn in the browser).
 Issue 18's: settled <= 40 ms median, one redraw a key, >= 30 redraws/s in a drag.
@@ -46,12 +47,19 @@ DRAG_GOAL_PER_S = 30.0
 # neither the listeners' order nor work done before this listener runs can hide time) and afterplot
 # times (performance.now(); the same clock), in ms.
 PROBE = """
-window.__bench = {keys: [], plots: [], numbers: []};
+window.__bench = {keys: [], plots: [], numbers: [], curves: [], moves: []};
 document.addEventListener('keydown', (e) => window.__bench.keys.push(e.timeStamp), true);
+document.addEventListener('pointermove', (e) => window.__bench.moves.push(e.timeStamp), true);
 const gd = document.querySelector('#explorer-graph .js-plotly-plot');
 gd.on('plotly_afterplot', () => window.__bench.plots.push(performance.now()));
-// In a drag the explorer draws the curves only (plotly.js's animate without a redraw): a redraw too.
-gd.on('plotly_animated', () => window.__bench.plots.push(performance.now()));
+// A drag's redraws: each time the curves' lines change on the page, however they were drawn (a whole
+// redraw, plotly.js's animate, or explorer.js moving the paths): one observer call a task that
+// changed them.
+new MutationObserver((records) => {
+    if (records.some((r) => r.target.classList && r.target.classList.contains('js-line'))) {
+        window.__bench.curves.push(performance.now());
+    }
+}).observe(gd, {subtree: true, attributes: true, attributeFilter: ['d']});
 // The numbers: J1's card changes its text (a write of the text already shown changes nothing one sees).
 const card = document.querySelector('#explorer-j1');
 let cardText = card.textContent;
@@ -117,8 +125,7 @@ def wait_for(predicate, timeout: float = 10.0):
 def measure(url: str, n: int, param: str, settle_ms: float, query: str = "") -> dict[str, list[float]]:
     """For ``n`` key presses on slider ``param`` of ``/explorer<query>``: ``first`` (keydown -> first
     afterplot [ms]), ``settled`` (keydown -> the last afterplot or numbers' change before the page is
-    quiet [ms]), ``redraws`` (afterplots a key), and ``drag_rate`` (afterplots per second while the
-    slider's thumb is dragged back and forth for about 3 s)."""
+    quiet [ms]), ``redraws`` (afterplots a key), ``drag_rate`` and ``moves_rate`` (:func:`drag_rate`)."""
     from selenium.webdriver.common.keys import Keys
 
     browser = driver()
@@ -152,19 +159,20 @@ def measure(url: str, n: int, param: str, settle_ms: float, query: str = "") -> 
                 samples["first"].append(min(after) - key_t)
                 samples["settled"].append(max(after + [t for t in numbers if t > key_t]) - key_t)
                 samples["redraws"].append(float(len(after)))
-        samples["drag_rate"] = [drag_rate(browser, thumb)]
+        samples["drag_rate"], samples["moves_rate"] = map(list, zip(drag_rate(browser, thumb)))
         return samples
     finally:
         browser.quit()
 
 
-def drag_rate(browser, thumb, seconds: float = 3.0) -> float:
-    """Redraws per second while the thumb is dragged back and forth for ``seconds`` (real mouse
-    events through the DevTools protocol, 4 px a step, as fast as they go through; selenium's
-    action chains take about 0.1 s a step here)."""
+def drag_rate(browser, thumb, seconds: float = 3.0) -> tuple[float, float]:
+    """Redraws of the curves per second while the thumb is dragged back and forth for ``seconds``
+    (real mouse events through the DevTools protocol, 4 px a step, as fast as they go through;
+    selenium's action chains take about 0.1 s a step here), and the pointer moves a second that
+    reached the page (the most there can be: a move the page is busy for is sent late)."""
     x, y = browser.execute_script(
         "const r = arguments[0].getBoundingClientRect(); return [r.left + r.width / 2, r.top + r.height / 2];", thumb)
-    before = browser.execute_script("return window.__bench.plots.length;")
+    before = browser.execute_script("return [window.__bench.curves.length, window.__bench.moves.length];")
 
     def mouse(kind: str, at: float, **extra) -> None:
         browser.execute_cdp_cmd("Input.dispatchMouseEvent", {"type": kind, "x": at, "y": y, "button": "left",
@@ -177,10 +185,12 @@ def drag_rate(browser, thumb, seconds: float = 3.0) -> float:
         mouse("mouseMoved", x + step)
         i += 1
     mouse("mouseReleased", x + step, clickCount=1)
-    plots = browser.execute_script("return window.__bench.plots.slice(arguments[0]);", before)
+    plots, moves = browser.execute_script(
+        "return [window.__bench.curves.slice(arguments[0]), window.__bench.moves.slice(arguments[1])];", *before)
     if len(plots) < 2:
-        return 0.0
-    return (len(plots) - 1) / ((plots[-1] - plots[0]) / 1e3)  # between the drag's first and last redraw
+        return 0.0, len(moves)
+    # Between the drag's first and last redraw.
+    return (len(plots) - 1) / ((plots[-1] - plots[0]) / 1e3), len(moves) / ((moves[-1] - moves[0]) / 1e3)
 
 
 def _spread(values: list[float]) -> str:
@@ -222,7 +232,8 @@ def main() -> None:
     print(f"  redraws a key press: median {statistics.median(samples['redraws']):.0f}, "
           f"max {max(samples['redraws']):.0f}; goal 1")
     print(f"  while dragging: {rate:.1f} redraws/s; goal >= {DRAG_GOAL_PER_S:.0f}: "
-          f"{'met' if rate >= DRAG_GOAL_PER_S else 'NOT met'}")
+          f"{'met' if rate >= DRAG_GOAL_PER_S else 'NOT met'} ({samples['moves_rate'][0]:.1f} pointer moves/s "
+          "reached the page)")
 
 
 if __name__ == "__main__":

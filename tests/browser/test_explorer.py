@@ -2,6 +2,7 @@
 
 from urllib.parse import parse_qs, urlparse
 
+import numpy as np
 import pytest
 from selenium.webdriver.common.keys import Keys
 
@@ -9,7 +10,7 @@ from core.defaults import DEVICE_PARAMS
 from pages import _explorer_figures as figures
 from pages import _explorer_model as model
 from pages import _format as fmt
-from tests.browser.helpers import wait_until
+from tests.browser.helpers import as_phone, shot, wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -29,6 +30,22 @@ def trace_points(duo) -> int:
     """Points of the S1 curve as plotly.js draws it."""
     return duo.driver.execute_script(
         "const gd = document.querySelector('#explorer-graph .js-plotly-plot'); return gd._fullData[0].x.length;")
+
+
+def drawn_lines(duo) -> list[list[list[float]]]:
+    """The two curves' vertices [px] as the page shows them (their paths' ``d``, in the subplot's pixels)."""
+    return duo.driver.execute_script(
+        "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
+        "return Array.from(gd.querySelectorAll('.scatterlayer > g.trace path.js-line')).map((p) =>"
+        "    (p.getAttribute('d').match(/[ML][^ML]+/g) || []).map((s) => s.slice(1).split(',').map(Number)));")
+
+
+def drawn_markers(duo) -> list[list[float]]:
+    """The band peaks' markers [px] as the page shows them (their ``translate``)."""
+    return duo.driver.execute_script(
+        "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
+        "return Array.from(gd.querySelectorAll('.scatterlayer > g.trace path.point')).map((p) =>"
+        "    p.getAttribute('transform').match(/translate\\(([^,]+),([^)]+)\\)/).slice(1).map(Number));")
 
 
 def open_explorer(duo, query=""):
@@ -88,9 +105,10 @@ def test_while_a_thumb_is_dragged_the_figure_and_j_follow_it_and_the_box_takes_t
     # Held: the curves and J's numbers follow the thumb; the box waits for the hand to let go.
     wait_until(lambda: first_trace_y(duo) != before_y and duo.find_element("#explorer-j1").text != before_j1)
     assert duo.find_element(TEXT.format("c1")).get_attribute("value") == "7967"
-    # In the hand, the curves of fewer points on the axes as they were; let go, the whole figure.
+    # In the hand, the curves of fewer points moved on the paths drawn (every point: plotly.js's own
+    # drawing leaves out points of a smooth curve); let go, the whole figure.
     n, drag_n = model.N_POINTS, figures.N_DRAG_POINTS
-    assert drag_n <= trace_points(duo) < drag_n + 10
+    assert all(drag_n <= len(line) < drag_n + 10 for line in drawn_lines(duo))
     mouse("mouseReleased", x + 40, clickCount=1)
     wait_until(lambda: trace_points(duo) >= n)
     y_max, (low, high) = duo.driver.execute_script(
@@ -105,6 +123,65 @@ def test_while_a_thumb_is_dragged_the_figure_and_j_follow_it_and_the_box_takes_t
     wait_until(lambda: duo.find_element("#explorer-j1").text == fmt.peak_of(model.peaks(values).peak1))
     wait_until(lambda: not duo.driver.execute_script("return document.querySelector('[data-dash-is-loading=\"true\"]')"))
     assert duo.find_element("#explorer-j1").text == fmt.peak_of(model.peaks(values).peak1)
+    assert duo.get_logs() == []
+
+
+def distance_to_line(points, line) -> np.ndarray:
+    """Each point's distance [px] to the polyline ``line`` (its nearest segment)."""
+    p, a, b = np.asarray(points, float)[:, None, :], np.asarray(line, float)[None, :-1], np.asarray(line, float)[None, 1:]
+    ab = b - a
+    t = np.clip(((p - a) * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-12), 0.0, 1.0)
+    return np.linalg.norm(a + t[..., None] * ab - p, axis=-1).min(axis=1)
+
+
+@pytest.mark.parametrize("phone, scale", [(False, "linear"), (True, "log")])
+def test_a_drags_curves_and_markers_are_where_plotly_draws_them_for_the_same_values(duo, phone, scale):
+    # explorer.js moves the paths plotly.js drew while a thumb is in the hand (its own pixels from the
+    # axes' c2p); plotly.js draws the values let go on the same axes, every point kept: the same picture.
+    open_explorer(duo)
+    if phone:
+        as_phone(duo)  # the scales' clicks below draw the figure whole at this width
+    for axis in ("x", "y") if scale == "log" else ():
+        duo.driver.execute_script("arguments[0].click();", duo.find_element(f"#explorer-{axis}scale input[value=log]"))
+    wait_until(lambda: duo.driver.execute_script(
+        "const l = document.querySelector('#explorer-graph .js-plotly-plot')._fullLayout;"
+        "return l.xaxis.type === arguments[0] && l.yaxis.type === arguments[0];", scale))
+    thumb = duo.find_element(SLIDER.format("k2"))
+    duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center', behavior: 'instant'});", thumb)
+    x, y = duo.driver.execute_script(
+        "const r = arguments[0].getBoundingClientRect(); return [r.left + r.width / 2, r.top + r.height / 2];", thumb)
+
+    def mouse(kind, at, **extra):
+        duo.driver.execute_cdp_cmd("Input.dispatchMouseEvent", {"type": kind, "x": at, "y": y, "button": "left",
+                                                                "buttons": 1, **extra})
+
+    def held():  # the curves drawn by the drag's own path, every point of them
+        return all(figures.N_DRAG_POINTS <= len(line) < figures.N_DRAG_POINTS + 10 for line in drawn_lines(duo))
+
+    mouse("mousePressed", x, clickCount=1)
+    step = 0
+    while step < 12 and not (step >= 3 and held()):
+        step += 1
+        mouse("mouseMoved", x + 3 * step)
+    wait_until(held, timeout=5)
+    lines, markers = drawn_lines(duo), drawn_markers(duo)
+    state = "return [gd._fullLayout.xaxis.range, gd._fullLayout.yaxis.range, gd._fullLayout._plots.xy.plot.attr('transform')];"
+    view = duo.driver.execute_script("const gd = document.querySelector('#explorer-graph .js-plotly-plot');" + state)
+    shot(duo, f"explorer-drag-held-{'phone' if phone else 'desktop'}-{scale}")
+    assert len(markers) == 2
+    mouse("mouseReleased", x + 3 * step, clickCount=1)
+    wait_until(lambda: trace_points(duo) >= model.N_POINTS)
+    # plotly.js's own drawing of the values let go (the thumb has not moved since), on the axes held.
+    duo.driver.execute_script(
+        "const gd = document.querySelector('#explorer-graph .js-plotly-plot');"
+        "return window.Plotly.update(gd, {'line.simplify': false}, {'xaxis.range': arguments[0], 'yaxis.range': arguments[1]}, [0, 1]);",
+        *view[:2])
+    wait_until(lambda: all(len(line) >= model.N_POINTS for line in drawn_lines(duo)))
+    assert duo.driver.execute_script("const gd = document.querySelector('#explorer-graph .js-plotly-plot');" + state) == view
+    for fast, whole in zip(lines, drawn_lines(duo)):
+        assert distance_to_line(fast, whole).max() <= 1.0
+        assert fast[0] == pytest.approx(whole[0], abs=1.0) and fast[-1] == pytest.approx(whole[-1], abs=1.0)
+    assert np.array(markers) == pytest.approx(np.array(drawn_markers(duo)), abs=1.0)
     assert duo.get_logs() == []
 
 
