@@ -130,9 +130,11 @@
     const drag = {on: false, gd: null, look: null, pending: false, band: null, room: false};
 
     // Room above the curves, as a part of what they span, when the drag draws the whole figure
-    // because they left the y axis: so that the next moves fit again (a k2 drag of the bench's
-    // drew whole 10-20 times in 3 s without it, 40-120 ms each).
-    const ROOM = 0.25;
+    // because they left the y axis, and the least part of the y axis they must span: so that the
+    // next moves fit again. A whole drawing is 40-120 ms of a drag; four sweeps of the bench's
+    // (25 moves of 4 px each way) draw whole 2 times on k2, c1 or c2 and 7 on m_i so, against
+    // 7-8 and 14 with a quarter's room and half the axis spanned, 10-20 with no room.
+    const ROOM = 0.5, FILL = 0.3;
 
     // The curves' lowest and highest value on ``axis`` in its own units (decades on a log axis).
     function extent(axis, data) {
@@ -150,7 +152,7 @@
 
     // Whether the curves of ``data`` fill the axes as drawn: the x range the band's (the band of the
     // last whole drawing, or within 2 % of the range: a drag of fmin or fmax moves it; plotly.js pads
-    // the range for the markers' size), and within the y range, spanning at least half of it. A zoom
+    // the range for the markers' size), and within the y range, spanning at least FILL of it. A zoom
     // of the user's is kept as it is.
     function fitsAxes(gd, data, values) {
         const xa = gd._fullLayout.xaxis, ya = gd._fullLayout.yaxis;
@@ -161,7 +163,7 @@
         const xFits = !xa.autorange || sameBand
             || (Math.abs(own(f[0]) - x0) <= 0.02 * width && Math.abs(own(f[f.length - 1]) - x1) <= 0.02 * width);
         const [lo, hi] = extent(ya, data), [y0, y1] = ya.range;
-        const yFits = !(ya.autorange || drag.room) || (lo >= y0 && hi <= y1 && hi - lo >= 0.5 * (y1 - y0));
+        const yFits = !(ya.autorange || drag.room) || (lo >= y0 && hi <= y1 && hi - lo >= FILL * (y1 - y0));
         return Number.isFinite(lo) && Number.isFinite(hi) && xFits && yFits;
     }
 
