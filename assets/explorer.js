@@ -131,7 +131,7 @@
 
     // Room above the curves, as a part of what they span, when the drag draws the whole figure
     // because they left the y axis, and the least part of the y axis they must span: so that the
-    // next moves fit again. A whole drawing is 40-120 ms of a drag; four sweeps of the bench's
+    // next moves fit again. A whole drawing is 33-120 ms of a drag; four sweeps of the bench's
     // (25 moves of 4 px each way) draw whole 2 times on k2, c1 or c2 and 7 on m_i so, against
     // 7-8 and 14 with a quarter's room and half the axis spanned, 10-20 with no room.
     const ROOM = 0.5, FILL = 0.3;
