@@ -63,9 +63,11 @@ def test_keying_a_slider_moves_text_figure_and_numbers(duo):
     thumb.click()
     for _ in range(10):
         thumb.send_keys(Keys.ARROW_RIGHT)
-    wait_until(lambda: duo.find_element(TEXT.format("k2")).get_attribute("value") != "50000")
-    k2 = float(duo.find_element(TEXT.format("k2")).get_attribute("value"))
+    # The thumb has taken all ten presses; the box follows it (read it once it has, not on its way there).
+    k2 = float(thumb.get_attribute("aria-valuenow"))
     assert k2 > 50000
+    wait_until(lambda: float(duo.find_element(TEXT.format("k2")).get_attribute("value") or "nan") == k2,
+               timeout=20)
     wait_until(lambda: first_trace_y(duo) != before_y)
     wait_until(lambda: duo.find_element("#explorer-j1").text != before_j1)
     # The URL follows, so a reload keeps the view.
