@@ -65,8 +65,11 @@ _LAYOUT = {
     "hovermode": "closest",
 }
 
-#: On a phone the legend and margins shrink so the curves keep most of the width.
-_NARROW = {"margin": {"l": 45, "r": 8, "t": 8, "b": 40}, "legend": {"font": {"size": 10}}}
+#: On a phone the margins shrink so the curves keep most of the width, and the legend goes above the
+#: axes in one row: inside them it lay over the peaks and their markers (on log axes most of all).
+_NARROW = {"margin": {"l": 45, "r": 8, "t": 24, "b": 40},
+           "legend": {"orientation": "h", "x": 0.0, "xanchor": "left", "y": 1.0, "yanchor": "bottom",
+                      "borderwidth": 0, "font": {"size": 10}}}
 
 #: Below this width [CSS px] the figure takes :data:`_NARROW`.
 NARROW_PX = 576
