@@ -285,3 +285,23 @@ def test_every_damped_strut_of_three_elements_gives_finite_measures():
             dataclasses.replace(_full().front, strut=car.front.strut),
             dataclasses.replace(_full().rear, strut=car.rear.strut)), Road())
         assert not full.unbounded, (strut.id, full.unbounded)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_struts_controllable_form_is_scipys_tf2ss(seed):
+    """core/car/linear.controllable_form is a fast twin of scipy.signal.tf2ss (a car is built thousands
+    of times in a search): the same A, B, C for any strictly proper num / den with a monic den."""
+    from scipy.signal import tf2ss
+
+    from core.car.linear import controllable_form
+
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(1, 6))
+    den = np.concatenate([[1.0], rng.normal(size=k) * 10.0 ** rng.uniform(-2, 4, size=k)])
+    num = rng.normal(size=int(rng.integers(1, k + 1))) * 10.0 ** rng.uniform(-2, 4)
+    a, b, c = controllable_form(num, den)
+    a_ref, b_ref, c_ref, d_ref = tf2ss(num, den)
+    np.testing.assert_array_equal(a, a_ref)
+    np.testing.assert_array_equal(b, b_ref)
+    np.testing.assert_allclose(c, c_ref, rtol=1e-15, atol=0.0)
+    assert not d_ref.any()
