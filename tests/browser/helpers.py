@@ -21,14 +21,20 @@ def wait_until(predicate, timeout: float = 10.0):
 SETTLED = """
 const plots = Array.from(document.querySelectorAll('.js-plotly-plot'));
 return document.querySelectorAll('.dash-graph-spinner, [data-dash-is-loading="true"]').length === 0
+    && Array.from(document.querySelectorAll('.dash-graph')).every((g) => g.querySelector('.js-plotly-plot .main-svg'))
     && plots.every((gd) => gd._fullLayout && gd.querySelector('.main-svg'));
 """
 
 
+def settled(duo) -> bool:
+    """Whether the page has stopped laying out: every figure's code loaded and drawn, no callback pending."""
+    return bool(duo.driver.execute_script(SETTLED))
+
+
 def settle(duo, timeout: float = 60.0) -> None:
-    """Waits until the page has stopped laying out: every figure's code loaded and drawn, no callback
-    pending. A click before that can land on whatever a figure arriving above pushes under it."""
-    wait_until(lambda: duo.driver.execute_script(SETTLED), timeout=timeout)
+    """Waits until the page is :func:`settled`. A click before that can land on whatever a figure
+    arriving above pushes under it."""
+    wait_until(lambda: settled(duo), timeout=timeout)
 
 
 def in_sight(duo, element) -> bool:

@@ -7,7 +7,7 @@ import dash
 import pytest
 
 import app  # noqa: F401 - registers every page, so the parameters below list them
-from tests.browser.helpers import page_heading, wait_until
+from tests.browser.helpers import page_heading, settle, wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -38,22 +38,13 @@ def expected_heading(path: str) -> str:
     return page_heading(page["layout"]())
 
 
-def settled(duo) -> bool:
-    """No callback in flight and every graph drawn by plotly.js."""
-    return duo.driver.execute_script(
-        "if (document.querySelector('[data-dash-is-loading=\"true\"]')) return false;"
-        "return Array.from(document.querySelectorAll('.dash-graph'))"
-        ".every(g => g.querySelector('.js-plotly-plot .main-svg'));"
-    )
-
-
 def open_page(duo, path: str) -> None:
     duo.open(path)
     heading = expected_heading(path)
     wait_until(lambda: heading in duo.find_element("#_pages_content").text)
     # Settled includes a page's first background job (/ride computes its fronts, seconds on a busy
     # machine); its content is there long before, and this test checks content, not speed.
-    wait_until(lambda: settled(duo), timeout=90)
+    settle(duo, timeout=90)
 
 
 def phone(duo) -> None:
