@@ -127,7 +127,8 @@
     // with the axes' ranges for the curves now shown. A change of scale, measure or width meanwhile
     // is drawn whole. ``band``: the frequency band of the last whole drawing; ``room``: whether
     // that drawing's y range is the drag's own (withRoom) rather than plotly.js's or the user's.
-    const drag = {on: false, gd: null, look: null, pending: false, band: null, room: false};
+    const AT_REST = {on: false, gd: null, look: null, pending: false, band: null, room: false};
+    const drag = Object.assign({}, AT_REST);
 
     // Room above the curves, as a part of what they span, when the drag draws the whole figure
     // because they left the y axis, and the least part of the y axis they must span: so that the
@@ -249,7 +250,7 @@
             return;
         }
         const redraw = drag.pending && shown.values && graphDiv() === drag.gd;
-        Object.assign(drag, {on: false, gd: null, look: null, pending: false, band: null, room: false});
+        Object.assign(drag, AT_REST);
         if (redraw) {
             shown.key = null;  // draw it whole, though it shows these values
             show(shown.values, shown.xscale, shown.yscale, shown.measure, shown.frame);
